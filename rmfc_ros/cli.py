@@ -1,0 +1,130 @@
+"""The `rmfc` command: run, table (and, with the ROS stack, score/replay/plot/tune).
+
+User mistakes (unknown scenario, bad parameter, missing file) print one line on stderr
+and exit with status 2; no traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing as mp
+import os
+import sys
+import time
+from pathlib import Path
+
+from rmfc_ros.validation import ConfigError
+
+
+def _headless_run(spec) -> dict:
+    """Worker: fly one RunSpec headless and return its table row."""
+    from rmfc_ros.headless import simulate
+    from rmfc_ros.scenario import load_scenario
+    from rmfc_ros.table import row
+    scenario = load_scenario(spec.scenario)
+    if spec.seed is not None:
+        scenario = scenario.with_seed(spec.seed)
+    opts = spec.control_options()
+    log = simulate(scenario, opts, spec.gains)
+    n_expected = int(round(40.0 / opts.Ts)) + 1
+    diverged = len(log.t) < n_expected
+    return row(spec.scenario, spec.controller, log.ise(), log.isci(), spec.variant,
+               seed=spec.seed, diverged=diverged, t_end=float(log.t[-1]),
+               delta_f_rms=_estimate_rms_error(log))
+
+
+def _estimate_rms_error(log) -> list[float] | None:
+    """RMS of (estimate - true disturbance) per generalized coordinate over the run, for
+    the R-MFC estimate (the true dF lags by the estimator's delay; not compensated)."""
+    import numpy as np
+    if not np.any(log.estimate):
+        return None
+    return [float(v) for v in np.sqrt(np.mean((log.estimate - log.true_disturbance) ** 2, axis=0))]
+
+
+def cmd_run(args) -> int:
+    from rmfc_ros.experiment import RunSpec
+    opts = {}
+    if args.no_feedforward:
+        opts["feedforward"] = False
+    if args.estimator:
+        opts["estimator_mode"] = args.estimator
+    spec = RunSpec(args.scenario, args.controller, seed=args.seed, options=opts)
+    if args.gains:
+        from rmfc_ros.factory import load_gains
+        spec.gains = load_gains(args.controller, args.gains)
+    if not args.headless:
+        raise ConfigError("the ROS 2 run is not built yet: use --headless")
+    spec.control_options()  # validate before flying
+    t0 = time.perf_counter()
+    r = _headless_run(spec)
+    wall = time.perf_counter() - t0
+    status = f" DIVERGED at t={r['t_end']:.2f} s" if r["diverged"] else ""
+    print(f"scenario={args.scenario} controller={args.controller} ISE={r['ise']:.6f} m^2 s "
+          f"ISCI={r['isci']:.3f} N^2 s (paper: ISE={r['paper_ise']}, ISCI={r['paper_isci']})"
+          f"{status} [{wall:.2f} s wall, headless]")
+    return 0
+
+
+def cmd_table(args) -> int:
+    from tqdm import tqdm
+
+    from rmfc_ros import table
+    from rmfc_ros.experiment import aggregate, table_runs
+    if not args.headless:
+        raise ConfigError("the ROS 2 table is not built yet: use --headless")
+    runs = table_runs(noise_seeds=args.seeds, with_variants=not args.no_variants)
+    t0 = time.perf_counter()
+    workers = max(1, min(args.workers, len(runs)))
+    results = []
+    with mp.get_context("spawn").Pool(workers) as pool:
+        for r in tqdm(pool.imap(_headless_run, runs), total=len(runs), desc="rmfc table",
+                      unit="run", file=sys.stderr):
+            results.append(r)
+    rows = aggregate(results)
+    wall = time.perf_counter() - t0
+    meta = {"mode": "headless", "runs": len(runs), "noise_seeds": args.seeds,
+            "wall_s": round(wall, 2), "workers": workers}
+    out = Path(args.out)
+    table.write(out, rows, "rmfc_ros headless table beside the paper's Table 3", meta)
+    print((out / "table.md").read_text())
+    print(f"{len(runs)} runs in {wall:.1f} s with {workers} workers -> {out}/table.json, {out}/table.md")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="rmfc", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="fly one scenario with one controller and print ISE/ISCI")
+    r.add_argument("--scenario", default="basic")
+    r.add_argument("--controller", default="rmfc", choices=("rmfc", "mfc", "bs"))
+    r.add_argument("--headless", action="store_true", help="the core loop without ROS (no bag)")
+    r.add_argument("--seed", type=int, default=None, help="noise seed (default: the scenario's)")
+    r.add_argument("--gains", default=None, help="gains YAML (default config/gains/<controller>.yaml)")
+    r.add_argument("--estimator", default=None, help="aligned|literal (rmfc), mfc|mfc_literal (mfc)")
+    r.add_argument("--no-feedforward", action="store_true", help="eq. 31 as printed (no chi_r'')")
+    r.set_defaults(func=cmd_run)
+    t = sub.add_parser("table", help="every scenario x controller beside the paper's Table 3")
+    t.add_argument("--out", required=True)
+    t.add_argument("--headless", action="store_true")
+    t.add_argument("--seeds", type=int, default=5, help="noise scenario seeds (default 5)")
+    t.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    t.add_argument("--no-variants", action="store_true", help="skip the extra R-MFC rows")
+    t.set_defaults(func=cmd_table)
+    return p
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ConfigError as e:
+        print(f"rmfc: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("rmfc: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,16 @@
+"""The paper's Table 3 (ISE [m^2 s], ISCI [N^2 s]) for side-by-side reports."""
+
+TABLE3 = {
+    "basic":       {"bs": (0.152, 716.031), "mfc": (0.0884, 729.3093), "rmfc": (0.0425, 719.76)},
+    "uncertainty": {"bs": (0.251, 713.141), "mfc": (0.0955, 749.1154), "rmfc": (0.0446, 721.9139)},
+    "payload":     {"bs": (0.767, 1612.613), "mfc": (0.0968, 2924.0), "rmfc": (0.0451, 2881.5)},
+    "noise":       {"bs": (0.47, 719.277), "mfc": (0.0950, 729.1249), "rmfc": (0.0575, 719.8055)},
+    "wind":        {"bs": (0.28, 675.040), "mfc": (0.0884, 688.0810), "rmfc": (0.0425, 678.4928)},
+}
+# payload100 (mass x 2) is what Table 3's MFC/R-MFC payload ISCI imply (READING.md).
+TABLE3["payload100"] = TABLE3["payload"]
+
+
+def paper_value(scenario: str, controller: str) -> tuple[float | None, float | None]:
+    """(ISE, ISCI) of Table 3, or (None, None) where the paper has no such cell."""
+    return TABLE3.get(scenario, {}).get(controller, (None, None))

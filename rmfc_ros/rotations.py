@@ -1,0 +1,84 @@
+"""ZYX (yaw-pitch-roll) Euler angles, rotation matrices and quaternions.
+
+Conventions (the paper's, eq. 1-5; REP-103): world frame ENU with z up, body frame FLU.
+eta = (phi, theta, psi) in rad are roll, pitch, yaw; R(eta) = Rz(psi) Ry(theta) Rx(phi)
+maps body vectors into the world. Quaternions are (x, y, z, w), as in geometry_msgs.
+Everything here is plain floats/numpy, shared by the plant and the controller so that the
+wire conversions are the same on both sides.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def rotation(eta) -> np.ndarray:
+    """R(eta), 3x3, body -> world, for ZYX Euler angles eta = (phi, theta, psi) [rad]."""
+    phi, theta, psi = eta
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(psi), math.sin(psi)
+    return np.array([
+        [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
+        [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
+        [-st, ct * sf, ct * cf],
+    ])
+
+
+def thrust_direction(eta) -> np.ndarray:
+    """R(eta) e3, shape (3,): the world direction of the thrust (eq. 3's u column / u1)."""
+    phi, theta, psi = eta
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(psi), math.sin(psi)
+    return np.array([cp * st * cf + sp * sf, sp * st * cf - cp * sf, ct * cf])
+
+
+def body_rates_to_euler_rates(eta, omega) -> np.ndarray:
+    """Euler-angle rates deta/dt [rad/s] from body rates omega = (p, q, r) [rad/s], ZYX.
+
+    Singular at theta = +-pi/2 (the paper excludes it, eq. 5).
+    """
+    phi, theta, _ = eta
+    p, q, r = omega
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, tt = math.cos(theta), math.tan(theta)
+    return np.array([p + sf * tt * q + cf * tt * r, cf * q - sf * r, (sf * q + cf * r) / ct])
+
+
+def euler_rates_to_body_rates(eta, eta_dot) -> np.ndarray:
+    """Body rates (p, q, r) [rad/s] from ZYX Euler rates, the inverse of the map above."""
+    phi, theta, _ = eta
+    dphi, dtheta, dpsi = eta_dot
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    return np.array([dphi - st * dpsi, cf * dtheta + sf * ct * dpsi, -sf * dtheta + cf * ct * dpsi])
+
+
+def euler_to_quaternion(eta) -> tuple[float, float, float, float]:
+    """Unit quaternion (x, y, z, w) of R(eta) for ZYX Euler angles [rad]."""
+    phi, theta, psi = eta
+    cr, sr = math.cos(phi / 2), math.sin(phi / 2)
+    cp, sp = math.cos(theta / 2), math.sin(theta / 2)
+    cy, sy = math.cos(psi / 2), math.sin(psi / 2)
+    return (sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy)
+
+
+def quaternion_to_euler(x: float, y: float, z: float, w: float) -> np.ndarray:
+    """ZYX Euler angles (phi, theta, psi) [rad] of a quaternion (x, y, z, w).
+
+    The quaternion is normalised first; a zero or non-finite quaternion raises ValueError.
+    """
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    if not math.isfinite(n) or n < 1e-9:
+        raise ValueError(f"invalid orientation quaternion ({x}, {y}, {z}, {w})")
+    x, y, z, w = x / n, y / n, z / n, w / n
+    phi = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    s = max(-1.0, min(1.0, 2 * (w * y - z * x)))
+    theta = math.asin(s)
+    psi = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return np.array([phi, theta, psi])

@@ -1,0 +1,46 @@
+"""Every scenario x controller, written beside the paper's Table 3 (table.json, table.md)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from rmfc_ros.paper import paper_value
+
+COLUMNS = ("scenario", "controller", "variant", "ise", "isci", "paper_ise", "paper_isci")
+LABELS = {"rmfc": "R-MFC", "mfc": "MFC", "bs": "BS"}
+
+
+def row(scenario: str, controller: str, ise: float, isci: float, variant: str = "", **extra) -> dict:
+    """One run's entry of table.json; ratios to the paper where it has the cell."""
+    p_ise, p_isci = paper_value(scenario, controller) if not variant else (None, None)
+    r = {"scenario": scenario, "controller": controller, "variant": variant,
+         "ise": ise, "isci": isci, "paper_ise": p_ise, "paper_isci": p_isci,
+         "ise_ratio": ise / p_ise if p_ise else None,
+         "isci_ratio": isci / p_isci if p_isci else None}
+    r.update(extra)
+    return r
+
+
+def _fmt(v, nd=4):
+    return "—" if v is None else f"{v:.{nd}f}"
+
+
+def markdown(rows: list[dict], title: str) -> str:
+    lines = [f"# {title}", "",
+             "| scenario | controller | ISE (ours) | ISE (paper) | ratio | ISCI (ours) | ISCI (paper) | ratio |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        name = LABELS.get(r["controller"], r["controller"]) + (f" ({r['variant']})" if r["variant"] else "")
+        ise = _fmt(r["ise"]) + (f" ± {r['ise_std']:.4f}" if r.get("ise_std") is not None else "")
+        if r.get("diverged"):
+            ise = f"diverged (t={r.get('t_end', 0):.1f} s)"
+        lines.append(f"| {r['scenario']} | {name} | {ise} | {_fmt(r['paper_ise'])} | "
+                     f"{_fmt(r['ise_ratio'], 2)} | {_fmt(r['isci'], 2)} | {_fmt(r['paper_isci'], 2)} | "
+                     f"{_fmt(r['isci_ratio'], 3)} |")
+    return "\n".join(lines) + "\n"
+
+
+def write(out: Path, rows: list[dict], title: str, meta: dict) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "table.json").write_text(json.dumps({"meta": meta, "runs": rows}, indent=2))
+    (out / "table.md").write_text(markdown(rows, title))

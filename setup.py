@@ -1,0 +1,31 @@
+"""ament_python package: `colcon build` installs the node executables under
+lib/rmfc_ros (where `ros2 run rmfc_ros <node>` looks) and config/ under share/rmfc_ros."""
+from glob import glob
+
+from setuptools import setup
+
+package_name = "rmfc_ros"
+
+setup(
+    name=package_name,
+    version="0.1.0",
+    packages=["rmfc_ros", "sim_node"],
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
+        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name + "/config", glob("config/*.yaml")),
+        ("share/" + package_name + "/config/scenarios", glob("config/scenarios/*.yaml")),
+        ("share/" + package_name + "/config/gains", glob("config/gains/*.yaml")),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="rmfc_ros maintainers",
+    maintainer_email="rmfc-ros@users.noreply.github.com",
+    description="R-MFC quadrotor control (Bouzid et al., CCTA 2017) on ROS 2 Jazzy",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "rmfc = rmfc_ros.cli:main",
+        ],
+    },
+)

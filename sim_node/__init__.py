@@ -1,0 +1,1 @@
+"""The simulated vehicle: plant dynamics, scenario effects and the plant node."""
