@@ -1,0 +1,43 @@
+"""The `rmfc` command as a user runs it: output, files and errors."""
+import json
+import subprocess
+import sys
+
+
+def rmfc(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "rmfc_ros.cli", *args], capture_output=True,
+                          text=True, timeout=300, **kw)
+
+
+def test_run_headless_prints_ise_and_isci():
+    p = rmfc("run", "--headless", "--scenario", "basic", "--controller", "bs")
+    assert p.returncode == 0, p.stderr
+    assert "ISE=" in p.stdout and "ISCI=" in p.stdout
+
+
+def test_unknown_scenario_is_a_clear_error():
+    p = rmfc("run", "--headless", "--scenario", "windy")
+    assert p.returncode == 2
+    assert "unknown scenario 'windy'" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_bad_gains_file_is_a_clear_error(tmp_path):
+    bad = tmp_path / "g.yaml"
+    bad.write_text("rmfc:\n  K_ES: [1, 2, 3]\n")
+    p = rmfc("run", "--headless", "--gains", str(bad))
+    assert p.returncode == 2 and "K_ES must have 6 entries" in p.stderr
+
+
+def test_table_writes_json_and_markdown(tmp_path):
+    p = rmfc("table", "--headless", "--out", str(tmp_path), "--seeds", "2", "--no-variants")
+    assert p.returncode == 0, p.stderr
+    runs = json.loads((tmp_path / "table.json").read_text())["runs"]
+    keys = {(r["scenario"], r["controller"]) for r in runs}
+    assert {(s, c) for s in ("basic", "uncertainty", "payload", "noise", "wind")
+            for c in ("bs", "mfc", "rmfc")} <= keys
+    for r in runs:
+        assert {"scenario", "controller", "ise", "isci", "paper_ise", "paper_isci"} <= set(r)
+    noise = [r for r in runs if r["scenario"] == "noise" and r["controller"] == "rmfc"][0]
+    assert len(noise["runs"]) == 2 and noise["ise_std"] >= 0
+    md = (tmp_path / "table.md").read_text()
+    assert "| basic | R-MFC |" in md and "0.0425" in md

@@ -1,0 +1,67 @@
+"""40 s closed-loop flights, headless: stability, robustness ordering, feedforward."""
+import functools
+
+import numpy as np
+import pytest
+
+from rmfc_ros.factory import ControlOptions
+from rmfc_ros.headless import simulate
+from rmfc_ros.paper import paper_value
+from rmfc_ros.scenario import SCENARIOS, load_scenario
+
+
+@functools.lru_cache(maxsize=None)
+def flight(scenario, controller, feedforward=True):
+    return simulate(load_scenario(scenario), ControlOptions(controller=controller, feedforward=feedforward))
+
+
+@pytest.mark.parametrize("controller", ["rmfc", "mfc", "bs"])
+@pytest.mark.parametrize("scenario", SCENARIOS)
+def test_stable_for_40_s(scenario, controller):
+    log = flight(scenario, controller)
+    assert len(log.t) == 4001 and log.t[-1] == pytest.approx(40.0)
+    err = np.abs(log.q_ref[:, :3] - log.q_true[:, :3])
+    assert err.max() < 0.5                         # never far from the square
+    assert np.all(np.abs(log.q_true[:, 3:5]) < 0.6)  # attitude bounded
+    assert np.all(np.isfinite(log.cmd))
+    # lands on the end point; BS, with no integral action, sags under the payload
+    end_tol = 0.25 if controller == "bs" and scenario == "payload" else 0.05
+    assert np.abs(log.q_ref[-1, :3] - log.q_true[-1, :3]).max() < end_tol
+
+
+def test_backstepping_degrades_under_payload_rmfc_does_not():
+    bs_basic, bs_payload = flight("basic", "bs").ise(), flight("payload", "bs").ise()
+    rmfc_payload = flight("payload", "rmfc").ise()
+    assert bs_payload > 4 * bs_basic
+    assert rmfc_payload < bs_payload / 10
+
+
+def test_backstepping_degrades_under_wind_rmfc_does_not():
+    assert flight("wind", "bs").ise() > 4 * flight("basic", "bs").ise()
+    assert flight("wind", "rmfc").ise() < 2 * flight("basic", "rmfc").ise()
+
+
+@pytest.mark.parametrize("scenario", ["basic", "payload", "wind"])
+def test_feedforward_off_tracks_worse(scenario):
+    """READING.md: eq. 31 without chi_r'' only covers constant references."""
+    on, off = flight(scenario, "rmfc").ise(), flight(scenario, "rmfc", feedforward=False).ise()
+    assert off > 5 * on
+
+
+@pytest.mark.parametrize("scenario", SCENARIOS)
+def test_rmfc_at_or_below_paper_ise(scenario):
+    assert flight(scenario, "rmfc").ise() <= paper_value(scenario, "rmfc")[0]
+
+
+@pytest.mark.parametrize("scenario", ["basic", "uncertainty", "noise", "wind"])
+def test_rmfc_isci_within_3_percent_of_paper(scenario):
+    """Where the scenario matches the text (payload does not: READING.md)."""
+    ours, paper = flight(scenario, "rmfc").isci(), paper_value(scenario, "rmfc")[1]
+    assert abs(ours / paper - 1) < 0.03
+
+
+def test_rmfc_estimate_follows_the_wind():
+    log = flight("wind", "rmfc")
+    gust = (log.t > 12) & (log.t < 30)
+    err = log.estimate[gust, :3] - log.true_disturbance[gust, :3]
+    assert np.sqrt(np.mean(err ** 2)) < 0.1 * np.sqrt(np.mean(log.true_disturbance[gust, :3] ** 2)) + 0.05

@@ -1,0 +1,99 @@
+import math
+
+import numpy as np
+import pytest
+
+from rmfc_ros.controllers import RMFCGains, BSGains, MFCGains
+from rmfc_ros.factory import ControlOptions, make_controller, make_estimator
+from rmfc_ros.model import ModelParams, NominalModel, thrust_vector_to_attitude
+from rmfc_ros.odometry import generalized_from_odom, odom_from_state
+from rmfc_ros.rotations import thrust_direction
+from rmfc_ros.trajectory import Reference
+from rmfc_ros.validation import ConfigError
+from sim_node.dynamics import PlantParams, Quadrotor
+
+
+@pytest.mark.parametrize("psi_r", [0.0, 0.4, -1.2])
+def test_eq5_round_trip(psi_r):
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        U = rng.normal(size=3) * [2, 2, 1] + [0, 0, 5]
+        u1, phi, theta = thrust_vector_to_attitude(U, psi_r, max_tilt=math.radians(89))
+        np.testing.assert_allclose(u1 * thrust_direction((phi, theta, psi_r)), U, atol=1e-9)
+
+
+def test_tilt_is_clipped_not_nan():
+    u1, phi, theta = thrust_vector_to_attitude(np.array([100.0, 0.0, 0.1]), 0.0, math.radians(30))
+    assert math.isfinite(theta) and abs(theta) <= math.radians(30) + 1e-12
+
+
+def test_plant_hover_is_equilibrium():
+    plant = Quadrotor(PlantParams())
+    plant.reset(position=(1.0, 2.0, 3.0))
+    hover = np.array([0.429 * 9.81, 0.0, 0.0, 0.0])
+    for k in range(300):
+        plant.step(hover, k * 0.01, 0.01)
+    np.testing.assert_allclose(plant.state[:12], [1, 2, 3] + [0] * 9, atol=1e-9)
+
+
+def test_plant_conserves_energy_without_thrust_or_drag():
+    plant = Quadrotor(PlantParams(Kft=0.0, Kfa=0.0, gyroscopic=False))
+    plant.reset(position=(0, 0, 10))
+    plant.state[3:6] = (1.0, -0.5, 2.0)
+    plant.state[9:12] = (0.3, -0.2, 0.5)     # tumbling: Euler's equations exchange p, q, r
+    e0 = plant.energy()
+    for k in range(200):
+        plant.step(np.zeros(4), k * 0.01, 0.01)
+    assert plant.state[2] < 10.0              # it fell
+    assert abs(plant.energy() - e0) < 1e-7 * abs(e0)
+
+
+def test_rotor_saturation_limits_thrust():
+    plant = Quadrotor(PlantParams())
+    u = plant.applied_wrench(plant.rotor_command([1e3, 0, 0, 0]))
+    # 2 x hover speed per rotor: 4 x the hover thrust
+    assert abs(u[0] - 4 * 0.429 * 9.81) < 1e-9
+
+
+@pytest.mark.parametrize("controller", ["rmfc", "mfc", "bs"])
+def test_controllers_hold_hover(controller):
+    model = NominalModel()
+    opts = ControlOptions(controller=controller)
+    ctrl = make_controller(model, opts)
+    est = make_estimator(model, opts, ctrl)
+    odom = odom_from_state(0.0, (0.5, -1.0, 2.0), (0, 0, 0), (0, 0, 0), (0, 0, 0))
+    q, qd = generalized_from_odom(odom)
+    ref = Reference(0.0, q[:3].copy(), np.zeros(3), np.zeros(3))
+    cmd_prev = None
+    for _ in range(50):
+        e = est.update(q, qd, cmd_prev) if est else None
+        cmd = ctrl.compute(q, qd, ref, e)
+        cmd_prev = cmd
+    np.testing.assert_allclose(cmd, [0.429 * 9.81, 0, 0, 0], atol=1e-9)
+
+
+@pytest.mark.parametrize("make", [
+    lambda: RMFCGains(K_ES=(-1.0,) * 6),
+    lambda: RMFCGains(K_DI=(5.0, 5.0, float("nan"), 5.0, 5.0, 5.0)),
+    lambda: RMFCGains(kappa=(-0.1,) * 6),
+    lambda: MFCGains(K_D=(0.0,) * 6),
+    lambda: MFCGains(alpha=(1.0,) * 5),
+    lambda: BSGains(a1="fast"),
+    lambda: ModelParams(m=float("nan")),
+    lambda: PlantParams(substeps=0),
+    lambda: ControlOptions(window_position=10),
+    lambda: ControlOptions(controller="pid"),
+])
+def test_bad_parameters_are_refused(make):
+    with pytest.raises(ConfigError) as err:
+        opts = make()
+        if isinstance(opts, ControlOptions):
+            make_estimator(NominalModel(), opts, make_controller(NominalModel(), opts))
+    assert str(err.value)  # a message naming the parameter
+
+
+def test_nan_measurement_is_refused_not_a_nan_command():
+    ctrl = make_controller(NominalModel(), ControlOptions(controller="bs"))
+    ref = Reference(0.0, np.zeros(3), np.zeros(3), np.zeros(3))
+    with pytest.raises(ValueError):
+        ctrl.compute(np.array([0, 0, float("nan"), 0, 0, 0]), np.zeros(6), ref)
