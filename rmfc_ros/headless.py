@@ -16,6 +16,7 @@ from rmfc_ros.factory import ControlOptions, make_controller, make_estimator
 from rmfc_ros.model import ModelParams, NominalModel
 from rmfc_ros.odometry import generalized_from_odom
 from rmfc_ros.scenario import Scenario
+from rmfc_ros.timebase import step_time
 from rmfc_ros.trajectory import SquareTrajectory
 from sim_node.dynamics import PlantParams
 from sim_node.simulator import Simulator
@@ -76,7 +77,7 @@ def simulate(scenario: Scenario, opts: ControlOptions = ControlOptions(), gains=
     side = ControlSide(scenario, opts, gains, vehicle=None)
     log = {k: np.zeros((n, w)) for k, w in
            (("q_true", 6), ("q_meas", 6), ("q_ref", 6), ("cmd", 4), ("estimate", 6), ("dist", 6))}
-    t = np.arange(n) * opts.Ts
+    t = np.array([step_time(k, opts.Ts) for k in range(n)])
     last = n
     for k in range(n):
         odom, _ = sim.measure()

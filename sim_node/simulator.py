@@ -12,6 +12,7 @@ from rmfc_ros.model import ModelParams, NominalModel, generalized_input
 from rmfc_ros.odometry import Odom, odom_from_state
 from rmfc_ros.rotations import body_rates_to_euler_rates
 from rmfc_ros.scenario import Scenario
+from rmfc_ros.timebase import step_time
 from rmfc_ros.validation import require_positive
 from sim_node.dynamics import PlantParams, Quadrotor
 from sim_node.effects import SensorNoise, WindGust
@@ -31,7 +32,7 @@ class Simulator:
 
     @property
     def t(self) -> float:
-        return self.k * self.Ts
+        return step_time(self.k, self.Ts)
 
     def measure(self) -> tuple[Odom, Odom]:
         """(measured, true) odometry at time t; the noise of eq. (37) is on pose only."""

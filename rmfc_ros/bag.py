@@ -1,0 +1,195 @@
+"""rosbag2 directories with one MCAP file (DESIGN.md section 6): what `ros2 bag record
+-s mcap` writes -- profile ros2, ros2msg schemas, cdr messages, metadata.yaml version 9.
+
+BagWriter takes raw CDR bytes as rclpy hands them to a raw subscription; read_bag gives
+them back deserialized. Schemas are built from the installed .msg files.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import sys
+from pathlib import Path
+
+import yaml
+from mcap.writer import CompressionType, Writer
+
+from rmfc_ros.validation import ConfigError
+
+PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
+              "int32", "uint32", "int64", "uint64", "string", "wstring"}
+SEPARATOR = "=" * 80
+
+
+def _share_dirs() -> list[Path]:
+    dirs = [Path(p) / "share" for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    return dirs + [Path(sys.prefix) / "share"]
+
+
+def _interface_file(type_name: str, ext: str) -> Path:
+    pkg, _, name = type_name.split("/")
+    for d in _share_dirs():
+        p = d / pkg / "msg" / f"{name}.{ext}"
+        if p.is_file():
+            return p
+    raise ConfigError(f"no {ext} file for {type_name} under {[str(d) for d in _share_dirs()]}")
+
+
+def _field_types(text: str, pkg: str) -> list[str]:
+    out = []
+    for line in text.splitlines():
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        ftype, rest = line.split(None, 1)
+        if "=" in rest.split()[0] or (len(rest.split()) > 1 and rest.split()[1].startswith("=")):
+            continue  # a constant
+        base = re.sub(r"\[.*\]$", "", ftype)
+        base = re.sub(r"<=\d+$", "", base)
+        if base in PRIMITIVES:
+            continue
+        if base == "Header":
+            base = "std_msgs/Header"
+        if "/" not in base:
+            base = f"{pkg}/{base}"
+        p, n = base.split("/")[0], base.split("/")[-1]
+        out.append(f"{p}/msg/{n}")
+    return out
+
+
+def message_definition(type_name: str) -> str:
+    """The ros2msg schema text of a type: its .msg then every nested type's, each after
+    the 80 '=' separator line and 'MSG: pkg/Type' (the format rosbag2 and Foxglove read)."""
+    seen, order = set(), []
+
+    def visit(t):
+        for dep in _field_types(_interface_file(t, "msg").read_text(), t.split("/")[0]):
+            if dep not in seen:
+                seen.add(dep)
+                order.append(dep)
+                visit(dep)
+
+    visit(type_name)
+    parts = [_interface_file(type_name, "msg").read_text().rstrip("\n")]
+    for dep in order:
+        pkg, _, name = dep.split("/")
+        parts.append(f"{SEPARATOR}\nMSG: {pkg}/{name}\n" + _interface_file(dep, "msg").read_text().rstrip("\n"))
+    return "\n".join(parts) + "\n"
+
+
+def type_hash(type_name: str) -> str:
+    data = json.loads(_interface_file(type_name, "json").read_text())
+    return next(h["hash_string"] for h in data["type_hashes"] if h["type_name"] == type_name)
+
+
+def qos_yaml(reliable: bool, depth: int, transient_local: bool = False) -> list[dict]:
+    """offered_qos_profiles entry as rosbag2 writes it (enum values as integers)."""
+    inf = {"sec": 2147483647, "nsec": 4294967295}
+    return [{"history": 1, "depth": depth, "reliability": 1 if reliable else 2,
+             "durability": 1 if transient_local else 2, "deadline": inf, "lifespan": inf,
+             "liveliness": 1, "liveliness_lease_duration": inf,
+             "avoid_ros_namespace_conventions": False}]
+
+
+class BagWriter:
+    """Writes one rosbag2 directory. topics: {name: (type like 'nav_msgs/msg/Odometry',
+    qos list from qos_yaml)}. write(topic, cdr_bytes, log_time_ns); close() finishes the
+    MCAP (summary, index, rosbag2 metadata record) and metadata.yaml."""
+
+    def __init__(self, directory: str | Path, topics: dict[str, tuple[str, list]]):
+        self.dir = Path(directory)
+        if self.dir.exists() and any(self.dir.iterdir()):
+            raise ConfigError(f"bag directory {self.dir} exists and is not empty")
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.file = self.dir / f"{self.dir.name}_0.mcap"
+        self._fh = open(self.file, "wb")
+        self._w = Writer(self._fh, chunk_size=256 * 1024, compression=CompressionType.ZSTD)
+        self._w.start(profile="ros2", library="rmfc_ros")
+        self.topics = topics
+        self.counts = {t: 0 for t in topics}
+        self._channels = {}
+        for name, (tname, qos) in topics.items():
+            sid = self._w.register_schema(name=tname, encoding="ros2msg",
+                                          data=message_definition(tname).encode())
+            self._channels[name] = self._w.register_channel(
+                topic=name, message_encoding="cdr", schema_id=sid,
+                metadata={"offered_qos_profiles": yaml.safe_dump(qos, sort_keys=False),
+                          "topic_type_hash": type_hash(tname)})
+        self._t0 = self._t1 = None
+        self.closed = False
+        self._write_metadata()   # a killed recorder still leaves a bag readers can open
+
+    def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
+        seq = self.counts[topic]
+        self._w.add_message(self._channels[topic], log_time=log_time_ns, data=bytes(data),
+                            publish_time=log_time_ns, sequence=seq)
+        self.counts[topic] = seq + 1
+        self._t0 = log_time_ns if self._t0 is None else min(self._t0, log_time_ns)
+        self._t1 = log_time_ns if self._t1 is None else max(self._t1, log_time_ns)
+
+    def _metadata(self) -> dict:
+        t0, t1 = self._t0 or 0, self._t1 or 0
+        total = sum(self.counts.values())
+        return {"rosbag2_bagfile_information": {
+            "version": 9, "storage_identifier": "mcap",
+            "duration": {"nanoseconds": t1 - t0},
+            "starting_time": {"nanoseconds_since_epoch": t0},
+            "message_count": total,
+            "topics_with_message_count": [
+                {"topic_metadata": {"name": n, "type": tn, "serialization_format": "cdr",
+                                    "offered_qos_profiles": qos, "type_description_hash": type_hash(tn)},
+                 "message_count": self.counts[n]} for n, (tn, qos) in self.topics.items()],
+            "compression_format": "", "compression_mode": "",
+            "relative_file_paths": [self.file.name],
+            "files": [{"path": self.file.name, "starting_time": {"nanoseconds_since_epoch": t0},
+                       "duration": {"nanoseconds": t1 - t0}, "message_count": total}],
+            "custom_data": {}, "ros_distro": "jazzy"}}
+
+    def _write_metadata(self) -> str:
+        text = yaml.safe_dump(self._metadata(), sort_keys=False)
+        (self.dir / "metadata.yaml").write_text(text)
+        return text
+
+    def close(self) -> None:
+        if self.closed:
+            return
+        self.closed = True
+        text = yaml.safe_dump(self._metadata(), sort_keys=False)
+        self._w.add_metadata("rosbag2", {"serialized_metadata": text})
+        self._w.finish()
+        self._fh.close()
+        self._write_metadata()
+
+
+def read_bag(path: str | Path, topics=None) -> dict[str, list]:
+    """{topic: [(log_time_ns, message), ...]} of a rosbag2 MCAP directory or .mcap file.
+    A path that is not a readable bag raises ConfigError."""
+    import importlib
+
+    from mcap.reader import make_reader
+    from rclpy.serialization import deserialize_message
+
+    def get_message(name):
+        pkg, _, cls = name.split("/")
+        return getattr(importlib.import_module(f"{pkg}.msg"), cls)
+
+    p = Path(path)
+    files = sorted(p.glob("*.mcap")) if p.is_dir() else [p]
+    if not files or not files[0].is_file():
+        raise ConfigError(f"{path} is not a bag: no .mcap file")
+    out: dict[str, list] = {}
+    types = {}
+    try:
+        for f in files:
+            with open(f, "rb") as fh:
+                for schema, channel, message in make_reader(fh).iter_messages(topics=topics):
+                    if channel.topic not in types:
+                        types[channel.topic] = get_message(schema.name)
+                    out.setdefault(channel.topic, []).append(
+                        (message.log_time, deserialize_message(message.data, types[channel.topic])))
+    except ConfigError:
+        raise
+    except Exception as e:  # truncated, corrupt or foreign file
+        raise ConfigError(f"{path} is not a readable MCAP bag: {e}") from None
+    return out

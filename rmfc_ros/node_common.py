@@ -1,0 +1,116 @@
+"""What every node shares: topic names and QoS, parameter declaration with ranges, and
+the environment defaults (DDS on this machine unless the user says otherwise)."""
+from __future__ import annotations
+
+import os
+
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                SetParametersResult)
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+# Reliable, keep-last 100: the lockstep loop must not lose a sample; depth covers bursts
+# when a subscriber lags (the recorder). Names are relative so a namespace per vehicle works.
+LOOP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                      reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+TOPICS = {
+    "/clock": "rosgraph_msgs/msg/Clock",
+    "odom": "nav_msgs/msg/Odometry",
+    "ground_truth/odom": "nav_msgs/msg/Odometry",
+    "reference": "trajectory_msgs/msg/MultiDOFJointTrajectory",
+    "disturbance": "geometry_msgs/msg/AccelStamped",
+    "cmd_wrench": "geometry_msgs/msg/WrenchStamped",
+    "ground_truth/disturbance": "geometry_msgs/msg/AccelStamped",
+}
+
+
+def default_environment() -> None:
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+
+def declare(node, name, default, description, lo=None, hi=None, choices=None):
+    """Declare a parameter with a descriptor (and a range for numbers) and return its value."""
+    d = ParameterDescriptor(description=description + (f" (one of {choices})" if choices else ""))
+    if isinstance(default, bool):
+        pass
+    elif isinstance(default, int) and lo is not None:
+        d.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=0)]
+    elif isinstance(default, float) and lo is not None:
+        d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
+    from rclpy.exceptions import InvalidParameterValueException
+    try:
+        value = node.declare_parameter(name, default, d).value
+    except InvalidParameterValueException as e:
+        raise ValueError(f"parameter {name}: {e}") from None
+    if choices is not None and value not in choices:
+        raise ValueError(f"parameter {name}={value!r} must be one of {choices}")
+    return value
+
+
+def refuse_runtime_changes(node, names):
+    """Parameters that shape the run are fixed once it started: refuse set_parameters."""
+    fixed = set(names)
+
+    def cb(params):
+        bad = [p.name for p in params if p.name in fixed]
+        if bad:
+            return SetParametersResult(successful=False, reason=f"{bad} cannot change while running")
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(cb)
+
+
+def control_options_from_params(node) -> tuple[ControlOptions, object, str]:
+    """The controller-side parameters shared by the estimator and controller nodes."""
+    c = declare(node, "controller", "rmfc", "control law", choices=("rmfc", "mfc", "bs"))
+    mode = declare(node, "estimator_mode", "default", "estimator mode; default = the controller's")
+    wp = declare(node, "window_position", 31, "differentiator window, position rows (odd)", 5, 401)
+    wa = declare(node, "window_attitude", 11, "differentiator window, attitude rows (odd)", 5, 401)
+    ff = declare(node, "feedforward", True, "add chi_r'' to the position law")
+    wn = declare(node, "command_filter_wn", 60.0, "reference-angle filter [rad/s], 0 = differences", 0.0, 1000.0)
+    tilt = declare(node, "max_tilt", 1.0471975511965976, "tilt limit of eq. 5 [rad]", 0.01, 1.5)
+    Ts = declare(node, "period", 0.01, "control period [s]", 0.001, 0.1)
+    gains_file = declare(node, "gains_file", "", "gains YAML; empty = config/gains/<controller>.yaml")
+    scenario = declare(node, "scenario", "basic", "scenario whose model error the controller has")
+    refuse_runtime_changes(node, ["controller", "estimator_mode", "window_position", "window_attitude",
+                                  "period", "gains_file", "scenario"])
+    from rmfc_ros.factory import ControlOptions, load_gains
+    from rmfc_ros.model import NominalModel
+    from rmfc_ros.scenario import load_scenario
+    from rmfc_ros.validation import ConfigError
+    try:
+        opts = ControlOptions(controller=c, estimator_mode=mode, window_position=wp,
+                              window_attitude=wa, feedforward=ff, command_filter_wn=wn,
+                              max_tilt=tilt, Ts=Ts)
+        gains = load_gains(c, gains_file or None)
+        model = NominalModel(load_scenario(scenario).controller_model())
+    except ConfigError as e:
+        raise ValueError(str(e)) from None
+    return opts, gains, model
+
+
+def run_node(cls, args=None):
+    """main() of a node: init, spin, destroy, shutdown; a bad parameter exits 2 in one line."""
+    import sys
+
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    default_environment()
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = cls()
+        rclpy.spin(node)
+    except ValueError as e:
+        print(f"{cls.__name__}: error: {e}", file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            close = getattr(node, "close", None)
+            if close:
+                close()
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return 0

@@ -1,0 +1,121 @@
+"""plant_node: the simulator on ROS (DESIGN.md sections 1, 4, 5).
+
+pub: /clock, odom (measured), ground_truth/odom, ground_truth/disturbance; sub: cmd_wrench.
+lockstep: publish sample k, wait for the cmd_wrench stamped t_k, integrate to t_{k+1};
+a command missing for step_timeout wall seconds is a counted deadline miss (the last
+command is held). realtime: a 100 Hz wall timer steps with the latest command (ZOH).
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from geometry_msgs.msg import AccelStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+
+from rmfc_ros import messages as M
+from rmfc_ros.node_common import LOOP_QOS, declare, refuse_runtime_changes, run_node
+from rmfc_ros.scenario import load_scenario
+from rmfc_ros.validation import ConfigError
+from sim_node.dynamics import PlantParams
+from sim_node.simulator import Simulator
+
+
+class PlantNode(Node):
+    def __init__(self, **kw):
+        super().__init__("plant_node", **kw)
+        scenario = declare(self, "scenario", "basic", "scenario name or YAML path")
+        self.mode = declare(self, "mode", "lockstep", "time mode", choices=("lockstep", "realtime"))
+        self.duration = declare(self, "duration", 40.0, "flight time [s]", 0.01, 3600.0)
+        Ts = declare(self, "period", 0.01, "control period [s]", 0.001, 0.1)
+        self.timeout = declare(self, "step_timeout", 2.0, "lockstep wall timeout for a command [s]", 0.001, 60.0)
+        seed = declare(self, "noise_seed", -1, "noise seed, -1 = the scenario's", -1, 2 ** 31 - 1)
+        self.min_subs = declare(self, "wait_for_subscribers", 1, "odom subscribers to wait for", 0, 100)
+        refuse_runtime_changes(self, ["scenario", "mode", "duration", "period", "noise_seed"])
+        try:
+            sc = load_scenario(scenario)
+        except ConfigError as e:
+            raise ValueError(str(e)) from None
+        if seed >= 0:
+            sc = sc.with_seed(seed)
+        self.sim = Simulator(sc, PlantParams(), Ts)
+        self.n_steps = int(round(self.duration / Ts))
+        self.Ts = Ts
+        self.deadline_misses = 0
+        self.rejected = 0
+        self.done = False
+        self.started = False
+        self.cmd = self.sim.last_cmd.copy()
+        self.clock_pub = self.create_publisher(Clock, "/clock", LOOP_QOS)
+        self.odom_pub = self.create_publisher(Odometry, "odom", LOOP_QOS)
+        self.truth_pub = self.create_publisher(Odometry, "ground_truth/odom", LOOP_QOS)
+        self.dist_pub = self.create_publisher(AccelStamped, "ground_truth/disturbance", LOOP_QOS)
+        self.create_subscription(WrenchStamped, "cmd_wrench", self.on_cmd, LOOP_QOS)
+        self._sent_at = None
+        if self.mode == "lockstep":
+            self.create_timer(0.02, self.on_watchdog)
+        else:
+            self.create_timer(Ts, self.on_tick)
+
+    def ns(self) -> int:
+        return M.step_ns(self.sim.k, self.Ts)
+
+    def publish_sample(self) -> None:
+        odom, truth = self.sim.measure()
+        ns = self.ns()
+        self.clock_pub.publish(M.clock_msg(ns))
+        self.truth_pub.publish(M.odom_msg(truth, ns))
+        self.odom_pub.publish(M.odom_msg(odom, ns))
+        self._sent_at = time.monotonic()
+
+    def advance(self, cmd) -> None:
+        self.dist_pub.publish(M.accel_msg(self.sim.true_disturbance(cmd), self.ns()))
+        if self.sim.k >= self.n_steps:
+            self.done = True
+            return
+        self.sim.step(cmd)
+        self.publish_sample()
+
+    def on_cmd(self, msg: WrenchStamped) -> None:
+        try:
+            cmd = M.wrench_from_msg(msg)
+        except ValueError as e:
+            self.rejected += 1
+            self.get_logger().warn(f"rejected cmd_wrench: {e}; holding the last command")
+            return
+        if self.mode == "realtime":
+            self.cmd = cmd
+            return
+        if self.done or not self.started or M.to_ns(msg.header.stamp) != self.ns():
+            return   # stale or early: lockstep only takes the command for the current sample
+        self.cmd = cmd
+        self.advance(cmd)
+
+    def on_watchdog(self) -> None:
+        if self.done:
+            return
+        if not self.started:
+            if self.odom_pub.get_subscription_count() >= self.min_subs:
+                self.started = True
+                self.publish_sample()
+            return
+        if time.monotonic() - self._sent_at > self.timeout:
+            self.deadline_misses += 1
+            self.get_logger().warn(f"no cmd_wrench for t={self.sim.t:.2f} s within "
+                                   f"{self.timeout} s: deadline miss {self.deadline_misses}, holding")
+            self.advance(self.cmd)
+
+    def on_tick(self) -> None:
+        if self.done:
+            return
+        if not self.started:
+            self.started = True
+            self.publish_sample()
+            return
+        self.advance(self.cmd)
+
+
+def main(args=None):
+    return run_node(PlantNode, args)
