@@ -26,6 +26,11 @@ setup(
     entry_points={
         "console_scripts": [
             "rmfc = rmfc_ros.cli:main",
+            "plant_node = sim_node.plant_node:main",
+            "trajectory_node = rmfc_ros.trajectory_node:main",
+            "estimator_node = rmfc_ros.estimator_node:main",
+            "controller_node = rmfc_ros.controller_node:main",
+            "recorder_node = rmfc_ros.recorder_node:main",
         ],
     },
 )

@@ -53,9 +53,9 @@ def cmd_run(args) -> int:
     if args.gains:
         from rmfc_ros.factory import load_gains
         spec.gains = load_gains(args.controller, args.gains)
-    if not args.headless:
-        raise ConfigError("the ROS 2 run is not built yet: use --headless")
     spec.control_options()  # validate before flying
+    if not args.headless:
+        return _ros_run(args, opts)
     t0 = time.perf_counter()
     r = _headless_run(spec)
     wall = time.perf_counter() - t0
@@ -63,6 +63,39 @@ def cmd_run(args) -> int:
     print(f"scenario={args.scenario} controller={args.controller} ISE={r['ise']:.6f} m^2 s "
           f"ISCI={r['isci']:.3f} N^2 s (paper: ISE={r['paper_ise']}, ISCI={r['paper_isci']})"
           f"{status} [{wall:.2f} s wall, headless]")
+    return 0
+
+
+def _ros_run(args, opts) -> int:
+    from rmfc_ros.scenario import load_scenario
+    from rmfc_ros.score import score_bag
+    from rmfc_ros.stack import run_stack
+    load_scenario(args.scenario)
+    bag = Path(args.bag or f"bags/{args.scenario}-{args.controller}-{time.strftime('%Y%m%d-%H%M%S')}")
+    if bag.exists() and any(bag.iterdir()):
+        raise ConfigError(f"bag directory {bag} exists and is not empty")
+    r = run_stack(bag, args.scenario, args.controller, opts, args.gains or "",
+                  noise_seed=-1 if args.seed is None else args.seed)
+    if not r["done"]:
+        print(f"rmfc: error: the run did not finish (step {r['steps']}); bag {bag} holds what was recorded",
+              file=sys.stderr)
+        return 1
+    s = score_bag(bag)
+    print(f"scenario={args.scenario} controller={args.controller} ISE={s['ise']:.6f} m^2 s "
+          f"ISCI={s['isci']:.3f} N^2 s bag={bag} [{r['wall_s']:.1f} s wall, lockstep, "
+          f"{r['deadline_misses']} deadline misses]")
+    return 0
+
+
+def cmd_score(args) -> int:
+    from rmfc_ros.score import score_bag
+    rows = [score_bag(b, args.namespace) for b in args.bags]
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        for r in rows:
+            print(f"{r['bag']}: ISE={r['ise']:.6f} m^2 s ISCI={r['isci']:.3f} N^2 s "
+                  f"({r['samples']} samples, {r['t_end']:.2f} s)")
     return 0
 
 
@@ -99,11 +132,17 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--scenario", default="basic")
     r.add_argument("--controller", default="rmfc", choices=("rmfc", "mfc", "bs"))
     r.add_argument("--headless", action="store_true", help="the core loop without ROS (no bag)")
+    r.add_argument("--bag", default=None, help="output bag directory (default bags/<scenario>-<controller>-<time>)")
     r.add_argument("--seed", type=int, default=None, help="noise seed (default: the scenario's)")
     r.add_argument("--gains", default=None, help="gains YAML (default config/gains/<controller>.yaml)")
     r.add_argument("--estimator", default=None, help="aligned|literal (rmfc), mfc|mfc_literal (mfc)")
     r.add_argument("--no-feedforward", action="store_true", help="eq. 31 as printed (no chi_r'')")
     r.set_defaults(func=cmd_run)
+    sc = sub.add_parser("score", help="ISE/ISCI from bags alone")
+    sc.add_argument("bags", nargs="+")
+    sc.add_argument("--json", action="store_true")
+    sc.add_argument("--namespace", default="", help="vehicle namespace of the topics")
+    sc.set_defaults(func=cmd_score)
     t = sub.add_parser("table", help="every scenario x controller beside the paper's Table 3")
     t.add_argument("--out", required=True)
     t.add_argument("--headless", action="store_true")
@@ -115,6 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

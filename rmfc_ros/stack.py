@@ -29,8 +29,10 @@ def control_params(scenario: str, controller: str, options: dict | None = None,
 
 def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc",
               options: dict | None = None, gains_file: str = "", duration: float = 40.0,
-              noise_seed: int = -1, wall_timeout: float = 600.0) -> dict:
-    """Fly one lockstep run through the ROS nodes, recording to `bag`. Returns counters."""
+              noise_seed: int = -1, wall_timeout: float = 600.0, start_timeout: float = 20.0) -> dict:
+    """Fly one lockstep run through the ROS nodes, recording to `bag`. Returns counters;
+    `done` is False if the nodes never connected (start_timeout) or the run outlived
+    wall_timeout -- never a hang."""
     default_environment()
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
@@ -40,7 +42,8 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
     try:
         plant = PlantNode(context=ctx, parameter_overrides=_params(
             {"scenario": scenario, "duration": duration, "noise_seed": noise_seed,
-             "wait_for_subscribers": 3}))
+             # odom subscribers: recorder, controller and (but for BS) estimator
+             "wait_for_subscribers": 2 if controller == "bs" else 3}))
         recorder = RecorderNode(context=ctx, parameter_overrides=_params({"bag": str(bag)}))
         nodes = [plant, recorder,
                  TrajectoryNode(context=ctx, parameter_overrides=sim),
@@ -55,6 +58,8 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
         cmd_topic = recorder.get_namespace().rstrip("/") + "/cmd_wrench"
         while time.monotonic() - t0 < wall_timeout:
             ex.spin_once(timeout_sec=0.1)
+            if not plant.started and time.monotonic() - t0 > start_timeout:
+                break
             if plant.done and recorder.count(cmd_topic) >= n_cmd:
                 break
         # let the recorder take what is still queued (ground_truth/disturbance of the end)

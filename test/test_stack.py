@@ -1,0 +1,166 @@
+"""Launch-free integration tests: real rclpy nodes on real executors, real MCAP bags."""
+import json
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+
+from rmfc_ros import messages as M
+from rmfc_ros.factory import ControlOptions
+from rmfc_ros.headless import simulate
+from rmfc_ros.node_common import LOOP_QOS
+from rmfc_ros.odometry import odom_from_state
+from rmfc_ros.scenario import load_scenario
+from rmfc_ros.score import bag_series, score_bag
+from rmfc_ros.stack import run_stack
+from rmfc_ros.trajectory import SquareTrajectory
+
+
+@pytest.fixture(scope="module")
+def rmfc_bag(tmp_path_factory):
+    bag = tmp_path_factory.mktemp("bags") / "basic-rmfc"
+    info = run_stack(bag, "basic", "rmfc")
+    assert info["done"] and info["deadline_misses"] == 0
+    return bag
+
+
+def test_lockstep_run_reproduces_headless(rmfc_bag):
+    s = bag_series(rmfc_bag)
+    log = simulate(load_scenario("basic"), ControlOptions(controller="rmfc"))
+    assert len(s["t"]) == len(log.t) == 4001
+    np.testing.assert_allclose(s["q_true"], log.q_true, atol=1e-9, rtol=0)
+    np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)
+    np.testing.assert_allclose(s["estimate"], log.estimate, atol=1e-9, rtol=0)
+
+
+def test_backstepping_short_lockstep_run_reproduces_headless(tmp_path):
+    bag = tmp_path / "wind-bs"
+    info = run_stack(bag, "wind", "bs", duration=12.0)
+    assert info["done"]
+    s = bag_series(bag)
+    log = simulate(load_scenario("wind"), ControlOptions(controller="bs"), duration=12.0)
+    np.testing.assert_allclose(s["q_true"], log.q_true, atol=1e-9, rtol=0)
+
+
+def test_independent_readers_open_the_bag(rmfc_bag):
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+    with AnyReader([rmfc_bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        topics = {c.topic for c in reader.connections}
+        assert {"/clock", "/odom", "/ground_truth/odom", "/reference", "/disturbance",
+                "/cmd_wrench", "/ground_truth/disturbance"} <= topics
+        odom = [c for c in reader.connections if c.topic == "/odom"]
+        stamps, truth, ref = [], {}, {}
+        for conn, t, raw in reader.messages(connections=odom):
+            msg = reader.deserialize(raw, conn.msgtype)
+            stamps.append(msg.header.stamp.sec * 10 ** 9 + msg.header.stamp.nanosec)
+        for conn, t, raw in reader.messages(connections=[c for c in reader.connections
+                                                          if c.topic in ("/ground_truth/odom", "/reference")]):
+            msg = reader.deserialize(raw, conn.msgtype)
+            ns = msg.header.stamp.sec * 10 ** 9 + msg.header.stamp.nanosec
+            if conn.topic == "/reference":
+                tr = msg.points[0].transforms[0].translation
+                ref[ns] = (tr.x, tr.y, tr.z)
+            else:
+                p = msg.pose.pose.position
+                truth[ns] = (p.x, p.y, p.z)
+    assert len(stamps) == 4001 and np.all(np.diff(stamps) == 10_000_000)
+    ks = sorted(truth)
+    e = np.array([truth[k] for k in ks]) - np.array([ref[k] for k in ks])
+    t = np.array(ks) * 1e-9
+    y = np.sum(e * e, axis=1)
+    ise = float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
+    assert ise == pytest.approx(score_bag(rmfc_bag)["ise"], rel=1e-12)
+
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    mcap_file = next(rmfc_bag.glob("*.mcap"))
+    with open(mcap_file, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        n = sum(1 for _ in reader.iter_decoded_messages(topics=["/odom"]))
+        assert n == 4001
+        assert "rosbag2" in {m.name for m in reader.iter_metadata()}
+
+
+def test_score_command_matches_and_refuses_non_bags(rmfc_bag, tmp_path):
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "score", "--json", str(rmfc_bag)],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)[0]["ise"] == pytest.approx(score_bag(rmfc_bag)["ise"], rel=1e-12)
+    (tmp_path / "x.mcap").write_bytes(b"not an mcap file")
+    for bad in (tmp_path / "nothing", tmp_path / "x.mcap"):
+        p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "score", str(bad)],
+                           capture_output=True, text=True, timeout=120)
+        assert p.returncode == 2 and "not" in p.stderr and "Traceback" not in p.stderr
+
+
+def _spin_until(ex, cond, timeout=10.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end and not cond():
+        ex.spin_once(timeout_sec=0.05)
+    return cond()
+
+
+def test_controller_node_alone_answers_its_inputs():
+    from geometry_msgs.msg import AccelStamped, WrenchStamped
+    from nav_msgs.msg import Odometry
+    from trajectory_msgs.msg import MultiDOFJointTrajectory
+
+    from rmfc_ros.controller_node import ControllerNode
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        node = ControllerNode(context=ctx)
+        feeder = rclpy.create_node("feeder", context=ctx)
+        got = []
+        feeder.create_subscription(WrenchStamped, "cmd_wrench", got.append, LOOP_QOS)
+        pubs = [feeder.create_publisher(Odometry, "odom", LOOP_QOS),
+                feeder.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS),
+                feeder.create_publisher(AccelStamped, "disturbance", LOOP_QOS)]
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(node)
+        ex.add_node(feeder)
+        assert _spin_until(ex, lambda: all(p.get_subscription_count() >= 1 for p in pubs))
+        ns = 1_230_000_000
+        odom = odom_from_state(ns * 1e-9, (0.1, 0.0, 1.0), (0.02, -0.01, 0.0), (0.1, 0, 0), (0, 0, 0))
+        pubs[0].publish(M.odom_msg(odom, ns))
+        pubs[1].publish(M.reference_msg(SquareTrajectory().sample(ns * 1e-9), ns))
+        pubs[2].publish(M.accel_msg(np.zeros(6), ns))
+        assert _spin_until(ex, lambda: got)
+        assert M.to_ns(got[0].header.stamp) == ns
+        assert np.all(np.isfinite(M.wrench_from_msg(got[0])))
+        # a NaN odometry is rejected: no command, counted
+        bad = M.odom_msg(odom, ns + 10_000_000)
+        bad.pose.pose.position.x = float("nan")
+        pubs[0].publish(bad)
+        pubs[1].publish(M.reference_msg(SquareTrajectory().sample(1.24), ns + 10_000_000))
+        pubs[2].publish(M.accel_msg(np.zeros(6), ns + 10_000_000))
+        assert _spin_until(ex, lambda: node.rejected == 1)
+        assert len(got) == 1
+    finally:
+        rclpy.shutdown(context=ctx)
+
+
+def test_parameters_out_of_range_are_refused():
+    from rmfc_ros.controller_node import ControllerNode
+    from sim_node.plant_node import PlantNode
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        with pytest.raises(ValueError, match="window_position"):
+            ControllerNode(context=ctx, parameter_overrides=[Parameter("window_position", value=1000)])
+        with pytest.raises(ValueError, match="unknown scenario"):
+            PlantNode(context=ctx, parameter_overrides=[Parameter("scenario", value="mars")])
+        node = ControllerNode(context=ctx)
+        r = node.set_parameters([Parameter("command_filter_wn", value=-5.0)])[0]
+        assert not r.successful
+        r = node.set_parameters([Parameter("controller", value="bs")])[0]
+        assert not r.successful and "cannot change" in r.reason
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)
