@@ -69,21 +69,23 @@ def cmd_run(args) -> int:
 def _ros_run(args, opts) -> int:
     from rmfc_ros.scenario import load_scenario
     from rmfc_ros.score import score_bag
-    from rmfc_ros.stack import run_stack
+    from rmfc_ros.stack import run_processes, run_stack
     load_scenario(args.scenario)
     bag = Path(args.bag or f"bags/{args.scenario}-{args.controller}-{time.strftime('%Y%m%d-%H%M%S')}")
     if bag.exists() and any(bag.iterdir()):
         raise ConfigError(f"bag directory {bag} exists and is not empty")
-    r = run_stack(bag, args.scenario, args.controller, opts, args.gains or "",
-                  noise_seed=-1 if args.seed is None else args.seed)
+    run = run_processes if args.processes else run_stack
+    r = run(bag, args.scenario, args.controller, opts, args.gains or "",
+            noise_seed=-1 if args.seed is None else args.seed)
     if not r["done"]:
-        print(f"rmfc: error: the run did not finish (step {r['steps']}); bag {bag} holds what was recorded",
+        why = f"{r['failed']} failed: {r['error']}" if r.get("failed") else f"stopped at step {r.get('steps')}"
+        print(f"rmfc: error: the run did not finish ({why}); {bag} holds what was recorded",
               file=sys.stderr)
         return 1
     s = score_bag(bag)
     print(f"scenario={args.scenario} controller={args.controller} ISE={s['ise']:.6f} m^2 s "
           f"ISCI={s['isci']:.3f} N^2 s bag={bag} [{r['wall_s']:.1f} s wall, lockstep, "
-          f"{r['deadline_misses']} deadline misses]")
+          f"{'processes' if args.processes else 'one process'}]")
     return 0
 
 
@@ -132,6 +134,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--scenario", default="basic")
     r.add_argument("--controller", default="rmfc", choices=("rmfc", "mfc", "bs"))
     r.add_argument("--headless", action="store_true", help="the core loop without ROS (no bag)")
+    r.add_argument("--processes", action="store_true", help="each node its own OS process")
     r.add_argument("--bag", default=None, help="output bag directory (default bags/<scenario>-<controller>-<time>)")
     r.add_argument("--seed", type=int, default=None, help="noise seed (default: the scenario's)")
     r.add_argument("--gains", default=None, help="gains YAML (default config/gains/<controller>.yaml)")

@@ -89,17 +89,29 @@ def control_options_from_params(node) -> tuple[ControlOptions, object, str]:
 
 
 def run_node(cls, args=None):
-    """main() of a node: init, spin, destroy, shutdown; a bad parameter exits 2 in one line."""
+    """main() of a node: init, spin, destroy, shutdown; a bad parameter exits 2 in one line.
+    A node with a `done` attribute (the plant at the end of its flight) ends the spin."""
     import sys
 
     import rclpy
+    import rclpy.executors
     from rclpy.executors import ExternalShutdownException
     default_environment()
-    rclpy.init(args=args)
+    try:
+        rclpy.init(args=args)
+    except Exception as e:  # a malformed --ros-args: rcl's message, no traceback
+        print(f"{cls.__name__}: error: {str(e).splitlines()[0]}", file=sys.stderr)
+        return 2
     node = None
     try:
         node = cls()
-        rclpy.spin(node)
+        ex = rclpy.executors.SingleThreadedExecutor()
+        ex.add_node(node)
+        while rclpy.ok() and not getattr(node, "done", False):
+            ex.spin_once(timeout_sec=0.1)
+        if getattr(node, "failed", None):
+            print(f"{cls.__name__}: error: {node.failed}", file=sys.stderr)
+            return 1
     except ValueError as e:
         print(f"{cls.__name__}: error: {e}", file=sys.stderr)
         return 2

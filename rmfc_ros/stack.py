@@ -1,6 +1,10 @@
 """All five nodes in one process on one executor, lockstep, recorded (rmfc run)."""
 from __future__ import annotations
 
+import os
+import signal
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -29,7 +33,8 @@ def control_params(scenario: str, controller: str, options: dict | None = None,
 
 def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc",
               options: dict | None = None, gains_file: str = "", duration: float = 40.0,
-              noise_seed: int = -1, wall_timeout: float = 600.0, start_timeout: float = 20.0) -> dict:
+              noise_seed: int = -1, wall_timeout: float = 600.0, start_timeout: float = 20.0,
+              mode: str = "lockstep") -> dict:
     """Fly one lockstep run through the ROS nodes, recording to `bag`. Returns counters;
     `done` is False if the nodes never connected (start_timeout) or the run outlived
     wall_timeout -- never a hang."""
@@ -41,7 +46,7 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
     nodes = []
     try:
         plant = PlantNode(context=ctx, parameter_overrides=_params(
-            {"scenario": scenario, "duration": duration, "noise_seed": noise_seed,
+            {"scenario": scenario, "duration": duration, "noise_seed": noise_seed, "mode": mode,
              # odom subscribers: recorder, controller and (but for BS) estimator
              "wait_for_subscribers": 2 if controller == "bs" else 3}))
         recorder = RecorderNode(context=ctx, parameter_overrides=_params({"bag": str(bag)}))
@@ -60,7 +65,7 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
             ex.spin_once(timeout_sec=0.1)
             if not plant.started and time.monotonic() - t0 > start_timeout:
                 break
-            if plant.done and recorder.count(cmd_topic) >= n_cmd:
+            if plant.done and (mode == "realtime" or recorder.count(cmd_topic) >= n_cmd):
                 break
         # let the recorder take what is still queued (ground_truth/disturbance of the end)
         end = time.monotonic() + 0.2
@@ -68,7 +73,8 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
             ex.spin_once(timeout_sec=0.02)
         wall = time.monotonic() - t0
         return {"done": plant.done, "steps": plant.sim.k, "deadline_misses": plant.deadline_misses,
-                "wall_s": wall, "rtf": duration / wall, "counts": dict(recorder.writer.counts)}
+                "wall_s": wall, "rtf": duration / wall, "counts": dict(recorder.writer.counts),
+                "publish_times": list(plant.publish_times), "latencies": list(plant.latencies)}
     finally:
         for n in nodes:
             close = getattr(n, "close", None)
@@ -76,3 +82,73 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
                 close()
             n.destroy_node()
         rclpy.shutdown(context=ctx)
+
+
+def _ros_args(params: dict) -> list[str]:
+    out = ["--ros-args"]
+    for k, v in params.items():
+        if v == "":
+            continue   # an empty string is the node's default anyway
+        v = str(v).lower() if isinstance(v, bool) else repr(v) if isinstance(v, float) else str(v)
+        out += ["-p", f"{k}:={v}"]
+    return out
+
+
+def node_executable(name: str) -> str:
+    """The console script of a node, installed beside this Python (pip) or on PATH."""
+    here = Path(sys.executable).parent / name
+    return str(here) if here.exists() else name
+
+
+def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "rmfc",
+                  options: dict | None = None, gains_file: str = "", duration: float = 40.0,
+                  noise_seed: int = -1, wall_timeout: float = 600.0) -> dict:
+    """The same run with each node its own OS process, started through its console script
+    (what `ros2 run rmfc_ros <node>` starts). The plant exits at the end of the flight;
+    the others are then stopped with SIGINT (the recorder closes its bag)."""
+    default_environment()
+    env = dict(os.environ)
+    ctrl_p = control_params(scenario, controller, options, gains_file)
+    sim = {"use_sim_time": True}
+    specs = [("recorder_node", {"bag": str(bag)}),
+             ("trajectory_node", sim),
+             ("controller_node", {**ctrl_p, **sim})]
+    if controller != "bs":
+        specs.append(("estimator_node", {**ctrl_p, **sim}))
+    specs.append(("plant_node", {"scenario": scenario, "duration": duration, "noise_seed": noise_seed,
+                                 "wait_for_subscribers": 2 if controller == "bs" else 3}))
+    procs = {}
+    logs = Path(str(bag) + ".logs")
+    logs.mkdir(parents=True, exist_ok=True)
+    t0 = time.monotonic()
+    try:
+        for name, params in specs:
+            with open(logs / f"{name}.log", "wb") as log:
+                procs[name] = subprocess.Popen([node_executable(name), *_ros_args(params)], env=env,
+                                               stdout=log, stderr=subprocess.STDOUT)
+        plant = procs["plant_node"]
+        rc, failed = None, None
+        while time.monotonic() - t0 < wall_timeout:
+            rc = plant.poll()
+            if rc is not None:
+                break
+            failed = next((n for n, p in procs.items() if p.poll() is not None), None)
+            if failed:
+                break
+            time.sleep(0.05)
+        wall = time.monotonic() - t0
+        if failed:
+            tail = (logs / f"{failed}.log").read_text(errors="replace").strip().splitlines()[-1:]
+            return {"done": False, "failed": failed, "error": " ".join(tail), "wall_s": wall}
+        time.sleep(0.5)   # the recorder takes the last command and disturbance
+        return {"done": rc == 0, "plant_rc": rc, "wall_s": wall, "rtf": duration / wall}
+    finally:
+        for p in procs.values():
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+        for name, p in procs.items():
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()

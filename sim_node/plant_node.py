@@ -33,6 +33,9 @@ class PlantNode(Node):
         self.timeout = declare(self, "step_timeout", 2.0, "lockstep wall timeout for a command [s]", 0.001, 60.0)
         seed = declare(self, "noise_seed", -1, "noise seed, -1 = the scenario's", -1, 2 ** 31 - 1)
         self.min_subs = declare(self, "wait_for_subscribers", 1, "odom subscribers to wait for", 0, 100)
+        self.start_timeout = declare(self, "start_timeout", 30.0, "wall time to wait for them [s]", 0.1, 3600.0)
+        self.settle = declare(self, "start_settle", 0.5, "wait after they appear, for the other "
+                              "nodes' links to match too [s]", 0.0, 60.0)
         refuse_runtime_changes(self, ["scenario", "mode", "duration", "period", "noise_seed"])
         try:
             sc = load_scenario(scenario)
@@ -46,14 +49,19 @@ class PlantNode(Node):
         self.deadline_misses = 0
         self.rejected = 0
         self.done = False
+        self.failed = None
         self.started = False
+        self._created = time.monotonic()
         self.cmd = self.sim.last_cmd.copy()
         self.clock_pub = self.create_publisher(Clock, "/clock", LOOP_QOS)
         self.odom_pub = self.create_publisher(Odometry, "odom", LOOP_QOS)
         self.truth_pub = self.create_publisher(Odometry, "ground_truth/odom", LOOP_QOS)
         self.dist_pub = self.create_publisher(AccelStamped, "ground_truth/disturbance", LOOP_QOS)
-        self.create_subscription(WrenchStamped, "cmd_wrench", self.on_cmd, LOOP_QOS)
+        self.cmd_sub = self.create_subscription(WrenchStamped, "cmd_wrench", self.on_cmd, LOOP_QOS)
+        self._ready_at = None
         self._sent_at = None
+        self.publish_times = []    # wall time [s, monotonic] of each sample's odom
+        self.latencies = []        # odom publish -> matching cmd_wrench received [s]
         if self.mode == "lockstep":
             self.create_timer(0.02, self.on_watchdog)
         else:
@@ -69,6 +77,7 @@ class PlantNode(Node):
         self.truth_pub.publish(M.odom_msg(truth, ns))
         self.odom_pub.publish(M.odom_msg(odom, ns))
         self._sent_at = time.monotonic()
+        self.publish_times.append(self._sent_at)
 
     def advance(self, cmd) -> None:
         self.dist_pub.publish(M.accel_msg(self.sim.true_disturbance(cmd), self.ns()))
@@ -86,6 +95,8 @@ class PlantNode(Node):
             self.get_logger().warn(f"rejected cmd_wrench: {e}; holding the last command")
             return
         if self.mode == "realtime":
+            if M.to_ns(msg.header.stamp) == self.ns():
+                self.latencies.append(time.monotonic() - self._sent_at)
             self.cmd = cmd
             return
         if self.done or not self.started or M.to_ns(msg.header.stamp) != self.ns():
@@ -97,9 +108,19 @@ class PlantNode(Node):
         if self.done:
             return
         if not self.started:
-            if self.odom_pub.get_subscription_count() >= self.min_subs:
+            now = time.monotonic()
+            ready = (self.odom_pub.get_subscription_count() >= self.min_subs
+                     and self.cmd_sub.get_publisher_count() >= (1 if self.min_subs else 0))
+            if ready and self._ready_at is None:
+                self._ready_at = now
+            if ready and now - self._ready_at >= self.settle:
                 self.started = True
                 self.publish_sample()
+            elif time.monotonic() - self._created > self.start_timeout:
+                self.failed = (f"only {self.odom_pub.get_subscription_count()} of "
+                               f"{self.min_subs} odom subscribers after {self.start_timeout} s")
+                self.get_logger().error(self.failed)
+                self.done = True
             return
         if time.monotonic() - self._sent_at > self.timeout:
             self.deadline_misses += 1

@@ -164,3 +164,22 @@ def test_parameters_out_of_range_are_refused():
         node.destroy_node()
     finally:
         rclpy.shutdown(context=ctx)
+
+
+def test_run_across_processes_gives_the_same_ise(rmfc_bag, tmp_path):
+    from rmfc_ros.stack import run_processes
+    bag = tmp_path / "basic-rmfc-processes"
+    info = run_processes(bag, "basic", "rmfc")
+    assert info["done"], info
+    assert score_bag(bag)["ise"] == pytest.approx(score_bag(rmfc_bag)["ise"], rel=1e-12)
+    assert score_bag(bag)["samples"] == 4001
+
+
+def test_realtime_mode_steps_on_the_wall_clock_and_every_sample_is_answered(tmp_path):
+    info = run_stack(tmp_path / "rt", "basic", "rmfc", duration=3.0, mode="realtime")
+    assert info["done"] and info["steps"] == 300
+    ticks = np.array(info["publish_times"])
+    # the plant advanced by its 100 Hz timer, not as fast as the loop could go
+    assert (ticks[-1] - ticks[0]) == pytest.approx(3.0, rel=0.1)
+    assert len(info["latencies"]) >= 0.95 * 300   # the controller answered (nearly) every sample
+    assert score_bag(tmp_path / "rt")["ise"] < 1e-3

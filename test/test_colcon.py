@@ -1,0 +1,59 @@
+"""The ament route: colcon builds the package, and `ros2 run`'s lookup finds every node."""
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+EXECUTABLES = ["plant_node", "trajectory_node", "estimator_node", "controller_node", "recorder_node", "rmfc"]
+
+
+@pytest.fixture(scope="module")
+def install(tmp_path_factory):
+    colcon = Path(sys.executable).parent / "colcon"
+    if not colcon.exists():
+        pytest.fail("colcon is not installed in this environment (requirements.txt pins it)")
+    base = tmp_path_factory.mktemp("colcon")
+    p = subprocess.run([str(colcon), "--log-base", str(base / "log"), "build", "--base-paths", str(REPO),
+                        "--packages-select", "rmfc_ros", "--build-base", str(base / "build"),
+                        "--install-base", str(base / "install")],
+                       cwd=base, capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    return base / "install"
+
+
+def _env(install):
+    env = dict(os.environ)
+    env["AMENT_PREFIX_PATH"] = str(install / "rmfc_ros")
+    site = next((install / "rmfc_ros" / "lib").glob("python3*/site-packages"))
+    env["PYTHONPATH"] = str(site)
+    return env
+
+
+def test_ros2_run_lookup_finds_every_executable(install):
+    # what `ros2 run rmfc_ros <exe>` does: ament index prefix + lib/<package>/<exe>
+    code = ("from ament_index_python.packages import get_package_prefix; import os, sys; "
+            "p = os.path.join(get_package_prefix('rmfc_ros'), 'lib', 'rmfc_ros'); "
+            f"missing = [e for e in {EXECUTABLES!r} if not os.access(os.path.join(p, e), os.X_OK)]; "
+            "print(p); sys.exit(1 if missing else 0)")
+    p = subprocess.run([sys.executable, "-c", code], env=_env(install), capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert Path(p.stdout.strip()) == install / "rmfc_ros" / "lib" / "rmfc_ros"
+    share = install / "rmfc_ros" / "share"
+    assert (share / "ament_index" / "resource_index" / "packages" / "rmfc_ros").exists()
+    assert (share / "rmfc_ros" / "config" / "scenarios" / "wind.yaml").exists()
+
+
+def test_installed_command_runs_from_the_install_tree(install):
+    exe = install / "rmfc_ros" / "lib" / "rmfc_ros" / "rmfc"
+    env = _env(install)
+    p = subprocess.run([str(exe), "run", "--headless", "--scenario", "wind", "--controller", "bs"],
+                       env=env, cwd=install, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert "ISE=0.06" in p.stdout
+    where = subprocess.run([sys.executable, "-c", "import rmfc_ros.paths as p; print(p.config_dir())"],
+                           env=env, cwd=install, capture_output=True, text=True)
+    assert str(install) in where.stdout   # scenarios come from share/rmfc_ros/config
