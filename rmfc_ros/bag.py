@@ -104,7 +104,8 @@ class BagWriter:
         self.dir.mkdir(parents=True, exist_ok=True)
         self.file = self.dir / f"{self.dir.name}_0.mcap"
         self._fh = open(self.file, "wb")
-        self._w = Writer(self._fh, chunk_size=256 * 1024, compression=CompressionType.ZSTD)
+        # uncompressed chunks, as `ros2 bag record -s mcap` writes by default
+        self._w = Writer(self._fh, chunk_size=1024 * 1024, compression=CompressionType.NONE)
         self._w.start(profile="ros2", library="rmfc_ros")
         self.topics = topics
         self.counts = {t: 0 for t in topics}

@@ -74,8 +74,10 @@ class PlantNode(Node):
         odom, truth = self.sim.measure()
         ns = self.ns()
         self.clock_pub.publish(M.clock_msg(ns))
-        self.truth_pub.publish(M.odom_msg(truth, ns))
-        self.odom_pub.publish(M.odom_msg(odom, ns))
+        truth_msg = M.odom_msg(truth, ns)
+        self.truth_pub.publish(truth_msg)
+        # without sensor noise the measured odometry is the true one: one message for both
+        self.odom_pub.publish(truth_msg if odom is truth else M.odom_msg(odom, ns))
         self._sent_at = time.monotonic()
         self.publish_times.append(self._sent_at)
 
