@@ -19,17 +19,20 @@ $(STAMP): requirements.txt setup.py package.xml
 	$(PY) -m pip install -q --disable-pip-version-check --no-deps -e .
 	touch $(STAMP)
 
+# the full table through the ROS 2 nodes (lockstep, recorded), one bag per run under $(OUT)
 run: setup
-	$(VENV)/bin/rmfc table --headless --out $(OUT)
+	rm -rf $(OUT)
+	$(VENV)/bin/rmfc table --out $(OUT)
 
 table-headless: setup
-	$(VENV)/bin/rmfc table --headless --out $(OUT)
+	$(VENV)/bin/rmfc table --headless --out $(OUT)-headless
 
 test: setup
 	$(PY) -m pytest -q test
 
 bench: setup
 	$(PY) bench/headless.py
+	$(PY) bench/stack.py
 
 clean:
 	rm -rf build install log .pytest_cache

@@ -13,6 +13,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 from rmfc_ros.validation import ConfigError
 
 
@@ -36,8 +38,7 @@ def _headless_run(spec) -> dict:
 def _estimate_rms_error(log) -> list[float] | None:
     """RMS of (estimate - true disturbance) per generalized coordinate over the run, for
     the R-MFC estimate (the true dF lags by the estimator's delay; not compensated)."""
-    import numpy as np
-    if not np.any(log.estimate):
+    if log.true_disturbance is None or not np.any(log.estimate):
         return None
     return [float(v) for v in np.sqrt(np.mean((log.estimate - log.true_disturbance) ** 2, axis=0))]
 
@@ -101,27 +102,69 @@ def cmd_score(args) -> int:
     return 0
 
 
+def _init_ros_worker(base_domain: int, counter) -> None:
+    """Each table worker flies on its own DDS domain, so parallel runs cannot hear each other."""
+    with counter.get_lock():
+        i = counter.value
+        counter.value += 1
+    os.environ["ROS_DOMAIN_ID"] = str((base_domain + 1 + i) % 101)
+
+
+def _ros_run_job(job) -> dict:
+    """Worker: fly one RunSpec through the ROS stack into DIR/<name>, score it from the bag."""
+    import yaml
+
+    from rmfc_ros.score import bag_series, score_bag
+    from rmfc_ros.stack import run_stack
+    from rmfc_ros.table import row
+    spec, out = job
+    bag = out / spec.name()
+    gains_file = ""
+    if spec.gains is not None:
+        gains_file = str(out / "gains" / f"{spec.name()}.yaml")
+        Path(gains_file).parent.mkdir(parents=True, exist_ok=True)
+        g = {k: [float(x) for x in v] for k, v in spec.gains.__dict__.items() if v is not None}
+        Path(gains_file).write_text(yaml.safe_dump({spec.controller: g}))
+    info = run_stack(bag, spec.scenario, spec.controller, spec.options, gains_file,
+                     noise_seed=-1 if spec.seed is None else spec.seed)
+    s = score_bag(bag)
+    series = bag_series(bag)
+    fake_log = type("L", (), {"estimate": series["estimate"] if series["estimate"] is not None else np.zeros((1, 6)),
+                              "true_disturbance": series["true_disturbance"]})
+    return row(spec.scenario, spec.controller, s["ise"], s["isci"], spec.variant, seed=spec.seed,
+               bag=str(bag), diverged=not info["done"], t_end=s["t_end"],
+               deadline_misses=info["deadline_misses"], delta_f_rms=_estimate_rms_error(fake_log))
+
+
 def cmd_table(args) -> int:
     from tqdm import tqdm
 
     from rmfc_ros import table
     from rmfc_ros.experiment import aggregate, table_runs
-    if not args.headless:
-        raise ConfigError("the ROS 2 table is not built yet: use --headless")
     runs = table_runs(noise_seeds=args.seeds, with_variants=not args.no_variants)
+    out = Path(args.out)
+    if not args.headless and out.exists() and any(p.suffix == ".mcap" for p in out.rglob("*.mcap")):
+        raise ConfigError(f"{out} already holds bags: give a new --out directory")
+    out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     workers = max(1, min(args.workers, len(runs)))
     results = []
-    with mp.get_context("spawn").Pool(workers) as pool:
-        for r in tqdm(pool.imap(_headless_run, runs), total=len(runs), desc="rmfc table",
-                      unit="run", file=sys.stderr):
+    ctx = mp.get_context("spawn")
+    if args.headless:
+        pool, fn, jobs = ctx.Pool(workers), _headless_run, runs
+    else:
+        base = int(os.environ.get("ROS_DOMAIN_ID", "0"))
+        pool = ctx.Pool(workers, initializer=_init_ros_worker, initargs=(base, ctx.Value("i", 0)))
+        fn, jobs = _ros_run_job, [(r, out) for r in runs]
+    with pool:
+        for r in tqdm(pool.imap(fn, jobs), total=len(runs), desc="rmfc table", unit="run", file=sys.stderr):
             results.append(r)
     rows = aggregate(results)
     wall = time.perf_counter() - t0
-    meta = {"mode": "headless", "runs": len(runs), "noise_seeds": args.seeds,
+    mode = "headless" if args.headless else "ros-lockstep"
+    meta = {"mode": mode, "runs": len(runs), "noise_seeds": args.seeds,
             "wall_s": round(wall, 2), "workers": workers}
-    out = Path(args.out)
-    table.write(out, rows, "rmfc_ros headless table beside the paper's Table 3", meta)
+    table.write(out, rows, f"rmfc_ros table ({mode}) beside the paper's Table 3", meta)
     print((out / "table.md").read_text())
     print(f"{len(runs)} runs in {wall:.1f} s with {workers} workers -> {out}/table.json, {out}/table.md")
     return 0

@@ -6,6 +6,7 @@ A NaN/Inf or backwards-stamped input is rejected and counted; no NaN is ever pub
 """
 from __future__ import annotations
 
+import numpy as np
 from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
@@ -56,6 +57,8 @@ class ControllerNode(Node):
             q, q_dot = generalized_from_odom(M.odom_from_msg(odom))
             est = M.accel_from_msg(dist) if dist is not None else None
             cmd = self.ctrl.compute(q, q_dot, M.reference_from_msg(ref), est)
+            if not np.all(np.isfinite(cmd)):
+                raise ValueError("the law gave a non-finite command")
         except ValueError as e:
             self.rejected += 1
             self.get_logger().warn(f"t={ns * 1e-9:.2f} s: rejected input ({e}); no command")

@@ -72,7 +72,8 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
         while time.monotonic() < end:
             ex.spin_once(timeout_sec=0.02)
         wall = time.monotonic() - t0
-        return {"done": plant.done, "steps": plant.sim.k, "deadline_misses": plant.deadline_misses,
+        return {"done": plant.done and not plant.failed, "failed": "plant_node" if plant.failed else None,
+                "error": plant.failed, "steps": plant.sim.k, "deadline_misses": plant.deadline_misses,
                 "wall_s": wall, "rtf": duration / wall, "counts": dict(recorder.writer.counts),
                 "publish_times": list(plant.publish_times), "latencies": list(plant.latencies)}
     finally:

@@ -34,6 +34,9 @@ class PlantNode(Node):
         seed = declare(self, "noise_seed", -1, "noise seed, -1 = the scenario's", -1, 2 ** 31 - 1)
         self.min_subs = declare(self, "wait_for_subscribers", 1, "odom subscribers to wait for", 0, 100)
         self.start_timeout = declare(self, "start_timeout", 30.0, "wall time to wait for them [s]", 0.1, 3600.0)
+        self.max_misses = declare(self, "max_deadline_misses", 20, "consecutive misses that end the run", 1, 1000000)
+        self.abort_distance = declare(self, "abort_distance", 100.0, "distance from the origin that "
+                                      "ends the run as diverged [m]", 1.0, 1e6)
         self.settle = declare(self, "start_settle", 0.5, "wait after they appear, for the other "
                               "nodes' links to match too [s]", 0.0, 60.0)
         refuse_runtime_changes(self, ["scenario", "mode", "duration", "period", "noise_seed"])
@@ -87,9 +90,16 @@ class PlantNode(Node):
             self.done = True
             return
         self.sim.step(cmd)
+        x = self.sim.plant.state
+        if not (np.all(np.isfinite(x)) and np.linalg.norm(x[0:3]) < self.abort_distance):
+            self.failed = f"the vehicle diverged at t={self.sim.t:.2f} s"
+            self.get_logger().error(self.failed)
+            self.done = True
+            return
         self.publish_sample()
 
     def on_cmd(self, msg: WrenchStamped) -> None:
+        self._consecutive_misses = 0
         try:
             cmd = M.wrench_from_msg(msg)
         except ValueError as e:
@@ -126,6 +136,12 @@ class PlantNode(Node):
             return
         if time.monotonic() - self._sent_at > self.timeout:
             self.deadline_misses += 1
+            self._consecutive_misses = getattr(self, "_consecutive_misses", 0) + 1
+            if self._consecutive_misses >= self.max_misses:
+                self.failed = f"no command for {self._consecutive_misses} periods in a row"
+                self.get_logger().error(self.failed)
+                self.done = True
+                return
             self.get_logger().warn(f"no cmd_wrench for t={self.sim.t:.2f} s within "
                                    f"{self.timeout} s: deadline miss {self.deadline_misses}, holding")
             self.advance(self.cmd)
