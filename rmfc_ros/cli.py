@@ -170,6 +170,52 @@ def cmd_table(args) -> int:
     return 0
 
 
+def cmd_tune(args) -> int:
+    import shlex
+
+    import yaml
+    from tqdm import tqdm
+
+    from rmfc_ros.controllers import TABLE2_K_DI, TABLE2_K_ES
+    from rmfc_ros.factory import gains_path
+    from rmfc_ros.tuning import decode, tune
+    for name in ("generations", "population", "workers"):
+        if getattr(args, name) < 1:
+            raise ConfigError(f"--{name} must be >= 1")
+    if args.population < 4:
+        raise ConfigError("--population must be >= 4")
+    bar = tqdm(total=args.generations, desc=f"tune {args.controller}", unit="gen", file=sys.stderr)
+    log_lines = []
+
+    def progress(gen, best):
+        log_lines.append(f"generation {gen}: best fitness {best:.6f}")
+        bar.update(1)
+        bar.set_postfix(best=f"{best:.5f}")
+        print(log_lines[-1], file=sys.stderr)
+
+    t0 = time.perf_counter()
+    r = tune(args.controller, args.generations, args.population, args.seed, args.workers,
+             duration=args.duration, progress=progress)
+    bar.close()
+    wall = time.perf_counter() - t0
+    gains = decode(args.controller, r["best"])
+    out = Path(args.out) if args.out else gains_path(args.controller)
+    data = {k: [round(float(x), 6) for x in v] for k, v in gains.__dict__.items() if v is not None}
+    header = [f"# {args.controller} gains tuned by the paper's protocol (GA on basic, fitness eq. 35)",
+              f"# command: rmfc {' '.join(shlex.quote(a) for a in sys.argv[1:])}",
+              f"# seed {args.seed}, {args.generations} generations x {args.population}, "
+              f"{args.duration:g} s horizon, {wall:.0f} s wall on {args.workers} workers",
+              f"# best fitness per generation: {', '.join(f'{h:.6f}' for h in r['history'])}"]
+    if args.controller == "rmfc":
+        rel = [abs(a / b - 1) for a, b in zip(list(gains.K_ES) + list(gains.K_DI), TABLE2_K_ES + TABLE2_K_DI)]
+        header.append(f"# distance from Table 2: mean |relative difference| {np.mean(rel):.1%}, max {max(rel):.1%}")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(header) + "\n" + yaml.safe_dump({args.controller: data}, default_flow_style=None,
+                                                            sort_keys=False))
+    print(f"best fitness {r['fitness']:.6f} after {args.generations} generations ({wall:.0f} s) -> {out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="rmfc", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -189,6 +235,15 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--json", action="store_true")
     sc.add_argument("--namespace", default="", help="vehicle namespace of the topics")
     sc.set_defaults(func=cmd_score)
+    tu = sub.add_parser("tune", help="genetic-algorithm tuning on the basic scenario (eq. 35)")
+    tu.add_argument("--controller", required=True, choices=("rmfc", "mfc", "bs"))
+    tu.add_argument("--generations", type=int, default=12)
+    tu.add_argument("--population", type=int, default=24)
+    tu.add_argument("--seed", type=int, default=1)
+    tu.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    tu.add_argument("--duration", type=float, default=40.0, help="flight horizon [s]")
+    tu.add_argument("--out", default=None, help="gains YAML (default config/gains/<controller>.yaml)")
+    tu.set_defaults(func=cmd_tune)
     t = sub.add_parser("table", help="every scenario x controller beside the paper's Table 3")
     t.add_argument("--out", required=True)
     t.add_argument("--headless", action="store_true")

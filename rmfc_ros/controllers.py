@@ -161,6 +161,7 @@ class CascadeController:
         if self.max_tilt >= math.pi / 2:
             raise ConfigError(f"max_tilt must be below pi/2 rad, got {max_tilt}")
         self.filter = CommandFilter(Ts, command_filter_wn, n=2)
+        self.eta_ref = np.zeros(3)
 
     def compute(self, q, q_dot, ref: Reference, estimate=None) -> np.ndarray:
         q = np.asarray(q, float)
@@ -174,6 +175,7 @@ class CascadeController:
         u1, phi_r, theta_r = thrust_vector_to_attitude(U, ref.yaw, self.max_tilt)
         ang, ang_d, ang_dd = self.filter.update((phi_r, theta_r))
         eta_r = np.array([ang[0], ang[1], ref.yaw])
+        self.eta_ref = eta_r          # the attitude reference of this step (eq. 35's eta_r)
         eta_r_dot = np.array([ang_d[0], ang_d[1], ref.yaw_rate])
         eta_r_ddot = np.array([ang_dd[0], ang_dd[1], ref.yaw_acceleration])
         # The attitude loop always gets eta_r' and eta_r'': without them the cascade with

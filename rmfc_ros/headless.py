@@ -25,7 +25,8 @@ from sim_node.simulator import Simulator
 @dataclass
 class RunLog:
     """Arrays of one run, n = number of samples: t (n,); q_true, q_meas (n, 6);
-    q_ref (n, 6) (position and yaw reference, roll/pitch 0); cmd (n, 4);
+    q_ref (n, 6) (the position reference and the attitude reference the cascade
+    commanded, filtered eta_r); cmd (n, 4);
     estimate, true_disturbance (n, 6)."""
 
     t: np.ndarray
@@ -88,7 +89,7 @@ def simulate(scenario: Scenario, opts: ControlOptions = ControlOptions(), gains=
         log["q_true"][k, 3:] = x[6:9]
         log["q_meas"][k] = q_meas
         log["q_ref"][k, :3] = ref.position
-        log["q_ref"][k, 5] = ref.yaw
+        log["q_ref"][k, 3:] = side.controller.eta_ref
         log["cmd"][k] = cmd
         log["estimate"][k] = est
         log["dist"][k] = sim.true_disturbance(cmd)
