@@ -170,6 +170,38 @@ def cmd_table(args) -> int:
     return 0
 
 
+def cmd_replay(args) -> int:
+    import rclpy
+
+    from rmfc_ros.replay import Replayer
+    if args.rate < 0:
+        raise ConfigError(f"--rate must be >= 0, got {args.rate}")
+    rclpy.init()
+    node = rclpy.create_node("rmfc_replay")
+    try:
+        rep = Replayer(node, args.bag, args.topics or None)
+        end = time.monotonic() + args.wait
+        while time.monotonic() < end and not all(p.get_subscription_count() for p in rep.pubs.values()):
+            time.sleep(0.05)
+        t0 = time.monotonic()
+        n = rep.play(args.rate)
+        print(f"replayed {n} messages on {len(rep.pubs)} topics in {time.monotonic() - t0:.1f} s")
+    except KeyboardInterrupt:
+        print("rmfc replay: interrupted", file=sys.stderr)
+        return 130
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from rmfc_ros.plots import plot_bags
+    drawn = plot_bags(args.bags, args.out)
+    print(f"wrote {', '.join(sorted(drawn))} to {args.out}")
+    return 0
+
+
 def cmd_tune(args) -> int:
     import shlex
 
@@ -235,6 +267,16 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--json", action="store_true")
     sc.add_argument("--namespace", default="", help="vehicle namespace of the topics")
     sc.set_defaults(func=cmd_score)
+    rp = sub.add_parser("replay", help="republish a bag on its topics (sim-time clock)")
+    rp.add_argument("bag")
+    rp.add_argument("--rate", type=float, default=1.0, help="sim time / wall time; 0 = as fast as acknowledged")
+    rp.add_argument("--topics", nargs="*", help="only these topics (default: all)")
+    rp.add_argument("--wait", type=float, default=2.0, help="wall time to wait for subscribers [s]")
+    rp.set_defaults(func=cmd_replay)
+    pl = sub.add_parser("plot", help="Figure 3/4 style PNGs from bags alone")
+    pl.add_argument("bags", nargs="+")
+    pl.add_argument("--out", required=True)
+    pl.set_defaults(func=cmd_plot)
     tu = sub.add_parser("tune", help="genetic-algorithm tuning on the basic scenario (eq. 35)")
     tu.add_argument("--controller", required=True, choices=("rmfc", "mfc", "bs"))
     tu.add_argument("--generations", type=int, default=12)

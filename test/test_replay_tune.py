@@ -1,0 +1,110 @@
+"""Replay of recorded bags through real nodes, and the GA tuner."""
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+
+from rmfc_ros import messages as M
+from rmfc_ros.replay import Replayer
+from rmfc_ros.score import bag_series, score_bag
+from rmfc_ros.stack import run_stack
+
+
+@pytest.fixture(scope="module")
+def short_bag(tmp_path_factory):
+    bag = tmp_path_factory.mktemp("replay") / "wind-rmfc"
+    assert run_stack(bag, "wind", "rmfc", duration=15.0)["done"]
+    return bag
+
+
+def _wait_matched(ex, pubs, timeout=10.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end and not all(p.get_subscription_count() for p in pubs):
+        ex.spin_once(timeout_sec=0.05)
+
+
+def test_controller_driven_by_replayed_odometry_repeats_its_commands(short_bag):
+    from geometry_msgs.msg import WrenchStamped
+
+    from rmfc_ros.controller_node import ControllerNode
+    from rmfc_ros.node_common import LOOP_QOS
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        ctrl = ControllerNode(context=ctx, parameter_overrides=[Parameter("scenario", value="wind")])
+        player = rclpy.create_node("player", context=ctx)
+        got = {}
+        player.create_subscription(WrenchStamped, "cmd_wrench",
+                                   lambda m: got.__setitem__(M.to_ns(m.header.stamp), M.wrench_from_msg(m)), LOOP_QOS)
+        rep = Replayer(player, short_bag, ["/odom", "/reference", "/disturbance"])
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(ctrl)
+        ex.add_node(player)
+        _wait_matched(ex, rep.pubs.values())
+
+        def wait_for(ns):   # as fast as the controller takes them, open loop
+            end = time.monotonic() + 5
+            while ns not in got and time.monotonic() < end:
+                ex.spin_once(timeout_sec=0.01)
+        rep.play(rate=0, after_each=wait_for)
+        recorded = bag_series(short_bag)
+        stamps = np.round(recorded["t"] * 1e9).astype(int)
+        replayed = np.array([got[s] for s in stamps])
+        np.testing.assert_allclose(replayed, recorded["cmd"], atol=1e-12, rtol=0)
+    finally:
+        rclpy.shutdown(context=ctx)
+
+
+def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
+    from rmfc_ros.recorder_node import RecorderNode
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        rec = RecorderNode(context=ctx, parameter_overrides=[Parameter("bag", value=str(tmp_path / "again"))])
+        player = rclpy.create_node("player", context=ctx)
+        rep = Replayer(player, short_bag)
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(rec)
+        ex.add_node(player)
+        _wait_matched(ex, rep.pubs.values())
+        rep.play(rate=0, after_each=lambda ns: [ex.spin_once(timeout_sec=0) for _ in range(10)])
+        end = time.monotonic() + 3
+        while time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.02)
+        rec.close()
+    finally:
+        rclpy.shutdown(context=ctx)
+    assert score_bag(tmp_path / "again")["ise"] == pytest.approx(score_bag(short_bag)["ise"], rel=1e-12)
+    assert rec.writer.counts == {t: n for t, n in rec.writer.counts.items()}  # closed cleanly
+    assert rec.count("/odom") == 1501
+
+
+def test_ga_improves_a_bad_population_and_is_reproducible():
+    from rmfc_ros.tuning import Evaluator, tune
+    rng = np.random.default_rng(0)
+    bad = [list(np.concatenate((rng.uniform(2, 4, 6), rng.uniform(0.6, 1.0, 6)))) for _ in range(6)]
+    f0 = min(Evaluator("rmfc", 10.0)(g) for g in bad)
+    r1 = tune("rmfc", generations=3, population=6, seed=7, initial=bad, duration=10.0)
+    r2 = tune("rmfc", generations=3, population=6, seed=7, initial=bad, duration=10.0)
+    assert r1["fitness"] < 0.5 * f0
+    assert r1["best"] == r2["best"] and r1["history"] == r2["history"]
+    assert all(b <= a for a, b in zip(r1["history"], r1["history"][1:]))   # elitism
+
+
+def test_plots_come_from_the_bag_alone(short_bag, tmp_path):
+    from rmfc_ros.plots import plot_bags
+    drawn = plot_bags([short_bag], tmp_path)
+    s = bag_series(short_bag)
+    for name in ("figure3_errors.png", "figure4_inputs.png", "path_xy.png", f"disturbance_{short_bag.name}.png"):
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    lab = short_bag.name
+    x, y = drawn["figure3_errors.png"][f"1:{lab}"]            # y error, second panel
+    np.testing.assert_array_equal(x, s["t"])
+    np.testing.assert_array_equal(y, s["reference"][:, 1] - s["position"][:, 1])
+    _, u1 = drawn["figure4_inputs.png"][f"0:{lab}"]
+    np.testing.assert_array_equal(u1, s["cmd"][:, 0])
+    _, est = drawn[f"disturbance_{lab}.png"]["0:estimate"]
+    np.testing.assert_array_equal(est, s["estimate"][:, 0])
