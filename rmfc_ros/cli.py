@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rmfc_ros.experiment import TABLE_SCENARIOS
 from rmfc_ros.validation import ConfigError
 
 
@@ -32,15 +33,15 @@ def _headless_run(spec) -> dict:
     diverged = len(log.t) < n_expected
     return row(spec.scenario, spec.controller, log.ise(), log.isci(), spec.variant,
                seed=spec.seed, diverged=diverged, t_end=float(log.t[-1]),
-               delta_f_rms=_estimate_rms_error(log))
+               delta_f_rms=_estimate_rms_error(log.estimate, log.true_disturbance))
 
 
-def _estimate_rms_error(log) -> list[float] | None:
-    """RMS of (estimate - true disturbance) per generalized coordinate over the run, for
-    the R-MFC estimate (the true dF lags by the estimator's delay; not compensated)."""
-    if log.true_disturbance is None or not np.any(log.estimate):
+def _estimate_rms_error(estimate, true) -> list[float] | None:
+    """RMS of (estimate - true disturbance), (n, 6) each, per generalized coordinate (the
+    estimate lags by the estimator's delay; not compensated). None without an estimate."""
+    if estimate is None or true is None or not np.any(estimate):
         return None
-    return [float(v) for v in np.sqrt(np.mean((log.estimate - log.true_disturbance) ** 2, axis=0))]
+    return [float(v) for v in np.sqrt(np.mean((estimate - true) ** 2, axis=0))]
 
 
 def cmd_run(args) -> int:
@@ -114,7 +115,8 @@ def _ros_run_job(job) -> dict:
     """Worker: fly one RunSpec through the ROS stack into DIR/<name>, score it from the bag."""
     import yaml
 
-    from rmfc_ros.score import bag_series, score_bag
+    from rmfc_ros.controllers import gains_to_dict
+    from rmfc_ros.score import bag_series, score_series
     from rmfc_ros.stack import run_stack
     from rmfc_ros.table import row
     spec, out = job
@@ -123,17 +125,15 @@ def _ros_run_job(job) -> dict:
     if spec.gains is not None:
         gains_file = str(out / "gains" / f"{spec.name()}.yaml")
         Path(gains_file).parent.mkdir(parents=True, exist_ok=True)
-        g = {k: [float(x) for x in v] for k, v in spec.gains.__dict__.items() if v is not None}
-        Path(gains_file).write_text(yaml.safe_dump({spec.controller: g}))
+        Path(gains_file).write_text(yaml.safe_dump({spec.controller: gains_to_dict(spec.gains)}))
     info = run_stack(bag, spec.scenario, spec.controller, spec.options, gains_file,
                      noise_seed=-1 if spec.seed is None else spec.seed)
-    s = score_bag(bag)
     series = bag_series(bag)
-    fake_log = type("L", (), {"estimate": series["estimate"] if series["estimate"] is not None else np.zeros((1, 6)),
-                              "true_disturbance": series["true_disturbance"]})
+    s = score_series(series, bag)   # what `rmfc score` computes, from one read of the bag
     return row(spec.scenario, spec.controller, s["ise"], s["isci"], spec.variant, seed=spec.seed,
                bag=str(bag), diverged=not info["done"], t_end=s["t_end"],
-               deadline_misses=info["deadline_misses"], delta_f_rms=_estimate_rms_error(fake_log))
+               deadline_misses=info["deadline_misses"],
+               delta_f_rms=_estimate_rms_error(series["estimate"], series["true_disturbance"]))
 
 
 def cmd_table(args) -> int:
@@ -141,7 +141,11 @@ def cmd_table(args) -> int:
 
     from rmfc_ros import table
     from rmfc_ros.experiment import aggregate, table_runs
-    runs = table_runs(noise_seeds=args.seeds, with_variants=not args.no_variants)
+    from rmfc_ros.scenario import load_scenario
+    for sc in args.scenarios:
+        load_scenario(sc)
+    runs = table_runs(args.scenarios, args.controllers, noise_seeds=args.seeds,
+                      with_variants=not args.no_variants)
     out = Path(args.out)
     if not args.headless and out.exists() and any(p.suffix == ".mcap" for p in out.rglob("*.mcap")):
         raise ConfigError(f"{out} already holds bags: give a new --out directory")
@@ -160,6 +164,13 @@ def cmd_table(args) -> int:
         for r in tqdm(pool.imap(fn, jobs), total=len(runs), desc="rmfc table", unit="run", file=sys.stderr):
             results.append(r)
     rows = aggregate(results)
+    if not args.headless:
+        from rmfc_ros.plots import plot_bags
+        for scen in dict.fromkeys(r["scenario"] for r in results):
+            main_runs = [r for r in results if r["scenario"] == scen and not r["variant"]
+                         and r.get("seed") in (None, 1)]
+            plot_bags([r["bag"] for r in main_runs], out / "plots" / scen,
+                      labels=[table.LABELS[r["controller"]] for r in main_runs])
     wall = time.perf_counter() - t0
     mode = "headless" if args.headless else "ros-lockstep"
     meta = {"mode": mode, "runs": len(runs), "noise_seeds": args.seeds,
@@ -208,7 +219,7 @@ def cmd_tune(args) -> int:
     import yaml
     from tqdm import tqdm
 
-    from rmfc_ros.controllers import TABLE2_K_DI, TABLE2_K_ES
+    from rmfc_ros.controllers import TABLE2_K_DI, TABLE2_K_ES, gains_to_dict
     from rmfc_ros.factory import gains_path
     from rmfc_ros.tuning import decode, tune
     for name in ("generations", "population", "workers"):
@@ -232,7 +243,7 @@ def cmd_tune(args) -> int:
     wall = time.perf_counter() - t0
     gains = decode(args.controller, r["best"])
     out = Path(args.out) if args.out else gains_path(args.controller)
-    data = {k: [round(float(x), 6) for x in v] for k, v in gains.__dict__.items() if v is not None}
+    data = gains_to_dict(gains)
     header = [f"# {args.controller} gains tuned by the paper's protocol (GA on basic, fitness eq. 35)",
               f"# command: rmfc {' '.join(shlex.quote(a) for a in sys.argv[1:])}",
               f"# seed {args.seed}, {args.generations} generations x {args.population}, "
@@ -292,6 +303,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--seeds", type=int, default=5, help="noise scenario seeds (default 5)")
     t.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     t.add_argument("--no-variants", action="store_true", help="skip the extra R-MFC rows")
+    t.add_argument("--scenarios", nargs="+", default=list(TABLE_SCENARIOS))
+    t.add_argument("--controllers", nargs="+", default=["bs", "mfc", "rmfc"], choices=("bs", "mfc", "rmfc"))
     t.set_defaults(func=cmd_table)
     return p
 

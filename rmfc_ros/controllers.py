@@ -89,6 +89,12 @@ def gains_from_dict(cls, d: dict | None):
     return cls(**d)
 
 
+def gains_to_dict(gains) -> dict:
+    """A gains object as plain lists, the mapping a gains YAML holds (None entries left out)."""
+    return {f.name: [round(float(x), 9) for x in getattr(gains, f.name)]
+            for f in fields(gains) if getattr(gains, f.name) is not None}
+
+
 class CommandFilter:
     """Second-order command filter y'' = wn^2 (r - y) - 2 zeta wn y' per channel, giving
     the reference angles' rates and accelerations the attitude loop needs (READING.md

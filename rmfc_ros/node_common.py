@@ -59,8 +59,9 @@ def refuse_runtime_changes(node, names):
     node.add_on_set_parameters_callback(cb)
 
 
-def control_options_from_params(node) -> tuple[ControlOptions, object, str]:
-    """The controller-side parameters shared by the estimator and controller nodes."""
+def control_options_from_params(node) -> tuple:
+    """(ControlOptions, gains, NominalModel) from the controller-side parameters shared by
+    the estimator and controller nodes."""
     c = declare(node, "controller", "rmfc", "control law", choices=("rmfc", "mfc", "bs"))
     mode = declare(node, "estimator_mode", "default", "estimator mode; default = the controller's")
     wp = declare(node, "window_position", 31, "differentiator window, position rows (odd)", 5, 401)

@@ -21,6 +21,21 @@ def _lines(fig) -> dict:
             for i, ax in enumerate(fig.axes) for ln in ax.get_lines() if not ln.get_label().startswith("_")}
 
 
+def _save_time_panels(fig, axes, ylabels, title, path) -> dict:
+    """Label a column of time-series panels, save the PNG, return what was drawn."""
+    for ax, name in zip(axes, ylabels):
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("Time [s]")
+    axes[0].legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    drawn = _lines(fig)
+    plt.close(fig)
+    return drawn
+
+
 def plot_bags(bags, out, labels=None) -> dict:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -33,31 +48,16 @@ def plot_bags(bags, out, labels=None) -> dict:
         e = s["reference"] - s["position"]
         for i, ax in enumerate(axes):
             ax.plot(s["t"], e[:, i], label=lab, lw=0.9)
-    for ax, name in zip(axes, AXES):
-        ax.set_ylabel(f"Error {name} [m]")
-        ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("Time [s]")
-    axes[0].legend(fontsize=7)
-    fig.suptitle("Tracking errors (Figure 3)")
-    fig.tight_layout()
-    fig.savefig(out / "figure3_errors.png", dpi=110)
-    drawn["figure3_errors.png"] = _lines(fig)
-    plt.close(fig)
+    drawn["figure3_errors.png"] = _save_time_panels(fig, axes, [f"Error {n} [m]" for n in AXES[:3]],
+                                                     "Tracking errors (Figure 3)", out / "figure3_errors.png")
 
     fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
     for s, lab in zip(series, labels):
         for i, ax in enumerate(axes):
             ax.plot(s["t"], s["cmd"][:, i], label=lab, lw=0.9)
-    for ax, name in zip(axes, ("Thrust u1 [N]", "u2 [N m]", "u3 [N m]", "u4 [N m]")):
-        ax.set_ylabel(name)
-        ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("Time [s]")
-    axes[0].legend(fontsize=7)
-    fig.suptitle("Control inputs (Figure 4)")
-    fig.tight_layout()
-    fig.savefig(out / "figure4_inputs.png", dpi=110)
-    drawn["figure4_inputs.png"] = _lines(fig)
-    plt.close(fig)
+    drawn["figure4_inputs.png"] = _save_time_panels(
+        fig, axes, ["Thrust u1 [N]", "u2 [N m]", "u3 [N m]", "u4 [N m]"],
+        "Control inputs (Figure 4)", out / "figure4_inputs.png")
 
     fig, ax = plt.subplots(figsize=(5, 5))
     ax.plot(series[0]["reference"][:, 0], series[0]["reference"][:, 1], "k--", label="reference", lw=1)

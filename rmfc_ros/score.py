@@ -38,8 +38,12 @@ def bag_series(path, namespace: str = "") -> dict:
     return out
 
 
-def score_bag(path, namespace: str = "") -> dict:
-    s = bag_series(path, namespace)
+def score_series(s: dict, path="") -> dict:
+    """ISE, ISCI of bag_series output."""
     return {"bag": str(path), "ise": metrics.ise(s["t"], s["position"], s["reference"]),
             "isci": metrics.isci(s["t"], s["u1"]), "samples": len(s["t"]),
             "t_end": float(s["t"][-1])}
+
+
+def score_bag(path, namespace: str = "") -> dict:
+    return score_series(bag_series(path, namespace), path)

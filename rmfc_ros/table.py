@@ -37,6 +37,14 @@ def markdown(rows: list[dict], title: str) -> str:
         lines.append(f"| {r['scenario']} | {name} | {ise} | {_fmt(r['paper_ise'])} | "
                      f"{_fmt(r['ise_ratio'], 2)} | {_fmt(r['isci'], 2)} | {_fmt(r['paper_isci'], 2)} | "
                      f"{_fmt(r['isci_ratio'], 3)} |")
+    est = [r for r in rows if r.get("delta_f_rms") and r["controller"] == "rmfc" and not r["variant"]]
+    if est:
+        lines += ["", "R-MFC estimate dF^ against the disturbance the plant applied (RMS error, "
+                  "position rows [m/s^2], attitude rows [rad/s^2]; the estimate lags by the "
+                  "differentiator's delay, not compensated):", "",
+                  "| scenario | x | y | z | phi | theta | psi |", "|---|---|---|---|---|---|---|"]
+        for r in est:
+            lines.append(f"| {r['scenario']} | " + " | ".join(f"{v:.4f}" for v in r["delta_f_rms"]) + " |")
     return "\n".join(lines) + "\n"
 
 

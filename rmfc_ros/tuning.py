@@ -2,9 +2,13 @@
 headless, fitness eq. (35) -- the time-averaged squared position and attitude error --
 gains then frozen for every scenario. deap supplies the operators.
 
-Genome per controller (bounds in GENOMES): R-MFC K_ES, K_DI (12 genes; kappa stays 0);
-MFC K_P, K_D and alpha as multiples of Bc for the position and attitude rows (14);
-BS a1, a2 per channel (12). A run that diverges or leaves the square scores PENALTY.
+Genome per controller: R-MFC K_ES, K_DI (12 genes; kappa stays 0); MFC K_P, K_D and
+alpha as multiples of Bc for the position and attitude rows (14); BS a1, a2 per channel
+(12). Bounds: each gain within BOUND_FACTOR of its untuned default (Table 2, or
+sqrt(K_ES - 1) for BS), alpha within [0.5, 2] Bc. Wider bounds let the noise-free basic
+fitness push the gains to bandwidths that diverge under the noise scenario (measured:
+with K in [1, 80] all three controllers diverged under noise) -- a choice (README).
+A run that diverges or leaves the square scores PENALTY.
 """
 from __future__ import annotations
 
@@ -15,36 +19,42 @@ from dataclasses import dataclass
 import numpy as np
 from deap import base, tools
 
-from rmfc_ros.controllers import BSGains, MFCGains, RMFCGains
+from rmfc_ros.controllers import TABLE2_K_DI, TABLE2_K_ES, BSGains, MFCGains, RMFCGains
 from rmfc_ros.factory import ControlOptions
 from rmfc_ros.model import NominalModel
 
 PENALTY = 1e3
 
-# gene name -> (low, high) bounds, six genes per name (x, y, z, phi, theta, psi) unless noted
+BOUND_FACTOR = (0.5, 1.5)
+_BS = [float(np.sqrt(k - 1.0)) for k in TABLE2_K_ES]
+# gene name -> the default each of its genes is bounded around (x, y, z, phi, theta, psi)
 GENOMES = {
-    "rmfc": [("K_ES", 1.0, 80.0), ("K_DI", 0.5, 20.0)],
-    "mfc": [("K_P", 1.0, 80.0), ("K_D", 0.5, 20.0), ("alpha_scale", 0.5, 2.0)],
-    "bs": [("a1", 0.5, 20.0), ("a2", 0.5, 20.0)],
+    "rmfc": [("K_ES", list(TABLE2_K_ES)), ("K_DI", list(TABLE2_K_DI))],
+    "mfc": [("K_P", list(TABLE2_K_ES)), ("K_D", list(TABLE2_K_DI)), ("alpha_scale", None)],
+    "bs": [("a1", _BS), ("a2", _BS)],
 }
 
 
 def _sizes(controller):
-    return [(n, lo, hi, 2 if n == "alpha_scale" else 6) for n, lo, hi in GENOMES[controller]]
+    return [(n, 2 if n == "alpha_scale" else 6) for n, _ in GENOMES[controller]]
 
 
 def bounds(controller) -> tuple[np.ndarray, np.ndarray]:
     lo, hi = [], []
-    for _, a, b, k in _sizes(controller):
-        lo += [a] * k
-        hi += [b] * k
+    for name, default in GENOMES[controller]:
+        if default is None:          # alpha scale of the position and attitude rows
+            lo += [0.5, 0.5]
+            hi += [2.0, 2.0]
+        else:
+            lo += [BOUND_FACTOR[0] * d for d in default]
+            hi += [BOUND_FACTOR[1] * d for d in default]
     return np.array(lo), np.array(hi)
 
 
 def decode(controller: str, genes) -> object:
     """Gains object from a genome."""
     parts, i = {}, 0
-    for name, _, _, k in _sizes(controller):
+    for name, k in _sizes(controller):
         parts[name] = [float(g) for g in genes[i:i + k]]
         i += k
     if controller == "rmfc":

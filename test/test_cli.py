@@ -41,3 +41,23 @@ def test_table_writes_json_and_markdown(tmp_path):
     assert len(noise["runs"]) == 2 and noise["ise_std"] >= 0
     md = (tmp_path / "table.md").read_text()
     assert "| basic | R-MFC |" in md and "0.0425" in md
+
+
+def test_ros_table_values_equal_rmfc_score_on_its_bags(tmp_path):
+    out = tmp_path / "t"
+    p = rmfc("table", "--out", str(out), "--scenarios", "payload", "--controllers", "bs", "rmfc",
+             "--no-variants", "--workers", "2")
+    assert p.returncode == 0, p.stderr
+    runs = json.loads((out / "table.json").read_text())["runs"]
+    assert len(runs) == 2
+    for r in runs:
+        s = rmfc("score", "--json", r["bag"])
+        assert s.returncode == 0, s.stderr
+        scored = json.loads(s.stdout)[0]
+        assert scored["ise"] == r["ise"] and scored["isci"] == r["isci"]
+        assert r["paper_ise"] is not None and r["ise_ratio"] == r["ise"] / r["paper_ise"]
+    for png in ("figure3_errors.png", "figure4_inputs.png", "path_xy.png", "disturbance_R-MFC.png"):
+        assert (out / "plots" / "payload" / png).exists()
+    assert "| payload | R-MFC |" in (out / "table.md").read_text()
+    again = rmfc("table", "--out", str(out), "--scenarios", "payload")
+    assert again.returncode == 2 and "already holds bags" in again.stderr

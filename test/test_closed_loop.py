@@ -1,9 +1,14 @@
-"""40 s closed-loop flights, headless: stability, robustness ordering, feedforward."""
+"""40 s closed-loop flights, headless: stability, robustness ordering, feedforward.
+
+These fly the untuned default gains (Table 2 for R-MFC, its PD gains with alpha = Bc for
+MFC, a1 = a2 = sqrt(K_ES - 1) for BS), so they do not move when `rmfc tune` rewrites
+config/gains/; the tuned gains' table is in the README."""
 import functools
 
 import numpy as np
 import pytest
 
+from rmfc_ros.controllers import GAINS
 from rmfc_ros.factory import ControlOptions
 from rmfc_ros.headless import simulate
 from rmfc_ros.paper import paper_value
@@ -12,7 +17,8 @@ from rmfc_ros.scenario import SCENARIOS, load_scenario
 
 @functools.lru_cache(maxsize=None)
 def flight(scenario, controller, feedforward=True):
-    return simulate(load_scenario(scenario), ControlOptions(controller=controller, feedforward=feedforward))
+    return simulate(load_scenario(scenario), ControlOptions(controller=controller, feedforward=feedforward),
+                    gains=GAINS[controller]())
 
 
 @pytest.mark.parametrize("controller", ["rmfc", "mfc", "bs"])

@@ -1,6 +1,5 @@
 """The ament route: colcon builds the package, and `ros2 run`'s lookup finds every node."""
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path

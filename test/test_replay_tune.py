@@ -83,9 +83,11 @@ def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
 
 
 def test_ga_improves_a_bad_population_and_is_reproducible():
-    from rmfc_ros.tuning import Evaluator, tune
+    from rmfc_ros.tuning import Evaluator, bounds, tune
     rng = np.random.default_rng(0)
-    bad = [list(np.concatenate((rng.uniform(2, 4, 6), rng.uniform(0.6, 1.0, 6)))) for _ in range(6)]
+    lo, hi = bounds("rmfc")
+    # stiff and barely damped: K_ES near its upper bound, K_DI at its lower bound
+    bad = [list(np.concatenate((hi[:6] * rng.uniform(0.9, 1.0, 6), lo[6:]))) for _ in range(6)]
     f0 = min(Evaluator("rmfc", 10.0)(g) for g in bad)
     r1 = tune("rmfc", generations=3, population=6, seed=7, initial=bad, duration=10.0)
     r2 = tune("rmfc", generations=3, population=6, seed=7, initial=bad, duration=10.0)

@@ -183,3 +183,23 @@ def test_realtime_mode_steps_on_the_wall_clock_and_every_sample_is_answered(tmp_
     assert (ticks[-1] - ticks[0]) == pytest.approx(3.0, rel=0.1)
     assert len(info["latencies"]) >= 0.95 * 300   # the controller answered (nearly) every sample
     assert score_bag(tmp_path / "rt")["ise"] < 1e-3
+
+
+def test_nodes_load_their_params_files():
+    from rmfc_ros.controller_node import ControllerNode
+    from sim_node.plant_node import PlantNode
+    from rmfc_ros.paths import config_dir
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, args=["--ros-args", "--params-file", str(config_dir() / "plant.yaml"),
+                                  "--params-file", str(config_dir() / "controller.yaml"),
+                                  "-p", "controller:=mfc", "-p", "scenario:=wind"])
+    try:
+        plant = PlantNode(context=ctx)
+        ctrl = ControllerNode(context=ctx)
+        assert plant.get_parameter("step_timeout").value == 2.0
+        assert plant.get_parameter("scenario").value == "wind"      # -p overrides the file
+        assert ctrl.get_parameter("controller").value == "mfc"
+        assert ctrl.get_parameter("window_position").value == 31
+        assert type(ctrl.ctrl).__name__ == "MFC"
+    finally:
+        rclpy.shutdown(context=ctx)

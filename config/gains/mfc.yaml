@@ -1,5 +1,8 @@
-# MFC (iPD) gains: order (x, y, z, phi, theta, psi), acceleration level (READING.md "Gains").
-# Untuned default: Table 2's PD gains; alpha omitted = Bc (1/m, 1/I) of the nominal model.
+# mfc gains tuned by the paper's protocol (GA on basic, fitness eq. 35)
+# command: rmfc tune --controller mfc --workers 2
+# seed 1, 12 generations x 24, 40 s horizon, 133 s wall on 2 workers
+# best fitness per generation: 0.000009, 0.000009, 0.000009, 0.000008, 0.000008, 0.000008, 0.000008, 0.000008, 0.000008, 0.000008, 0.000007, 0.000007
 mfc:
-  K_P: [23.33, 22.19, 21.77, 18.77, 20.672, 19.16]
-  K_D: [5.05, 4.86, 4.99, 4.51, 5.0, 4.58]
+  K_P: [26.112884242, 23.980995826, 24.489448942, 16.899194221, 21.82694099, 23.984615141]
+  K_D: [6.264057532, 5.237197782, 7.070784602, 5.364135575, 6.536879378, 4.219772955]
+  alpha: [1.953652097, 1.953652097, 1.953652097, 379.272841452, 287.72422455, 173.833385666]

@@ -1,0 +1,14 @@
+# plant_node parameters: `plant_node --ros-args --params-file config/plant.yaml`
+plant_node:
+  ros__parameters:
+    scenario: basic            # config/scenarios/<name>.yaml or a path
+    mode: lockstep             # lockstep | realtime
+    duration: 40.0             # [s]
+    period: 0.01               # [s], 100 Hz
+    step_timeout: 2.0          # lockstep: wall seconds before a missing command is a deadline miss
+    max_deadline_misses: 20    # consecutive misses that end the run
+    noise_seed: -1             # -1 = the scenario's seed
+    wait_for_subscribers: 3    # odom subscribers before sample 0 (recorder, controller, estimator)
+    start_timeout: 30.0        # [s] give up if they never appear
+    start_settle: 0.5          # [s] after they appear
+    abort_distance: 100.0      # [m] a run that leaves this ball has diverged
