@@ -65,7 +65,7 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
             ex.spin_once(timeout_sec=0.1)
             if not plant.started and time.monotonic() - t0 > start_timeout:
                 break
-            if plant.done and (mode == "realtime" or recorder.count(cmd_topic) >= n_cmd):
+            if plant.done and (plant.failed or mode == "realtime" or recorder.count(cmd_topic) >= n_cmd):
                 break
         # let the recorder take what is still queued (ground_truth/disturbance of the end)
         end = time.monotonic() + 0.2

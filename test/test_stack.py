@@ -203,3 +203,17 @@ def test_nodes_load_their_params_files():
         assert type(ctrl.ctrl).__name__ == "MFC"
     finally:
         rclpy.shutdown(context=ctx)
+
+
+def test_a_diverging_run_ends_quickly_and_says_so(tmp_path):
+    from rmfc_ros.controllers import RMFCGains
+    import yaml
+    # the literal estimator with kappa = 0 is unstable (READING.md): the run must end, not hang
+    gains = tmp_path / "g.yaml"
+    gains.write_text(yaml.safe_dump({"rmfc": {"kappa": [0.0] * 6}}))
+    t0 = time.monotonic()
+    info = run_stack(tmp_path / "div", "basic", "rmfc", {"estimator_mode": "literal"}, str(gains),
+                     wall_timeout=120)
+    assert not info["done"] and "diverged" in info["error"]
+    assert time.monotonic() - t0 < 60
+    assert score_bag(tmp_path / "div")["t_end"] < 40.0     # the bag holds the run up to the end
