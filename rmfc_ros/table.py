@@ -32,11 +32,12 @@ def markdown(rows: list[dict], title: str) -> str:
     for r in rows:
         name = LABELS.get(r["controller"], r["controller"]) + (f" ({r['variant']})" if r["variant"] else "")
         ise = _fmt(r["ise"]) + (f" ± {r['ise_std']:.4f}" if r.get("ise_std") is not None else "")
-        if r.get("diverged"):
-            ise = f"diverged (t={r.get('t_end', 0):.1f} s)"
+        ise_ratio, isci_ratio = r["ise_ratio"], r["isci_ratio"]
+        if r.get("diverged"):   # the numbers of a diverged run compare with nothing
+            ise, ise_ratio, isci_ratio = f"diverged (t={r.get('t_end', 0):.1f} s)", None, None
         lines.append(f"| {r['scenario']} | {name} | {ise} | {_fmt(r['paper_ise'])} | "
-                     f"{_fmt(r['ise_ratio'], 2)} | {_fmt(r['isci'], 2)} | {_fmt(r['paper_isci'], 2)} | "
-                     f"{_fmt(r['isci_ratio'], 3)} |")
+                     f"{_fmt(ise_ratio, 2)} | {_fmt(r['isci'], 2)} | {_fmt(r['paper_isci'], 2)} | "
+                     f"{_fmt(isci_ratio, 3)} |")
     est = [r for r in rows if r.get("delta_f_rms") and r["controller"] == "rmfc" and not r["variant"]]
     if est:
         lines += ["", "R-MFC estimate dF^ against the disturbance the plant applied (RMS error, "
