@@ -27,7 +27,7 @@ from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from rmfc_ros import messages as M
 from rmfc_ros.node_common import LOOP_QOS, TOPICS, default_environment
-from rmfc_ros.recorder_node import _msg_class
+from rmfc_ros.bag import message_class
 from rmfc_ros.stack import run_processes, run_stack
 
 SIM = [Parameter("use_sim_time", value=True)]
@@ -87,7 +87,7 @@ def floor_run(n_steps: int) -> float:
     ctrl.create_subscription(MultiDOFJointTrajectory, "reference", ctrl_in("r"), LOOP_QOS)
     ctrl.create_subscription(AccelStamped, "disturbance", ctrl_in("d"), LOOP_QOS)
     for t, tn in TOPICS.items():
-        rec.create_subscription(_msg_class(tn), t, lambda d: None, LOOP_QOS, raw=True)
+        rec.create_subscription(message_class(tn), t, lambda d: None, LOOP_QOS, raw=True)
     ex = SingleThreadedExecutor(context=ctx)
     for n in nodes:
         ex.add_node(n)

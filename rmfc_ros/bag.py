@@ -78,6 +78,13 @@ def message_definition(type_name: str) -> str:
     return "\n".join(parts) + "\n"
 
 
+def message_class(type_name: str):
+    """The Python message class of 'pkg/msg/Type'."""
+    import importlib
+    pkg, _, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.msg"), name)
+
+
 def type_hash(type_name: str) -> str:
     data = json.loads(_interface_file(type_name, "json").read_text())
     return next(h["hash_string"] for h in data["type_hashes"] if h["type_name"] == type_name)
@@ -166,14 +173,8 @@ class BagWriter:
 def read_bag(path: str | Path, topics=None) -> dict[str, list]:
     """{topic: [(log_time_ns, message), ...]} of a rosbag2 MCAP directory or .mcap file.
     A path that is not a readable bag raises ConfigError."""
-    import importlib
-
     from mcap.reader import make_reader
     from rclpy.serialization import deserialize_message
-
-    def get_message(name):
-        pkg, _, cls = name.split("/")
-        return getattr(importlib.import_module(f"{pkg}.msg"), cls)
 
     p = Path(path)
     files = sorted(p.glob("*.mcap")) if p.is_dir() else [p]
@@ -186,7 +187,7 @@ def read_bag(path: str | Path, topics=None) -> dict[str, list]:
             with open(f, "rb") as fh:
                 for schema, channel, message in make_reader(fh).iter_messages(topics=topics):
                     if channel.topic not in types:
-                        types[channel.topic] = get_message(schema.name)
+                        types[channel.topic] = message_class(schema.name)
                     out.setdefault(channel.topic, []).append(
                         (message.log_time, deserialize_message(message.data, types[channel.topic])))
     except ConfigError:

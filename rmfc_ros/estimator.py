@@ -25,7 +25,7 @@ from collections import deque
 import numpy as np
 
 from rmfc_ros.differentiator import Differentiator, known_kernel
-from rmfc_ros.model import NominalModel
+from rmfc_ros.model import NominalModel, generalized_input
 from rmfc_ros.rotations import thrust_direction
 from rmfc_ros.validation import ConfigError, require_vector, require_nonnegative, require_positive
 
@@ -90,9 +90,7 @@ class DisturbanceEstimator:
     def applied_input(self, wrench, axis_prev, axis_now) -> np.ndarray:
         """u of eq. (6), shape (6,), for a wrench held while the thrust axis R(eta) e3 went
         from axis_prev to axis_now."""
-        d = 0.5 * (axis_prev + axis_now)
-        u1 = wrench[0]
-        return np.array([u1 * d[0], u1 * d[1], u1 * d[2], wrench[1], wrench[2], wrench[3]])
+        return generalized_input(wrench, 0.5 * (axis_prev + axis_now))
 
     def update(self, q, q_dot, wrench_prev=None) -> np.ndarray:
         """Estimate at step k. wrench_prev: (u1, u2, u3, u4) held over [t_{k-1}, t_k); None

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rmfc_ros.rotations import thrust_direction
 from rmfc_ros.validation import require_positive
 
 GRAVITY = 9.81  # m/s^2
@@ -94,8 +93,8 @@ def thrust_vector_to_attitude(U, psi_r: float = 0.0, max_tilt: float = math.radi
     return u1, phi, theta
 
 
-def generalized_input(cmd, eta) -> np.ndarray:
-    """The input u of eq. (6), shape (6,), for a wrench cmd = (u1, u2, u3, u4) held at
-    attitude eta: (u1 R(eta) e3, u2, u3, u4) -- the thrust vector actually applied."""
-    d = thrust_direction(eta)
-    return np.array([cmd[0] * d[0], cmd[0] * d[1], cmd[0] * d[2], cmd[1], cmd[2], cmd[3]])
+def generalized_input(cmd, axis) -> np.ndarray:
+    """The input u of eq. (6), shape (6,), for a wrench cmd = (u1, u2, u3, u4) whose thrust
+    acts along the world unit vector `axis` (R(eta) e3): (u1 axis, u2, u3, u4)."""
+    u1 = cmd[0]
+    return np.array([u1 * axis[0], u1 * axis[1], u1 * axis[2], cmd[1], cmd[2], cmd[3]])

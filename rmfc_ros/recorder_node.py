@@ -6,19 +6,13 @@ header), so a bag's time axis is sim time. SIGINT/SIGTERM close a valid bag.
 """
 from __future__ import annotations
 
-import importlib
 import struct
 
 from rclpy.node import Node
 
-from rmfc_ros.bag import BagWriter, qos_yaml
+from rmfc_ros.bag import BagWriter, message_class, qos_yaml
 from rmfc_ros.node_common import LOOP_QOS, TOPICS, declare, run_node
 from rmfc_ros.validation import ConfigError
-
-
-def _msg_class(type_name: str):
-    pkg, _, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
 
 def stamp_of(data: bytes) -> int:
@@ -41,7 +35,7 @@ class RecorderNode(Node):
         except ConfigError as e:
             raise ValueError(str(e)) from None
         for t, tname in TOPICS.items():
-            self.create_subscription(_msg_class(tname), t, self._writer_for(names[t]), LOOP_QOS, raw=True)
+            self.create_subscription(message_class(tname), t, self._writer_for(names[t]), LOOP_QOS, raw=True)
 
     def _writer_for(self, topic: str):
         w = self.writer

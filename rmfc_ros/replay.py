@@ -12,7 +12,7 @@ from rosgraph_msgs.msg import Clock
 
 from rmfc_ros import messages as M
 from rmfc_ros.node_common import LOOP_QOS
-from rmfc_ros.recorder_node import _msg_class
+from rmfc_ros.bag import message_class
 from rmfc_ros.validation import ConfigError
 
 
@@ -47,7 +47,7 @@ class Replayer:
         self.pubs = {}
         for _, topic, tname, _ in self.messages:
             if topic not in self.pubs:
-                self.pubs[topic] = node.create_publisher(_msg_class(tname), topic, LOOP_QOS)
+                self.pubs[topic] = node.create_publisher(message_class(tname), topic, LOOP_QOS)
         # a replay without the bag's /clock still drives sim-time subscribers
         self.own_clock = "/clock" not in self.pubs
         if self.own_clock:

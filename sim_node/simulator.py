@@ -10,7 +10,7 @@ import numpy as np
 
 from rmfc_ros.model import ModelParams, NominalModel, generalized_input
 from rmfc_ros.odometry import Odom, odom_from_state
-from rmfc_ros.rotations import body_rates_to_euler_rates
+from rmfc_ros.rotations import body_rates_to_euler_rates, thrust_direction
 from rmfc_ros.scenario import Scenario
 from rmfc_ros.timebase import step_time
 from rmfc_ros.validation import require_positive
@@ -53,7 +53,7 @@ class Simulator:
         eta_dot = body_rates_to_euler_rates(eta, x[9:12])
         q_dot = np.concatenate((x[3:6], eta_dot))
         nom = self.nominal
-        return q_ddot - nom.drift(q_dot) - nom.input_gain * generalized_input(cmd, eta)
+        return q_ddot - nom.drift(q_dot) - nom.input_gain * generalized_input(cmd, thrust_direction(eta))
 
     def step(self, cmd) -> None:
         """Hold cmd = (u1 [N], u2, u3, u4 [N m]) over one period; a non-finite command is
