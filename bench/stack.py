@@ -122,15 +122,16 @@ def main() -> None:
     print(f"# ROS stack benchmark, {args.duration:.0f} s flights ({n} steps), {os.cpu_count()} cores")
     floor = floor_run(n)
     one = run_stack(tmp / "one", "basic", "rmfc", duration=args.duration)
-    one_step = one["wall_s"] / n
+    one_step = one["step_wall_s"] / n     # first sample to last, as the floor is timed
     floor2 = floor_run(n)
     floor = min(floor, floor2)
     print(f"floor (do-nothing nodes, same topology)   {floor * 1e3:6.3f} ms/step  RTF {0.01 / floor:5.2f}x")
-    print(f"stack, one process, recording on          {one_step * 1e3:6.3f} ms/step  RTF {one['rtf']:5.2f}x  "
-          f"= {one_step / floor:.2f}x the floor")
+    print(f"stack, one process, recording on          {one_step * 1e3:6.3f} ms/step  RTF {0.01 / one_step:5.2f}x  "
+          f"= {one_step / floor:.2f}x the floor  (with start-up: {one['wall_s']:.1f} s)")
     proc = run_processes(tmp / "proc", "basic", "rmfc", duration=args.duration)
-    print(f"stack, five processes, recording on       {proc['wall_s'] / n * 1e3:6.3f} ms/step  RTF {proc['rtf']:5.2f}x  "
-          f"= {proc['wall_s'] / one['wall_s']:.2f}x the one-process wall time (incl. start-up)")
+    proc_step = proc["step_wall_s"] / n
+    print(f"stack, five processes, recording on       {proc_step * 1e3:6.3f} ms/step  RTF {0.01 / proc_step:5.2f}x  "
+          f"= {proc_step / one_step:.2f}x the one-process step time  (with start-up: {proc['wall_s']:.1f} s)")
     rt = run_stack(tmp / "rt", "basic", "rmfc", duration=args.duration, mode="realtime")
     lat = np.array(rt["latencies"])
     per = np.diff(np.array(rt["publish_times"]))

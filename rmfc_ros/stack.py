@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -74,7 +75,8 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
         wall = time.monotonic() - t0
         return {"done": plant.done and not plant.failed, "failed": "plant_node" if plant.failed else None,
                 "error": plant.failed, "steps": plant.sim.k, "deadline_misses": plant.deadline_misses,
-                "wall_s": wall, "rtf": duration / wall, "counts": dict(recorder.writer.counts),
+                "wall_s": wall, "rtf": duration / wall, "step_wall_s": plant.stepping_time(),
+                "counts": dict(recorder.writer.counts),
                 "publish_times": list(plant.publish_times), "latencies": list(plant.latencies)}
     finally:
         for n in nodes:
@@ -142,7 +144,10 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
             tail = (logs / f"{failed}.log").read_text(errors="replace").strip().splitlines()[-1:]
             return {"done": False, "failed": failed, "error": " ".join(tail), "wall_s": wall}
         time.sleep(0.5)   # the recorder takes the last command and disturbance
-        return {"done": rc == 0, "plant_rc": rc, "wall_s": wall, "rtf": duration / wall}
+        log = (logs / "plant_node.log").read_text(errors="replace")
+        m = re.search(r"(\d+) steps in ([0-9.]+) s wall", log)
+        return {"done": rc == 0, "plant_rc": rc, "wall_s": wall, "rtf": duration / wall,
+                "step_wall_s": float(m.group(2)) if m else None}
     finally:
         for p in procs.values():
             if p.poll() is None:

@@ -70,6 +70,10 @@ class PlantNode(Node):
         else:
             self.create_timer(Ts, self.on_tick)
 
+    def stepping_time(self) -> float:
+        """Wall seconds from the first sample to the last (start-up excluded)."""
+        return self.publish_times[-1] - self.publish_times[0] if self.publish_times else 0.0
+
     def ns(self) -> int:
         return M.step_ns(self.sim.k, self.Ts)
 
@@ -88,6 +92,8 @@ class PlantNode(Node):
         self.dist_pub.publish(M.accel_msg(self.sim.true_disturbance(cmd), self.ns()))
         if self.sim.k >= self.n_steps:
             self.done = True
+            self.get_logger().info(f"{self.sim.k} steps in {self.stepping_time():.3f} s wall "
+                                   f"({self.deadline_misses} deadline misses)")
             return
         self.sim.step(cmd)
         x = self.sim.plant.state
