@@ -170,28 +170,69 @@ class BagWriter:
         self._write_metadata()
 
 
-def read_bag(path: str | Path, topics=None) -> dict[str, list]:
-    """{topic: [(log_time_ns, message), ...]} of a rosbag2 MCAP directory or .mcap file.
-    A path that is not a readable bag raises ConfigError."""
-    from mcap.reader import make_reader
-    from rclpy.serialization import deserialize_message
-
+def _mcap_files(path) -> list[Path]:
     p = Path(path)
     files = sorted(p.glob("*.mcap")) if p.is_dir() else [p]
     if not files or not files[0].is_file():
         raise ConfigError(f"{path} is not a bag: no .mcap file")
+    return files
+
+
+def _stream_records(fh, topics):
+    """Messages of an MCAP without summary (a recorder killed outright), read front to
+    back up to the last complete record."""
+    from mcap.exceptions import EndOfFile
+    from mcap.records import Channel, Message, Schema
+    from mcap.stream_reader import StreamReader
+    schemas, channels = {}, {}
+    try:
+        for r in StreamReader(fh, skip_magic=False).records:
+            if isinstance(r, Schema):
+                schemas[r.id] = r.name
+            elif isinstance(r, Channel):
+                channels[r.id] = (r.topic, r.schema_id)
+            elif isinstance(r, Message) and r.channel_id in channels:
+                topic, sid = channels[r.channel_id]
+                if topics is None or topic in topics:
+                    yield r.log_time, topic, schemas.get(sid, ""), r.data
+    except EndOfFile:
+        return
+
+
+def bag_messages(path, topics=None, truncated: list | None = None):
+    """(log_time_ns, topic, type name, cdr bytes) of every message of a rosbag2 MCAP
+    directory or .mcap file, in log-time order. A file without its summary (killed
+    recorder) is read up to its last complete record; its name is appended to
+    `truncated`. A path that is not a bag raises ConfigError."""
+    from mcap.reader import make_reader
+    out = []
+    for f in _mcap_files(path):
+        try:
+            with open(f, "rb") as fh:
+                out += [(m.log_time, c.topic, s.name, m.data)
+                        for s, c, m in make_reader(fh).iter_messages(topics=topics, log_time_order=True)]
+        except Exception:
+            try:
+                with open(f, "rb") as fh:
+                    got = list(_stream_records(fh, topics))
+            except Exception:   # not MCAP at all (bad magic), or broken before any message
+                got = []
+            if not got:
+                raise ConfigError(f"{path} is not a readable MCAP bag") from None
+            if truncated is not None:
+                truncated.append(str(f))
+            out += got
+    out.sort(key=lambda m: m[0])
+    return out
+
+
+def read_bag(path: str | Path, topics=None, truncated: list | None = None) -> dict[str, list]:
+    """{topic: [(log_time_ns, message), ...]} of a rosbag2 MCAP directory or .mcap file."""
+    from rclpy.serialization import deserialize_message
     out: dict[str, list] = {}
     types = {}
-    try:
-        for f in files:
-            with open(f, "rb") as fh:
-                for schema, channel, message in make_reader(fh).iter_messages(topics=topics):
-                    if channel.topic not in types:
-                        types[channel.topic] = message_class(schema.name)
-                    out.setdefault(channel.topic, []).append(
-                        (message.log_time, deserialize_message(message.data, types[channel.topic])))
-    except ConfigError:
-        raise
-    except Exception as e:  # truncated, corrupt or foreign file
-        raise ConfigError(f"{path} is not a readable MCAP bag: {e}") from None
+    for t, topic, tname, data in bag_messages(path, topics, truncated):
+        if topic not in types:
+            types[topic] = message_class(tname)
+        out.setdefault(topic, []).append((t, deserialize_message(data, types[topic])))
     return out

@@ -98,8 +98,9 @@ def cmd_score(args) -> int:
         print(json.dumps(rows, indent=2))
     else:
         for r in rows:
+            cut = " -- TRUNCATED bag, read up to its last complete chunk" if r["truncated"] else ""
             print(f"{r['bag']}: ISE={r['ise']:.6f} m^2 s ISCI={r['isci']:.3f} N^2 s "
-                  f"({r['samples']} samples, {r['t_end']:.2f} s)")
+                  f"({r['samples']} samples, {r['t_end']:.2f} s){cut}")
     return 0
 
 

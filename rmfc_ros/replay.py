@@ -5,32 +5,19 @@ from __future__ import annotations
 
 import time
 from itertools import groupby
-from pathlib import Path
 
 from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock
 
 from rmfc_ros import messages as M
 from rmfc_ros.node_common import LOOP_QOS
-from rmfc_ros.bag import message_class
+from rmfc_ros.bag import bag_messages, message_class
 from rmfc_ros.validation import ConfigError
 
 
 def raw_messages(path, topics=None) -> list[tuple[int, str, str, bytes]]:
     """[(log_time_ns, topic, type, cdr_bytes)] of a bag, in log-time order."""
-    from mcap.reader import make_reader
-    p = Path(path)
-    files = sorted(p.glob("*.mcap")) if p.is_dir() else [p]
-    if not files or not files[0].is_file():
-        raise ConfigError(f"{path} is not a bag: no .mcap file")
-    out = []
-    try:
-        for f in files:
-            with open(f, "rb") as fh:
-                for schema, channel, msg in make_reader(fh).iter_messages(topics=topics, log_time_order=True):
-                    out.append((msg.log_time, channel.topic, schema.name, msg.data))
-    except Exception as e:
-        raise ConfigError(f"{path} is not a readable MCAP bag: {e}") from None
+    out = bag_messages(path, topics)
     if topics:
         missing = set(topics) - {t for _, t, _, _ in out}
         if missing:

@@ -13,7 +13,8 @@ def bag_series(path, namespace: str = "") -> dict:
     """Time-aligned arrays of a run: t (n,), position and reference (n, 3), u1 (n,),
     q_true (n, 6), estimate and true_disturbance (n, 6) where recorded (else None)."""
     ns = namespace.rstrip("/")
-    data = read_bag(path)
+    truncated = []
+    data = read_bag(path, truncated=truncated)
     need = [f"{ns}/ground_truth/odom", f"{ns}/reference", f"{ns}/cmd_wrench"]
     missing = [t for t in need if not data.get(t)]
     if missing:
@@ -35,6 +36,7 @@ def bag_series(path, namespace: str = "") -> dict:
         out[key] = (np.array([M.accel_from_msg(msgs[s]) for s in stamps])
                     if msgs and all(s in msgs for s in stamps) else None)
     out["odom_count"] = len(data.get(f"{ns}/odom", []))
+    out["truncated"] = bool(truncated)
     return out
 
 
@@ -42,7 +44,7 @@ def score_series(s: dict, path="") -> dict:
     """ISE, ISCI of bag_series output."""
     return {"bag": str(path), "ise": metrics.ise(s["t"], s["position"], s["reference"]),
             "isci": metrics.isci(s["t"], s["u1"]), "samples": len(s["t"]),
-            "t_end": float(s["t"][-1])}
+            "t_end": float(s["t"][-1]), "truncated": s.get("truncated", False)}
 
 
 def score_bag(path, namespace: str = "") -> dict:

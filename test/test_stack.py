@@ -171,6 +171,7 @@ def test_run_across_processes_gives_the_same_ise(rmfc_bag, tmp_path):
     bag = tmp_path / "basic-rmfc-processes"
     info = run_processes(bag, "basic", "rmfc")
     assert info["done"], info
+    assert not score_bag(bag)["truncated"]     # the recorder, stopped by SIGINT, closed its bag
     assert score_bag(bag)["ise"] == pytest.approx(score_bag(rmfc_bag)["ise"], rel=1e-12)
     assert score_bag(bag)["samples"] == 4001
 
@@ -217,3 +218,18 @@ def test_a_diverging_run_ends_quickly_and_says_so(tmp_path):
     assert not info["done"] and "diverged" in info["error"]
     assert time.monotonic() - t0 < 60
     assert score_bag(tmp_path / "div")["t_end"] < 40.0     # the bag holds the run up to the end
+
+
+def test_a_bag_cut_short_reads_up_to_its_last_chunk(rmfc_bag, tmp_path):
+    """What a recorder killed outright leaves: no summary, no footer, a cut chunk."""
+    from rmfc_ros.bag import bag_messages
+    whole = next(rmfc_bag.glob("*.mcap")).read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(whole[: int(len(whole) * 0.6)])
+    truncated = []
+    msgs = bag_messages(cut, truncated=truncated)
+    stamps = [t for t, topic, _, _ in msgs if topic == "/odom"]
+    assert truncated and 1000 < len(stamps) < 4001
+    assert stamps == [M.step_ns(k, 0.01) for k in range(len(stamps))]   # a clean prefix
+    s = score_bag(cut)
+    assert s["truncated"] and s["t_end"] < 40.0
