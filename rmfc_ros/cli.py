@@ -28,9 +28,9 @@ def _headless_run(spec) -> dict:
     if spec.seed is not None:
         scenario = scenario.with_seed(spec.seed)
     opts = spec.control_options()
+    from rmfc_ros.trajectory import SquareTrajectory
     log = simulate(scenario, opts, spec.gains)
-    n_expected = int(round(40.0 / opts.Ts)) + 1
-    diverged = len(log.t) < n_expected
+    diverged = len(log.t) < int(round(SquareTrajectory().duration / opts.Ts)) + 1
     return row(spec.scenario, spec.controller, log.ise(), log.isci(), spec.variant,
                seed=spec.seed, diverged=diverged, t_end=float(log.t[-1]),
                delta_f_rms=_estimate_rms_error(log.estimate, log.true_disturbance))
