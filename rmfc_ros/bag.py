@@ -163,11 +163,10 @@ class BagWriter:
         if self.closed:
             return
         self.closed = True
-        text = yaml.safe_dump(self._metadata(), sort_keys=False)
+        text = self._write_metadata()   # final counts, in metadata.yaml and the MCAP record
         self._w.add_metadata("rosbag2", {"serialized_metadata": text})
         self._w.finish()
         self._fh.close()
-        self._write_metadata()
 
 
 def _mcap_files(path) -> list[Path]:

@@ -25,11 +25,26 @@ def _params(d: dict) -> list[Parameter]:
     return [Parameter(k, value=v) for k, v in d.items()]
 
 
-def control_params(scenario: str, controller: str, options: dict | None = None,
-                   gains_file: str = "") -> dict:
-    p = {"controller": controller, "scenario": scenario, "gains_file": gains_file}
-    p.update(options or {})
-    return p
+def node_params(bag, scenario: str, controller: str, options: dict | None, gains_file: str,
+                duration: float, noise_seed: int, mode: str = "lockstep") -> list[tuple[str, dict]]:
+    """(node name, parameters) of every node of a run, in start order (the plant last).
+    Both ways to fly a run -- one process, or a process per node -- start exactly these."""
+    ctrl = {"controller": controller, "scenario": scenario, "gains_file": gains_file, **(options or {})}
+    sim = {"use_sim_time": True}
+    nodes = [("recorder_node", {"bag": str(bag)}),
+             ("trajectory_node", dict(sim)),
+             ("controller_node", {**ctrl, **sim})]
+    if controller != "bs":
+        nodes.append(("estimator_node", {**ctrl, **sim}))
+    nodes.append(("plant_node", {"scenario": scenario, "duration": duration, "noise_seed": noise_seed,
+                                 "mode": mode,
+                                 # odom subscribers: recorder, controller and (but for BS) estimator
+                                 "wait_for_subscribers": 2 if controller == "bs" else 3}))
+    return nodes
+
+
+NODE_CLASSES = {"plant_node": PlantNode, "recorder_node": RecorderNode, "trajectory_node": TrajectoryNode,
+                "controller_node": ControllerNode, "estimator_node": EstimatorNode}
 
 
 def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc",
@@ -42,20 +57,12 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
     default_environment()
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
-    ctrl_p = control_params(scenario, controller, options, gains_file)
-    sim = [Parameter("use_sim_time", value=True)]
     nodes = []
     try:
-        plant = PlantNode(context=ctx, parameter_overrides=_params(
-            {"scenario": scenario, "duration": duration, "noise_seed": noise_seed, "mode": mode,
-             # odom subscribers: recorder, controller and (but for BS) estimator
-             "wait_for_subscribers": 2 if controller == "bs" else 3}))
-        recorder = RecorderNode(context=ctx, parameter_overrides=_params({"bag": str(bag)}))
-        nodes = [plant, recorder,
-                 TrajectoryNode(context=ctx, parameter_overrides=sim),
-                 ControllerNode(context=ctx, parameter_overrides=_params(ctrl_p) + sim)]
-        if controller != "bs":
-            nodes.append(EstimatorNode(context=ctx, parameter_overrides=_params(ctrl_p) + sim))
+        for name, params in node_params(bag, scenario, controller, options, gains_file,
+                                        duration, noise_seed, mode):
+            nodes.append(NODE_CLASSES[name](context=ctx, parameter_overrides=_params(params)))
+        recorder, plant = nodes[0], nodes[-1]
         ex = SingleThreadedExecutor(context=ctx)
         for n in nodes:
             ex.add_node(n)
@@ -111,15 +118,7 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
     the others are then stopped with SIGINT (the recorder closes its bag)."""
     default_environment()
     env = dict(os.environ)
-    ctrl_p = control_params(scenario, controller, options, gains_file)
-    sim = {"use_sim_time": True}
-    specs = [("recorder_node", {"bag": str(bag)}),
-             ("trajectory_node", sim),
-             ("controller_node", {**ctrl_p, **sim})]
-    if controller != "bs":
-        specs.append(("estimator_node", {**ctrl_p, **sim}))
-    specs.append(("plant_node", {"scenario": scenario, "duration": duration, "noise_seed": noise_seed,
-                                 "wait_for_subscribers": 2 if controller == "bs" else 3}))
+    specs = node_params(bag, scenario, controller, options, gains_file, duration, noise_seed)
     procs = {}
     logs = Path(str(bag) + ".logs")
     logs.mkdir(parents=True, exist_ok=True)

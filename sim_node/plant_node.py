@@ -50,6 +50,7 @@ class PlantNode(Node):
         self.n_steps = int(round(self.duration / Ts))
         self.Ts = Ts
         self.deadline_misses = 0
+        self._consecutive_misses = 0
         self.rejected = 0
         self.done = False
         self.failed = None
@@ -142,7 +143,7 @@ class PlantNode(Node):
             return
         if time.monotonic() - self._sent_at > self.timeout:
             self.deadline_misses += 1
-            self._consecutive_misses = getattr(self, "_consecutive_misses", 0) + 1
+            self._consecutive_misses += 1
             if self._consecutive_misses >= self.max_misses:
                 self.failed = f"no command for {self._consecutive_misses} periods in a row"
                 self.get_logger().error(self.failed)
