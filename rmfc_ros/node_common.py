@@ -36,11 +36,15 @@ def declare(node, name, default, description, lo=None, hi=None, choices=None):
         d.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=0)]
     elif isinstance(default, float) and lo is not None:
         d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
-    from rclpy.exceptions import InvalidParameterValueException
+    from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
     try:
         value = node.declare_parameter(name, default, d).value
     except InvalidParameterValueException as e:
         raise ValueError(f"parameter {name}: {e}") from None
+    except InvalidParameterTypeException:
+        kind = {bool: "true or false", int: "an integer", float: "a floating-point number "
+                "(write 20.0, not 20)", str: "a string"}[type(default)]
+        raise ValueError(f"parameter {name} must be {kind}") from None
     if choices is not None and value not in choices:
         raise ValueError(f"parameter {name}={value!r} must be one of {choices}")
     return value

@@ -166,6 +166,19 @@ def test_parameters_out_of_range_are_refused():
         rclpy.shutdown(context=ctx)
 
 
+@pytest.mark.parametrize("arg, message", [
+    ("duration:=20", "duration must be a floating-point number (write 20.0, not 20)"),
+    ("duration:=-1.0", "parameter duration"),
+    ("scenario:=mars", "unknown scenario"),
+])
+def test_a_node_started_with_a_bad_parameter_exits_2_in_one_line(arg, message):
+    from rmfc_ros.stack import node_executable
+    p = subprocess.run([node_executable("plant_node"), "--ros-args", "-p", arg],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2
+    assert message in p.stderr and "Traceback" not in p.stderr
+
+
 def test_run_across_processes_gives_the_same_ise(rmfc_bag, tmp_path):
     from rmfc_ros.stack import run_processes
     bag = tmp_path / "basic-rmfc-processes"
