@@ -32,6 +32,7 @@ class ControllerNode(Node):
         self.last_ns = None
         self.rejected = 0
         self.pub = self.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
+        self.msg = WrenchStamped()   # refilled every period (messages.py)
         self.create_subscription(Odometry, "odom", lambda m: self.on_input("odom", m), LOOP_QOS)
         self.create_subscription(MultiDOFJointTrajectory, "reference",
                                  lambda m: self.on_input("reference", m), LOOP_QOS)
@@ -63,7 +64,7 @@ class ControllerNode(Node):
             self.rejected += 1
             self.get_logger().warn(f"t={ns * 1e-9:.2f} s: rejected input ({e}); no command")
             return
-        self.pub.publish(M.wrench_msg(cmd, ns))
+        self.pub.publish(M.wrench_msg(cmd, ns, out=self.msg))
 
 
 def main(args=None):

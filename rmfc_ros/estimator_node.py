@@ -34,6 +34,7 @@ class EstimatorNode(Node):
         self.last_ns = None
         self.rejected = 0
         self.pub = self.create_publisher(AccelStamped, "disturbance", LOOP_QOS)
+        self.msg = AccelStamped()   # refilled every period (messages.py)
         self.create_subscription(Odometry, "odom", self.on_odom, LOOP_QOS)
         self.create_subscription(WrenchStamped, "cmd_wrench", self.on_cmd, LOOP_QOS)
 
@@ -79,7 +80,7 @@ class EstimatorNode(Node):
         self.last_ns = ns
         for old in [k for k in self.cmds if k < ns - self.Ts_ns]:
             del self.cmds[old]
-        self.pub.publish(M.accel_msg(self.est.update(q, q_dot, wrench), ns))
+        self.pub.publish(M.accel_msg(self.est.update(q, q_dot, wrench), ns, out=self.msg))
 
 
 def main(args=None):

@@ -1,7 +1,10 @@
 """Field-by-field conversion between ROS messages and the core's plain numbers.
 
 No rclpy here, only message classes: stamps are integer nanoseconds of sim time, so a
-stamp t_k = k Ts is exact and two streams are matched by equality.
+stamp t_k = k Ts is exact and two streams are matched by equality. The builders take an
+optional `out` message to fill in place: a node publishing at 100 Hz keeps one message
+per topic and refills it (publish serializes at once, so reuse is safe), which spares
+constructing the nested message objects every period.
 """
 from __future__ import annotations
 
@@ -25,6 +28,14 @@ def stamp(ns: int) -> Time:
     return Time(sec=int(ns // 1_000_000_000), nanosec=int(ns % 1_000_000_000))
 
 
+def _floats(v) -> list:
+    return np.asarray(v, dtype=float).tolist()
+
+
+def set_stamp(t: Time, ns: int) -> None:
+    t.sec, t.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+
+
 def to_ns(t: Time) -> int:
     return int(t.sec) * 1_000_000_000 + int(t.nanosec)
 
@@ -33,17 +44,18 @@ def clock_msg(ns: int) -> Clock:
     return Clock(clock=stamp(ns))
 
 
-def odom_msg(o: Odom, ns: int) -> Odometry:
-    m = Odometry()
-    m.header.stamp = stamp(ns)
+def odom_msg(o: Odom, ns: int, out: Odometry | None = None) -> Odometry:
+    m = Odometry() if out is None else out
+    set_stamp(m.header.stamp, ns)
     m.header.frame_id = ODOM_FRAME
     m.child_frame_id = BASE_FRAME
-    p, q = m.pose.pose.position, m.pose.pose.orientation
-    p.x, p.y, p.z = (float(v) for v in o.position)
-    q.x, q.y, q.z, q.w = (float(v) for v in o.orientation)
-    lin, ang = m.twist.twist.linear, m.twist.twist.angular
-    lin.x, lin.y, lin.z = (float(v) for v in o.linear)
-    ang.x, ang.y, ang.z = (float(v) for v in o.angular)
+    pose, twist = m.pose.pose, m.twist.twist
+    p, q = pose.position, pose.orientation
+    p.x, p.y, p.z = _floats(o.position)
+    q.x, q.y, q.z, q.w = _floats(o.orientation)
+    lin, ang = twist.linear, twist.angular
+    lin.x, lin.y, lin.z = _floats(o.linear)
+    ang.x, ang.y, ang.z = _floats(o.angular)
     return m
 
 
@@ -54,19 +66,25 @@ def odom_from_msg(m: Odometry) -> Odom:
                 np.array([lin.x, lin.y, lin.z]), np.array([ang.x, ang.y, ang.z]))
 
 
-def reference_msg(r: Reference, ns: int) -> MultiDOFJointTrajectory:
-    m = MultiDOFJointTrajectory()
-    m.header.stamp = stamp(ns)
-    m.header.frame_id = ODOM_FRAME
-    m.joint_names = [BASE_FRAME]
-    tf = Transform()
-    tf.translation.x, tf.translation.y, tf.translation.z = (float(v) for v in r.position)
+def reference_msg(r: Reference, ns: int, out: MultiDOFJointTrajectory | None = None) -> MultiDOFJointTrajectory:
+    """One point for base_link: pose, velocity and acceleration (yaw rate/acceleration in
+    angular.z), stamped with the time it is the reference for."""
+    m = MultiDOFJointTrajectory() if out is None else out
+    set_stamp(m.header.stamp, ns)
+    if out is None or not out.points:   # `out` from an earlier call has the point to refill
+        m.header.frame_id = ODOM_FRAME
+        m.joint_names = [BASE_FRAME]
+        m.points = [MultiDOFJointTrajectoryPoint(transforms=[Transform()], velocities=[Twist()],
+                                                 accelerations=[Twist()])]
+    pt = m.points[0]
+    tf, vel, acc = pt.transforms[0], pt.velocities[0], pt.accelerations[0]
+    tr = tf.translation
+    tr.x, tr.y, tr.z = _floats(r.position)
     tf.rotation.z, tf.rotation.w = math.sin(r.yaw / 2), math.cos(r.yaw / 2)
-    vel, acc = Twist(), Twist()
-    vel.linear.x, vel.linear.y, vel.linear.z = (float(v) for v in r.velocity)
-    acc.linear.x, acc.linear.y, acc.linear.z = (float(v) for v in r.acceleration)
+    lv, la = vel.linear, acc.linear
+    lv.x, lv.y, lv.z = _floats(r.velocity)
+    la.x, la.y, la.z = _floats(r.acceleration)
     vel.angular.z, acc.angular.z = float(r.yaw_rate), float(r.yaw_acceleration)
-    m.points = [MultiDOFJointTrajectoryPoint(transforms=[tf], velocities=[vel], accelerations=[acc])]
     return m
 
 
@@ -86,12 +104,12 @@ def reference_from_msg(m: MultiDOFJointTrajectory) -> Reference:
                      np.array(vals[6:9]), yaw, vals[10], vals[11])
 
 
-def accel_msg(a, ns: int, frame: str = ODOM_FRAME) -> AccelStamped:
-    m = AccelStamped()
-    m.header.stamp = stamp(ns)
+def accel_msg(a, ns: int, frame: str = ODOM_FRAME, out: AccelStamped | None = None) -> AccelStamped:
+    m = AccelStamped() if out is None else out
+    set_stamp(m.header.stamp, ns)
     m.header.frame_id = frame
     lin, ang = m.accel.linear, m.accel.angular
-    lin.x, lin.y, lin.z, ang.x, ang.y, ang.z = (float(v) for v in a)
+    lin.x, lin.y, lin.z, ang.x, ang.y, ang.z = _floats(a)
     return m
 
 
@@ -103,19 +121,22 @@ def accel_from_msg(m: AccelStamped) -> np.ndarray:
     return a
 
 
-def wrench_msg(cmd, ns: int) -> WrenchStamped:
-    m = WrenchStamped()
-    m.header.stamp = stamp(ns)
+def wrench_msg(cmd, ns: int, out: WrenchStamped | None = None) -> WrenchStamped:
+    m = WrenchStamped() if out is None else out
+    set_stamp(m.header.stamp, ns)
     m.header.frame_id = BASE_FRAME
-    m.wrench.force.z = float(cmd[0])
-    m.wrench.torque.x, m.wrench.torque.y, m.wrench.torque.z = (float(v) for v in cmd[1:4])
+    u1, u2, u3, u4 = _floats(cmd)
+    w = m.wrench
+    w.force.z = u1
+    w.torque.x, w.torque.y, w.torque.z = u2, u3, u4
     return m
 
 
 def wrench_from_msg(m: WrenchStamped) -> np.ndarray:
-    """(u1, u2, u3, u4); force.x/y must be 0 (a quadrotor's thrust is along body z)."""
+    """(u1, u2, u3, u4) [N, N m]. force.x/y are not used (a quadrotor's thrust is along
+    body z) but must be finite like the rest: a NaN anywhere marks a broken message."""
     f, t = m.wrench.force, m.wrench.torque
-    cmd = np.array([f.z, t.x, t.y, t.z])
-    if not np.all(np.isfinite(cmd)) or not (math.isfinite(f.x) and math.isfinite(f.y)):
+    vals = (f.z, t.x, t.y, t.z)
+    if not all(map(math.isfinite, vals)) or not (math.isfinite(f.x) and math.isfinite(f.y)):
         raise ValueError("wrench holds NaN or Inf")
-    return cmd
+    return np.array(vals)

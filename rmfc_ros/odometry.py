@@ -8,6 +8,7 @@ same floats.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,10 +38,12 @@ def odom_from_state(t: float, position, eta, v_world, omega) -> Odom:
 def generalized_from_odom(odom: Odom) -> tuple[np.ndarray, np.ndarray]:
     """(q, q'), each (6,): (x, y, z, phi, theta, psi) and their rates (world velocity,
     Euler rates). Raises ValueError for a non-finite or degenerate message."""
-    vals = np.concatenate((odom.position, odom.orientation, odom.linear, odom.angular))
-    if not np.all(np.isfinite(vals)):
+    # plain floats: this runs twice per control period (estimator and controller nodes)
+    position, quat = odom.position.tolist(), odom.orientation.tolist()
+    linear, angular = odom.linear.tolist(), odom.angular.tolist()
+    if not all(map(math.isfinite, position + quat + linear + angular)):
         raise ValueError("odometry holds NaN or Inf")
-    eta = quaternion_to_euler(*odom.orientation)
-    v_world = rotation(eta) @ odom.linear
-    eta_dot = body_rates_to_euler_rates(eta, odom.angular)
-    return (np.concatenate((odom.position, eta)), np.concatenate((v_world, eta_dot)))
+    eta = quaternion_to_euler(*quat)
+    v_world = rotation(eta) @ linear
+    eta_dot = body_rates_to_euler_rates(eta, angular)
+    return (np.array(position + eta.tolist()), np.concatenate((v_world, eta_dot)))

@@ -17,11 +17,12 @@ class TrajectoryNode(Node):
         Lr = declare(self, "side", 2.0, "Lr of eq. 36 [m]", -100.0, 100.0)
         self.traj = SquareTrajectory(T=T, Lr=Lr)
         self.pub = self.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS)
+        self.msg = MultiDOFJointTrajectory()   # refilled every tick (messages.py)
         self.create_subscription(Clock, "/clock", self.on_clock, LOOP_QOS)
 
     def on_clock(self, msg: Clock) -> None:
         ns = M.to_ns(msg.clock)
-        self.pub.publish(M.reference_msg(self.traj.sample(ns * 1e-9), ns))
+        self.pub.publish(M.reference_msg(self.traj.sample(ns * 1e-9), ns, out=self.msg))
 
 
 def main(args=None):

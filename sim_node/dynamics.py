@@ -89,6 +89,7 @@ class Quadrotor:
         self.max_speed = params.max_speed_factor * params.hover_speed
         self.state = np.zeros(16)
         self.state[12:] = math.sqrt(self.mass * params.g / (4.0 * b))
+        self._rates = None   # ((t, cmd, state) bytes, rotor command, dx/dt): see rates_now
 
     def reset(self, position=(0.0, 0.0, 0.0), eta=(0.0, 0.0, 0.0)) -> None:
         """At rest at the given pose, rotors at the speed that holds the flying mass."""
@@ -106,6 +107,18 @@ class Quadrotor:
         """(u1, u2, u3, u4) the rotors produce at the given (default: current) speeds."""
         w = self.state[12:] if rotor_speeds is None else rotor_speeds
         return self._mix @ (np.asarray(w) ** 2)
+
+    def rates_now(self, cmd, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(rotor speed command (4,) [rad/s], dx/dt (16,)) at the current state under cmd
+        at time t [s]. The plant node asks for the true disturbance at (state, t, cmd) and
+        then steps from the same point, whose first RK4 stage is this very derivative: it
+        is evaluated once (the key holds the state's bytes, so any change of it counts)."""
+        cmd = np.asarray(cmd, dtype=float)
+        key = (t, cmd.tobytes(), self.state.tobytes())
+        if self._rates is None or self._rates[0] != key:
+            rotor_cmd = self.rotor_command(cmd)
+            self._rates = (key, rotor_cmd, self.derivative(self.state, t, rotor_cmd))
+        return self._rates[1], self._rates[2]
 
     def derivative(self, x: np.ndarray, t: float, rotor_cmd: np.ndarray) -> np.ndarray:
         """dx/dt, shape (16,), at time t [s] with rotor speed commands (4,) [rad/s]."""
@@ -150,14 +163,15 @@ class Quadrotor:
 
     def step(self, cmd, t: float, dt: float) -> None:
         """Hold cmd = (u1 [N], u2, u3, u4 [N m]) over [t, t + dt] (ZOH); RK4 substeps."""
-        rotor_cmd = self.rotor_command(cmd)
+        rotor_cmd, k1 = self.rates_now(cmd, t)
         n = self.p.substeps
         h = dt / n
         x = self.state
         f = self.derivative
         for i in range(n):
             ti = t + i * h
-            k1 = f(x, ti, rotor_cmd)
+            if i:
+                k1 = f(x, ti, rotor_cmd)
             k2 = f(x + 0.5 * h * k1, ti + 0.5 * h, rotor_cmd)
             k3 = f(x + 0.5 * h * k2, ti + 0.5 * h, rotor_cmd)
             k4 = f(x + h * k3, ti + h, rotor_cmd)
@@ -170,7 +184,7 @@ class Quadrotor:
         """True q'' = (x'', y'', z'', phi'', theta'', psi'') [m/s^2, rad/s^2], shape (6,),
         at time t under cmd; eta'' by a directional difference of the Euler kinematics."""
         x = self.state
-        dx = self.derivative(x, t, self.rotor_command(cmd))
+        _, dx = self.rates_now(cmd, t)
         eps = 1e-6
         eta_dot = body_rates_to_euler_rates(x[6:9], x[9:12])
         eta_dot2 = body_rates_to_euler_rates(x[6:9] + eps * dx[6:9], x[9:12] + eps * dx[9:12])

@@ -61,6 +61,8 @@ class PlantNode(Node):
         self.odom_pub = self.create_publisher(Odometry, "odom", LOOP_QOS)
         self.truth_pub = self.create_publisher(Odometry, "ground_truth/odom", LOOP_QOS)
         self.dist_pub = self.create_publisher(AccelStamped, "ground_truth/disturbance", LOOP_QOS)
+        # one message per topic, refilled every period (messages.py)
+        self._msgs = {"truth": Odometry(), "odom": Odometry(), "dist": AccelStamped()}
         self.cmd_sub = self.create_subscription(WrenchStamped, "cmd_wrench", self.on_cmd, LOOP_QOS)
         self._ready_at = None
         self._sent_at = None
@@ -82,15 +84,15 @@ class PlantNode(Node):
         odom, truth = self.sim.measure()
         ns = self.ns()
         self.clock_pub.publish(M.clock_msg(ns))
-        truth_msg = M.odom_msg(truth, ns)
+        truth_msg = M.odom_msg(truth, ns, out=self._msgs["truth"])
         self.truth_pub.publish(truth_msg)
         # without sensor noise the measured odometry is the true one: one message for both
-        self.odom_pub.publish(truth_msg if odom is truth else M.odom_msg(odom, ns))
+        self.odom_pub.publish(truth_msg if odom is truth else M.odom_msg(odom, ns, out=self._msgs["odom"]))
         self._sent_at = time.monotonic()
         self.publish_times.append(self._sent_at)
 
     def advance(self, cmd) -> None:
-        self.dist_pub.publish(M.accel_msg(self.sim.true_disturbance(cmd), self.ns()))
+        self.dist_pub.publish(M.accel_msg(self.sim.true_disturbance(cmd), self.ns(), out=self._msgs["dist"]))
         if self.sim.k >= self.n_steps:
             self.done = True
             self.get_logger().info(f"{self.sim.k} steps in {self.stepping_time():.3f} s wall "

@@ -36,6 +36,24 @@ def test_plant_hover_is_equilibrium():
     np.testing.assert_allclose(plant.state[:12], [1, 2, 3] + [0] * 9, atol=1e-9)
 
 
+def test_shared_first_stage_follows_the_state_it_was_taken_at():
+    """The plant node asks for the true q'' and then steps from the same point, sharing one
+    derivative; a state changed in place (or another command) must not reuse it."""
+    plant = Quadrotor(PlantParams())
+    hover = np.array([0.429 * 9.81, 0.0, 0.0, 0.0])
+    before = plant.generalized_acceleration(hover, 0.0)
+    plant.state[9] = 0.5                      # in place: same array, new roll rate
+    after = plant.generalized_acceleration(hover, 0.0)
+    assert not np.allclose(before, after)
+    fresh = Quadrotor(PlantParams())
+    fresh.state[:] = plant.state
+    np.testing.assert_array_equal(after, fresh.generalized_acceleration(hover, 0.0))
+    plant.step(hover, 0.0, 0.01)
+    fresh._rates = None                       # stepped without the shared stage: same result
+    fresh.step(hover, 0.0, 0.01)
+    np.testing.assert_array_equal(plant.state, fresh.state)
+
+
 def test_plant_conserves_energy_without_thrust_or_drag():
     plant = Quadrotor(PlantParams(Kft=0.0, Kfa=0.0, gyroscopic=False))
     plant.reset(position=(0, 0, 10))

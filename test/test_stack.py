@@ -106,6 +106,19 @@ def _spin_until(ex, cond, timeout=10.0):
     return cond()
 
 
+def test_a_refilled_message_equals_a_freshly_built_one():
+    """The nodes keep one message per topic and refill it every period (messages.py)."""
+    a = odom_from_state(0.1, [1.0, 2.0, 3.0], [0.1, -0.2, 0.3], [0.5, 0.0, -0.5], [0.0, 0.1, 0.2])
+    b = odom_from_state(0.2, [-1.0, 0.0, 2.0], [0.0, 0.2, -0.3], [0.1, 0.2, 0.3], [0.3, 0.0, 0.0])
+    traj = SquareTrajectory()
+    kept = (M.odom_msg(a, 10), M.reference_msg(traj.sample(1.0), 10), M.accel_msg(np.ones(6), 10),
+            M.wrench_msg(np.ones(4), 10))
+    assert M.odom_msg(b, 20, out=kept[0]) == M.odom_msg(b, 20)
+    assert M.reference_msg(traj.sample(7.3), 20, out=kept[1]) == M.reference_msg(traj.sample(7.3), 20)
+    assert M.accel_msg(np.arange(6.0), 20, out=kept[2]) == M.accel_msg(np.arange(6.0), 20)
+    assert M.wrench_msg([4.0, 0.1, 0.2, 0.3], 20, out=kept[3]) == M.wrench_msg([4.0, 0.1, 0.2, 0.3], 20)
+
+
 def test_controller_node_alone_answers_its_inputs():
     from geometry_msgs.msg import AccelStamped, WrenchStamped
     from nav_msgs.msg import Odometry
