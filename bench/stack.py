@@ -9,7 +9,9 @@ stack: `rmfc run` (lockstep, recording on) in one process and across processes, 
 run alternated with a floor run so both see the same machine load; the ratios are of
 the medians. realtime: odom -> cmd_wrench latency and the 100 Hz period jitter.
 
-    .venv/bin/python bench/stack.py [--duration 40] [--repeats 3]
+Both executors (node_common.make_executor) are measured, each beside its own floor.
+
+    .venv/bin/python bench/stack.py [--duration 40] [--repeats 3] [--executors single,events]
 """
 from __future__ import annotations
 
@@ -23,14 +25,14 @@ import numpy as np
 import rclpy
 from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from rmfc_ros import messages as M
-from rmfc_ros.node_common import LOOP_QOS, TOPICS, default_environment
+from rmfc_ros.node_common import (LOOP_QOS, TOPICS, default_environment, make_executor,
+                                  startup_objects_frozen)
 from rmfc_ros.bag import message_class
 from rmfc_ros.stack import run_processes, run_stack
 
@@ -47,8 +49,8 @@ def _loop_messages():
             M.wrench_msg(np.ones(4), 0))
 
 
-def floor_run(n_steps: int) -> float:
-    """Wall seconds per step of the do-nothing topology."""
+def floor_run(n_steps: int, executor: str) -> tuple[float, float]:
+    """(mean, median) wall seconds per step of the do-nothing topology."""
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     nodes = [Node(n, context=ctx, parameter_overrides=[] if n in ("plant", "recorder") else SIM)
@@ -62,8 +64,10 @@ def floor_run(n_steps: int) -> float:
     cmd_pub = ctrl.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
     odom, ref, acc, cmd = _loop_messages()
     state = {"k": 0, "have": set()}
+    sent = []
 
     def sample():
+        sent.append(time.monotonic())
         st = M.stamp(M.step_ns(state["k"], 0.01))
         odom.header.stamp = st
         pubs["/clock"].publish(Clock(clock=st))
@@ -102,7 +106,7 @@ def floor_run(n_steps: int) -> float:
     ctrl.create_subscription(AccelStamped, "disturbance", ctrl_in("d"), LOOP_QOS)
     for t, tn in TOPICS.items():
         rec.create_subscription(message_class(tn), t, lambda d: None, LOOP_QOS, raw=True)
-    ex = SingleThreadedExecutor(context=ctx)
+    ex = make_executor(ctx, executor)
     for n in nodes:
         ex.add_node(n)
     end = time.monotonic() + 5
@@ -111,19 +115,66 @@ def floor_run(n_steps: int) -> float:
     time.sleep(0.5)
     for _ in range(20):
         ex.spin_once(timeout_sec=0.01)
-    t0 = time.monotonic()
-    sample()
-    while state["k"] <= n_steps:
-        ex.spin_once(timeout_sec=1.0)
-    wall = time.monotonic() - t0
+    with startup_objects_frozen():    # as the stack's run does
+        t0 = time.monotonic()
+        sample()
+        while state["k"] <= n_steps:
+            ex.spin_once(timeout_sec=1.0)
+        wall = time.monotonic() - t0
     for n in nodes:
         n.destroy_node()
     rclpy.shutdown(context=ctx)
-    return wall / n_steps
+    return wall / n_steps, float(np.median(np.diff(sent)))
+
+
+def show(xs) -> str:
+    return " ".join(f"{x * 1e3:.2f}" for x in xs)
 
 
 def pct(a, q):
     return float(np.percentile(a, q)) * 1e3
+
+
+def lockstep(n: int, executor: str, repeats: int, parts: set, tmp: Path) -> None:
+    floors, ones, procs = [], [], []     # (mean, median) step time of each run [s]
+    for r in range(repeats):
+        floors.append(floor_run(n, executor))
+        if "one" in parts:
+            info = run_stack(tmp / f"one-{executor}{r}", "basic", "rmfc", duration=n * 0.01, executor=executor)
+            # from the first sample to the last, as the floor is timed
+            ones.append((info["step_wall_s"] / n, float(np.median(np.diff(info["publish_times"])))))
+        if "proc" in parts:
+            info = run_processes(tmp / f"proc-{executor}{r}", "basic", "rmfc", duration=n * 0.01,
+                                 executor=executor)
+            procs.append(info["step_wall_s"] / n)
+    floor, floor_med = np.median(floors, axis=0)
+    print(f"[{executor}] floor (do-nothing nodes, same topology)  {floor * 1e3:6.3f} ms/step  "
+          f"RTF {0.01 / floor:5.2f}x  median step {floor_med * 1e3:.3f} ms  (runs: {show(f[0] for f in floors)})")
+    if ones:
+        one, one_med = np.median(ones, axis=0)
+        print(f"[{executor}] stack, one process, recording on         {one * 1e3:6.3f} ms/step  "
+              f"RTF {0.01 / one:5.2f}x  = {one / floor:.2f}x the floor; median step {one_med * 1e3:.3f} ms "
+              f"= {one_med / floor_med:.2f}x  (runs: {show(o[0] for o in ones)}; run by run "
+              f"{' '.join(f'{o[0] / f[0]:.2f}' for o, f in zip(ones, floors))})")
+    if procs:
+        proc = float(np.median(procs))
+        ref = f"= {proc / one:.2f}x the one-process step time" if ones else ""
+        print(f"[{executor}] stack, five processes, recording on      {proc * 1e3:6.3f} ms/step  "
+              f"RTF {0.01 / proc:5.2f}x  {ref}  (runs: {show(procs)})")
+
+
+def realtime(n: int, executor: str, processes: bool, tmp: Path) -> None:
+    run = run_processes if processes else run_stack
+    info = run(tmp / f"rt-{executor}-{'proc' if processes else 'one'}", "basic", "rmfc", duration=n * 0.01,
+               mode="realtime", executor=executor)
+    lat = np.array(info["latencies"])
+    per = np.diff(np.array(info["publish_times"]))
+    missed = int(np.sum(per > 0.015))
+    where = "five processes" if processes else "one process"
+    print(f"[{executor}] realtime, {where}: odom->cmd_wrench latency p50 {pct(lat, 50):.2f} ms  "
+          f"p99 {pct(lat, 99):.2f} ms  max {lat.max() * 1e3:.2f} ms  ({len(lat)} of {info['steps']} answered); "
+          f"period p50 {pct(per, 50):.2f} p99 {pct(per, 99):.2f} max {per.max() * 1e3:.2f} ms, "
+          f"missed 10 ms periods (> 15 ms): {missed}")
 
 
 def main() -> None:
@@ -131,44 +182,21 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=40.0)
     ap.add_argument("--repeats", type=int, default=3, help="alternated floor/stack runs")
-    ap.add_argument("--parts", default="one,proc,rt", help="any of one, proc, rt")
+    ap.add_argument("--parts", default="one,proc,rt,rtproc", help="any of one, proc, rt, rtproc")
+    ap.add_argument("--executors", default="single,events")
     args = ap.parse_args()
     parts = set(args.parts.split(","))
     n = int(round(args.duration / 0.01))
     tmp = Path(tempfile.mkdtemp(prefix="rmfc-bench-"))
     print(f"# ROS stack benchmark, {args.duration:.0f} s flights ({n} steps), {os.cpu_count()} cores, "
           f"{args.repeats} alternated repeats")
-    floors, ones, procs = [], [], []
-    for r in range(args.repeats):
-        floors.append(floor_run(n))
-        if "one" in parts:
-            # step time from the first sample to the last, as the floor is timed
-            ones.append(run_stack(tmp / f"one{r}", "basic", "rmfc", duration=args.duration)["step_wall_s"] / n)
-        if "proc" in parts:
-            procs.append(run_processes(tmp / f"proc{r}", "basic", "rmfc", duration=args.duration)["step_wall_s"] / n)
-    floor = float(np.median(floors))
-    show = lambda xs: " ".join(f"{x * 1e3:.2f}" for x in xs)
-    print(f"floor (do-nothing nodes, same topology)   {floor * 1e3:6.3f} ms/step  RTF {0.01 / floor:5.2f}x"
-          f"  (runs: {show(floors)})")
-    if ones:
-        one = float(np.median(ones))
-        print(f"stack, one process, recording on          {one * 1e3:6.3f} ms/step  RTF {0.01 / one:5.2f}x  "
-              f"= {one / floor:.2f}x the floor  (runs: {show(ones)}; "
-              f"run by run {' '.join(f'{o / f:.2f}' for o, f in zip(ones, floors))})")
-    if procs:
-        proc = float(np.median(procs))
-        ref = f"= {proc / one:.2f}x the one-process step time" if ones else ""
-        print(f"stack, five processes, recording on       {proc * 1e3:6.3f} ms/step  RTF {0.01 / proc:5.2f}x  "
-              f"{ref}  (runs: {show(procs)})")
-    if "rt" in parts:
-        rt = run_stack(tmp / "rt", "basic", "rmfc", duration=args.duration, mode="realtime")
-        lat = np.array(rt["latencies"])
-        per = np.diff(np.array(rt["publish_times"]))
-        missed = int(np.sum(per > 0.015))
-        print(f"realtime: odom->cmd_wrench latency p50 {pct(lat, 50):.2f} ms  p99 {pct(lat, 99):.2f} ms  "
-              f"max {lat.max() * 1e3:.2f} ms  ({len(lat)} of {rt['steps']} samples answered)")
-        print(f"realtime: period p50 {pct(per, 50):.2f} ms  p99 {pct(per, 99):.2f} ms  max {per.max() * 1e3:.2f} ms  "
-              f"missed 10 ms periods (> 15 ms): {missed}")
+    for executor in args.executors.split(","):
+        if parts & {"one", "proc"}:
+            lockstep(n, executor, args.repeats, parts, tmp)
+        if "rt" in parts:
+            realtime(n, executor, False, tmp)
+        if "rtproc" in parts:
+            realtime(n, executor, True, tmp)
 
 
 if __name__ == "__main__":

@@ -111,8 +111,11 @@ class BagWriter:
         self.dir.mkdir(parents=True, exist_ok=True)
         self.file = self.dir / f"{self.dir.name}_0.mcap"
         self._fh = open(self.file, "wb")
-        # uncompressed chunks, as `ros2 bag record -s mcap` writes by default
-        self._w = Writer(self._fh, chunk_size=1024 * 1024, compression=CompressionType.NONE)
+        # uncompressed chunks, as `ros2 bag record -s mcap` writes by default. 128 KiB, not
+        # 1 MiB: closing a chunk stalls the write that fills it (measured max 0.35 ms against
+        # 3.3 ms for 1 MiB, a missed realtime period's worth), and a recorder killed outright
+        # loses at most the open chunk (~0.6 s of a run).
+        self._w = Writer(self._fh, chunk_size=128 * 1024, compression=CompressionType.NONE)
         self._w.start(profile="ros2", library="rmfc_ros")
         self.topics = topics
         self.counts = {t: 0 for t in topics}

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from rmfc_ros.experiment import TABLE_SCENARIOS
+from rmfc_ros.node_common import EXECUTORS
 from rmfc_ros.validation import ConfigError
 
 
@@ -260,6 +261,10 @@ def cmd_tune(args) -> int:
     return 0
 
 
+EXECUTOR_HELP = ("rclpy executor of the nodes: events (EventsExecutor, the default) or single "
+                 "(SingleThreadedExecutor); sets RMFC_EXECUTOR. Results are the same, speed is not")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="rmfc", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -273,6 +278,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--gains", default=None, help="gains YAML (default config/gains/<controller>.yaml)")
     r.add_argument("--estimator", default=None, help="aligned|literal (rmfc), mfc|mfc_literal (mfc)")
     r.add_argument("--no-feedforward", action="store_true", help="eq. 31 as printed (no chi_r'')")
+    r.add_argument("--executor", choices=EXECUTORS, default=None, help=EXECUTOR_HELP)
     r.set_defaults(func=cmd_run)
     sc = sub.add_parser("score", help="ISE/ISCI from bags alone")
     sc.add_argument("bags", nargs="+")
@@ -306,6 +312,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--no-variants", action="store_true", help="skip the extra R-MFC rows")
     t.add_argument("--scenarios", nargs="+", default=list(TABLE_SCENARIOS))
     t.add_argument("--controllers", nargs="+", default=["bs", "mfc", "rmfc"], choices=("bs", "mfc", "rmfc"))
+    t.add_argument("--executor", choices=EXECUTORS, default=None, help=EXECUTOR_HELP)
     t.set_defaults(func=cmd_table)
     return p
 
@@ -313,6 +320,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     args = build_parser().parse_args(argv)
+    if getattr(args, "executor", None):
+        os.environ["RMFC_EXECUTOR"] = args.executor   # this process, its workers and node processes
     try:
         return args.func(args)
     except ConfigError as e:

@@ -40,8 +40,10 @@ def to_ns(t: Time) -> int:
     return int(t.sec) * 1_000_000_000 + int(t.nanosec)
 
 
-def clock_msg(ns: int) -> Clock:
-    return Clock(clock=stamp(ns))
+def clock_msg(ns: int, out: Clock | None = None) -> Clock:
+    m = Clock() if out is None else out
+    set_stamp(m.clock, ns)
+    return m
 
 
 def odom_msg(o: Odom, ns: int, out: Odometry | None = None) -> Odometry:
@@ -115,10 +117,10 @@ def accel_msg(a, ns: int, frame: str = ODOM_FRAME, out: AccelStamped | None = No
 
 def accel_from_msg(m: AccelStamped) -> np.ndarray:
     lin, ang = m.accel.linear, m.accel.angular
-    a = np.array([lin.x, lin.y, lin.z, ang.x, ang.y, ang.z])
-    if not np.all(np.isfinite(a)):
+    vals = (lin.x, lin.y, lin.z, ang.x, ang.y, ang.z)
+    if not all(map(math.isfinite, vals)):
         raise ValueError("disturbance holds NaN or Inf")
-    return a
+    return np.array(vals)
 
 
 def wrench_msg(cmd, ns: int, out: WrenchStamped | None = None) -> WrenchStamped:

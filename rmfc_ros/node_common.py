@@ -2,7 +2,9 @@
 the environment defaults (DDS on this machine unless the user says otherwise)."""
 from __future__ import annotations
 
+import gc
 import os
+from contextlib import contextmanager
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
@@ -93,13 +95,55 @@ def control_options_from_params(node) -> tuple:
     return opts, gains, model
 
 
+EXECUTORS = ("events", "single")
+
+
+def make_executor(context=None, kind: str | None = None):
+    """The executor that spins a run's nodes: `kind`, else $RMFC_EXECUTOR, else "events".
+
+    events: rclpy's EventsExecutor (rclpy.experimental, in Jazzy since rclpy 7.1): a C++
+      event queue, no wait set rebuilt per callback -- measured 4-5x less executor cost
+      per step than single (bench/stack.py). Lockstep results are the same bit for bit.
+    single: rclpy.executors.SingleThreadedExecutor, what a plain rclpy.spin() uses.
+    An rclpy without the EventsExecutor falls back to single, saying so on stderr.
+    """
+    import sys
+    kind = kind or os.environ.get("RMFC_EXECUTOR", "") or "events"
+    if kind not in EXECUTORS:
+        raise ValueError(f"executor {kind!r} must be one of {EXECUTORS} (RMFC_EXECUTOR)")
+    if kind == "events":
+        try:
+            from rclpy.experimental import EventsExecutor
+        except ImportError:
+            print("rmfc_ros: this rclpy has no EventsExecutor; using the SingleThreadedExecutor",
+                  file=sys.stderr)
+        else:
+            return EventsExecutor(context=context)
+    from rclpy.executors import SingleThreadedExecutor
+    return SingleThreadedExecutor(context=context)
+
+
+@contextmanager
+def startup_objects_frozen():
+    """For the flight, move everything built so far (modules, nodes, parameters) out of
+    the cyclic garbage collector's generations: a full collection in flight then scans
+    only what the loop allocates. Measured: a full collection at start-up size pauses
+    15-20 ms, which in realtime mode is a missed 10 ms period. Unfrozen afterwards, so
+    that many runs in one process (tests, rmfc table workers) free their nodes' cycles."""
+    gc.collect()
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
 def run_node(cls, args=None):
     """main() of a node: init, spin, destroy, shutdown; a bad parameter exits 2 in one line.
     A node with a `done` attribute (the plant at the end of its flight) ends the spin."""
     import sys
 
     import rclpy
-    import rclpy.executors
     from rclpy.executors import ExternalShutdownException
     default_environment()
     try:
@@ -110,10 +154,11 @@ def run_node(cls, args=None):
     node = None
     try:
         node = cls()
-        ex = rclpy.executors.SingleThreadedExecutor()
+        ex = make_executor()
         ex.add_node(node)
-        while rclpy.ok() and not getattr(node, "done", False):
-            ex.spin_once(timeout_sec=0.1)
+        with startup_objects_frozen():
+            while rclpy.ok() and not getattr(node, "done", False):
+                ex.spin_once(timeout_sec=0.1)
         if getattr(node, "failed", None):
             print(f"{cls.__name__}: error: {node.failed}", file=sys.stderr)
             return 1

@@ -1,8 +1,8 @@
 """All five nodes in one process on one executor, lockstep, recorded (rmfc run)."""
 from __future__ import annotations
 
+import json
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -10,12 +10,11 @@ import time
 from pathlib import Path
 
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
 from rmfc_ros.controller_node import ControllerNode
 from rmfc_ros.estimator_node import EstimatorNode
-from rmfc_ros.node_common import default_environment
+from rmfc_ros.node_common import default_environment, make_executor, startup_objects_frozen
 from rmfc_ros.recorder_node import RecorderNode
 from rmfc_ros.trajectory_node import TrajectoryNode
 from sim_node.plant_node import PlantNode
@@ -50,8 +49,9 @@ NODE_CLASSES = {"plant_node": PlantNode, "recorder_node": RecorderNode, "traject
 def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc",
               options: dict | None = None, gains_file: str = "", duration: float = 40.0,
               noise_seed: int = -1, wall_timeout: float = 600.0, start_timeout: float = 20.0,
-              mode: str = "lockstep") -> dict:
-    """Fly one lockstep run through the ROS nodes, recording to `bag`. Returns counters;
+              mode: str = "lockstep", executor: str | None = None) -> dict:
+    """Fly one run through the ROS nodes on one executor (node_common.make_executor),
+    recording to `bag`. Returns counters;
     `done` is False if the nodes never connected (start_timeout) or the run outlived
     wall_timeout -- never a hang."""
     default_environment()
@@ -63,18 +63,19 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
                                         duration, noise_seed, mode):
             nodes.append(NODE_CLASSES[name](context=ctx, parameter_overrides=_params(params)))
         recorder, plant = nodes[0], nodes[-1]
-        ex = SingleThreadedExecutor(context=ctx)
+        ex = make_executor(ctx, executor)
         for n in nodes:
             ex.add_node(n)
         t0 = time.monotonic()
         n_cmd = plant.n_steps + 1
         cmd_topic = recorder.get_namespace().rstrip("/") + "/cmd_wrench"
-        while time.monotonic() - t0 < wall_timeout:
-            ex.spin_once(timeout_sec=0.1)
-            if not plant.started and time.monotonic() - t0 > start_timeout:
-                break
-            if plant.done and (plant.failed or mode == "realtime" or recorder.count(cmd_topic) >= n_cmd):
-                break
+        with startup_objects_frozen():
+            while time.monotonic() - t0 < wall_timeout:
+                ex.spin_once(timeout_sec=0.1)
+                if not plant.started and time.monotonic() - t0 > start_timeout:
+                    break
+                if plant.done and (plant.failed or mode == "realtime" or recorder.count(cmd_topic) >= n_cmd):
+                    break
         # let the recorder take what is still queued (ground_truth/disturbance of the end)
         end = time.monotonic() + 0.2
         while time.monotonic() < end:
@@ -112,16 +113,23 @@ def node_executable(name: str) -> str:
 
 def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "rmfc",
                   options: dict | None = None, gains_file: str = "", duration: float = 40.0,
-                  noise_seed: int = -1, wall_timeout: float = 600.0) -> dict:
+                  noise_seed: int = -1, wall_timeout: float = 600.0, mode: str = "lockstep",
+                  executor: str | None = None) -> dict:
     """The same run with each node its own OS process, started through its console script
-    (what `ros2 run rmfc_ros <node>` starts). The plant exits at the end of the flight;
-    the others are then stopped with SIGINT (the recorder closes its bag)."""
+    (what `ros2 run rmfc_ros <node>` starts), each spinning its own executor (`executor`,
+    else $RMFC_EXECUTOR). The plant exits at the end of the flight and leaves its wall-clock
+    record (PlantNode.timing) in <bag>.logs/; the others are then stopped with SIGINT (the
+    recorder closes its bag)."""
     default_environment()
     env = dict(os.environ)
-    specs = node_params(bag, scenario, controller, options, gains_file, duration, noise_seed)
-    procs = {}
+    if executor:
+        env["RMFC_EXECUTOR"] = executor
+    specs = node_params(bag, scenario, controller, options, gains_file, duration, noise_seed, mode)
     logs = Path(str(bag) + ".logs")
     logs.mkdir(parents=True, exist_ok=True)
+    timing_file = logs / "plant_timing.json"
+    specs[-1][1]["timing_file"] = str(timing_file)
+    procs = {}
     t0 = time.monotonic()
     try:
         for name, params in specs:
@@ -143,10 +151,11 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
             tail = (logs / f"{failed}.log").read_text(errors="replace").strip().splitlines()[-1:]
             return {"done": False, "failed": failed, "error": " ".join(tail), "wall_s": wall}
         time.sleep(0.5)   # the recorder takes the last command and disturbance
-        log = (logs / "plant_node.log").read_text(errors="replace")
-        m = re.search(r"(\d+) steps in ([0-9.]+) s wall", log)
+        timing = json.loads(timing_file.read_text()) if timing_file.exists() else {}
         return {"done": rc == 0, "plant_rc": rc, "wall_s": wall, "rtf": duration / wall,
-                "step_wall_s": float(m.group(2)) if m else None}
+                "step_wall_s": timing.get("stepping_s"), "steps": timing.get("steps"),
+                "deadline_misses": timing.get("deadline_misses"),
+                "publish_times": timing.get("publish_times", []), "latencies": timing.get("latencies", [])}
     finally:
         for p in procs.values():
             if p.poll() is None:

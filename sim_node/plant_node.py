@@ -4,9 +4,11 @@ pub: /clock, odom (measured), ground_truth/odom, ground_truth/disturbance; sub: 
 lockstep: publish sample k, wait for the cmd_wrench stamped t_k, integrate to t_{k+1};
 a command missing for step_timeout wall seconds is a counted deadline miss (the last
 command is held). realtime: a 100 Hz wall timer steps with the latest command (ZOH).
+Both modes start once the subscribers are matched (try_start).
 """
 from __future__ import annotations
 
+import json
 import time
 
 import numpy as np
@@ -39,6 +41,8 @@ class PlantNode(Node):
                                       "ends the run as diverged [m]", 1.0, 1e6)
         self.settle = declare(self, "start_settle", 0.5, "wait after they appear, for the other "
                               "nodes' links to match too [s]", 0.0, 60.0)
+        self.timing_file = declare(self, "timing_file", "", "JSON file to write the wall times of "
+                                   "samples and command latencies to at exit; empty = none")
         refuse_runtime_changes(self, ["scenario", "mode", "duration", "period", "noise_seed"])
         try:
             sc = load_scenario(scenario)
@@ -62,14 +66,16 @@ class PlantNode(Node):
         self.truth_pub = self.create_publisher(Odometry, "ground_truth/odom", LOOP_QOS)
         self.dist_pub = self.create_publisher(AccelStamped, "ground_truth/disturbance", LOOP_QOS)
         # one message per topic, refilled every period (messages.py)
-        self._msgs = {"truth": Odometry(), "odom": Odometry(), "dist": AccelStamped()}
+        self._msgs = {"clock": Clock(), "truth": Odometry(), "odom": Odometry(), "dist": AccelStamped()}
         self.cmd_sub = self.create_subscription(WrenchStamped, "cmd_wrench", self.on_cmd, LOOP_QOS)
         self._ready_at = None
         self._sent_at = None
         self.publish_times = []    # wall time [s, monotonic] of each sample's odom
         self.latencies = []        # odom publish -> matching cmd_wrench received [s]
         if self.mode == "lockstep":
-            self.create_timer(0.02, self.on_watchdog)
+            # start-up checks and the deadline watchdog; a timer firing every few steps
+            # costs the loop an executor pass, so a quarter of the timeout, at most 0.1 s
+            self.create_timer(max(0.001, min(0.1, self.timeout / 4)), self.on_watchdog)
         else:
             self.create_timer(Ts, self.on_tick)
 
@@ -77,13 +83,24 @@ class PlantNode(Node):
         """Wall seconds from the first sample to the last (start-up excluded)."""
         return self.publish_times[-1] - self.publish_times[0] if self.publish_times else 0.0
 
+    def timing(self) -> dict:
+        """Wall-clock record of the flight: steps, deadline misses, the monotonic time [s]
+        of each sample's odom and, in realtime mode, each odom -> cmd_wrench latency [s]."""
+        return {"steps": self.sim.k, "stepping_s": self.stepping_time(), "deadline_misses": self.deadline_misses,
+                "failed": self.failed, "publish_times": self.publish_times, "latencies": self.latencies}
+
+    def close(self) -> None:
+        if self.timing_file:
+            with open(self.timing_file, "w") as f:
+                json.dump(self.timing(), f)
+
     def ns(self) -> int:
         return M.step_ns(self.sim.k, self.Ts)
 
     def publish_sample(self) -> None:
         odom, truth = self.sim.measure()
         ns = self.ns()
-        self.clock_pub.publish(M.clock_msg(ns))
+        self.clock_pub.publish(M.clock_msg(ns, out=self._msgs["clock"]))
         truth_msg = M.odom_msg(truth, ns, out=self._msgs["truth"])
         self.truth_pub.publish(truth_msg)
         # without sensor noise the measured odometry is the true one: one message for both
@@ -125,23 +142,29 @@ class PlantNode(Node):
         self.cmd = cmd
         self.advance(cmd)
 
+    def try_start(self) -> None:
+        """Both modes: publish sample 0 once the odom subscribers and a cmd_wrench publisher
+        have been matched for start_settle s (so a node still starting misses nothing);
+        fail the run after start_timeout."""
+        now = time.monotonic()
+        ready = (self.odom_pub.get_subscription_count() >= self.min_subs
+                 and self.cmd_sub.get_publisher_count() >= (1 if self.min_subs else 0))
+        if ready and self._ready_at is None:
+            self._ready_at = now
+        if ready and now - self._ready_at >= self.settle:
+            self.started = True
+            self.publish_sample()
+        elif now - self._created > self.start_timeout:
+            self.failed = (f"only {self.odom_pub.get_subscription_count()} of "
+                           f"{self.min_subs} odom subscribers after {self.start_timeout} s")
+            self.get_logger().error(self.failed)
+            self.done = True
+
     def on_watchdog(self) -> None:
         if self.done:
             return
         if not self.started:
-            now = time.monotonic()
-            ready = (self.odom_pub.get_subscription_count() >= self.min_subs
-                     and self.cmd_sub.get_publisher_count() >= (1 if self.min_subs else 0))
-            if ready and self._ready_at is None:
-                self._ready_at = now
-            if ready and now - self._ready_at >= self.settle:
-                self.started = True
-                self.publish_sample()
-            elif time.monotonic() - self._created > self.start_timeout:
-                self.failed = (f"only {self.odom_pub.get_subscription_count()} of "
-                               f"{self.min_subs} odom subscribers after {self.start_timeout} s")
-                self.get_logger().error(self.failed)
-                self.done = True
+            self.try_start()
             return
         if time.monotonic() - self._sent_at > self.timeout:
             self.deadline_misses += 1
@@ -159,8 +182,7 @@ class PlantNode(Node):
         if self.done:
             return
         if not self.started:
-            self.started = True
-            self.publish_sample()
+            self.try_start()
             return
         self.advance(self.cmd)
 

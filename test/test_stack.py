@@ -38,13 +38,22 @@ def test_lockstep_run_reproduces_headless(rmfc_bag):
     np.testing.assert_allclose(s["estimate"], log.estimate, atol=1e-9, rtol=0)
 
 
-def test_backstepping_short_lockstep_run_reproduces_headless(tmp_path):
-    bag = tmp_path / "wind-bs"
-    info = run_stack(bag, "wind", "bs", duration=12.0)
+@pytest.mark.parametrize("scenario, controller, executor", [("wind", "bs", "events"), ("uncertainty", "mfc", "single")])
+def test_short_lockstep_runs_reproduce_headless_on_either_executor(tmp_path, scenario, controller, executor):
+    bag = tmp_path / f"{scenario}-{controller}"
+    info = run_stack(bag, scenario, controller, duration=12.0, executor=executor)
     assert info["done"]
     s = bag_series(bag)
-    log = simulate(load_scenario("wind"), ControlOptions(controller="bs"), duration=12.0)
+    log = simulate(load_scenario(scenario), ControlOptions(controller=controller), duration=12.0)
     np.testing.assert_allclose(s["q_true"], log.q_true, atol=1e-9, rtol=0)
+    np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)
+
+
+def test_an_unknown_executor_is_a_clear_error(monkeypatch):
+    from rmfc_ros.node_common import make_executor
+    monkeypatch.setenv("RMFC_EXECUTOR", "multi")
+    with pytest.raises(ValueError, match="executor 'multi' must be one of"):
+        make_executor()
 
 
 def test_independent_readers_open_the_bag(rmfc_bag):
@@ -117,6 +126,7 @@ def test_a_refilled_message_equals_a_freshly_built_one():
     assert M.reference_msg(traj.sample(7.3), 20, out=kept[1]) == M.reference_msg(traj.sample(7.3), 20)
     assert M.accel_msg(np.arange(6.0), 20, out=kept[2]) == M.accel_msg(np.arange(6.0), 20)
     assert M.wrench_msg([4.0, 0.1, 0.2, 0.3], 20, out=kept[3]) == M.wrench_msg([4.0, 0.1, 0.2, 0.3], 20)
+    assert M.clock_msg(3_000_000_007, out=M.clock_msg(5)) == M.clock_msg(3_000_000_007)
 
 
 def test_controller_node_alone_answers_its_inputs():
