@@ -53,9 +53,10 @@ def floor_run(n_steps: int, executor: str) -> tuple[float, float]:
     """(mean, median) wall seconds per step of the do-nothing topology."""
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
+    # the stack's start order (stack.node_params), which is also the executor's order
     nodes = [Node(n, context=ctx, parameter_overrides=[] if n in ("plant", "recorder") else SIM)
-             for n in ("plant", "trajectory", "estimator", "controller", "recorder")]
-    plant, traj, est, ctrl, rec = nodes
+             for n in ("recorder", "trajectory", "controller", "estimator", "plant")]
+    rec, traj, ctrl, est, plant = nodes
     pubs = {t: plant.create_publisher(c, t, LOOP_QOS) for t, c in
             (("/clock", Clock), ("odom", Odometry), ("ground_truth/odom", Odometry),
              ("ground_truth/disturbance", AccelStamped))}
