@@ -7,7 +7,8 @@ to serialize and deserialize a message grows with its content, and an empty
 MultiDOFJointTrajectory would leave part of rclpy's work on the stack's side.
 stack: `rmfc run` (lockstep, recording on) in one process and across processes, each
 run alternated with a floor run so both see the same machine load; the ratios are of
-the medians. realtime: odom -> cmd_wrench latency and the 100 Hz period jitter.
+the medians. realtime: odom -> cmd_wrench latency and the 100 Hz period jitter, after a
+bare 100 Hz timer on the same executor (timer_floor) shows what the machine itself does.
 
 Both executors (node_common.make_executor) are measured, each beside its own floor.
 
@@ -164,6 +165,27 @@ def lockstep(n: int, executor: str, repeats: int, parts: set, tmp: Path) -> None
               f"RTF {0.01 / proc:5.2f}x  {ref}  (runs: {show(procs)})")
 
 
+def timer_floor(n: int, executor: str) -> None:
+    """The realtime mode's floor: one node whose 100 Hz wall timer does nothing but note the
+    time, on the same executor. Its late periods are the machine's (a VM's stalls), not
+    the stack's; measured right before the stack's realtime runs."""
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = Node("timer_floor", context=ctx)
+    ticks = []
+    node.create_timer(0.01, lambda: ticks.append(time.monotonic()))
+    ex = make_executor(ctx, executor)
+    ex.add_node(node)
+    with startup_objects_frozen():
+        while len(ticks) <= n:
+            ex.spin_once(timeout_sec=0.1)
+    node.destroy_node()
+    rclpy.shutdown(context=ctx)
+    per = np.diff(np.array(ticks))
+    print(f"[{executor}] realtime floor (a bare 100 Hz timer): period p50 {pct(per, 50):.2f} p99 {pct(per, 99):.2f} "
+          f"max {per.max() * 1e3:.2f} ms, late periods (> 15 ms): {int(np.sum(per > 0.015))}")
+
+
 def realtime(n: int, executor: str, processes: bool, tmp: Path) -> None:
     run = run_processes if processes else run_stack
     info = run(tmp / f"rt-{executor}-{'proc' if processes else 'one'}", "basic", "rmfc", duration=n * 0.01,
@@ -194,6 +216,8 @@ def main() -> None:
     for executor in args.executors.split(","):
         if parts & {"one", "proc"}:
             lockstep(n, executor, args.repeats, parts, tmp)
+        if parts & {"rt", "rtproc"}:
+            timer_floor(n, executor)
         if "rt" in parts:
             realtime(n, executor, False, tmp)
         if "rtproc" in parts:

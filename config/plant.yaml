@@ -10,5 +10,6 @@ plant_node:
     noise_seed: -1             # -1 = the scenario's seed
     wait_for_subscribers: 3    # odom subscribers before sample 0 (recorder, controller, estimator)
     start_timeout: 30.0        # [s] give up if they never appear
-    start_settle: 0.5          # [s] after they appear
+    start_settle: 0.5          # [s] after they appear (both modes wait for them)
     abort_distance: 100.0      # [m] a run that leaves this ball has diverged
+    timing_file: ""            # JSON of sample wall times and odom->cmd latencies, written at exit
