@@ -49,6 +49,21 @@ def test_short_lockstep_runs_reproduce_headless_on_either_executor(tmp_path, sce
     np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)
 
 
+def test_an_rclpy_without_the_events_executor_falls_back_to_single(monkeypatch, capsys):
+    import sys as _sys
+    from rclpy.executors import SingleThreadedExecutor
+    from rmfc_ros.node_common import make_executor
+    monkeypatch.setitem(_sys.modules, "rclpy.experimental", None)   # import fails as on an older rclpy
+    monkeypatch.delenv("RMFC_EXECUTOR", raising=False)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        assert isinstance(make_executor(ctx), SingleThreadedExecutor)
+    finally:
+        rclpy.shutdown(context=ctx)
+    assert "no EventsExecutor" in capsys.readouterr().err
+
+
 def test_an_unknown_executor_is_a_clear_error(monkeypatch):
     from rmfc_ros.node_common import make_executor
     monkeypatch.setenv("RMFC_EXECUTOR", "multi")
