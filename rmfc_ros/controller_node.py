@@ -15,7 +15,6 @@ from trajectory_msgs.msg import MultiDOFJointTrajectory
 from rmfc_ros import messages as M
 from rmfc_ros.factory import make_controller
 from rmfc_ros.node_common import LOOP_QOS, control_options_from_params, run_node
-from rmfc_ros.odometry import generalized_from_odom
 from rmfc_ros.validation import ConfigError
 
 
@@ -55,7 +54,7 @@ class ControllerNode(Node):
             for old in [k for k in box if k <= ns]:
                 del box[old]
         try:
-            q, q_dot = generalized_from_odom(M.odom_from_msg(odom))
+            q, q_dot = M.generalized_from_msg(odom)
             est = M.accel_from_msg(dist) if dist is not None else None
             cmd = self.ctrl.compute(q, q_dot, M.reference_from_msg(ref), est)
             if not np.all(np.isfinite(cmd)):

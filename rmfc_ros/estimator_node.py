@@ -14,7 +14,6 @@ from rclpy.node import Node
 from rmfc_ros import messages as M
 from rmfc_ros.factory import make_controller, make_estimator
 from rmfc_ros.node_common import LOOP_QOS, control_options_from_params, run_node
-from rmfc_ros.odometry import generalized_from_odom
 from rmfc_ros.validation import ConfigError
 
 
@@ -72,7 +71,7 @@ class EstimatorNode(Node):
             self.get_logger().warn("odom stamp did not advance: rejected")
             return
         try:
-            q, q_dot = generalized_from_odom(M.odom_from_msg(msg))
+            q, q_dot = M.generalized_from_msg(msg)
         except ValueError as e:
             self.rejected += 1
             self.get_logger().warn(f"rejected odom: {e}")

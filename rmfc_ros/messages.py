@@ -17,7 +17,7 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
-from rmfc_ros.odometry import Odom
+from rmfc_ros.odometry import Odom, generalized_coordinates
 from rmfc_ros.timebase import step_ns  # noqa: F401  (re-exported for the nodes)
 from rmfc_ros.trajectory import Reference
 
@@ -61,11 +61,13 @@ def odom_msg(o: Odom, ns: int, out: Odometry | None = None) -> Odometry:
     return m
 
 
-def odom_from_msg(m: Odometry) -> Odom:
+def generalized_from_msg(m: Odometry) -> tuple[np.ndarray, np.ndarray]:
+    """(q, q') of an Odometry, each (6,): odometry.generalized_from_odom without building
+    the Odom first. Raises ValueError for a non-finite or degenerate message."""
     p, q = m.pose.pose.position, m.pose.pose.orientation
     lin, ang = m.twist.twist.linear, m.twist.twist.angular
-    return Odom(to_ns(m.header.stamp) * 1e-9, np.array([p.x, p.y, p.z]), np.array([q.x, q.y, q.z, q.w]),
-                np.array([lin.x, lin.y, lin.z]), np.array([ang.x, ang.y, ang.z]))
+    return generalized_coordinates([p.x, p.y, p.z], [q.x, q.y, q.z, q.w], [lin.x, lin.y, lin.z],
+                                   [ang.x, ang.y, ang.z])
 
 
 def reference_msg(r: Reference, ns: int, out: MultiDOFJointTrajectory | None = None) -> MultiDOFJointTrajectory:

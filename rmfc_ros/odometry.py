@@ -38,9 +38,13 @@ def odom_from_state(t: float, position, eta, v_world, omega) -> Odom:
 def generalized_from_odom(odom: Odom) -> tuple[np.ndarray, np.ndarray]:
     """(q, q'), each (6,): (x, y, z, phi, theta, psi) and their rates (world velocity,
     Euler rates). Raises ValueError for a non-finite or degenerate message."""
-    # plain floats: this runs twice per control period (estimator and controller nodes)
-    position, quat = odom.position.tolist(), odom.orientation.tolist()
-    linear, angular = odom.linear.tolist(), odom.angular.tolist()
+    return generalized_coordinates(odom.position.tolist(), odom.orientation.tolist(),
+                                   odom.linear.tolist(), odom.angular.tolist())
+
+
+def generalized_coordinates(position: list, quat: list, linear: list, angular: list):
+    """generalized_from_odom on plain float lists (3, 4, 3, 3) -- what the estimator and
+    controller nodes call on each Odometry's fields, twice per control period."""
     if not all(map(math.isfinite, position + quat + linear + angular)):
         raise ValueError("odometry holds NaN or Inf")
     eta = quaternion_to_euler(*quat)

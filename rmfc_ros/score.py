@@ -25,8 +25,7 @@ def bag_series(path, namespace: str = "") -> dict:
     stamps = sorted(set(truth) & set(ref) & set(cmd))
     if len(stamps) < 2:
         raise ConfigError(f"{path}: fewer than two samples with odometry, reference and command")
-    from rmfc_ros.odometry import generalized_from_odom
-    q_true = np.array([generalized_from_odom(M.odom_from_msg(truth[s]))[0] for s in stamps])
+    q_true = np.array([M.generalized_from_msg(truth[s])[0] for s in stamps])
     out = {"t": np.array(stamps) * 1e-9, "q_true": q_true, "position": q_true[:, :3],
            "reference": np.array([M.reference_from_msg(ref[s]).position for s in stamps]),
            "u1": np.array([cmd[s].wrench.force.z for s in stamps]),
