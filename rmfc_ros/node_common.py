@@ -98,6 +98,15 @@ def control_options_from_params(node) -> tuple:
 EXECUTORS = ("events", "single")
 
 
+def executor_kind(kind: str | None = None) -> str:
+    """`kind`, else $RMFC_EXECUTOR, else "events"; ConfigError for anything else."""
+    from rmfc_ros.validation import ConfigError
+    kind = kind or os.environ.get("RMFC_EXECUTOR", "") or "events"
+    if kind not in EXECUTORS:
+        raise ConfigError(f"executor {kind!r} must be one of {EXECUTORS} (RMFC_EXECUTOR)")
+    return kind
+
+
 def make_executor(context=None, kind: str | None = None):
     """The executor that spins a run's nodes: `kind`, else $RMFC_EXECUTOR, else "events".
 
@@ -108,10 +117,7 @@ def make_executor(context=None, kind: str | None = None):
     An rclpy without the EventsExecutor falls back to single, saying so on stderr.
     """
     import sys
-    kind = kind or os.environ.get("RMFC_EXECUTOR", "") or "events"
-    if kind not in EXECUTORS:
-        raise ValueError(f"executor {kind!r} must be one of {EXECUTORS} (RMFC_EXECUTOR)")
-    if kind == "events":
+    if executor_kind(kind) == "events":
         try:
             from rclpy.experimental import EventsExecutor
         except ImportError:

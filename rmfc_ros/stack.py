@@ -14,7 +14,7 @@ from rclpy.parameter import Parameter
 
 from rmfc_ros.controller_node import ControllerNode
 from rmfc_ros.estimator_node import EstimatorNode
-from rmfc_ros.node_common import default_environment, make_executor, startup_objects_frozen
+from rmfc_ros.node_common import default_environment, executor_kind, make_executor, startup_objects_frozen
 from rmfc_ros.recorder_node import RecorderNode
 from rmfc_ros.trajectory_node import TrajectoryNode
 from sim_node.plant_node import PlantNode
@@ -55,6 +55,7 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
     `done` is False if the nodes never connected (start_timeout) or the run outlived
     wall_timeout -- never a hang."""
     default_environment()
+    executor = executor_kind(executor)   # a bad choice fails before any node or bag exists
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     nodes = []
@@ -122,8 +123,7 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
     recorder closes its bag)."""
     default_environment()
     env = dict(os.environ)
-    if executor:
-        env["RMFC_EXECUTOR"] = executor
+    env["RMFC_EXECUTOR"] = executor_kind(executor)
     specs = node_params(bag, scenario, controller, options, gains_file, duration, noise_seed, mode)
     logs = Path(str(bag) + ".logs")
     logs.mkdir(parents=True, exist_ok=True)

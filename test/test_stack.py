@@ -1,5 +1,6 @@
 """Launch-free integration tests: real rclpy nodes on real executors, real MCAP bags."""
 import json
+import os
 import subprocess
 import sys
 import time
@@ -64,11 +65,13 @@ def test_an_rclpy_without_the_events_executor_falls_back_to_single(monkeypatch, 
     assert "no EventsExecutor" in capsys.readouterr().err
 
 
-def test_an_unknown_executor_is_a_clear_error(monkeypatch):
-    from rmfc_ros.node_common import make_executor
-    monkeypatch.setenv("RMFC_EXECUTOR", "multi")
-    with pytest.raises(ValueError, match="executor 'multi' must be one of"):
-        make_executor()
+def test_an_unknown_executor_is_a_clear_error_that_leaves_no_bag(tmp_path):
+    env = {**os.environ, "RMFC_EXECUTOR": "multi"}
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "run", "--bag", str(tmp_path / "b")],
+                       capture_output=True, text=True, env=env, timeout=60)
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert "executor 'multi' must be one of" in p.stderr
+    assert not (tmp_path / "b").exists()
 
 
 def test_independent_readers_open_the_bag(rmfc_bag):
