@@ -159,8 +159,9 @@ def run_node(cls, args=None):
         return 2
     node = None
     try:
+        kind = executor_kind()   # refused before the node exists (a recorder makes its bag)
         node = cls()
-        ex = make_executor()
+        ex = make_executor(kind=kind)
         ex.add_node(node)
         with startup_objects_frozen():
             while rclpy.ok() and not getattr(node, "done", False):
