@@ -38,8 +38,8 @@ def odom_from_state(t: float, position, eta, v_world, omega) -> Odom:
 def generalized_from_odom(odom: Odom) -> tuple[np.ndarray, np.ndarray]:
     """(q, q'), each (6,): (x, y, z, phi, theta, psi) and their rates (world velocity,
     Euler rates). Raises ValueError for a non-finite or degenerate message."""
-    return generalized_coordinates(odom.position.tolist(), odom.orientation.tolist(),
-                                   odom.linear.tolist(), odom.angular.tolist())
+    f = lambda v: np.asarray(v, dtype=float).tolist()   # noqa: E731
+    return generalized_coordinates(f(odom.position), f(odom.orientation), f(odom.linear), f(odom.angular))
 
 
 def generalized_coordinates(position: list, quat: list, linear: list, angular: list):

@@ -128,6 +128,7 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
     logs = Path(str(bag) + ".logs")
     logs.mkdir(parents=True, exist_ok=True)
     timing_file = logs / "plant_timing.json"
+    timing_file.unlink(missing_ok=True)   # never read an earlier run's record
     specs[-1][1]["timing_file"] = str(timing_file)
     procs = {}
     t0 = time.monotonic()
