@@ -51,10 +51,9 @@ def test_short_lockstep_runs_reproduce_headless_on_either_executor(tmp_path, sce
 
 
 def test_an_rclpy_without_the_events_executor_falls_back_to_single(monkeypatch, capsys):
-    import sys as _sys
     from rclpy.executors import SingleThreadedExecutor
     from rmfc_ros.node_common import make_executor
-    monkeypatch.setitem(_sys.modules, "rclpy.experimental", None)   # import fails as on an older rclpy
+    monkeypatch.setitem(sys.modules, "rclpy.experimental", None)   # import fails as on an older rclpy
     monkeypatch.delenv("RMFC_EXECUTOR", raising=False)
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
