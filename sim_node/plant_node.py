@@ -118,9 +118,7 @@ class PlantNode(Node):
         self.sim.step(cmd)
         x = self.sim.plant.state
         if not (np.all(np.isfinite(x)) and np.linalg.norm(x[0:3]) < self.abort_distance):
-            self.failed = f"the vehicle diverged at t={self.sim.t:.2f} s"
-            self.get_logger().error(self.failed)
-            self.done = True
+            self.fail(f"the vehicle diverged at t={self.sim.t:.2f} s")
             return
         self.publish_sample()
 
@@ -155,36 +153,40 @@ class PlantNode(Node):
             self.started = True
             self.publish_sample()
         elif now - self._created > self.start_timeout:
-            self.failed = (f"only {self.odom_pub.get_subscription_count()} of "
-                           f"{self.min_subs} odom subscribers after {self.start_timeout} s")
-            self.get_logger().error(self.failed)
-            self.done = True
+            self.fail(f"only {self.odom_pub.get_subscription_count()} of "
+                      f"{self.min_subs} odom subscribers after {self.start_timeout} s")
 
-    def on_watchdog(self) -> None:
+    def fail(self, why: str) -> None:
+        """End the run as failed: logged, kept in `failed` (the node's exit status 1)."""
+        self.failed = why
+        self.get_logger().error(why)
+        self.done = True
+
+    def in_flight(self) -> bool:
+        """True between sample 0 and the end; before it, one attempt to start the flight."""
         if self.done:
-            return
+            return False
         if not self.started:
             self.try_start()
+            return False
+        return True
+
+    def on_watchdog(self) -> None:
+        if not self.in_flight():
             return
         if time.monotonic() - self._sent_at > self.timeout:
             self.deadline_misses += 1
             self._consecutive_misses += 1
             if self._consecutive_misses >= self.max_misses:
-                self.failed = f"no command for {self._consecutive_misses} periods in a row"
-                self.get_logger().error(self.failed)
-                self.done = True
+                self.fail(f"no command for {self._consecutive_misses} periods in a row")
                 return
             self.get_logger().warn(f"no cmd_wrench for t={self.sim.t:.2f} s within "
                                    f"{self.timeout} s: deadline miss {self.deadline_misses}, holding")
             self.advance(self.cmd)
 
     def on_tick(self) -> None:
-        if self.done:
-            return
-        if not self.started:
-            self.try_start()
-            return
-        self.advance(self.cmd)
+        if self.in_flight():
+            self.advance(self.cmd)
 
 
 def main(args=None):
