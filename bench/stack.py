@@ -65,14 +65,15 @@ def floor_run(n_steps: int, executor: str) -> tuple[float, float]:
     dist_pub = est.create_publisher(AccelStamped, "disturbance", LOOP_QOS)
     cmd_pub = ctrl.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
     odom, ref, acc, cmd = _loop_messages()
+    clock = Clock()              # refilled, as the plant node does
     state = {"k": 0, "have": set()}
     sent = []
 
     def sample():
         sent.append(time.monotonic())
-        st = M.stamp(M.step_ns(state["k"], 0.01))
-        odom.header.stamp = st
-        pubs["/clock"].publish(Clock(clock=st))
+        ns = M.step_ns(state["k"], 0.01)
+        M.set_stamp(odom.header.stamp, ns)
+        pubs["/clock"].publish(M.clock_msg(ns, out=clock))
         pubs["ground_truth/odom"].publish(odom)
         pubs["odom"].publish(odom)
 

@@ -24,10 +24,6 @@ from rmfc_ros.trajectory import Reference
 ODOM_FRAME, BASE_FRAME = "odom", "base_link"
 
 
-def stamp(ns: int) -> Time:
-    return Time(sec=int(ns // 1_000_000_000), nanosec=int(ns % 1_000_000_000))
-
-
 def _floats(v) -> list:
     return np.asarray(v, dtype=float).tolist()
 
