@@ -7,8 +7,9 @@ to serialize and deserialize a message grows with its content, and an empty
 MultiDOFJointTrajectory would leave part of rclpy's work on the stack's side.
 stack: `rmfc run` (lockstep, recording on) in one process and across processes, each
 run alternated with a floor run so both see the same machine load; the ratios are of
-the medians. realtime: odom -> cmd_wrench latency and the 100 Hz period jitter, after a
-bare 100 Hz timer on the same executor (timer_floor) shows what the machine itself does.
+the medians; the five-process floor runs the do-nothing nodes a process each. realtime:
+odom -> cmd_wrench latency and the 100 Hz period jitter, each after the same floor on a
+100 Hz wall timer (what rclpy and the machine itself do).
 
 Both executors (node_common.make_executor) are measured, each beside its own floor.
 
@@ -17,7 +18,9 @@ Both executors (node_common.make_executor) are measured, each beside its own flo
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
+import signal
 import tempfile
 import time
 from pathlib import Path
@@ -26,6 +29,7 @@ import numpy as np
 import rclpy
 from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
@@ -50,84 +54,185 @@ def _loop_messages():
             M.wrench_msg(np.ones(4), 0))
 
 
-def floor_run(n_steps: int, executor: str) -> tuple[float, float]:
-    """(mean, median) wall seconds per step of the do-nothing topology."""
+ROLES = ("recorder", "trajectory", "controller", "estimator", "plant")   # the stack's start order
+CLOCK_SUBSCRIBERS = 5   # the trajectory's own, the time sources of the 3 sim-time nodes, the recorder
+
+
+class Floor:
+    """The do-nothing topology's nodes of some `roles` in one rclpy context: the plant
+    role publishes sample k (/clock, ground truth, odom) and the next one when cmd_wrench
+    comes back (lockstep) or on a 100 Hz wall timer (realtime), up to n_steps; the others
+    only forward prebuilt messages. All roles in one context are the one-process floor;
+    one role per process, the five-process one."""
+
+    def __init__(self, ctx, roles, n_steps: int, realtime: bool = False):
+        self.nodes = {r: Node(r, context=ctx, parameter_overrides=[] if r in ("plant", "recorder") else SIM)
+                      for r in roles}
+        self.n_steps = n_steps
+        self.realtime = realtime
+        self.k = 0
+        self.sent = []       # wall time [s, monotonic] of each sample's odom
+        self.latencies = []  # realtime: odom -> the cmd_wrench of its stamp [s]
+        self._have = set()
+        self.odom, self.ref, self.acc, self.cmd = _loop_messages()
+        self.clock = Clock()     # refilled, as the plant node does
+        make = {"plant": self._plant, "trajectory": self._trajectory, "estimator": self._estimator,
+                "controller": self._controller, "recorder": self._recorder}
+        for r, node in self.nodes.items():
+            make[r](node)
+
+    def _plant(self, node):
+        self.pubs = {t: node.create_publisher(c, t, LOOP_QOS) for t, c in
+                     (("/clock", Clock), ("odom", Odometry), ("ground_truth/odom", Odometry),
+                      ("ground_truth/disturbance", AccelStamped))}
+        self.cmd_sub = node.create_subscription(WrenchStamped, "cmd_wrench", self._on_cmd, LOOP_QOS)
+
+    def _trajectory(self, node):
+        pub = node.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS)
+
+        def on_clock(m):
+            self.ref.header.stamp = m.clock
+            pub.publish(self.ref)
+        node.create_subscription(Clock, "/clock", on_clock, LOOP_QOS)
+
+    def _estimator(self, node):
+        pub = node.create_publisher(AccelStamped, "disturbance", LOOP_QOS)
+
+        def on_odom(m):
+            self.acc.header.stamp = m.header.stamp
+            pub.publish(self.acc)
+        node.create_subscription(Odometry, "odom", on_odom, LOOP_QOS)
+        node.create_subscription(WrenchStamped, "cmd_wrench", lambda m: None, LOOP_QOS)
+
+    def _controller(self, node):
+        pub = node.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
+
+        def take(kind):
+            def cb(m):
+                self._have.add(kind)
+                if len(self._have) == 3:
+                    self._have.clear()
+                    self.cmd.header.stamp = m.header.stamp
+                    pub.publish(self.cmd)
+            return cb
+        node.create_subscription(Odometry, "odom", take("o"), LOOP_QOS)
+        node.create_subscription(MultiDOFJointTrajectory, "reference", take("r"), LOOP_QOS)
+        node.create_subscription(AccelStamped, "disturbance", take("d"), LOOP_QOS)
+
+    def _recorder(self, node):
+        for t, tn in TOPICS.items():
+            node.create_subscription(message_class(tn), t, lambda d: None, LOOP_QOS, raw=True)
+
+    def sample(self):
+        ns = M.step_ns(self.k, 0.01)
+        M.set_stamp(self.odom.header.stamp, ns)
+        self.pubs["/clock"].publish(M.clock_msg(ns, out=self.clock))
+        self.pubs["ground_truth/odom"].publish(self.odom)
+        self.pubs["odom"].publish(self.odom)
+        self.sent.append(time.monotonic())   # after the odom, as the plant node notes it
+
+    def _next(self):
+        self.pubs["ground_truth/disturbance"].publish(self.acc)
+        self.k += 1
+        if self.k <= self.n_steps:
+            self.sample()
+
+    def _on_cmd(self, m):
+        if not self.realtime:
+            self._next()
+        elif M.to_ns(m.header.stamp) == M.step_ns(self.k, 0.01):
+            self.latencies.append(time.monotonic() - self.sent[-1])
+
+    def _matched(self, ex, settle: float) -> None:
+        """Spin until every odom subscriber and the cmd_wrench publisher are matched, and
+        `settle` s more for the links between the other roles."""
+        end = time.monotonic() + 30
+        while (self.pubs["odom"].get_subscription_count() < 3 or self.cmd_sub.get_publisher_count() < 1
+               or self.pubs["/clock"].get_subscription_count() < CLOCK_SUBSCRIBERS) and time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        end = time.monotonic() + settle
+        while time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.01)
+
+    def fly(self, ex, settle: float):
+        """Plant role: fly n_steps once matched. Lockstep: (mean, median) wall seconds per
+        step. Realtime: (odom -> cmd_wrench latencies [s], odom wall times [s])."""
+        self._matched(ex, settle)
+        with startup_objects_frozen():    # as the stack's run does
+            t0 = time.monotonic()
+            self.sample()
+            if self.realtime:
+                self.nodes["plant"].create_timer(0.01, self._next)
+            while self.k <= self.n_steps:
+                ex.spin_once(timeout_sec=1.0)
+            wall = time.monotonic() - t0
+        if self.realtime:
+            return self.latencies, self.sent
+        return wall / self.n_steps, float(np.median(np.diff(self.sent)))
+
+    def destroy(self):
+        for n in self.nodes.values():
+            n.destroy_node()
+
+
+def floor_run(n_steps: int, executor: str, realtime: bool = False):
+    """Floor.fly of the do-nothing topology in one process."""
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
-    # the stack's start order (stack.node_params), which is also the executor's order
-    nodes = [Node(n, context=ctx, parameter_overrides=[] if n in ("plant", "recorder") else SIM)
-             for n in ("recorder", "trajectory", "controller", "estimator", "plant")]
-    rec, traj, ctrl, est, plant = nodes
-    pubs = {t: plant.create_publisher(c, t, LOOP_QOS) for t, c in
-            (("/clock", Clock), ("odom", Odometry), ("ground_truth/odom", Odometry),
-             ("ground_truth/disturbance", AccelStamped))}
-    ref_pub = traj.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS)
-    dist_pub = est.create_publisher(AccelStamped, "disturbance", LOOP_QOS)
-    cmd_pub = ctrl.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
-    odom, ref, acc, cmd = _loop_messages()
-    clock = Clock()              # refilled, as the plant node does
-    state = {"k": 0, "have": set()}
-    sent = []
-
-    def sample():
-        sent.append(time.monotonic())
-        ns = M.step_ns(state["k"], 0.01)
-        M.set_stamp(odom.header.stamp, ns)
-        pubs["/clock"].publish(M.clock_msg(ns, out=clock))
-        pubs["ground_truth/odom"].publish(odom)
-        pubs["odom"].publish(odom)
-
-    def on_cmd(_):
-        pubs["ground_truth/disturbance"].publish(acc)
-        state["k"] += 1
-        if state["k"] <= n_steps:
-            sample()
-
-    def ctrl_in(kind):
-        def cb(m):
-            state["have"].add(kind)
-            if len(state["have"]) == 3:
-                state["have"].clear()
-                cmd.header.stamp = m.header.stamp
-                cmd_pub.publish(cmd)
-        return cb
-
-    def on_odom_est(m):
-        acc.header.stamp = m.header.stamp
-        dist_pub.publish(acc)
-
-    def on_clock(m):
-        ref.header.stamp = m.clock
-        ref_pub.publish(ref)
-
-    plant.create_subscription(WrenchStamped, "cmd_wrench", on_cmd, LOOP_QOS)
-    traj.create_subscription(Clock, "/clock", on_clock, LOOP_QOS)
-    est.create_subscription(Odometry, "odom", on_odom_est, LOOP_QOS)
-    est.create_subscription(WrenchStamped, "cmd_wrench", lambda m: None, LOOP_QOS)
-    ctrl.create_subscription(Odometry, "odom", ctrl_in("o"), LOOP_QOS)
-    ctrl.create_subscription(MultiDOFJointTrajectory, "reference", ctrl_in("r"), LOOP_QOS)
-    ctrl.create_subscription(AccelStamped, "disturbance", ctrl_in("d"), LOOP_QOS)
-    for t, tn in TOPICS.items():
-        rec.create_subscription(message_class(tn), t, lambda d: None, LOOP_QOS, raw=True)
+    floor = Floor(ctx, ROLES, n_steps, realtime)
     ex = make_executor(ctx, executor)
-    for n in nodes:
+    for n in floor.nodes.values():
         ex.add_node(n)
-    end = time.monotonic() + 5
-    while pubs["odom"].get_subscription_count() < 3 and time.monotonic() < end:
-        ex.spin_once(timeout_sec=0.05)
-    time.sleep(0.5)
-    for _ in range(20):
-        ex.spin_once(timeout_sec=0.01)
-    with startup_objects_frozen():    # as the stack's run does
-        t0 = time.monotonic()
-        sample()
-        while state["k"] <= n_steps:
-            ex.spin_once(timeout_sec=1.0)
-        wall = time.monotonic() - t0
-    for n in nodes:
-        n.destroy_node()
-    rclpy.shutdown(context=ctx)
-    return wall / n_steps, float(np.median(np.diff(sent)))
+    try:
+        return floor.fly(ex, settle=0.5)
+    finally:
+        floor.destroy()
+        rclpy.shutdown(context=ctx)
+
+
+def _floor_process(role: str, n_steps: int, executor: str, realtime: bool, results) -> None:
+    """One role of the floor in its own process; the plant's puts what it flew in results."""
+    default_environment()
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    floor = Floor(ctx, [role], n_steps, realtime)
+    ex = make_executor(ctx, executor)
+    for n in floor.nodes.values():
+        ex.add_node(n)
+    try:
+        if role == "plant":
+            results.put(floor.fly(ex, settle=1.0))
+        else:
+            # until the parent's SIGINT, which rclpy's signal handler turns into a shutdown
+            while ctx.ok():
+                ex.spin_once(timeout_sec=0.5)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        floor.destroy()      # DDS participants go away cleanly (no shared memory left behind)
+        rclpy.try_shutdown(context=ctx)
+
+
+def floor_processes(n_steps: int, executor: str, realtime: bool = False):
+    """Floor.fly of the do-nothing topology with each of the five nodes in its own OS
+    process, each spinning its own executor, as the stack's `--processes` runs them."""
+    mp = multiprocessing.get_context("spawn")
+    results = mp.Queue()
+    procs = [mp.Process(target=_floor_process, args=(r, n_steps, executor, realtime, results), daemon=True)
+             for r in ROLES]
+    for p in procs:
+        p.start()
+    try:
+        return results.get(timeout=120 + n_steps * 0.05)
+    finally:
+        procs[-1].join(10)   # the plant ends by itself once it has flown
+        for p in procs:      # SIGINT: rclpy shuts the context down, the nodes are destroyed
+            if p.is_alive():
+                os.kill(p.pid, signal.SIGINT)
+        for p in procs:
+            p.join(10)
+            if p.is_alive():
+                p.kill()
 
 
 def show(xs) -> str:
@@ -139,7 +244,7 @@ def pct(a, q):
 
 
 def lockstep(n: int, executor: str, repeats: int, parts: set, tmp: Path) -> None:
-    floors, ones, procs = [], [], []     # (mean, median) step time of each run [s]
+    floors, ones, pfloors, procs = [], [], [], []     # (mean, median) step time of each run [s]
     for r in range(repeats):
         floors.append(floor_run(n, executor))
         if "one" in parts:
@@ -147,6 +252,7 @@ def lockstep(n: int, executor: str, repeats: int, parts: set, tmp: Path) -> None
             # from the first sample to the last, as the floor is timed
             ones.append((info["step_wall_s"] / n, float(np.median(np.diff(info["publish_times"])))))
         if "proc" in parts:
+            pfloors.append(floor_processes(n, executor))
             info = run_processes(tmp / f"proc-{executor}{r}", "basic", "rmfc", duration=n * 0.01,
                                  executor=executor)
             procs.append(info["step_wall_s"] / n)
@@ -160,45 +266,36 @@ def lockstep(n: int, executor: str, repeats: int, parts: set, tmp: Path) -> None
               f"= {one_med / floor_med:.2f}x  (runs: {show(o[0] for o in ones)}; run by run "
               f"{' '.join(f'{o[0] / f[0]:.2f}' for o, f in zip(ones, floors))})")
     if procs:
+        pfloor = float(np.median([f[0] for f in pfloors]))
         proc = float(np.median(procs))
-        ref = f"= {proc / one:.2f}x the one-process step time" if ones else ""
+        vs_one = f"; the one-process stack is {one / pfloor:.2f}x this floor" if ones else ""
+        print(f"[{executor}] floor, five processes                    {pfloor * 1e3:6.3f} ms/step  "
+              f"RTF {0.01 / pfloor:5.2f}x  = {pfloor / floor:.2f}x the one-process floor{vs_one}  "
+              f"(runs: {show(f[0] for f in pfloors)})")
+        ref = f"; {proc / one:.2f}x the one-process step time" if ones else ""
         print(f"[{executor}] stack, five processes, recording on      {proc * 1e3:6.3f} ms/step  "
-              f"RTF {0.01 / proc:5.2f}x  {ref}  (runs: {show(procs)})")
+              f"RTF {0.01 / proc:5.2f}x  = {proc / pfloor:.2f}x its floor{ref}  (runs: {show(procs)})")
 
 
-def timer_floor(n: int, executor: str) -> None:
-    """The realtime mode's floor: one node whose 100 Hz wall timer does nothing but note the
-    time, on the same executor. Its late periods are the machine's (a VM's stalls), not
-    the stack's; measured right before the stack's realtime runs."""
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    node = Node("timer_floor", context=ctx)
-    ticks = []
-    node.create_timer(0.01, lambda: ticks.append(time.monotonic()))
-    ex = make_executor(ctx, executor)
-    ex.add_node(node)
-    with startup_objects_frozen():
-        while len(ticks) <= n:
-            ex.spin_once(timeout_sec=0.1)
-    node.destroy_node()
-    rclpy.shutdown(context=ctx)
-    per = np.diff(np.array(ticks))
-    print(f"[{executor}] realtime floor (a bare 100 Hz timer): period p50 {pct(per, 50):.2f} p99 {pct(per, 99):.2f} "
-          f"max {per.max() * 1e3:.2f} ms, late periods (> 15 ms): {int(np.sum(per > 0.015))}")
+def report_realtime(label: str, latencies, publish_times, steps: int) -> None:
+    lat = np.array(latencies)
+    per = np.diff(np.array(publish_times))
+    print(f"{label}: odom->cmd_wrench latency p50 {pct(lat, 50):.2f} ms  p99 {pct(lat, 99):.2f} ms  "
+          f"max {lat.max() * 1e3:.2f} ms  ({len(lat)} of {steps} answered); period p50 {pct(per, 50):.2f} "
+          f"p99 {pct(per, 99):.2f} max {per.max() * 1e3:.2f} ms, missed 10 ms periods (> 15 ms): "
+          f"{int(np.sum(per > 0.015))}")
 
 
 def realtime(n: int, executor: str, processes: bool, tmp: Path) -> None:
+    """The realtime floor (the do-nothing topology on a 100 Hz wall timer: its late periods
+    are the machine's, its latencies rclpy's), then the stack, the same way laid out."""
+    where = "five processes" if processes else "one process"
+    lat, sent = (floor_processes if processes else floor_run)(n, executor, realtime=True)
+    report_realtime(f"[{executor}] realtime floor, {where}", lat, sent, n)
     run = run_processes if processes else run_stack
     info = run(tmp / f"rt-{executor}-{'proc' if processes else 'one'}", "basic", "rmfc", duration=n * 0.01,
                mode="realtime", executor=executor)
-    lat = np.array(info["latencies"])
-    per = np.diff(np.array(info["publish_times"]))
-    missed = int(np.sum(per > 0.015))
-    where = "five processes" if processes else "one process"
-    print(f"[{executor}] realtime, {where}: odom->cmd_wrench latency p50 {pct(lat, 50):.2f} ms  "
-          f"p99 {pct(lat, 99):.2f} ms  max {lat.max() * 1e3:.2f} ms  ({len(lat)} of {info['steps']} answered); "
-          f"period p50 {pct(per, 50):.2f} p99 {pct(per, 99):.2f} max {per.max() * 1e3:.2f} ms, "
-          f"missed 10 ms periods (> 15 ms): {missed}")
+    report_realtime(f"[{executor}] realtime stack, {where}", info["latencies"], info["publish_times"], info["steps"])
 
 
 def main() -> None:
@@ -217,8 +314,6 @@ def main() -> None:
     for executor in args.executors.split(","):
         if parts & {"one", "proc"}:
             lockstep(n, executor, args.repeats, parts, tmp)
-        if parts & {"rt", "rtproc"}:
-            timer_floor(n, executor)
         if "rt" in parts:
             realtime(n, executor, False, tmp)
         if "rtproc" in parts:
