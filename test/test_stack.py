@@ -236,8 +236,13 @@ def test_realtime_mode_steps_on_the_wall_clock_and_every_sample_is_answered(tmp_
     info = run(tmp_path / "rt", "basic", "rmfc", duration=3.0, mode="realtime")
     assert info["done"] and info["steps"] == 300
     ticks = np.array(info["publish_times"])
-    # the plant advanced by its 100 Hz timer, not as fast as the loop could go
-    assert (ticks[-1] - ticks[0]) == pytest.approx(3.0, rel=0.1)
+    # the plant advanced by its 100 Hz timer, not as fast as the loop could go. When the VM
+    # stalls, the timer drops the periods the stall swallowed instead of bursting to catch
+    # up (measured: 4000 ticks took 42.4 s while a bare timer had 112 late periods), so
+    # stalls only lengthen the flight: the median period is the timer's, and the flight
+    # is never shorter than its 299 periods.
+    assert np.median(np.diff(ticks)) == pytest.approx(0.01, abs=5e-4)
+    assert ticks[-1] - ticks[0] >= 0.98 * 2.99
     # across processes too the flight starts only once every node is matched, so the
     # controller answered (nearly) every sample from the first
     assert len(info["latencies"]) >= 0.9 * 300
