@@ -54,7 +54,9 @@ def _loop_messages():
             M.wrench_msg(np.ones(4), 0))
 
 
-ROLES = ("recorder", "trajectory", "controller", "estimator", "plant")   # the stack's start order
+# the stack's start order across processes; in one process they are created in reverse,
+# the plant first, as rmfc_ros.stack.run_stack creates its nodes
+ROLES = ("recorder", "trajectory", "controller", "estimator", "plant")
 CLOCK_SUBSCRIBERS = 5   # the trajectory's own, the time sources of the 3 sim-time nodes, the recorder
 
 
@@ -179,7 +181,7 @@ def floor_run(n_steps: int, executor: str, realtime: bool = False):
     """Floor.fly of the do-nothing topology in one process."""
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
-    floor = Floor(ctx, ROLES, n_steps, realtime)
+    floor = Floor(ctx, ROLES[::-1], n_steps, realtime)
     ex = make_executor(ctx, executor)
     for n in floor.nodes.values():
         ex.add_node(n)

@@ -21,6 +21,16 @@ def stamp_of(data: bytes) -> int:
     return sec * 1_000_000_000 + nsec
 
 
+# Messages are held as they come and written when the sample's cmd_wrench (the loop's
+# last message) arrives, or once this many are held (a source without cmd_wrench, such
+# as a vehicle's odometry alone). On one executor this takes the bag's disk work, and
+# the occasional chunk close, out of the odom -> cmd_wrench window: the recorder's
+# cmd_wrench callback runs after the plant's (rmfc_ros.stack creates the plant first).
+# Measured, realtime: the chunk closes were the latency's p99 tail (0.25 ms in the
+# window instead of 0.02). A crash loses at most the messages held since the last cmd_wrench.
+FLUSH_AT = 32
+
+
 class RecorderNode(Node):
     def __init__(self, **kw):
         super().__init__("recorder_node", **kw)
@@ -34,20 +44,34 @@ class RecorderNode(Node):
             self.writer = BagWriter(bag, {names[t]: (TOPICS[t], qos) for t in TOPICS})
         except ConfigError as e:
             raise ValueError(str(e)) from None
+        self._cmd_topic = names["cmd_wrench"]
+        self._pending = []
         for t, tname in TOPICS.items():
             self.create_subscription(message_class(tname), t, self._writer_for(names[t]), LOOP_QOS, raw=True)
 
     def _writer_for(self, topic: str):
-        w = self.writer
+        pending = self._pending
+        last_of_sample = topic == self._cmd_topic
 
         def cb(data: bytes) -> None:
-            w.write(topic, data, stamp_of(data))
+            pending.append((topic, data))
+            if last_of_sample or len(pending) >= FLUSH_AT:
+                self.flush()
         return cb
 
+    def flush(self) -> None:
+        """Write what is held, in arrival order."""
+        w = self.writer
+        for topic, data in self._pending:
+            w.write(topic, data, stamp_of(data))
+        self._pending.clear()
+
     def count(self, topic: str) -> int:
+        """Messages of `topic` written so far."""
         return self.writer.counts.get(topic, 0)
 
     def close(self) -> None:
+        self.flush()
         self.writer.close()
 
 

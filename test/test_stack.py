@@ -186,6 +186,42 @@ def test_controller_node_alone_answers_its_inputs():
         rclpy.shutdown(context=ctx)
 
 
+def test_recorder_on_odometry_alone_holds_a_bounded_few_and_loses_none_at_close(tmp_path):
+    """The recorder writes a sample's messages when its cmd_wrench arrives; a source with
+    no cmd_wrench (a vehicle's odometry alone) must still reach the disk as it goes."""
+    from nav_msgs.msg import Odometry
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+
+    from rmfc_ros.recorder_node import FLUSH_AT, RecorderNode
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    bag = tmp_path / "odom-only"
+    try:
+        node = RecorderNode(context=ctx, parameter_overrides=[Parameter("bag", value=str(bag))])
+        feeder = rclpy.create_node("feeder", context=ctx)
+        pub = feeder.create_publisher(Odometry, "odom", LOOP_QOS)
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(node)
+        ex.add_node(feeder)
+        assert _spin_until(ex, lambda: pub.get_subscription_count() >= 1)
+        n = 2 * FLUSH_AT + 5
+        for k in range(n):
+            ns = k * 10_000_000
+            pub.publish(M.odom_msg(odom_from_state(ns * 1e-9, (0, 0, k), (0, 0, 0), (0, 0, 0), (0, 0, 0)), ns))
+        assert _spin_until(ex, lambda: node.count("/odom") >= 2 * FLUSH_AT)
+        _spin_until(ex, lambda: False, timeout=0.5)   # the last few come in ...
+        assert node.count("/odom") == 2 * FLUSH_AT    # ... and are held, fewer than FLUSH_AT ...
+        node.close()                           # ... and written at close
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)
+    with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        z = [reader.deserialize(raw, c.msgtype).pose.pose.position.z
+             for c, _, raw in reader.messages(connections=[c for c in reader.connections if c.topic == "/odom"])]
+    assert z == [float(k) for k in range(n)]
+
+
 def test_parameters_out_of_range_are_refused():
     from rmfc_ros.controller_node import ControllerNode
     from sim_node.plant_node import PlantNode
