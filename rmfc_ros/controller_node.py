@@ -57,7 +57,7 @@ class ControllerNode(Node):
             q, q_dot = M.generalized_from_msg(odom)
             est = M.accel_from_msg(dist) if dist is not None else None
             cmd = self.ctrl.compute(q, q_dot, M.reference_from_msg(ref), est)
-            if not np.all(np.isfinite(cmd)):
+            if not np.isfinite(cmd).all():
                 raise ValueError("the law gave a non-finite command")
         except ValueError as e:
             self.rejected += 1

@@ -118,27 +118,25 @@ class CommandFilter:
             M[2, 3] = 1.0
             E = expm(M * Ts)
             self._Phi = E[:2, :2]
-            self._G0 = E[:2, 2]            # weight of r_{k-1}
-            self._G1 = E[:2, 3] / Ts       # weight of (r_k - r_{k-1})
-        self._y = None
+            self._G0 = E[:2, 2:3]          # weight of r_{k-1}, as a column (2, 1)
+            self._G1 = E[:2, 3:4] / Ts     # weight of (r_k - r_{k-1})
+        self._S = None                     # (y; y'), shape (2, n)
 
     def update(self, r) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        r = np.asarray(r, dtype=float)
-        if self._y is None:
-            self._y, self._yd, self._r = r.copy(), np.zeros(self.n), r.copy()
-            return self._y.copy(), self._yd.copy(), np.zeros(self.n)
+        r = np.array(r, dtype=float)
+        if self._S is None:
+            self._S, self._r = np.stack((r, np.zeros(self.n))), r
+            return r.copy(), np.zeros(self.n), np.zeros(self.n)
         if self.wn > 0:
-            P, G0, G1 = self._Phi, self._G0, self._G1
-            dr = r - self._r
-            y = P[0, 0] * self._y + P[0, 1] * self._yd + G0[0] * self._r + G1[0] * dr
-            yd = P[1, 0] * self._y + P[1, 1] * self._yd + G0[1] * self._r + G1[1] * dr
-            ydd = self.wn ** 2 * (r - y) - 2 * self.zeta * self.wn * yd
+            # all channels in one step: (y; y')_k = Phi (y; y')_{k-1} + G0 r_{k-1} + G1 dr
+            S = self._Phi @ self._S + self._G0 * self._r + self._G1 * (r - self._r)
+            ydd = self.wn ** 2 * (r - S[0]) - 2 * self.zeta * self.wn * S[1]
         else:
-            y = r
-            yd = (r - self._y) / self.Ts
-            ydd = (yd - self._yd) / self.Ts
-        self._y, self._yd, self._r = y, yd, r
-        return y.copy(), yd.copy(), ydd.copy()
+            yd = (r - self._S[0]) / self.Ts
+            S = np.stack((r, yd))
+            ydd = (yd - self._S[1]) / self.Ts
+        self._S, self._r = S, r
+        return S[0].copy(), S[1].copy(), ydd
 
 
 def wrap_angle(a):
@@ -173,7 +171,7 @@ class CascadeController:
         q = np.asarray(q, float)
         q_dot = np.asarray(q_dot, float)
         est = np.zeros(6) if estimate is None else np.asarray(estimate, float)
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(q_dot)) and np.all(np.isfinite(est))):
+        if not (np.isfinite(q).all() and np.isfinite(q_dot).all() and np.isfinite(est).all()):
             raise ValueError("non-finite measurement or estimate")
         ff = 1.0 if self.feedforward else 0.0
         U = self.position_law(ref.position - q[:3], ref.velocity - q_dot[:3],

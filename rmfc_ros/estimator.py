@@ -20,8 +20,6 @@ is taken to be at rest in equilibrium before t = 0 (a choice; README "Choices").
 """
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
 
 from rmfc_ros.differentiator import Differentiator, known_kernel
@@ -39,18 +37,20 @@ class _Rows:
         self.rows = rows
         self.diff = Differentiator(window, Ts, rows.stop - rows.start)
         self.kernel = known_kernel(window, Ts)     # (N-1,), oldest interval first
-        self.known = deque(maxlen=window - 1)      # drift + gain*u of each interval
+        # drift + gain*u of each of the last N-1 intervals, oldest first, (N-1, rows)
+        self.known = np.zeros((window - 1, rows.stop - rows.start))
 
     def prime(self, q, known) -> None:
         self.diff.prime(q[self.rows])
-        self.known.extend([known[self.rows]] * self.known.maxlen)
+        self.known[:] = known[self.rows]
 
     def update(self, q, known_prev, latest_known, aligned: bool) -> np.ndarray:
         if known_prev is not None:
-            self.known.append(known_prev[self.rows])
+            self.known[:-1] = self.known[1:]
+            self.known[-1] = known_prev[self.rows]
         _, q_ddot = self.diff.update(q[self.rows])
         if aligned:
-            return q_ddot - self.kernel @ np.array(self.known)
+            return q_ddot - self.kernel @ self.known
         return q_ddot - latest_known[self.rows]
 
 

@@ -59,7 +59,7 @@ class Simulator:
         """Hold cmd = (u1 [N], u2, u3, u4 [N m]) over one period; a non-finite command is
         refused (ValueError) and the caller holds the last good one."""
         cmd = np.asarray(cmd, dtype=float)
-        if cmd.shape != (4,) or not np.all(np.isfinite(cmd)):
+        if cmd.shape != (4,) or not np.isfinite(cmd).all():
             raise ValueError(f"command must be 4 finite numbers, got {cmd!r}")
         self.plant.step(cmd, self.t, self.Ts)
         self.last_cmd = cmd
