@@ -62,8 +62,9 @@ CLOCK_SUBSCRIBERS = 5   # the trajectory's own, the time sources of the 3 sim-ti
 
 class Floor:
     """The do-nothing topology's nodes of some `roles` in one rclpy context: the plant
-    role publishes sample k (/clock, ground truth, odom) and the next one when cmd_wrench
-    comes back (lockstep) or on a 100 Hz wall timer (realtime), up to n_steps; the others
+    role publishes sample k (/clock and odom; its ground truth once the command is in, as
+    the plant node does) and the next one when cmd_wrench comes back (lockstep) or on a
+    100 Hz wall timer (realtime), up to n_steps; the others
     only forward prebuilt messages. All roles in one context are the one-process floor;
     one role per process, the five-process one."""
 
@@ -76,6 +77,7 @@ class Floor:
         self.sent = []       # wall time [s, monotonic] of each sample's odom
         self.latencies = []  # realtime: odom -> the cmd_wrench of its stamp [s]
         self._have = set()
+        self._held = []      # ground-truth topics to publish once the command is in
         self.odom, self.ref, self.acc, self.cmd = _loop_messages()
         self.clock = Clock()     # refilled, as the plant node does
         make = {"plant": self._plant, "trajectory": self._trajectory, "estimator": self._estimator,
@@ -129,21 +131,32 @@ class Floor:
         ns = M.step_ns(self.k, 0.01)
         M.set_stamp(self.odom.header.stamp, ns)
         self.pubs["/clock"].publish(M.clock_msg(ns, out=self.clock))
-        self.pubs["ground_truth/odom"].publish(self.odom)
         self.pubs["odom"].publish(self.odom)
         self.sent.append(time.monotonic())   # after the odom, as the plant node notes it
+        self._held.append("ground_truth/odom")
+
+    def _release(self):
+        """The ground truth goes out once the command is in, as the plant node's does."""
+        for t in self._held:
+            self.pubs[t].publish(self.acc if t == "ground_truth/disturbance" else self.odom)
+        self._held.clear()
 
     def _next(self):
-        self.pubs["ground_truth/disturbance"].publish(self.acc)
+        self._release()
+        self._held.append("ground_truth/disturbance")
         self.k += 1
         if self.k <= self.n_steps:
             self.sample()
+        else:
+            self._release()
 
     def _on_cmd(self, m):
         if not self.realtime:
             self._next()
-        elif M.to_ns(m.header.stamp) == M.step_ns(self.k, 0.01):
+            return
+        if M.to_ns(m.header.stamp) == M.step_ns(self.k, 0.01):
             self.latencies.append(time.monotonic() - self.sent[-1])
+        self._release()
 
     def _matched(self, ex, settle: float) -> None:
         """Spin until every odom subscriber and the cmd_wrench publisher are matched, and

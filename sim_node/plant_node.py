@@ -70,6 +70,7 @@ class PlantNode(Node):
         self.cmd_sub = self.create_subscription(WrenchStamped, "cmd_wrench", self.on_cmd, LOOP_QOS)
         self._ready_at = None
         self._sent_at = None
+        self._held = []            # (publisher, message) of the ground truth, see publish_sample
         self.publish_times = []    # wall time [s, monotonic] of each sample's odom
         self.latencies = []        # odom publish -> matching cmd_wrench received [s]
         if self.mode == "lockstep":
@@ -98,26 +99,42 @@ class PlantNode(Node):
         return M.step_ns(self.sim.k, self.Ts)
 
     def publish_sample(self) -> None:
+        """/clock and odom of sample k now; its ground truth once the command is in.
+
+        On one executor every message published before the estimator's disturbance waits
+        its turn in the odom -> cmd_wrench window, and the ground truth is only recorded:
+        held, it goes out when the command arrives (measured, realtime, one process: two
+        recorder callbacks fewer in the window). It is the same data with the same stamps.
+        """
         odom, truth = self.sim.measure()
         ns = self.ns()
         self.clock_pub.publish(M.clock_msg(ns, out=self._msgs["clock"]))
         truth_msg = M.odom_msg(truth, ns, out=self._msgs["truth"])
-        self.truth_pub.publish(truth_msg)
         # without sensor noise the measured odometry is the true one: one message for both
         self.odom_pub.publish(truth_msg if odom is truth else M.odom_msg(odom, ns, out=self._msgs["odom"]))
         self._sent_at = time.monotonic()
         self.publish_times.append(self._sent_at)
+        self._held.append((self.truth_pub, truth_msg))
+
+    def release(self) -> None:
+        """Publish the held ground truth (before its messages are refilled)."""
+        for pub, msg in self._held:
+            pub.publish(msg)
+        self._held.clear()
 
     def advance(self, cmd) -> None:
-        self.dist_pub.publish(M.accel_msg(self.sim.true_disturbance(cmd), self.ns(), out=self._msgs["dist"]))
+        self.release()
+        dist = M.accel_msg(self.sim.true_disturbance(cmd), self.ns(), out=self._msgs["dist"])
+        self._held.append((self.dist_pub, dist))
         if self.sim.k >= self.n_steps:
+            self.release()
             self.done = True
             self.get_logger().info(f"{self.sim.k} steps in {self.stepping_time():.3f} s wall "
                                    f"({self.deadline_misses} deadline misses)")
             return
         self.sim.step(cmd)
         x = self.sim.plant.state
-        if not (np.all(np.isfinite(x)) and np.linalg.norm(x[0:3]) < self.abort_distance):
+        if not (np.isfinite(x).all() and np.linalg.norm(x[0:3]) < self.abort_distance):
             self.fail(f"the vehicle diverged at t={self.sim.t:.2f} s")
             return
         self.publish_sample()
@@ -134,6 +151,7 @@ class PlantNode(Node):
             if M.to_ns(msg.header.stamp) == self.ns():
                 self.latencies.append(time.monotonic() - self._sent_at)
             self.cmd = cmd
+            self.release()
             return
         if self.done or not self.started or M.to_ns(msg.header.stamp) != self.ns():
             return   # stale or early: lockstep only takes the command for the current sample
@@ -160,6 +178,7 @@ class PlantNode(Node):
         """End the run as failed: logged, kept in `failed` (the node's exit status 1)."""
         self.failed = why
         self.get_logger().error(why)
+        self.release()
         self.done = True
 
     def in_flight(self) -> bool:
