@@ -75,7 +75,8 @@ class Floor:
         self.realtime = realtime
         self.k = 0
         self.sent = []       # wall time [s, monotonic] of each sample's odom
-        self.latencies = []  # realtime: odom -> the cmd_wrench of its stamp [s]
+        self.latencies = []  # realtime: odom -> the cmd_wrench of its stamp [s], late ones too
+        self.late = 0        # realtime: commands that came after the next tick
         self._have = set()
         self._held = []      # ground-truth topics to publish once the command is in
         self.odom, self.ref, self.acc, self.cmd = _loop_messages()
@@ -154,8 +155,10 @@ class Floor:
         if not self.realtime:
             self._next()
             return
-        if M.to_ns(m.header.stamp) == M.step_ns(self.k, 0.01):
-            self.latencies.append(time.monotonic() - self.sent[-1])
+        k = M.to_ns(m.header.stamp) // M.step_ns(1, 0.01)    # charged as the plant node does
+        if k < len(self.sent):
+            self.latencies.append(time.monotonic() - self.sent[k])
+            self.late += k < self.k
         self._release()
 
     def _matched(self, ex, settle: float) -> None:
@@ -171,7 +174,7 @@ class Floor:
 
     def fly(self, ex, settle: float):
         """Plant role: fly n_steps once matched. Lockstep: (mean, median) wall seconds per
-        step. Realtime: (odom -> cmd_wrench latencies [s], odom wall times [s])."""
+        step. Realtime: (odom -> cmd_wrench latencies [s], odom wall times [s], late commands)."""
         self._matched(ex, settle)
         with startup_objects_frozen():    # as the stack's run does
             t0 = time.monotonic()
@@ -182,7 +185,7 @@ class Floor:
                 ex.spin_once(timeout_sec=1.0)
             wall = time.monotonic() - t0
         if self.realtime:
-            return self.latencies, self.sent
+            return self.latencies, self.sent, self.late
         return wall / self.n_steps, float(np.median(np.diff(self.sent)))
 
     def destroy(self):
@@ -292,11 +295,12 @@ def lockstep(n: int, executor: str, repeats: int, parts: set, tmp: Path) -> None
               f"RTF {0.01 / proc:5.2f}x  = {proc / pfloor:.2f}x its floor{ref}  (runs: {show(procs)})")
 
 
-def report_realtime(label: str, latencies, publish_times, steps: int) -> None:
+def report_realtime(label: str, latencies, publish_times, steps: int, late: int) -> None:
     lat = np.array(latencies)
     per = np.diff(np.array(publish_times))
     print(f"{label}: odom->cmd_wrench latency p50 {pct(lat, 50):.2f} ms  p99 {pct(lat, 99):.2f} ms  "
-          f"max {lat.max() * 1e3:.2f} ms  ({len(lat)} of {steps} answered); period p50 {pct(per, 50):.2f} "
+          f"max {lat.max() * 1e3:.2f} ms  ({len(lat)} of {steps + 1} samples answered, {late} after "
+          f"the next tick); period p50 {pct(per, 50):.2f} "
           f"p99 {pct(per, 99):.2f} max {per.max() * 1e3:.2f} ms, missed 10 ms periods (> 15 ms): "
           f"{int(np.sum(per > 0.015))}")
 
@@ -305,12 +309,13 @@ def realtime(n: int, executor: str, processes: bool, tmp: Path) -> None:
     """The realtime floor (the do-nothing topology on a 100 Hz wall timer: its late periods
     are the machine's, its latencies rclpy's), then the stack, the same way laid out."""
     where = "five processes" if processes else "one process"
-    lat, sent = (floor_processes if processes else floor_run)(n, executor, realtime=True)
-    report_realtime(f"[{executor}] realtime floor, {where}", lat, sent, n)
+    lat, sent, late = (floor_processes if processes else floor_run)(n, executor, realtime=True)
+    report_realtime(f"[{executor}] realtime floor, {where}", lat, sent, n, late)
     run = run_processes if processes else run_stack
     info = run(tmp / f"rt-{executor}-{'proc' if processes else 'one'}", "basic", "rmfc", duration=n * 0.01,
                mode="realtime", executor=executor)
-    report_realtime(f"[{executor}] realtime stack, {where}", info["latencies"], info["publish_times"], info["steps"])
+    report_realtime(f"[{executor}] realtime stack, {where}", info["latencies"], info["publish_times"],
+                    info["steps"], info["late_commands"])
 
 
 def main() -> None:

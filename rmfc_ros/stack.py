@@ -90,7 +90,8 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
                 "error": plant.failed, "steps": plant.sim.k, "deadline_misses": plant.deadline_misses,
                 "wall_s": wall, "rtf": duration / wall, "step_wall_s": plant.stepping_time(),
                 "counts": dict(recorder.writer.counts),
-                "publish_times": list(plant.publish_times), "latencies": list(plant.latencies)}
+                "publish_times": list(plant.publish_times), "latencies": list(plant.latencies),
+                "late_commands": plant.late_commands}
     finally:
         for n in nodes:
             close = getattr(n, "close", None)
@@ -160,7 +161,8 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
         return {"done": rc == 0, "plant_rc": rc, "wall_s": wall, "rtf": duration / wall,
                 "step_wall_s": timing.get("stepping_s"), "steps": timing.get("steps"),
                 "deadline_misses": timing.get("deadline_misses"),
-                "publish_times": timing.get("publish_times", []), "latencies": timing.get("latencies", [])}
+                "publish_times": timing.get("publish_times", []), "latencies": timing.get("latencies", []),
+                "late_commands": timing.get("late_commands", 0)}
     finally:
         for p in procs.values():
             if p.poll() is None:

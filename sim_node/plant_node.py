@@ -72,7 +72,8 @@ class PlantNode(Node):
         self._sent_at = None
         self._held = []            # (publisher, message) of the ground truth, see publish_sample
         self.publish_times = []    # wall time [s, monotonic] of each sample's odom
-        self.latencies = []        # odom publish -> matching cmd_wrench received [s]
+        self.latencies = []        # realtime: odom publish -> its cmd_wrench received [s]
+        self.late_commands = 0     # realtime: commands that came after the next tick
         if self.mode == "lockstep":
             # start-up checks and the deadline watchdog; a timer firing every few steps
             # costs the loop an executor pass, so a quarter of the timeout, at most 0.1 s
@@ -88,7 +89,8 @@ class PlantNode(Node):
         """Wall-clock record of the flight: steps, deadline misses, the monotonic time [s]
         of each sample's odom and, in realtime mode, each odom -> cmd_wrench latency [s]."""
         return {"steps": self.sim.k, "stepping_s": self.stepping_time(), "deadline_misses": self.deadline_misses,
-                "failed": self.failed, "publish_times": self.publish_times, "latencies": self.latencies}
+                "failed": self.failed, "publish_times": self.publish_times, "latencies": self.latencies,
+                "late_commands": self.late_commands}
 
     def close(self) -> None:
         if self.timing_file:
@@ -148,8 +150,12 @@ class PlantNode(Node):
             self.get_logger().warn(f"rejected cmd_wrench: {e}; holding the last command")
             return
         if self.mode == "realtime":
-            if M.to_ns(msg.header.stamp) == self.ns():
-                self.latencies.append(time.monotonic() - self._sent_at)
+            # every command is charged to the sample it answers, a late one too (it is
+            # still applied, from the next tick on), so the percentiles cover them all
+            k = M.to_ns(msg.header.stamp) // M.step_ns(1, self.Ts)
+            if 0 <= k < len(self.publish_times):
+                self.latencies.append(time.monotonic() - self.publish_times[k])
+                self.late_commands += k < self.sim.k
             self.cmd = cmd
             self.release()
             return

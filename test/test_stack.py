@@ -280,8 +280,10 @@ def test_realtime_mode_steps_on_the_wall_clock_and_every_sample_is_answered(tmp_
     assert np.median(np.diff(ticks)) == pytest.approx(0.01, abs=5e-4)
     assert ticks[-1] - ticks[0] >= 0.98 * 2.99
     # across processes too the flight starts only once every node is matched, so the
-    # controller answered (nearly) every sample from the first
-    assert len(info["latencies"]) >= 0.9 * 300
+    # controller answered (nearly) every sample from the first, nearly all within the period
+    lat = np.array(info["latencies"])
+    assert len(lat) >= 0.9 * 301 and np.all(lat > 0)
+    assert info["late_commands"] <= 0.1 * 301
     assert score_bag(tmp_path / "rt")["ise"] < 1e-3
 
 
