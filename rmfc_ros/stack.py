@@ -62,8 +62,8 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
     try:
         # Created plant first, recorder last: DDS hands a message to its readers in the
         # order they were created, and the one executor runs their callbacks in that order,
-        # so the plant takes cmd_wrench before the estimator and recorder do (measured,
-        # realtime odom->cmd_wrench latency p50 1.80 -> 1.66 ms, p99 2.42 -> 2.29 ms).
+        # so the plant takes cmd_wrench before the estimator and recorder do (measured in
+        # 15 s realtime runs: odom->cmd_wrench latency p50 1.80 -> 1.66 ms, p99 2.42 -> 2.29 ms).
         for name, params in reversed(node_params(bag, scenario, controller, options, gains_file,
                                                  duration, noise_seed, mode)):
             nodes.append(NODE_CLASSES[name](context=ctx, parameter_overrides=_params(params)))

@@ -87,7 +87,8 @@ class PlantNode(Node):
 
     def timing(self) -> dict:
         """Wall-clock record of the flight: steps, deadline misses, the monotonic time [s]
-        of each sample's odom and, in realtime mode, each odom -> cmd_wrench latency [s]."""
+        of each sample's odom and, in realtime mode, each odom -> cmd_wrench latency [s]
+        (late commands included) and how many commands came after the next tick."""
         return {"steps": self.sim.k, "stepping_s": self.stepping_time(), "deadline_misses": self.deadline_misses,
                 "failed": self.failed, "publish_times": self.publish_times, "latencies": self.latencies,
                 "late_commands": self.late_commands}
