@@ -33,6 +33,7 @@ test: setup
 bench: setup
 	$(PY) bench/headless.py
 	$(PY) bench/stack.py
+	$(PY) bench/window.py
 
 clean:
 	rm -rf build install log .pytest_cache
