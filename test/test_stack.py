@@ -287,6 +287,42 @@ def test_realtime_mode_steps_on_the_wall_clock_and_every_sample_is_answered(tmp_
     assert score_bag(tmp_path / "rt")["ise"] < 1e-3
 
 
+def test_realtime_latency_counts_a_command_that_comes_after_the_next_tick():
+    """A late command is still charged to the sample it answers, and counted as late."""
+    from geometry_msgs.msg import WrenchStamped
+    from nav_msgs.msg import Odometry
+
+    from sim_node.plant_node import PlantNode
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        plant = PlantNode(context=ctx, parameter_overrides=[
+            Parameter("mode", value="realtime"), Parameter("duration", value=0.5),
+            Parameter("start_settle", value=0.1)])
+        slow = rclpy.create_node("slow_controller", context=ctx)
+        pub = slow.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
+        waiting = []      # (wall time it came, stamp) of each odom not yet answered
+
+        def answer_late():    # each odom answered 25 ms after it came: two ticks late
+            while waiting and time.monotonic() - waiting[0][0] >= 0.025:
+                _, stamp = waiting.pop(0)
+                pub.publish(M.wrench_msg(plant.sim.last_cmd, M.to_ns(stamp)))
+        slow.create_subscription(Odometry, "odom", lambda m: waiting.append((time.monotonic(), m.header.stamp)),
+                                 LOOP_QOS)
+        slow.create_timer(0.001, answer_late)
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(plant)
+        ex.add_node(slow)
+        assert _spin_until(ex, lambda: plant.done, timeout=20.0)
+        info = plant.timing()
+    finally:
+        rclpy.shutdown(context=ctx)
+    lat = np.array(info["latencies"])
+    assert len(lat) >= 40                        # of 51 samples; the last ones end with the flight
+    assert np.median(lat) >= 0.025               # measured from each sample's own odom
+    assert info["late_commands"] == len(lat)     # every one came after the next tick
+
+
 def test_nodes_load_their_params_files():
     from rmfc_ros.controller_node import ControllerNode
     from sim_node.plant_node import PlantNode
