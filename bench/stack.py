@@ -78,7 +78,7 @@ class Floor:
         self.latencies = []  # realtime: odom -> the cmd_wrench of its stamp [s], late ones too
         self.late = 0        # realtime: commands that came after the next tick
         self._have = set()
-        self._held = []      # ground-truth topics to publish once the command is in
+        self._held = []      # (publisher, message) of the ground truth, out once the command is in
         self.odom, self.ref, self.acc, self.cmd = _loop_messages()
         self.clock = Clock()     # refilled, as the plant node does
         make = {"plant": self._plant, "trajectory": self._trajectory, "estimator": self._estimator,
@@ -134,17 +134,17 @@ class Floor:
         self.pubs["/clock"].publish(M.clock_msg(ns, out=self.clock))
         self.pubs["odom"].publish(self.odom)
         self.sent.append(time.monotonic())   # after the odom, as the plant node notes it
-        self._held.append("ground_truth/odom")
+        self._held.append((self.pubs["ground_truth/odom"], self.odom))
 
     def _release(self):
         """The ground truth goes out once the command is in, as the plant node's does."""
-        for t in self._held:
-            self.pubs[t].publish(self.acc if t == "ground_truth/disturbance" else self.odom)
+        for pub, msg in self._held:
+            pub.publish(msg)
         self._held.clear()
 
     def _next(self):
         self._release()
-        self._held.append("ground_truth/disturbance")
+        self._held.append((self.pubs["ground_truth/disturbance"], self.acc))
         self.k += 1
         if self.k <= self.n_steps:
             self.sample()

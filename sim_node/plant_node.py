@@ -69,7 +69,6 @@ class PlantNode(Node):
         self._msgs = {"clock": Clock(), "truth": Odometry(), "odom": Odometry(), "dist": AccelStamped()}
         self.cmd_sub = self.create_subscription(WrenchStamped, "cmd_wrench", self.on_cmd, LOOP_QOS)
         self._ready_at = None
-        self._sent_at = None
         self._held = []            # (publisher, message) of the ground truth, see publish_sample
         self.publish_times = []    # wall time [s, monotonic] of each sample's odom
         self.latencies = []        # realtime: odom publish -> its cmd_wrench received [s]
@@ -115,8 +114,7 @@ class PlantNode(Node):
         truth_msg = M.odom_msg(truth, ns, out=self._msgs["truth"])
         # without sensor noise the measured odometry is the true one: one message for both
         self.odom_pub.publish(truth_msg if odom is truth else M.odom_msg(odom, ns, out=self._msgs["odom"]))
-        self._sent_at = time.monotonic()
-        self.publish_times.append(self._sent_at)
+        self.publish_times.append(time.monotonic())
         self._held.append((self.truth_pub, truth_msg))
 
     def release(self) -> None:
@@ -200,7 +198,7 @@ class PlantNode(Node):
     def on_watchdog(self) -> None:
         if not self.in_flight():
             return
-        if time.monotonic() - self._sent_at > self.timeout:
+        if time.monotonic() - self.publish_times[-1] > self.timeout:
             self.deadline_misses += 1
             self._consecutive_misses += 1
             if self._consecutive_misses >= self.max_misses:
