@@ -47,16 +47,22 @@ def timed_run(duration: float, executor: str):
 
 
 def windows(info, log):
-    """{callback name: (K,) seconds inside each sample's window}, latencies (K,) [s]."""
+    """{callback name: (K,) seconds inside each sample's window}, latencies (K,) [s].
+
+    The plant lists latencies in the order the commands came, so they line up with the
+    samples only when every sample was answered within its period; otherwise ValueError."""
     sent = np.array(info["publish_times"])
     lat = np.array(info["latencies"])
-    K = min(len(lat), len(sent))
+    if len(lat) != len(sent) or info["late_commands"]:
+        raise ValueError(f"{len(lat)} of {len(sent)} samples answered, {info['late_commands']} late: "
+                         "the windows cannot be told apart")
+    K = len(lat)
     per = collections.defaultdict(lambda: np.zeros(K))
     for name, a, b in log:
         k = int(np.searchsorted(sent, a)) - 1
         if 0 <= k < K and a < sent[k] + lat[k]:
             per[name][k] += min(b, sent[k] + lat[k]) - a   # the part inside the window
-    return dict(per), lat[:K]
+    return dict(per), lat
 
 
 def main() -> None:
@@ -66,7 +72,10 @@ def main() -> None:
     a = ap.parse_args()
     default_environment()
     info, log = timed_run(a.duration, a.executor)
-    per, lat = windows(info, log)
+    try:
+        per, lat = windows(info, log)
+    except ValueError as e:
+        raise SystemExit(f"bench/window.py: {e}; run it on a calmer machine or a shorter flight") from None
     if not len(lat):
         raise SystemExit("no command was answered: nothing to attribute")
     ms = 1e3
