@@ -106,6 +106,14 @@ class BagWriter:
 
     def __init__(self, directory: str | Path, topics: dict[str, tuple[str, list]]):
         self.dir = Path(directory)
+        try:
+            self._open(topics)
+        except OSError as e:   # a file in the way, read-only, full, a name too long
+            raise ConfigError(f"cannot write the bag {self.dir}: {e.strerror or e}") from None
+
+    def _open(self, topics) -> None:
+        if self.dir.exists() and not self.dir.is_dir():
+            raise ConfigError(f"bag path {self.dir} is a file, not a directory")
         if self.dir.exists() and any(self.dir.iterdir()):
             raise ConfigError(f"bag directory {self.dir} exists and is not empty")
         self.dir.mkdir(parents=True, exist_ok=True)
@@ -129,7 +137,9 @@ class BagWriter:
                           "topic_type_hash": type_hash(tname)})
         self._t0 = self._t1 = None
         self.closed = False
+        self.custom_data = {}
         self._write_metadata()   # a killed recorder still leaves a bag readers can open
+        self._fh.flush()         # and a full disk shows now, before the flight
 
     def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
         seq = self.counts[topic]
@@ -155,17 +165,19 @@ class BagWriter:
             "relative_file_paths": [self.file.name],
             "files": [{"path": self.file.name, "starting_time": {"nanoseconds_since_epoch": t0},
                        "duration": {"nanoseconds": t1 - t0}, "message_count": total}],
-            "custom_data": {}, "ros_distro": "jazzy"}}
+            "custom_data": dict(self.custom_data), "ros_distro": "jazzy"}}
 
     def _write_metadata(self) -> str:
         text = yaml.safe_dump(self._metadata(), sort_keys=False)
         (self.dir / "metadata.yaml").write_text(text)
         return text
 
-    def close(self) -> None:
+    def close(self, custom_data: dict | None = None) -> None:
+        """Finish the MCAP and metadata.yaml; custom_data: {str: str} for metadata.yaml."""
         if self.closed:
             return
         self.closed = True
+        self.custom_data.update(custom_data or {})
         text = self._write_metadata()   # final counts, in metadata.yaml and the MCAP record
         self._w.add_metadata("rosbag2", {"serialized_metadata": text})
         self._w.finish()
@@ -173,57 +185,81 @@ class BagWriter:
 
 
 def _mcap_files(path) -> list[Path]:
+    """The files of a bag: those metadata.yaml lists (rosbag2's own list), else every
+    .mcap of the directory in name order (a split bag without metadata), or the file."""
     p = Path(path)
-    files = sorted(p.glob("*.mcap")) if p.is_dir() else [p]
-    if not files or not files[0].is_file():
+    if not p.exists():
+        raise ConfigError(f"{path} is not a bag: it does not exist")
+    if not p.is_dir():
+        return [p]
+    meta = p / "metadata.yaml"
+    if meta.is_file():
+        try:
+            info = yaml.safe_load(meta.read_text())["rosbag2_bagfile_information"]
+            files = [p / f for f in info["relative_file_paths"]]
+        except Exception:
+            raise ConfigError(f"{meta}: not a rosbag2 metadata file") from None
+        missing = [str(f) for f in files if not f.is_file()]
+        if missing:
+            raise ConfigError(f"{path}: metadata.yaml lists {missing}, which are not there")
+        return files
+    files = sorted(p.glob("*.mcap"))
+    if not files:
         raise ConfigError(f"{path} is not a bag: no .mcap file")
     return files
 
 
-def _stream_records(fh, topics):
-    """Messages of an MCAP without summary (a recorder killed outright), read front to
-    back up to the last complete record."""
-    from mcap.exceptions import EndOfFile
-    from mcap.records import Channel, Message, Schema
-    from mcap.stream_reader import StreamReader
-    schemas, channels = {}, {}
-    try:
-        for r in StreamReader(fh, skip_magic=False).records:
-            if isinstance(r, Schema):
-                schemas[r.id] = r.name
-            elif isinstance(r, Channel):
-                channels[r.id] = (r.topic, r.schema_id)
-            elif isinstance(r, Message) and r.channel_id in channels:
-                topic, sid = channels[r.channel_id]
-                if topics is None or topic in topics:
-                    yield r.log_time, topic, schemas.get(sid, ""), r.data
-    except EndOfFile:
-        return
+def _read_file(f: Path, topics) -> tuple[list, bool]:
+    """(messages, complete) of one MCAP file, read front to back with every chunk's CRC
+    checked: a CRC mismatch or a record that is not MCAP raises ConfigError; a file cut
+    anywhere (a recorder killed outright, a disk that filled) gives every message of its
+    complete chunks, and complete=False if the data section's end was never reached."""
+    from mcap.exceptions import EndOfFile, InvalidMagic
+    from mcap.records import Channel, DataEnd, Message, Schema
+    from mcap.stream_reader import CRCValidationError, StreamReader
+    schemas, channels, out = {}, {}, []
+    complete = False
+    with open(f, "rb") as fh:
+        try:
+            for r in StreamReader(fh, skip_magic=False, validate_crcs=True).records:
+                if isinstance(r, Schema):
+                    schemas[r.id] = r.name
+                elif isinstance(r, Channel):
+                    channels[r.id] = (r.topic, r.schema_id)
+                elif isinstance(r, Message):
+                    if r.channel_id not in channels:
+                        raise ConfigError(f"{f}: corrupt: a message of an unknown channel")
+                    topic, sid = channels[r.channel_id]
+                    if topics is None or topic in topics:
+                        out.append((r.log_time, topic, schemas.get(sid, ""), r.data))
+                elif isinstance(r, DataEnd):
+                    complete = True
+                    break
+        except CRCValidationError as e:
+            raise ConfigError(f"{f}: corrupt: {e}") from None
+        except InvalidMagic:
+            raise ConfigError(f"{f} is not a readable MCAP bag (no MCAP magic)") from None
+        except ConfigError:
+            raise
+        except EndOfFile:
+            pass
+        except Exception as e:   # a record cut or mangled mid-file: keep what came before
+            if not out:
+                raise ConfigError(f"{f} is not a readable MCAP bag ({type(e).__name__})") from None
+    return out, complete
 
 
 def bag_messages(path, topics=None, truncated: list | None = None):
     """(log_time_ns, topic, type name, cdr bytes) of every message of a rosbag2 MCAP
-    directory or .mcap file, in log-time order. A file without its summary (killed
-    recorder) is read up to its last complete record; its name is appended to
-    `truncated`. A path that is not a bag raises ConfigError."""
-    from mcap.reader import make_reader
+    directory or .mcap file, in log-time order (_read_file). The name of each file cut
+    short is appended to `truncated`. A path that is not a bag, or a corrupt one, raises
+    ConfigError."""
     out = []
     for f in _mcap_files(path):
-        try:
-            with open(f, "rb") as fh:
-                out += [(m.log_time, c.topic, s.name, m.data)
-                        for s, c, m in make_reader(fh).iter_messages(topics=topics, log_time_order=True)]
-        except Exception:
-            try:
-                with open(f, "rb") as fh:
-                    got = list(_stream_records(fh, topics))
-            except Exception:   # not MCAP at all (bad magic), or broken before any message
-                got = []
-            if not got:
-                raise ConfigError(f"{path} is not a readable MCAP bag") from None
-            if truncated is not None:
-                truncated.append(str(f))
-            out += got
+        got, complete = _read_file(f, topics)
+        if not complete and truncated is not None:
+            truncated.append(str(f))
+        out += got
     out.sort(key=lambda m: m[0])
     return out
 
@@ -234,7 +270,11 @@ def read_bag(path: str | Path, topics=None, truncated: list | None = None) -> di
     out: dict[str, list] = {}
     types = {}
     for t, topic, tname, data in bag_messages(path, topics, truncated):
-        if topic not in types:
-            types[topic] = message_class(tname)
-        out.setdefault(topic, []).append((t, deserialize_message(data, types[topic])))
+        try:
+            if topic not in types:
+                types[topic] = message_class(tname)
+            msg = deserialize_message(data, types[topic])
+        except Exception:
+            raise ConfigError(f"{path}: corrupt: a {tname or 'message'} on {topic} does not deserialize") from None
+        out.setdefault(topic, []).append((t, msg))
     return out

@@ -89,20 +89,40 @@ def _ros_run(args, opts) -> int:
     print(f"scenario={args.scenario} controller={args.controller} ISE={s['ise']:.6f} m^2 s "
           f"ISCI={s['isci']:.3f} N^2 s bag={bag} [{r['wall_s']:.1f} s wall, lockstep, "
           f"{'processes' if args.processes else 'one process'}]")
+    if not s["complete"]:
+        print(f"rmfc: error: {bag} is INCOMPLETE: {'; '.join(s['problems'])}", file=sys.stderr)
+        return 1
     return 0
 
 
+def _score_line(r: dict) -> str:
+    """One bag's score and, if it is not a complete run, INCOMPLETE with why."""
+    line = (f"{r['bag']}: ISE={r['ise']:.6f} m^2 s ISCI={r['isci']:.3f} N^2 s "
+            f"({r['samples']} samples, {r['t_end']:.2f} s)")
+    extras = []
+    if r["foreign_commands"]:
+        extras.append(f"{r['foreign_commands']} foreign commands ignored")
+    for name, counts in r["rejected"].items():
+        extras.append(f"{name} rejected {sum(counts.values())}")
+    if r["duplicate_stamps"]:
+        extras.append("duplicate stamps " + ", ".join(f"{k} {v}" for k, v in r["duplicate_stamps"].items()))
+    if extras:
+        line += " [" + "; ".join(extras) + "]"
+    if not r["complete"]:
+        line += " -- INCOMPLETE: " + "; ".join(r["problems"])
+    return line
+
+
 def cmd_score(args) -> int:
+    """Exit 0 only if every bag holds a complete run; 1 if any is INCOMPLETE."""
     from rmfc_ros.score import score_bag
     rows = [score_bag(b, args.namespace) for b in args.bags]
     if args.json:
         print(json.dumps(rows, indent=2))
     else:
         for r in rows:
-            cut = " -- TRUNCATED bag, read up to its last complete chunk" if r["truncated"] else ""
-            print(f"{r['bag']}: ISE={r['ise']:.6f} m^2 s ISCI={r['isci']:.3f} N^2 s "
-                  f"({r['samples']} samples, {r['t_end']:.2f} s){cut}")
-    return 0
+            print(_score_line(r))
+    return 0 if all(r["complete"] for r in rows) else 1
 
 
 def _init_ros_worker(base_domain: int, counter) -> None:

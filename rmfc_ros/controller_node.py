@@ -1,8 +1,10 @@
 """controller_node: R-MFC, MFC or BS (parameter `controller`) on ROS.
 
-sub: odom, reference, disturbance (not for BS); pub: cmd_wrench stamped as the odom it
-answers. It computes once it holds odom, reference and (if used) disturbance of one stamp.
-A NaN/Inf or backwards-stamped input is rejected and counted; no NaN is ever published.
+sub: odom, reference, disturbance (not for BS), each from one publisher (source_lock.py);
+pub: cmd_wrench stamped as the odom it answers, diagnostics. It computes once it holds
+odom, reference and (if used) disturbance of one stamp. Every input passes the gates
+(inputs.py), the first valid message of a stamp wins, and a command is published only
+if finite, saturated to the limits (counted) otherwise.
 """
 from __future__ import annotations
 
@@ -14,7 +16,12 @@ from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from rmfc_ros import messages as M
 from rmfc_ros.factory import make_controller
-from rmfc_ros.node_common import LOOP_QOS, control_options_from_params, run_node
+from rmfc_ros.health import Health
+from rmfc_ros.inputs import estimate_input, odom_input, reference_input
+from rmfc_ros.node_common import (LOOP_QOS, control_options_from_params, limits_from_params,
+                                  live_parameters, run_node)
+from rmfc_ros.safety import OdomGate, StampGate, check_command
+from rmfc_ros.source_lock import SingleSource
 from rmfc_ros.validation import ConfigError
 
 
@@ -22,48 +29,84 @@ class ControllerNode(Node):
     def __init__(self, **kw):
         super().__init__("controller_node", **kw)
         opts, gains, model = control_options_from_params(self)
+        self.limits, setters = limits_from_params(self)
         try:
             self.ctrl = make_controller(model, opts, gains)
         except ConfigError as e:
             raise ValueError(str(e)) from None
+        setters["feedforward"] = lambda v: setattr(self.ctrl, "feedforward", bool(v))
+        setters["max_tilt"] = lambda v: setattr(self.ctrl, "max_tilt", float(v))
+        live_parameters(self, setters)
         self.needs_estimate = opts.estimator_mode is not None
+        Ts_ns = M.step_ns(1, opts.Ts)
+        self.gates = {"odom": OdomGate(Ts_ns, self.limits), "reference": StampGate(Ts_ns),
+                      "disturbance": StampGate(Ts_ns)}
         self.inputs = {"odom": {}, "reference": {}, "disturbance": {}}
+        self.needed = ("odom", "reference", "disturbance") if self.needs_estimate else ("odom", "reference")
         self.last_ns = None
-        self.rejected = 0
+        required = {self.resolve_topic_name(k): 1 for k in self.needed}
+        self.health = Health(self, required=required)
         self.pub = self.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
         self.msg = WrenchStamped()   # refilled every period (messages.py)
-        self.create_subscription(Odometry, "odom", lambda m: self.on_input("odom", m), LOOP_QOS)
-        self.create_subscription(MultiDOFJointTrajectory, "reference",
-                                 lambda m: self.on_input("reference", m), LOOP_QOS)
+        self.sources = [SingleSource(self, Odometry, "odom", LOOP_QOS, self.on_odom),
+                        SingleSource(self, MultiDOFJointTrajectory, "reference", LOOP_QOS, self.on_reference)]
         if self.needs_estimate:
-            self.create_subscription(AccelStamped, "disturbance",
-                                     lambda m: self.on_input("disturbance", m), LOOP_QOS)
+            self.sources.append(SingleSource(self, AccelStamped, "disturbance", LOOP_QOS, self.on_disturbance))
 
-    def on_input(self, kind: str, msg) -> None:
-        ns = M.to_ns(msg.header.stamp)
+    @property
+    def rejected(self) -> int:
+        return sum(self.health.counts.values())
+
+    def now(self) -> int:
+        return self.get_clock().now().nanoseconds
+
+    def on_odom(self, msg) -> bool:
+        got = odom_input(msg, self.gates["odom"], self.now())
+        return self.take("odom", got if isinstance(got, str) else (got[0], got[1:]))
+
+    def on_reference(self, msg) -> bool:
+        return self.take("reference", reference_input(msg, self.gates["reference"], self.limits, self.now()))
+
+    def on_disturbance(self, msg) -> bool:
+        return self.take("disturbance", estimate_input(msg, self.gates["disturbance"], self.limits, self.now()))
+
+    def take(self, kind: str, got) -> bool:
+        if isinstance(got, str):
+            return self.health.refuse(kind, got)
+        ns, value = got
         if self.last_ns is not None and ns <= self.last_ns:
-            return   # a sample already answered, or older
-        self.inputs[kind][ns] = msg
-        needed = ("odom", "reference", "disturbance") if self.needs_estimate else ("odom", "reference")
-        if all(ns in self.inputs[k] for k in needed):
-            self.answer(ns, *(self.inputs[k].pop(ns) for k in needed))
+            return self.health.refuse(kind, "a sample already answered")
+        self.inputs[kind][ns] = value
+        if all(ns in self.inputs[k] for k in self.needed):
+            self.answer(ns, *(self.inputs[k].pop(ns) for k in self.needed))
+        return True
 
-    def answer(self, ns: int, odom, ref, dist=None) -> None:
+    def answer(self, ns: int, odom, ref, est=None) -> None:
         self.last_ns = ns
         for box in self.inputs.values():
             for old in [k for k in box if k <= ns]:
                 del box[old]
+        q, q_dot = odom
         try:
-            q, q_dot = M.generalized_from_msg(odom)
-            est = M.accel_from_msg(dist) if dist is not None else None
-            cmd = self.ctrl.compute(q, q_dot, M.reference_from_msg(ref), est)
-            if not np.isfinite(cmd).all():
-                raise ValueError("the law gave a non-finite command")
+            cmd = self.ctrl.compute(q, q_dot, ref, est)
         except ValueError as e:
-            self.rejected += 1
-            self.get_logger().warn(f"t={ns * 1e-9:.2f} s: rejected input ({e}); no command")
+            self.health.refuse("cmd_wrench (own output)", str(e))
             return
+        why = check_command(cmd, self.limits)
+        if why:
+            if not np.isfinite(cmd).all():
+                self.health.refuse("cmd_wrench (own output)", why)
+                self.get_logger().warn(f"t={ns * 1e-9:.2f} s: the law gave a non-finite command; no command")
+                return
+            self.health.count(f"cmd_wrench saturated: {why}")
+            lim = self.limits
+            cmd = np.clip(cmd, [0.0, -lim.max_torque, -lim.max_torque, -lim.max_torque],
+                          [lim.max_thrust, lim.max_torque, lim.max_torque, lim.max_torque])
         self.pub.publish(M.wrench_msg(cmd, ns, out=self.msg))
+
+    def close(self) -> None:
+        for s in self.sources:
+            s.destroy()
 
 
 def main(args=None):

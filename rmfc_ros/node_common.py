@@ -22,7 +22,17 @@ TOPICS = {
     "disturbance": "geometry_msgs/msg/AccelStamped",
     "cmd_wrench": "geometry_msgs/msg/WrenchStamped",
     "ground_truth/disturbance": "geometry_msgs/msg/AccelStamped",
+    "ground_truth/cmd_wrench": "geometry_msgs/msg/WrenchStamped",
+    "diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
 }
+# Node health (counters, link state, the run's outcome): the last status of each node is
+# kept for late joiners, so a plant started after the others still hears that they are ready.
+HEALTH_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                        reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# The recorder's progress: the newest sample it holds (lockstep flow control, plant_node).
+PROGRESS_TOPIC = "recorder/progress"
+# Strings and arrays a parameter may hold: a path or a name, never a payload.
+MAX_PARAMETER_LENGTH = 4096
 
 
 def default_environment() -> None:
@@ -49,20 +59,55 @@ def declare(node, name, default, description, lo=None, hi=None, choices=None):
         raise ValueError(f"parameter {name} must be {kind}") from None
     if choices is not None and value not in choices:
         raise ValueError(f"parameter {name}={value!r} must be one of {choices}")
+    if isinstance(value, str) and len(value) > MAX_PARAMETER_LENGTH:
+        raise ValueError(f"parameter {name} is {len(value)} characters long, at most "
+                         f"{MAX_PARAMETER_LENGTH}")
     return value
 
 
-def refuse_runtime_changes(node, names):
-    """Parameters that shape the run are fixed once it started: refuse set_parameters."""
-    fixed = set(names)
+def live_parameters(node, setters: dict, choices: dict | None = None):
+    """Make a node's parameters act or refuse: a name in `setters` is applied from the
+    next sample (setter(value) stores it where the loop reads it); every other parameter
+    is fixed for the run and a set_parameters call on it is refused with that reason.
+    Strings and arrays longer than MAX_PARAMETER_LENGTH are refused whatever their name.
+    Ranges are rclpy's (the descriptors of `declare`); `choices`: {name: allowed values}."""
+    choices = choices or {}
 
     def cb(params):
-        bad = [p.name for p in params if p.name in fixed]
-        if bad:
-            return SetParametersResult(successful=False, reason=f"{bad} cannot change while running")
+        for p in params:
+            v = p.value
+            if isinstance(v, (str, bytes, list, tuple)) and len(v) > MAX_PARAMETER_LENGTH:
+                return SetParametersResult(successful=False, reason=f"{p.name}: longer than "
+                                           f"{MAX_PARAMETER_LENGTH}")
+            if p.name == "use_sim_time":
+                continue        # rclpy's own; the time source handles it
+            if p.name not in setters:
+                return SetParametersResult(successful=False, reason=f"{p.name} is fixed for the "
+                                           "run: restart the node to change it")
+            if p.name in choices and v not in choices[p.name]:
+                return SetParametersResult(successful=False, reason=f"{p.name} must be one of "
+                                           f"{choices[p.name]}")
+        for p in params:
+            if p.name in setters:
+                setters[p.name](p.value)
         return SetParametersResult(successful=True)
 
     node.add_on_set_parameters_callback(cb)
+
+
+def limits_from_params(node):
+    """The input/output gates' bounds (safety.Limits), one parameter per field, live."""
+    from dataclasses import fields
+
+    from rmfc_ros.safety import Limits
+    lim = Limits()
+    setters = {}
+    for f in fields(lim):
+        name = f"limits.{f.name}"
+        setattr(lim, f.name, declare(node, name, float(getattr(lim, f.name)), f"gate bound {f.name} "
+                                     "(rmfc_ros.safety.Limits)", 1e-6, 1e12))
+        setters[name] = (lambda k: lambda v: setattr(lim, k, float(v)))(f.name)
+    return lim, setters
 
 
 def control_options_from_params(node) -> tuple:
@@ -78,8 +123,6 @@ def control_options_from_params(node) -> tuple:
     Ts = declare(node, "period", 0.01, "control period [s]", 0.001, 0.1)
     gains_file = declare(node, "gains_file", "", "gains YAML; empty = config/gains/<controller>.yaml")
     scenario = declare(node, "scenario", "basic", "scenario whose model error the controller has")
-    refuse_runtime_changes(node, ["controller", "estimator_mode", "window_position", "window_attitude",
-                                  "period", "gains_file", "scenario"])
     from rmfc_ros.factory import ControlOptions, load_gains
     from rmfc_ros.model import NominalModel
     from rmfc_ros.scenario import load_scenario

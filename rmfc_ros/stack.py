@@ -36,7 +36,7 @@ def node_params(bag, scenario: str, controller: str, options: dict | None, gains
     if controller != "bs":
         nodes.append(("estimator_node", {**ctrl, **sim}))
     nodes.append(("plant_node", {"scenario": scenario, "duration": duration, "noise_seed": noise_seed,
-                                 "mode": mode,
+                                 "mode": mode, "wait_for_recorder": True,
                                  # odom subscribers: recorder, controller and (but for BS) estimator
                                  "wait_for_subscribers": 2 if controller == "bs" else 3}))
     return nodes
@@ -73,25 +73,24 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
             ex.add_node(n)
         t0 = time.monotonic()
         n_cmd = plant.n_steps + 1
-        cmd_topic = recorder.get_namespace().rstrip("/") + "/cmd_wrench"
+        last_topic = recorder.get_namespace().rstrip("/") + "/ground_truth/cmd_wrench"
         with startup_objects_frozen():
             while time.monotonic() - t0 < wall_timeout:
                 ex.spin_once(timeout_sec=0.1)
                 if not plant.started and time.monotonic() - t0 > start_timeout:
                     break
-                if plant.done and (plant.failed or mode == "realtime" or recorder.count(cmd_topic) >= n_cmd):
+                if plant.done and (plant.failed or mode == "realtime" or recorder.count(last_topic) >= n_cmd):
                     break
         # let the recorder take what is still queued (ground_truth/disturbance of the end)
         end = time.monotonic() + 0.2
         while time.monotonic() < end:
             ex.spin_once(timeout_sec=0.02)
         wall = time.monotonic() - t0
-        return {"done": plant.done and not plant.failed, "failed": "plant_node" if plant.failed else None,
-                "error": plant.failed, "steps": plant.sim.k, "deadline_misses": plant.deadline_misses,
-                "wall_s": wall, "rtf": duration / wall, "step_wall_s": plant.stepping_time(),
-                "counts": dict(recorder.writer.counts),
-                "publish_times": list(plant.publish_times), "latencies": list(plant.latencies),
-                "late_commands": plant.late_commands}
+        timing = plant.timing()
+        return {**timing, "done": plant.done and not plant.failed, "failed": "plant_node" if plant.failed else None,
+                "error": plant.failed, "wall_s": wall, "rtf": duration / wall, "step_wall_s": plant.stepping_time(),
+                "counts": dict(recorder.writer.counts), "recorder": recorder.summary(),
+                "publish_times": list(plant.publish_times), "latencies": list(plant.latencies)}
     finally:
         for n in nodes:
             close = getattr(n, "close", None)
@@ -158,9 +157,9 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
             return {"done": False, "failed": failed, "error": " ".join(tail), "wall_s": wall}
         time.sleep(0.5)   # the recorder takes the last command and disturbance
         timing = json.loads(timing_file.read_text()) if timing_file.exists() else {}
-        return {"done": rc == 0, "plant_rc": rc, "wall_s": wall, "rtf": duration / wall,
-                "step_wall_s": timing.get("stepping_s"), "steps": timing.get("steps"),
-                "deadline_misses": timing.get("deadline_misses"),
+        return {**timing, "done": rc == 0, "plant_rc": rc, "wall_s": wall, "rtf": duration / wall,
+                "step_wall_s": timing.get("stepping_s"), "error": timing.get("failed"),
+                "failed": "plant_node" if rc else None,
                 "publish_times": timing.get("publish_times", []), "latencies": timing.get("latencies", []),
                 "late_commands": timing.get("late_commands", 0)}
     finally:

@@ -1,4 +1,5 @@
-"""trajectory_node: publishes the eq. (36) reference for every /clock tick it hears."""
+"""trajectory_node: publishes the eq. (36) reference for every /clock tick it hears
+(from one /clock publisher, source_lock.py, each tick newer than the last)."""
 from __future__ import annotations
 
 from rclpy.node import Node
@@ -6,7 +7,10 @@ from rosgraph_msgs.msg import Clock
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from rmfc_ros import messages as M
-from rmfc_ros.node_common import LOOP_QOS, declare, run_node
+from rmfc_ros.health import Health
+from rmfc_ros.node_common import LOOP_QOS, declare, limits_from_params, live_parameters, run_node
+from rmfc_ros.safety import check_reference
+from rmfc_ros.source_lock import SingleSource
 from rmfc_ros.trajectory import SquareTrajectory
 
 
@@ -15,14 +19,29 @@ class TrajectoryNode(Node):
         super().__init__("trajectory_node", **kw)
         T = declare(self, "step_duration", 5.0, "T of eq. 36 [s]", 0.1, 100.0)
         Lr = declare(self, "side", 2.0, "Lr of eq. 36 [m]", -100.0, 100.0)
+        self.limits, setters = limits_from_params(self)
+        live_parameters(self, setters)
         self.traj = SquareTrajectory(T=T, Lr=Lr)
+        self.last_ns = None
+        self.health = Health(self, required={"/clock": 1})
         self.pub = self.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS)
         self.msg = MultiDOFJointTrajectory()   # refilled every tick (messages.py)
-        self.create_subscription(Clock, "/clock", self.on_clock, LOOP_QOS)
+        self.clock = SingleSource(self, Clock, "/clock", LOOP_QOS, self.on_clock)
 
-    def on_clock(self, msg: Clock) -> None:
+    def on_clock(self, msg: Clock) -> bool:
         ns = M.to_ns(msg.clock)
-        self.pub.publish(M.reference_msg(self.traj.sample(ns * 1e-9), ns, out=self.msg))
+        if self.last_ns is not None and ns <= self.last_ns:
+            return self.health.refuse("/clock", "not newer than the last tick")
+        ref = self.traj.sample(ns * 1e-9)
+        why = check_reference(ref.position, self.limits)
+        if why:
+            return self.health.refuse("reference (own output)", why)
+        self.last_ns = ns
+        self.pub.publish(M.reference_msg(ref, ns, out=self.msg))
+        return True
+
+    def close(self) -> None:
+        self.clock.destroy()
 
 
 def main(args=None):

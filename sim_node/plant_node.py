@@ -1,10 +1,21 @@
-"""plant_node: the simulator on ROS (DESIGN.md sections 1, 4, 5).
+"""plant_node: the simulator on ROS, and the vehicle's flight controller (DESIGN.md 1, 4, 5, 8).
 
-pub: /clock, odom (measured), ground_truth/odom, ground_truth/disturbance; sub: cmd_wrench.
-lockstep: publish sample k, wait for the cmd_wrench stamped t_k, integrate to t_{k+1};
-a command missing for step_timeout wall seconds is a counted deadline miss (the last
-command is held). realtime: a 100 Hz wall timer steps with the latest command (ZOH).
-Both modes start once the subscribers are matched (try_start).
+pub: /clock, odom (measured), ground_truth/odom, ground_truth/disturbance,
+ground_truth/cmd_wrench (the command applied to each sample), diagnostics;
+sub: cmd_wrench (from one publisher, source_lock.py), recorder/progress, diagnostics.
+
+lockstep: publish sample k, wait for the cmd_wrench stamped t_k, integrate to t_{k+1}.
+  A command is valid only for the sample it is stamped for; none within step_timeout
+  (wall) means the controller is lost: failsafe. With wait_for_recorder, sample k goes
+  out only once the recorder holds sample k - RECORD_WINDOW, so a stopped recorder
+  pauses the flight instead of losing messages (the window stays below the topics'
+  queue depth).
+realtime: a 100 Hz wall timer steps with the newest valid command (ZOH); a command is
+  valid for command_timeout (sim time) after its stamp, then failsafe. A period over
+  1.5x nominal is an overrun (logged, counted).
+Failsafe (safety.failsafe_command): level, brake, descend for failsafe_duration, then the
+run ends as failed ("failsafe at t = ..."), in the diagnostics (so in the bag) and in
+the exit status. Both modes start once every link is matched (try_start).
 """
 from __future__ import annotations
 
@@ -12,17 +23,29 @@ import json
 import time
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
 from rmfc_ros import messages as M
-from rmfc_ros.node_common import LOOP_QOS, declare, refuse_runtime_changes, run_node
+from rmfc_ros.health import READY, Health, full_name, statuses
+from rmfc_ros.node_common import (HEALTH_QOS, LOOP_QOS, PROGRESS_TOPIC, declare, limits_from_params,
+                                  live_parameters, run_node)
+from rmfc_ros.rotations import body_rates_to_euler_rates
+from rmfc_ros.inputs import wrench_input
+from rmfc_ros.safety import FailsafeParams, failsafe_command
 from rmfc_ros.scenario import load_scenario
+from rmfc_ros.source_lock import SingleSource
 from rmfc_ros.validation import ConfigError
 from sim_node.dynamics import PlantParams
 from sim_node.simulator import Simulator
+
+# Samples the plant may run ahead of the recorder (lockstep): below LOOP_QOS's depth of
+# 100, so a reliable writer never overwrites a sample the recorder has not taken.
+RECORD_WINDOW = 50
 
 
 class PlantNode(Node):
@@ -32,18 +55,29 @@ class PlantNode(Node):
         self.mode = declare(self, "mode", "lockstep", "time mode", choices=("lockstep", "realtime"))
         self.duration = declare(self, "duration", 40.0, "flight time [s]", 0.01, 3600.0)
         Ts = declare(self, "period", 0.01, "control period [s]", 0.001, 0.1)
-        self.timeout = declare(self, "step_timeout", 2.0, "lockstep wall timeout for a command [s]", 0.001, 60.0)
+        self.timeout = declare(self, "step_timeout", 2.0, "lockstep: wall seconds to wait for a "
+                               "sample's command before the controller counts as lost", 0.001, 60.0)
+        self.command_timeout = declare(self, "command_timeout", 0.2, "realtime: sim seconds a "
+                                       "command stays valid after its stamp", 0.001, 10.0)
+        self.failsafe_duration = declare(self, "failsafe_duration", 1.0, "sim seconds flown on the "
+                                         "failsafe before the run ends", 0.0, 600.0)
         seed = declare(self, "noise_seed", -1, "noise seed, -1 = the scenario's", -1, 2 ** 31 - 1)
         self.min_subs = declare(self, "wait_for_subscribers", 1, "odom subscribers to wait for", 0, 100)
+        self.wait_for_recorder = declare(self, "wait_for_recorder", False, "lockstep: pause for the "
+                                         "recorder (recorder/progress), and start only once it is up")
         self.start_timeout = declare(self, "start_timeout", 30.0, "wall time to wait for them [s]", 0.1, 3600.0)
-        self.max_misses = declare(self, "max_deadline_misses", 20, "consecutive misses that end the run", 1, 1000000)
         self.abort_distance = declare(self, "abort_distance", 100.0, "distance from the origin that "
                                       "ends the run as diverged [m]", 1.0, 1e6)
-        self.settle = declare(self, "start_settle", 0.5, "wait after they appear, for the other "
-                              "nodes' links to match too [s]", 0.0, 60.0)
+        self.settle = declare(self, "start_settle", 0.5, "wait after every link is matched [s]", 0.0, 60.0)
         self.timing_file = declare(self, "timing_file", "", "JSON file to write the wall times of "
                                    "samples and command latencies to at exit; empty = none")
-        refuse_runtime_changes(self, ["scenario", "mode", "duration", "period", "noise_seed"])
+        self.limits, setters = limits_from_params(self)
+        setters.update({
+            "step_timeout": lambda v: setattr(self, "timeout", v),
+            "command_timeout": lambda v: setattr(self, "command_timeout", v),
+            "failsafe_duration": lambda v: setattr(self, "failsafe_duration", v),
+            "abort_distance": lambda v: setattr(self, "abort_distance", v)})
+        live_parameters(self, setters)
         try:
             sc = load_scenario(scenario)
         except ConfigError as e:
@@ -51,28 +85,42 @@ class PlantNode(Node):
         if seed >= 0:
             sc = sc.with_seed(seed)
         self.sim = Simulator(sc, PlantParams(), Ts)
+        self.failsafe_params = FailsafeParams()
         self.n_steps = int(round(self.duration / Ts))
         self.Ts = Ts
         self.deadline_misses = 0
-        self._consecutive_misses = 0
-        self.rejected = 0
+        self.overruns = 0
         self.done = False
         self.failed = None
         self.started = False
+        self.failsafe_at = None        # sim time [s] the failsafe engaged
+        self.failsafe_reason = None
         self._created = time.monotonic()
         self.cmd = self.sim.last_cmd.copy()
+        self.cmd_ns = None             # stamp of self.cmd (realtime), None before the first
+        self.recorded_ns = -1          # newest sample the recorder holds
+        self._waiting_record = False   # lockstep: the next sample waits for the recorder
+        self._last_tick = None
+        self._last_overrun_log = 0.0
+        self.health = Health(self, stamp=lambda: self.ns())
         self.clock_pub = self.create_publisher(Clock, "/clock", LOOP_QOS)
         self.odom_pub = self.create_publisher(Odometry, "odom", LOOP_QOS)
         self.truth_pub = self.create_publisher(Odometry, "ground_truth/odom", LOOP_QOS)
         self.dist_pub = self.create_publisher(AccelStamped, "ground_truth/disturbance", LOOP_QOS)
+        self.applied_pub = self.create_publisher(WrenchStamped, "ground_truth/cmd_wrench", LOOP_QOS)
         # one message per topic, refilled every period (messages.py)
-        self._msgs = {"clock": Clock(), "truth": Odometry(), "odom": Odometry(), "dist": AccelStamped()}
-        self.cmd_sub = self.create_subscription(WrenchStamped, "cmd_wrench", self.on_cmd, LOOP_QOS)
+        self._msgs = {"clock": Clock(), "truth": Odometry(), "odom": Odometry(), "dist": AccelStamped(),
+                      "applied": WrenchStamped()}
+        self.cmd_source = SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)
+        self.create_subscription(Clock, PROGRESS_TOPIC, self.on_progress, LOOP_QOS)
+        self.peers = {}                # node name -> (level, message, values) from diagnostics
+        self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, HEALTH_QOS)
         self._ready_at = None
         self._held = []            # (publisher, message) of the ground truth, see publish_sample
         self.publish_times = []    # wall time [s, monotonic] of each sample's odom
         self.latencies = []        # realtime: odom publish -> its cmd_wrench received [s]
         self.late_commands = 0     # realtime: commands that came after the next tick
+        self._warned_publishers = set()
         if self.mode == "lockstep":
             # start-up checks and the deadline watchdog; a timer firing every few steps
             # costs the loop an executor pass, so a quarter of the timeout, at most 0.1 s
@@ -80,19 +128,26 @@ class PlantNode(Node):
         else:
             self.create_timer(Ts, self.on_tick)
 
+    # ---- records -------------------------------------------------------------------
     def stepping_time(self) -> float:
         """Wall seconds from the first sample to the last (start-up excluded)."""
         return self.publish_times[-1] - self.publish_times[0] if self.publish_times else 0.0
 
     def timing(self) -> dict:
-        """Wall-clock record of the flight: steps, deadline misses, the monotonic time [s]
-        of each sample's odom and, in realtime mode, each odom -> cmd_wrench latency [s]
-        (late commands included) and how many commands came after the next tick."""
+        """The run summary: steps, outcome, failsafe, deadline misses, overruns, refused and
+        foreign commands, the monotonic time [s] of each sample's odom and, in realtime,
+        each odom -> cmd_wrench latency [s] and how many commands came after the next tick."""
         return {"steps": self.sim.k, "stepping_s": self.stepping_time(), "deadline_misses": self.deadline_misses,
-                "failed": self.failed, "publish_times": self.publish_times, "latencies": self.latencies,
+                "failed": self.failed, "failsafe_t": self.failsafe_at, "overruns": self.overruns,
+                "rejected": dict(self.health.counts), "foreign_commands": self.cmd_source.foreign,
+                "publish_times": self.publish_times, "latencies": self.latencies,
                 "late_commands": self.late_commands}
 
     def close(self) -> None:
+        """Flush the last status and ground truth to their readers, write the timing file."""
+        for pub in (self.health.pub, self.truth_pub, self.dist_pub, self.applied_pub):
+            pub.wait_for_all_acked(Duration(seconds=1.0))
+        self.cmd_source.destroy()
         if self.timing_file:
             with open(self.timing_file, "w") as f:
                 json.dump(self.timing(), f)
@@ -100,6 +155,7 @@ class PlantNode(Node):
     def ns(self) -> int:
         return M.step_ns(self.sim.k, self.Ts)
 
+    # ---- the loop ------------------------------------------------------------------
     def publish_sample(self) -> None:
         """/clock and odom of sample k now; its ground truth once the command is in.
 
@@ -123,68 +179,189 @@ class PlantNode(Node):
             pub.publish(msg)
         self._held.clear()
 
+    def record_window_open(self) -> bool:
+        """Lockstep with a recorder: may sample k go out (the recorder holds k - RECORD_WINDOW)?"""
+        if not (self.wait_for_recorder and self.mode == "lockstep"):
+            return True
+        return self.recorded_ns >= M.step_ns(self.sim.k - RECORD_WINDOW, self.Ts)
+
     def advance(self, cmd) -> None:
+        """Apply cmd to sample k: record it, integrate to k+1, publish sample k+1."""
         self.release()
-        dist = M.accel_msg(self.sim.true_disturbance(cmd), self.ns(), out=self._msgs["dist"])
+        ns = self.ns()
+        dist = M.accel_msg(self.sim.true_disturbance(cmd), ns, out=self._msgs["dist"])
         self._held.append((self.dist_pub, dist))
+        self.applied_pub.publish(M.wrench_msg(cmd, ns, out=self._msgs["applied"]))
         if self.sim.k >= self.n_steps:
-            self.release()
-            self.done = True
-            self.get_logger().info(f"{self.sim.k} steps in {self.stepping_time():.3f} s wall "
-                                   f"({self.deadline_misses} deadline misses)")
+            self.finish()
             return
         self.sim.step(cmd)
         x = self.sim.plant.state
         if not (np.isfinite(x).all() and np.linalg.norm(x[0:3]) < self.abort_distance):
             self.fail(f"the vehicle diverged at t={self.sim.t:.2f} s")
             return
-        self.publish_sample()
-
-    def on_cmd(self, msg: WrenchStamped) -> None:
-        self._consecutive_misses = 0
-        try:
-            cmd = M.wrench_from_msg(msg)
-        except ValueError as e:
-            self.rejected += 1
-            self.get_logger().warn(f"rejected cmd_wrench: {e}; holding the last command")
+        if self.failsafe_at is not None and self.sim.t - self.failsafe_at >= self.failsafe_duration - 1e-9:
+            self.fail(f"failsafe at t = {self.failsafe_at:.2f} s: {self.failsafe_reason}")
             return
-        if self.mode == "realtime":
-            # every command is charged to the sample it answers, a late one too (it is
-            # still applied, from the next tick on), so the percentiles cover them all
-            k = M.to_ns(msg.header.stamp) // M.step_ns(1, self.Ts)
-            if 0 <= k < len(self.publish_times):
-                self.latencies.append(time.monotonic() - self.publish_times[k])
-                self.late_commands += k < self.sim.k
-            self.cmd = cmd
-            self.release()
-            return
-        if self.done or not self.started or M.to_ns(msg.header.stamp) != self.ns():
-            return   # stale or early: lockstep only takes the command for the current sample
-        self.cmd = cmd
-        self.advance(cmd)
-
-    def try_start(self) -> None:
-        """Both modes: publish sample 0 once the odom subscribers and a cmd_wrench publisher
-        have been matched for start_settle s (so a node still starting misses nothing);
-        fail the run after start_timeout."""
-        now = time.monotonic()
-        ready = (self.odom_pub.get_subscription_count() >= self.min_subs
-                 and self.cmd_sub.get_publisher_count() >= (1 if self.min_subs else 0))
-        if ready and self._ready_at is None:
-            self._ready_at = now
-        if ready and now - self._ready_at >= self.settle:
-            self.started = True
+        if self.record_window_open():
             self.publish_sample()
-        elif now - self._created > self.start_timeout:
-            self.fail(f"only {self.odom_pub.get_subscription_count()} of "
-                      f"{self.min_subs} odom subscribers after {self.start_timeout} s")
+        else:
+            self._waiting_record = True
+
+    def summarize(self, outcome: str) -> None:
+        """The run's outcome and counters into the last diagnostics status (so the bag)."""
+        h = self.health
+        for key, value in (("outcome", outcome), ("samples", self.sim.k + 1), ("duration", self.duration),
+                           ("period", self.Ts), ("deadline_misses", self.deadline_misses),
+                           ("overruns", self.overruns), ("late_commands", self.late_commands),
+                           ("foreign_commands", self.cmd_source.foreign)):
+            h.set(key, value)
+        h.publish(force=True)
+
+    def finish(self) -> None:
+        self.release()
+        self.done = True
+        self.summarize("completed")
+        self.get_logger().info(f"{self.sim.k} steps in {self.stepping_time():.3f} s wall "
+                               f"({self.deadline_misses} deadline misses, {self.overruns} overruns)")
 
     def fail(self, why: str) -> None:
-        """End the run as failed: logged, kept in `failed` (the node's exit status 1)."""
+        """End the run as failed: logged, in diagnostics, in `failed` (the exit status 1)."""
         self.failed = why
         self.get_logger().error(why)
         self.release()
         self.done = True
+        self.health.level = DiagnosticStatus.ERROR
+        self.health.message = why
+        self.health.set("reason", why)
+        self.summarize("failed")
+
+    def engage_failsafe(self, reason: str) -> None:
+        self.failsafe_at, self.failsafe_reason = self.sim.t, reason
+        self.health.count("failsafe")
+        self.health.set("failsafe_t", f"{self.failsafe_at:.2f}")
+        self.get_logger().warn(f"FAILSAFE at t = {self.sim.t:.2f} s: {reason}; levelling and descending "
+                               f"for {self.failsafe_duration} s, then the run ends as failed")
+
+    def failsafe_cmd(self) -> np.ndarray:
+        x = self.sim.plant.state
+        eta = x[6:9]
+        q = np.concatenate((x[0:3], eta))
+        q_dot = np.concatenate((x[3:6], body_rates_to_euler_rates(eta, x[9:12])))
+        p = self.sim.plant.p
+        # the flight controller's own hover-thrust estimate: here the true flying mass
+        cmd = failsafe_command(q, q_dot, self.sim.plant.mass, (p.Ix, p.Iy, p.Iz), p.g, self.failsafe_params)
+        return np.clip(cmd, [0.0, -self.limits.max_torque, -self.limits.max_torque, -self.limits.max_torque],
+                       [self.limits.max_thrust, self.limits.max_torque, self.limits.max_torque,
+                        self.limits.max_torque])
+
+    # ---- inputs ----------------------------------------------------------------------
+    def on_cmd(self, msg: WrenchStamped) -> bool:
+        """A cmd_wrench from the source (SingleSource); True if it was taken."""
+        if self.done:
+            return False
+        got = wrench_input(msg, self.limits)
+        if isinstance(got, str):
+            return self.health.refuse("cmd_wrench", got)
+        ns, cmd = got
+        if not self.started:
+            return self.health.refuse("cmd_wrench", "before the flight")
+        if self.mode == "realtime":
+            if ns > self.ns():
+                return self.health.refuse("cmd_wrench", "stamp ahead of the clock")
+            if self.cmd_ns is not None and ns <= self.cmd_ns:
+                return self.health.refuse("cmd_wrench", "stamp not newer than the last accepted")
+            # every command is charged to the sample it answers, a late one too (it is
+            # still applied, from the next tick on), so the percentiles cover them all
+            k = ns // M.step_ns(1, self.Ts)
+            if 0 <= k < len(self.publish_times):
+                self.latencies.append(time.monotonic() - self.publish_times[k])
+                self.late_commands += k < self.sim.k
+            self.cmd, self.cmd_ns = cmd, ns
+            self.release()
+            return True
+        if ns != self.ns() or self._waiting_record or self.failsafe_at is not None:
+            return self.health.refuse("cmd_wrench", "not for the current sample")
+        self.cmd, self.cmd_ns = cmd, ns
+        self.advance(cmd)
+        return True
+
+    def on_progress(self, msg: Clock) -> None:
+        self.recorded_ns = max(self.recorded_ns, M.to_ns(msg.clock))
+        if self._waiting_record and self.record_window_open():
+            self._waiting_record = False
+            if self.failsafe_at is None:
+                self.publish_sample()
+            else:
+                self.fly_failsafe()
+
+    def on_diagnostics(self, msg: DiagnosticArray) -> None:
+        self.peers.update(statuses(msg))
+
+    # ---- start-up ----------------------------------------------------------------------
+    def other_publishers(self, topic: str) -> list[str]:
+        me = full_name(self)
+        names = [f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in self.get_publishers_info_by_topic(topic)]
+        return [n for n in names if n != me]
+
+    def waiting_for(self) -> str | None:
+        """Why the flight cannot start yet, or None."""
+        if self.odom_pub.get_subscription_count() < self.min_subs:
+            return f"{self.odom_pub.get_subscription_count()} of {self.min_subs} odom subscribers"
+        if self.min_subs and self.cmd_source.publisher_count() < 1:
+            return "a cmd_wrench publisher"
+        own = self.health.waiting_for()
+        if own:
+            return "links " + ", ".join(own)
+        if self.wait_for_recorder and self.count_publishers(PROGRESS_TOPIC) < 1:
+            return "the recorder"
+        me = full_name(self)
+        for info in self.get_publishers_info_by_topic(self.health._topic):
+            name = f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+            if name != me and self.peers.get(name, (None, ""))[1] != READY:
+                return f"{name} ({self.peers.get(name, (None, 'no status yet'))[1]})"
+        return None
+
+    def try_start(self) -> None:
+        """Publish sample 0 once every link is matched (health.py) and has stayed so for
+        start_settle s; refuse to fly beside a second plant or with two command sources;
+        fail the run after start_timeout."""
+        now = time.monotonic()
+        for topic in ("/clock", self.odom_pub.topic_name):
+            others = self.other_publishers(topic)
+            if others:
+                self.fail(f"{topic} already has a publisher ({', '.join(others)}): one plant per "
+                          "namespace and one clock")
+                return
+        why = self.waiting_for()
+        if why is None and self._ready_at is None:
+            self._ready_at = now
+        elif why is not None:
+            self._ready_at = None
+        if why is None and now - self._ready_at >= self.settle:
+            sources = self.get_publishers_info_by_topic(self.cmd_source.doorbell.topic_name)
+            if len(sources) > 1:
+                names = [f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in sources]
+                self.fail(f"{len(sources)} publishers on cmd_wrench ({', '.join(names)}): exactly one "
+                          "controller may command the vehicle")
+                return
+            if sources:
+                self.cmd_source.source = bytes(sources[0].endpoint_gid)
+            self.started = True
+            self._last_tick = now
+            self.publish_sample()
+        elif now - self._created > self.start_timeout:
+            self.fail(f"not started after {self.start_timeout} s: waiting for {why}")
+
+    def watch_publishers(self) -> None:
+        """Warn once for each second publisher of /clock or odom (a second plant refuses to
+        start, but any node can publish)."""
+        for topic in ("/clock", self.odom_pub.topic_name):
+            for name in self.other_publishers(topic):
+                if (topic, name) not in self._warned_publishers:
+                    self._warned_publishers.add((topic, name))
+                    self.health.count(f"second publisher on {topic}")
+                    self.get_logger().warn(f"{name} also publishes {topic}")
 
     def in_flight(self) -> bool:
         """True between sample 0 and the end; before it, one attempt to start the flight."""
@@ -195,22 +372,48 @@ class PlantNode(Node):
             return False
         return True
 
+    # ---- timers ----------------------------------------------------------------------
+    def fly_failsafe(self) -> None:
+        """Lockstep: step the failsafe as far as the recorder window allows."""
+        while not self.done and not self._waiting_record:
+            self.advance(self.failsafe_cmd())
+
     def on_watchdog(self) -> None:
         if not self.in_flight():
             return
+        self.cmd_source.drain()
+        self.watch_publishers()
+        if self._waiting_record:
+            if self.count_publishers(PROGRESS_TOPIC) < 1:
+                self.fail(f"the recorder is gone at t={self.sim.t:.2f} s: nothing records the flight")
+            return
+        if self.failsafe_at is not None:
+            self.fly_failsafe()
+            return
         if time.monotonic() - self.publish_times[-1] > self.timeout:
             self.deadline_misses += 1
-            self._consecutive_misses += 1
-            if self._consecutive_misses >= self.max_misses:
-                self.fail(f"no command for {self._consecutive_misses} periods in a row")
-                return
-            self.get_logger().warn(f"no cmd_wrench for t={self.sim.t:.2f} s within "
-                                   f"{self.timeout} s: deadline miss {self.deadline_misses}, holding")
-            self.advance(self.cmd)
+            self.engage_failsafe(f"no valid cmd_wrench for t={self.sim.t:.2f} s within {self.timeout} s")
+            self.fly_failsafe()
 
     def on_tick(self) -> None:
-        if self.in_flight():
-            self.advance(self.cmd)
+        if not self.in_flight():
+            return
+        now = time.monotonic()
+        if now - self._last_tick > 1.5 * self.Ts:
+            self.overruns += 1
+            if now - self._last_overrun_log > 1.0:
+                self._last_overrun_log = now
+                self.get_logger().warn(f"overrun at t={self.sim.t:.2f} s: {1e3 * (now - self._last_tick):.1f} ms "
+                                       f"since the last tick ({self.overruns} overruns)")
+        self._last_tick = now
+        if self.sim.k % 100 == 0:
+            self.watch_publishers()
+        if self.failsafe_at is None:
+            newest = self.cmd_ns if self.cmd_ns is not None else 0
+            if self.ns() - newest > M.step_ns(1, self.Ts) * round(self.command_timeout / self.Ts):
+                self.deadline_misses += 1
+                self.engage_failsafe(f"no valid cmd_wrench for {self.command_timeout} s")
+        self.advance(self.cmd if self.failsafe_at is None else self.failsafe_cmd())
 
 
 def main(args=None):

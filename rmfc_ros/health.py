@@ -1,0 +1,120 @@
+"""Node health on `diagnostics` (diagnostic_msgs/DiagnosticArray, ROS's convention):
+counters of what a node refused, whether its links are matched, and the run's outcome.
+
+Every rmfc node keeps one Health. Its status (name = the node's full name) goes out when
+it changes, at most every `min_interval` wall seconds, and is kept for late joiners
+(HEALTH_QOS, transient local). The plant starts the flight only once every node
+publishing diagnostics says its links are matched, and the recorder writes every status
+into the bag, so `rmfc score` reads what each node refused and how the run ended.
+
+Links are matched when every endpoint the ROS graph shows on the node's topics is
+matched with the node's own subscription or publisher, and each topic in `required`
+has at least that many matched publishers.
+"""
+from __future__ import annotations
+
+import time
+from collections import Counter
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.clock import Clock, ClockType
+
+from rmfc_ros import messages as M
+from rmfc_ros.node_common import HEALTH_QOS
+
+IGNORED_TOPICS = ("/rosout", "/parameter_events")
+READY = "links matched"
+
+
+def full_name(node) -> str:
+    return f"{node.get_namespace().rstrip('/')}/{node.get_name()}"
+
+
+class Health:
+    """counts: Counter of refusals and events by reason; set(key, value) for facts (the
+    outcome, the failsafe time); ready: links matched (sticky once true)."""
+
+    def __init__(self, node, required: dict | None = None, min_interval: float = 0.5, stamp=None):
+        """stamp: () -> ns for the header (default: the node's clock, sim time with
+        use_sim_time), so the bag files each status at the sample it speaks of."""
+        self.node = node
+        self.stamp = stamp or (lambda: node.get_clock().now().nanoseconds)
+        self.required = dict(required or {})
+        self.counts = Counter()
+        self.facts = {}
+        self.ready = False
+        self.level = DiagnosticStatus.OK
+        self.message = "waiting for links"
+        self.min_interval = min_interval
+        self._sent = None
+        self._sent_at = 0.0
+        self._topic = node.resolve_topic_name("diagnostics")
+        self.pub = node.create_publisher(DiagnosticArray, "diagnostics", HEALTH_QOS)
+        self._msg = DiagnosticArray()
+        # wall clock: before the flight sim time stands still, and readiness must go out then
+        node.create_timer(0.1, self.tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def count(self, reason: str, n: int = 1) -> None:
+        self.counts[reason] += n
+
+    def refuse(self, what: str, reason: str) -> bool:
+        """Count a refused `what` (a topic) by reason; log the 1st, 1000th, ... of each.
+        Returns False, what a SingleSource callback returns for a message not taken."""
+        key = f"{what}: {reason}"
+        self.counts[key] += 1
+        n = self.counts[key]
+        if n == 1 or n % 1000 == 0:
+            self.node.get_logger().warn(f"rejected {what} ({reason}), {n} so far")
+        return False
+
+    def set(self, key: str, value) -> None:
+        self.facts[key] = value
+
+    def waiting_for(self) -> list[str]:
+        """Topics whose graph endpoints are not all matched (or fewer than required)."""
+        node, out = self.node, []
+        for sub in node.subscriptions:
+            t = sub.topic_name
+            if t.startswith(IGNORED_TOPICS) or t == self._topic:
+                continue
+            need = max(node.count_publishers(t), self.required.get(t, 0))
+            if sub.get_publisher_count() < need:
+                out.append(t)
+        for pub in node.publishers:
+            t = pub.topic_name
+            if t.startswith(IGNORED_TOPICS) or t == self._topic:
+                continue
+            if pub.get_subscription_count() < node.count_subscribers(t):
+                out.append(t)
+        return out
+
+    def tick(self) -> None:
+        if not self.ready:
+            waiting = self.waiting_for()
+            if not waiting:
+                self.ready, self.message = True, READY
+            else:
+                self.message = "waiting for links: " + ", ".join(sorted(set(waiting)))
+        self.publish()
+
+    def status(self) -> tuple:
+        return (self.level, self.message, tuple(sorted(self.counts.items())),
+                tuple(sorted((k, str(v)) for k, v in self.facts.items())))
+
+    def publish(self, force: bool = False) -> None:
+        """Send the status if it changed (and min_interval passed), or if `force`."""
+        st = self.status()
+        now = time.monotonic()
+        if not force and (st == self._sent or now - self._sent_at < self.min_interval):
+            return
+        self._sent, self._sent_at = st, now
+        m = self._msg
+        M.set_stamp(m.header.stamp, self.stamp())
+        values = [KeyValue(key=k, value=str(v)) for k, v in st[2]] + [KeyValue(key=k, value=v) for k, v in st[3]]
+        m.status = [DiagnosticStatus(level=st[0], name=full_name(self.node), message=st[1], values=values)]
+        self.pub.publish(m)
+
+
+def statuses(msg: DiagnosticArray) -> dict:
+    """{node name: (level, message, {key: value})} of a DiagnosticArray."""
+    return {s.name: (s.level, s.message, {kv.key: kv.value for kv in s.values}) for s in msg.status}
