@@ -7,7 +7,7 @@ plant_node:
     period: 0.01               # [s], 100 Hz
     step_timeout: 2.0          # lockstep: wall seconds to wait for a sample's command; then failsafe
     command_timeout: 0.2       # realtime: sim seconds a command stays valid after its stamp; then failsafe
-    failsafe_duration: 1.0     # [s] flown on the failsafe (level, brake, descend) before the run ends failed
+    failsafe_duration: 0.5     # [s] flown on the failsafe (level, brake, descend) before the run ends failed
     wait_for_recorder: false   # lockstep: pause for the recorder (rmfc run sets it)
     noise_seed: -1             # -1 = the scenario's seed
     wait_for_subscribers: 3    # odom subscribers before sample 0 (recorder, controller, estimator)

@@ -52,6 +52,7 @@ class ControllerNode(Node):
                         SingleSource(self, MultiDOFJointTrajectory, "reference", LOOP_QOS, self.on_reference)]
         if self.needs_estimate:
             self.sources.append(SingleSource(self, AccelStamped, "disturbance", LOOP_QOS, self.on_disturbance))
+        self.health.watch(*self.sources)
 
     @property
     def rejected(self) -> int:

@@ -47,6 +47,7 @@ class EstimatorNode(Node):
         self.msg = AccelStamped()   # refilled every period (messages.py)
         self.sources = [SingleSource(self, Odometry, "odom", LOOP_QOS, self.on_odom),
                         SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)]
+        self.health.watch(*self.sources)
 
     def on_cmd(self, msg: WrenchStamped) -> bool:
         got = wrench_input(msg, self.limits)

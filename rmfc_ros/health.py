@@ -30,6 +30,12 @@ def full_name(node) -> str:
     return f"{node.get_namespace().rstrip('/')}/{node.get_name()}"
 
 
+def _named(infos) -> int:
+    """Endpoints of named nodes: the graph keeps a gone participant's endpoints a while
+    without a node name (seen between runs in one process)."""
+    return sum(1 for i in infos if i.node_name != "_NODE_NAME_UNKNOWN_")
+
+
 class Health:
     """counts: Counter of refusals and events by reason; set(key, value) for facts (the
     outcome, the failsafe time); ready: links matched (sticky once true)."""
@@ -46,13 +52,21 @@ class Health:
         self.level = DiagnosticStatus.OK
         self.message = "waiting for links"
         self.min_interval = min_interval
+        self.heartbeat = 1.0
+        self.sources = {}     # topic -> SingleSource whose twin must be matched too (watch)
         self._sent = None
-        self._sent_at = 0.0
+        self._sent_at = -1e9
         self._topic = node.resolve_topic_name("diagnostics")
         self.pub = node.create_publisher(DiagnosticArray, "diagnostics", HEALTH_QOS)
         self._msg = DiagnosticArray()
         # wall clock: before the flight sim time stands still, and readiness must go out then
-        node.create_timer(0.1, self.tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self._wall = Clock(clock_type=ClockType.STEADY_TIME)   # the timer does not keep it alive
+        self.timer = node.create_timer(0.1, self.tick, clock=self._wall)
+
+    def watch(self, *sources) -> None:
+        """Judge these SingleSources' topics by both of their subscriptions."""
+        for src in sources:
+            self.sources[src.doorbell.topic_name] = src
 
     def count(self, reason: str, n: int = 1) -> None:
         self.counts[reason] += n
@@ -77,14 +91,15 @@ class Health:
             t = sub.topic_name
             if t.startswith(IGNORED_TOPICS) or t == self._topic:
                 continue
-            need = max(node.count_publishers(t), self.required.get(t, 0))
-            if sub.get_publisher_count() < need:
+            need = max(_named(node.get_publishers_info_by_topic(t)), self.required.get(t, 0))
+            src = self.sources.get(t)
+            if (src.publisher_count() if src else sub.get_publisher_count()) < need:
                 out.append(t)
         for pub in node.publishers:
             t = pub.topic_name
             if t.startswith(IGNORED_TOPICS) or t == self._topic:
                 continue
-            if pub.get_subscription_count() < node.count_subscribers(t):
+            if pub.get_subscription_count() < _named(node.get_subscriptions_info_by_topic(t)):
                 out.append(t)
         return out
 
@@ -102,10 +117,14 @@ class Health:
                 tuple(sorted((k, str(v)) for k, v in self.facts.items())))
 
     def publish(self, force: bool = False) -> None:
-        """Send the status if it changed (and min_interval passed), or if `force`."""
+        """Send the status if it changed (and min_interval passed), every `heartbeat` s
+        anyway, or if `force`. The heartbeat also covers a subscriber that matched after
+        the last change: the EventsExecutor is not woken for a transient-local sample
+        delivered at matching (measured: the plant never heard a status sent before)."""
         st = self.status()
         now = time.monotonic()
-        if not force and (st == self._sent or now - self._sent_at < self.min_interval):
+        due = now - self._sent_at >= self.heartbeat or (st != self._sent and now - self._sent_at >= self.min_interval)
+        if not (force or due):
             return
         self._sent, self._sent_at = st, now
         m = self._msg

@@ -130,8 +130,9 @@ class SingleSource:
         return "a publisher no longer in the graph"
 
     def publisher_count(self) -> int:
-        """Publishers matched with this subscription."""
-        return self.doorbell.get_publisher_count()
+        """Publishers matched with both subscriptions: a sample sent before the twin
+        matched never reaches it (volatile durability), so a loop must not start before."""
+        return min(self.doorbell.get_publisher_count(), self._twin.get_publisher_count())
 
     def destroy(self) -> None:
         if self._twin is not None:

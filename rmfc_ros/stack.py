@@ -119,12 +119,14 @@ def node_executable(name: str) -> str:
 def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "rmfc",
                   options: dict | None = None, gains_file: str = "", duration: float = 40.0,
                   noise_seed: int = -1, wall_timeout: float = 600.0, mode: str = "lockstep",
-                  executor: str | None = None) -> dict:
+                  executor: str | None = None, plant_params: dict | None = None,
+                  procs: dict | None = None) -> dict:
     """The same run with each node its own OS process, started through its console script
     (what `ros2 run rmfc_ros <node>` starts), each spinning its own executor (`executor`,
     else $RMFC_EXECUTOR). The plant exits at the end of the flight and leaves its wall-clock
     record (PlantNode.timing) in <bag>.logs/; the others are then stopped with SIGINT (the
-    recorder closes its bag)."""
+    recorder closes its bag). plant_params: extra plant parameters; procs: filled with
+    {node name: Popen} as they start (a fault test signals them)."""
     default_environment()
     env = dict(os.environ)
     env["RMFC_EXECUTOR"] = executor_kind(executor)
@@ -134,7 +136,8 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
     timing_file = logs / "plant_timing.json"
     timing_file.unlink(missing_ok=True)   # never read an earlier run's record
     specs[-1][1]["timing_file"] = str(timing_file)
-    procs = {}
+    specs[-1][1].update(plant_params or {})
+    procs = {} if procs is None else procs
     t0 = time.monotonic()
     try:
         for name, params in specs:

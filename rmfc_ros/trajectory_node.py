@@ -27,6 +27,7 @@ class TrajectoryNode(Node):
         self.pub = self.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS)
         self.msg = MultiDOFJointTrajectory()   # refilled every tick (messages.py)
         self.clock = SingleSource(self, Clock, "/clock", LOOP_QOS, self.on_clock)
+        self.health.watch(self.clock)
 
     def on_clock(self, msg: Clock) -> bool:
         ns = M.to_ns(msg.clock)

@@ -59,7 +59,7 @@ class PlantNode(Node):
                                "sample's command before the controller counts as lost", 0.001, 60.0)
         self.command_timeout = declare(self, "command_timeout", 0.2, "realtime: sim seconds a "
                                        "command stays valid after its stamp", 0.001, 10.0)
-        self.failsafe_duration = declare(self, "failsafe_duration", 1.0, "sim seconds flown on the "
+        self.failsafe_duration = declare(self, "failsafe_duration", 0.5, "sim seconds flown on the "
                                          "failsafe before the run ends", 0.0, 600.0)
         seed = declare(self, "noise_seed", -1, "noise seed, -1 = the scenario's", -1, 2 ** 31 - 1)
         self.min_subs = declare(self, "wait_for_subscribers", 1, "odom subscribers to wait for", 0, 100)
@@ -112,6 +112,7 @@ class PlantNode(Node):
         self._msgs = {"clock": Clock(), "truth": Odometry(), "odom": Odometry(), "dist": AccelStamped(),
                       "applied": WrenchStamped()}
         self.cmd_source = SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)
+        self.health.watch(self.cmd_source)
         self.create_subscription(Clock, PROGRESS_TOPIC, self.on_progress, LOOP_QOS)
         self.peers = {}                # node name -> (level, message, values) from diagnostics
         self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, HEALTH_QOS)
@@ -300,9 +301,12 @@ class PlantNode(Node):
 
     # ---- start-up ----------------------------------------------------------------------
     def other_publishers(self, topic: str) -> list[str]:
+        """Nodes other than this one publishing `topic`. Endpoints without a node name
+        are left out: the graph keeps those of a participant that has just gone (seen
+        between runs in one process), and any ROS node has a name."""
         me = full_name(self)
         names = [f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in self.get_publishers_info_by_topic(topic)]
-        return [n for n in names if n != me]
+        return [n for n in names if n != me and "_NODE_NAME_UNKNOWN_" not in n]
 
     def waiting_for(self) -> str | None:
         """Why the flight cannot start yet, or None."""
@@ -318,7 +322,7 @@ class PlantNode(Node):
         me = full_name(self)
         for info in self.get_publishers_info_by_topic(self.health._topic):
             name = f"{info.node_namespace.rstrip('/')}/{info.node_name}"
-            if name != me and self.peers.get(name, (None, ""))[1] != READY:
+            if name != me and "_NODE_NAME_UNKNOWN_" not in name and self.peers.get(name, (None, ""))[1] != READY:
                 return f"{name} ({self.peers.get(name, (None, 'no status yet'))[1]})"
         return None
 
@@ -339,7 +343,8 @@ class PlantNode(Node):
         elif why is not None:
             self._ready_at = None
         if why is None and now - self._ready_at >= self.settle:
-            sources = self.get_publishers_info_by_topic(self.cmd_source.doorbell.topic_name)
+            sources = [i for i in self.get_publishers_info_by_topic(self.cmd_source.doorbell.topic_name)
+                       if i.node_name != "_NODE_NAME_UNKNOWN_"]
             if len(sources) > 1:
                 names = [f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in sources]
                 self.fail(f"{len(sources)} publishers on cmd_wrench ({', '.join(names)}): exactly one "

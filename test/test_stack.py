@@ -236,7 +236,7 @@ def test_parameters_out_of_range_are_refused():
         r = node.set_parameters([Parameter("command_filter_wn", value=-5.0)])[0]
         assert not r.successful
         r = node.set_parameters([Parameter("controller", value="bs")])[0]
-        assert not r.successful and "cannot change" in r.reason
+        assert not r.successful and "fixed for the run" in r.reason
         node.destroy_node()
     finally:
         rclpy.shutdown(context=ctx)

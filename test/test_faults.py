@@ -1,0 +1,400 @@
+"""Faults and attacks (README "Faults and bad input"): a real rclpy attacker node on the
+test's domain against the node executables started as `rmfc run --processes` starts
+them, real signals to real processes, bags read back from disk."""
+import math
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+import rclpy
+from geometry_msgs.msg import AccelStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.executors import SingleThreadedExecutor
+
+from rmfc_ros import messages as M
+from rmfc_ros.bag import read_bag
+from rmfc_ros.factory import ControlOptions
+from rmfc_ros.headless import simulate
+from rmfc_ros.node_common import LOOP_QOS
+from rmfc_ros.scenario import load_scenario
+from rmfc_ros.score import score_bag
+from rmfc_ros.stack import run_processes
+
+DURATION = 6.0
+
+
+def clean_ise(scenario="basic", controller="rmfc", duration=DURATION):
+    """The same flight headless: lockstep through ROS equals it to 1e-9 (test_stack)."""
+    return simulate(load_scenario(scenario), ControlOptions(controller=controller), duration=duration).ise()
+
+
+class Attacker:
+    """A separate rclpy node on the domain, spun in its own thread while a run flies."""
+
+    def __init__(self):
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx)
+        self.node = rclpy.create_node("attacker", context=self.ctx)
+        self.ex = SingleThreadedExecutor(context=self.ctx)
+        self.ex.add_node(self.node)
+        self.odom = []            # (wall time, msg) of every odom heard
+        self.node.create_subscription(Odometry, "odom", lambda m: self.odom.append((time.monotonic(), m)), LOOP_QOS)
+        self._stop = False
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+
+    def _spin(self):
+        while not self._stop and self.ctx.ok():
+            self.ex.spin_once(timeout_sec=0.01)
+
+    def sim_time(self) -> float:
+        return M.to_ns(self.odom[-1][1].header.stamp) * 1e-9 if self.odom else -1.0
+
+    def wait_for_time(self, t: float, timeout: float = 60.0) -> None:
+        end = time.monotonic() + timeout
+        while self.sim_time() < t:
+            assert time.monotonic() < end, f"the flight never reached t={t}"
+            time.sleep(0.002)
+
+    def close(self):
+        self._stop = True
+        self._thread.join(timeout=5)
+        self.node.destroy_node()
+        rclpy.shutdown(context=self.ctx)
+
+
+def fly(tmp_path, attack, mode="lockstep", scenario="basic", controller="rmfc", duration=DURATION,
+        plant_params=None):
+    """run_processes in a thread, attack(attacker, procs) in this one; (info, bag)."""
+    bag = tmp_path / "bag"
+    procs, result = {}, {}
+    t = threading.Thread(target=lambda: result.update(run_processes(
+        bag, scenario, controller, duration=duration, mode=mode, wall_timeout=120,
+        plant_params=plant_params, procs=procs)))
+    atk = Attacker()
+    try:
+        t.start()
+        attack(atk, procs)
+        t.join(timeout=150)
+        assert not t.is_alive()
+    finally:
+        atk.close()
+    return result, bag
+
+
+def plant_log(bag) -> str:
+    return (bag.parent / (bag.name + ".logs") / "plant_node.log").read_text()
+
+
+def all_values(msg) -> list[float]:
+    """Every float of a wrench, accel, odometry or reference message."""
+    if isinstance(msg, WrenchStamped):
+        w = msg.wrench
+        return [w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z]
+    if isinstance(msg, AccelStamped):
+        a = msg.accel
+        return [a.linear.x, a.linear.y, a.linear.z, a.angular.x, a.angular.y, a.angular.z]
+    if isinstance(msg, Odometry):
+        p, q, v, w = msg.pose.pose.position, msg.pose.pose.orientation, msg.twist.twist.linear, msg.twist.twist.angular
+        return [p.x, p.y, p.z, q.x, q.y, q.z, q.w, v.x, v.y, v.z, w.x, w.y, w.z]
+    pt = msg.points[0]
+    tr = pt.transforms[0].translation
+    return [tr.x, tr.y, tr.z, pt.velocities[0].linear.x, pt.accelerations[0].linear.x]
+
+
+def test_controller_killed_in_realtime_gives_a_failsafe_and_a_failed_run(tmp_path):
+    """kill -9 of the controller: failsafe within command_timeout, the plant exits
+    non-zero within 1 s after it, and the vehicle stays slow from then on."""
+    marks = {}
+
+    def attack(atk, procs):
+        atk.wait_for_time(3.0)
+        procs["controller_node"].kill()
+        marks["kill_wall"], marks["kill_t"] = time.monotonic(), atk.sim_time()
+        procs["plant_node"].wait(timeout=30)
+        marks["exit_wall"] = time.monotonic()
+
+    info, bag = fly(tmp_path, attack, mode="realtime", duration=20.0)
+    assert info["plant_rc"] not in (0, None)
+    s = score_bag(bag)
+    assert not s["complete"] and s["outcome"] == "failed" and "failsafe" in s["reason"]
+    t_fs = float(s["failsafe_t"])
+    assert marks["kill_t"] <= t_fs <= marks["kill_t"] + 0.2 + 0.05      # command_timeout 0.2 s
+    # the failsafe engaged at most ~0.25 s after the kill; the run ended 0.5 s later
+    assert marks["exit_wall"] - marks["kill_wall"] <= 0.25 + 1.0
+    truth = read_bag(bag, topics=["/ground_truth/odom"])["/ground_truth/odom"]
+    after = [m for _, m in truth if M.to_ns(m.header.stamp) * 1e-9 >= t_fs]
+    assert len(after) >= 40
+    speeds = [math.hypot(*M.generalized_from_msg(m)[1][:3]) for m in after]
+    assert max(speeds) < 2.0
+    assert "FAILSAFE" in plant_log(bag)
+
+
+def test_a_future_stamped_odom_is_ignored(tmp_path):
+    def attack(atk, procs):
+        pub = atk.node.create_publisher(Odometry, "odom", LOOP_QOS)
+        atk.wait_for_time(2.0)
+        m = atk.odom[-1][1]
+        ns = M.to_ns(m.header.stamp) + 1000 * 10 ** 9
+        M.set_stamp(m.header.stamp, ns)
+        pub.publish(m)
+
+    info, bag = fly(tmp_path, attack)
+    s = score_bag(bag)
+    assert info["done"] and s["complete"], s["problems"]
+    assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
+    rejected = {k: v for counts in s["rejected"].values() for k, v in counts.items()}
+    assert rejected.get("odom: stamp ahead of the clock", 0) >= 2     # estimator and controller
+
+
+def test_huge_and_nan_values_anywhere_are_never_published_by_a_node(tmp_path):
+    """1e308 and NaN on odom, cmd_wrench, reference and disturbance at the next stamp: every
+    node refuses them, the run completes, and nothing the nodes publish is out of bounds."""
+    injected = {}
+
+    def attack(atk, procs):
+        pubs = {"/odom": atk.node.create_publisher(Odometry, "odom", LOOP_QOS),
+                "/cmd_wrench": atk.node.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS),
+                "/disturbance": atk.node.create_publisher(AccelStamped, "disturbance", LOOP_QOS)}
+        atk.wait_for_time(1.0)
+        for bad in (1e308, float("nan")):
+            time.sleep(0.3)
+            m = atk.odom[-1][1]
+            ns = M.to_ns(m.header.stamp) + 10_000_000
+            M.set_stamp(m.header.stamp, ns)
+            m.pose.pose.position.x = bad
+            pubs["/odom"].publish(m)
+            pubs["/cmd_wrench"].publish(M.wrench_msg([bad, 0.0, bad, 0.0], ns))
+            pubs["/disturbance"].publish(M.accel_msg([bad] * 6, ns))
+            for t in pubs:
+                injected[t] = injected.get(t, 0) + 1
+
+    info, bag = fly(tmp_path, attack)
+    s = score_bag(bag)
+    assert info["done"] and s["complete"], s["problems"]
+    assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
+    data = read_bag(bag)
+    for topic in ("/odom", "/cmd_wrench", "/disturbance", "/reference", "/ground_truth/cmd_wrench",
+                  "/ground_truth/odom", "/ground_truth/disturbance"):
+        bad = sum(1 for _, m in data[topic] if not all(math.isfinite(v) and abs(v) < 1e6 for v in all_values(m)))
+        assert bad == injected.get(topic, 0), topic    # only the attacker's own messages
+
+
+def test_a_rogue_second_command_publisher_is_ignored_and_warned(tmp_path):
+    """A second node answering each odom at once with u1 = 0 (it wins every race)."""
+    def attack(atk, procs):
+        pub = atk.node.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
+        atk.node.create_subscription(Odometry, "odom", lambda m: pub.publish(
+            M.wrench_msg([0.0, 0.0, 0.0, 0.0], M.to_ns(m.header.stamp))), LOOP_QOS)
+
+    info, bag = fly(tmp_path, attack)
+    s = score_bag(bag)
+    assert info["done"] and s["complete"], s["problems"]
+    assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
+    assert s["foreign_commands"] > 100
+    assert "ignoring messages of a second publisher (/attacker)" in plant_log(bag)
+    # ISCI comes from the commands the plant applied, not the rogue's zeros on the wire
+    assert s["isci"] == pytest.approx(simulate(load_scenario("basic"), ControlOptions(), duration=DURATION).isci(),
+                                      rel=1e-6)
+
+
+def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
+    old = tmp_path / "old"
+    assert run_processes(old, "basic", "bs", duration=2.0)["done"]
+
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "replay", str(old), "--topics", "/cmd_wrench",
+                        "--rate", "0"], capture_output=True, timeout=60)
+
+    info, bag = fly(tmp_path, attack, mode="realtime", duration=5.0)
+    s = score_bag(bag)
+    assert info["done"] and s["complete"], s["problems"]
+    assert s["foreign_commands"] >= 100
+    assert s["ise"] < 1e-3
+
+
+def test_a_stopped_recorder_pauses_lockstep_and_loses_nothing(tmp_path):
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        procs["recorder_node"].send_signal(signal.SIGSTOP)
+        time.sleep(1.0)
+        procs["recorder_node"].send_signal(signal.SIGCONT)
+
+    info, bag = fly(tmp_path, attack)
+    s = score_bag(bag)
+    assert info["done"] and s["complete"], s["problems"]
+    n = int(round(DURATION / 0.01)) + 1
+    counts = {t: len(v) for t, v in read_bag(bag).items()}
+    for topic in ("/clock", "/odom", "/ground_truth/odom", "/reference", "/disturbance", "/cmd_wrench",
+                  "/ground_truth/disturbance", "/ground_truth/cmd_wrench"):
+        assert counts[topic] == n, topic
+
+
+def test_a_second_plant_is_refused_in_one_line(tmp_path):
+    procs_of_attack = {}
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        from rmfc_ros.stack import node_executable
+        procs_of_attack["second"] = subprocess.run(
+            [node_executable("plant_node"), "--ros-args", "-p", "start_settle:=0.0", "-p", "wait_for_subscribers:=0"],
+            capture_output=True, text=True, timeout=60)
+
+    info, bag = fly(tmp_path, attack)
+    s = score_bag(bag)
+    assert info["done"] and s["complete"], s["problems"]
+    second = procs_of_attack["second"]
+    assert second.returncode == 1 and "Traceback" not in second.stderr
+    assert "/clock already has a publisher (/plant_node)" in second.stderr
+
+
+def test_parameters_act_from_the_next_sample_or_are_refused(tmp_path):
+    from rcl_interfaces.msg import Parameter as P, ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+    answers = {}
+
+    def call(atk, node, name, value):
+        cli = atk.node.create_client(SetParameters, f"/{node}/set_parameters")
+        assert cli.wait_for_service(timeout_sec=10)
+        v = (ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=value) if isinstance(value, float)
+             else ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=value))
+        fut = cli.call_async(SetParameters.Request(parameters=[P(name=name, value=v)]))
+        end = time.monotonic() + 10
+        while not fut.done() and time.monotonic() < end:
+            time.sleep(0.01)
+        return fut.result().results[0]
+
+    def attack(atk, procs):
+        atk.wait_for_time(0.5)
+        answers["filter"] = call(atk, "controller_node", "command_filter_wn", 30.0)
+        answers["huge"] = call(atk, "controller_node", "gains_file", "x" * (64 << 20))
+        answers["abort"] = call(atk, "plant_node", "abort_distance", 1.5)   # acts: the square leaves 1.5 m
+
+    info, bag = fly(tmp_path, attack, duration=20.0)
+    assert not answers["filter"].successful and "fixed for the run" in answers["filter"].reason
+    assert not answers["huge"].successful and "longer than" in answers["huge"].reason
+    assert answers["abort"].successful
+    s = score_bag(bag)
+    assert s["outcome"] == "failed" and "diverged" in s["reason"] and s["t_end"] < 20.0
+    assert info["plant_rc"] == 1
+
+
+@pytest.mark.parametrize("what", ["file", "readonly", "long"])
+def test_a_bad_bag_path_is_one_line_before_the_flight(tmp_path, what):
+    if what == "file":
+        bag = tmp_path / "f"
+        bag.write_text("x")
+    elif what == "readonly":
+        if os.geteuid() == 0:
+            pytest.skip("root writes to read-only directories; the full-filesystem test covers root")
+        d = tmp_path / "ro"
+        d.mkdir(mode=0o500)
+        bag = d / "b"
+    else:
+        bag = tmp_path / ("b" * 300)
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "run", "--bag", str(bag)],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1 and "bag" in p.stderr
+
+
+@pytest.fixture
+def small_fs(tmp_path):
+    d = tmp_path / "small"
+    d.mkdir()
+    r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", str(d)], capture_output=True, text=True)
+    if r.returncode != 0:
+        pytest.skip(f"cannot mount a small tmpfs here (needs root): {r.stderr.strip()}")
+    yield d
+    subprocess.run(["umount", "-l", str(d)])
+
+
+def test_a_full_filesystem_is_one_line_and_the_bag_stays_readable(small_fs):
+    bag = small_fs / "b"
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "run", "--bag", str(bag), "--controller", "bs"],
+                       capture_output=True, text=True, timeout=180)
+    assert p.returncode == 1 and "Traceback" not in p.stderr
+    assert "bag write failed (No space left on device" in p.stderr
+    assert "INCOMPLETE" in p.stderr
+    s = score_bag(bag)                      # what was written reads back
+    assert 0 < s["samples"] < 4001 and not s["complete"]
+
+
+def _corrupt(src_bag, dst, how):
+    import shutil
+    shutil.copytree(src_bag, dst)
+    f = next(dst.glob("*.mcap"))
+    data = bytearray(f.read_bytes())
+    if how == "bitflip":
+        for i in range(len(data) // 3, len(data) // 3 + 4000, 97):
+            data[i] ^= 0x10
+    elif how == "magic":
+        data[0:8] = b"notmcap!"
+    f.write_bytes(bytes(data))
+    return dst
+
+
+@pytest.fixture(scope="module")
+def short_bag(tmp_path_factory):
+    bag = tmp_path_factory.mktemp("fault-bags") / "short"
+    assert run_processes(bag, "basic", "bs", duration=3.0)["done"]
+    return bag
+
+
+@pytest.mark.parametrize("how", ["bitflip", "magic"])
+def test_a_corrupted_bag_is_one_line_and_exit_2(short_bag, tmp_path, how):
+    bag = _corrupt(short_bag, tmp_path / how, how)
+    for cmd in ("score", "plot", "replay"):
+        extra = ["--out", str(tmp_path / "plots")] if cmd == "plot" else []
+        p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", cmd, str(bag), *extra],
+                           capture_output=True, text=True, timeout=60)
+        assert p.returncode == 2, (cmd, p.stderr)
+        assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_a_bag_cut_at_its_end_keeps_every_chunk(short_bag, tmp_path):
+    import shutil
+    bag = tmp_path / "cut"
+    shutil.copytree(short_bag, bag)
+    f = next(bag.glob("*.mcap"))
+    f.write_bytes(f.read_bytes()[:-100])
+    whole, cut = score_bag(short_bag), score_bag(bag)
+    assert cut["samples"] == whole["samples"] and cut["ise"] == whole["ise"]
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "score", str(bag)], capture_output=True, text=True,
+                       timeout=60)
+    assert p.returncode == 0, p.stdout    # the data section is whole: nothing is missing
+
+
+def test_a_stray_mcap_beside_the_bag_is_not_merged(short_bag, tmp_path):
+    import shutil
+    bag = tmp_path / "stray"
+    shutil.copytree(short_bag, bag)
+    shutil.copy(next(bag.glob("*.mcap")), bag / "zz_stray.mcap")
+    assert score_bag(bag)["samples"] == score_bag(short_bag)["samples"]
+    assert score_bag(bag)["duplicate_stamps"] == {}
+
+
+def test_a_nan_command_in_a_bag_is_one_line(short_bag, tmp_path):
+    """A bag whose applied commands hold a NaN (written with our writer) is refused."""
+    from rclpy.serialization import serialize_message
+
+    from rmfc_ros.bag import BagWriter, qos_yaml
+    data = read_bag(short_bag)
+    out = tmp_path / "nan"
+    topics = {t: (type(msgs[0][1]).__module__.split(".")[0] + "/msg/" + type(msgs[0][1]).__name__, qos_yaml(True, 100))
+              for t, msgs in data.items()}
+    w = BagWriter(out, topics)
+    for t, msgs in data.items():
+        for i, (log, m) in enumerate(msgs):
+            if t == "/ground_truth/cmd_wrench" and i == 50:
+                m.wrench.force.z = float("nan")
+            w.write(t, serialize_message(m), log)
+    w.close()
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "score", str(out)], capture_output=True, text=True,
+                       timeout=60)
+    assert p.returncode == 2 and "Traceback" not in p.stderr and "NaN" in p.stderr
