@@ -99,6 +99,21 @@ def qos_yaml(reliable: bool, depth: int, transient_local: bool = False) -> list[
              "avoid_ros_namespace_conventions": False}]
 
 
+def check_new_bag(path) -> None:
+    """ConfigError unless `path` can become a new bag directory: absent or empty, not a
+    file, a name the filesystem takes."""
+    p = Path(path)
+    try:
+        if p.exists() and not p.is_dir():
+            raise ConfigError(f"bag path {p} is a file, not a directory")
+        if p.exists() and any(p.iterdir()):
+            raise ConfigError(f"bag directory {p} exists and is not empty")
+        if any(len(part.encode()) > 255 for part in p.parts):
+            raise ConfigError(f"bag path {p}: a name longer than 255 bytes")
+    except OSError as e:
+        raise ConfigError(f"bag path {p}: {e.strerror or e}") from None
+
+
 class BagWriter:
     """Writes one rosbag2 directory. topics: {name: (type like 'nav_msgs/msg/Odometry',
     qos list from qos_yaml)}. write(topic, cdr_bytes, log_time_ns); close() finishes the
@@ -112,10 +127,7 @@ class BagWriter:
             raise ConfigError(f"cannot write the bag {self.dir}: {e.strerror or e}") from None
 
     def _open(self, topics) -> None:
-        if self.dir.exists() and not self.dir.is_dir():
-            raise ConfigError(f"bag path {self.dir} is a file, not a directory")
-        if self.dir.exists() and any(self.dir.iterdir()):
-            raise ConfigError(f"bag directory {self.dir} exists and is not empty")
+        check_new_bag(self.dir)
         self.dir.mkdir(parents=True, exist_ok=True)
         self.file = self.dir / f"{self.dir.name}_0.mcap"
         self._fh = open(self.file, "wb")

@@ -70,13 +70,13 @@ def cmd_run(args) -> int:
 
 
 def _ros_run(args, opts) -> int:
+    from rmfc_ros.bag import check_new_bag
     from rmfc_ros.scenario import load_scenario
     from rmfc_ros.score import score_bag
     from rmfc_ros.stack import run_processes, run_stack
     load_scenario(args.scenario)
     bag = Path(args.bag or f"bags/{args.scenario}-{args.controller}-{time.strftime('%Y%m%d-%H%M%S')}")
-    if bag.exists() and any(bag.iterdir()):
-        raise ConfigError(f"bag directory {bag} exists and is not empty")
+    check_new_bag(bag)
     run = run_processes if args.processes else run_stack
     r = run(bag, args.scenario, args.controller, opts, args.gains or "",
             noise_seed=-1 if args.seed is None else args.seed)

@@ -79,7 +79,8 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
                 ex.spin_once(timeout_sec=0.1)
                 if not plant.started and time.monotonic() - t0 > start_timeout:
                     break
-                if plant.done and (plant.failed or mode == "realtime" or recorder.count(last_topic) >= n_cmd):
+                if plant.done and (plant.failed or mode == "realtime" or recorder.write_error
+                                   or recorder.count(last_topic) >= n_cmd):
                     break
         # let the recorder take what is still queued (ground_truth/disturbance of the end)
         end = time.monotonic() + 0.2
@@ -145,22 +146,28 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
                 procs[name] = subprocess.Popen([node_executable(name), *_ros_args(params)], env=env,
                                                stdout=log, stderr=subprocess.STDOUT)
         plant = procs["plant_node"]
-        rc, failed = None, None
+        rc = None
+        # the plant decides how the run ends: a node that dies (a lost controller) is
+        # the plant's failsafe to handle, and it never hangs (plant_node)
         while time.monotonic() - t0 < wall_timeout:
             rc = plant.poll()
             if rc is not None:
                 break
-            failed = next((n for n, p in procs.items() if p.poll() is not None), None)
-            if failed:
+            refused = [n for n, p in procs.items() if p.poll() == 2]   # a bad parameter: no flight
+            if refused:
                 break
             time.sleep(0.05)
         wall = time.monotonic() - t0
-        if failed:
+        dead = [n for n, p in procs.items() if n != "plant_node" and p.poll() is not None]
+        if rc is None or (rc != 0 and not timing_file.exists()):
+            failed = "plant_node" if rc is not None or not dead else dead[0]
             tail = (logs / f"{failed}.log").read_text(errors="replace").strip().splitlines()[-1:]
-            return {"done": False, "failed": failed, "error": " ".join(tail), "wall_s": wall}
+            return {"done": False, "failed": failed, "error": " ".join(tail) or "no exit within the wall timeout",
+                    "wall_s": wall, "plant_rc": rc, "dead": dead}
         time.sleep(0.5)   # the recorder takes the last command and disturbance
         timing = json.loads(timing_file.read_text()) if timing_file.exists() else {}
-        return {**timing, "done": rc == 0, "plant_rc": rc, "wall_s": wall, "rtf": duration / wall,
+        return {**timing, "done": rc == 0 and not dead, "plant_rc": rc, "dead": dead, "wall_s": wall,
+                "rtf": duration / wall,
                 "step_wall_s": timing.get("stepping_s"), "error": timing.get("failed"),
                 "failed": "plant_node" if rc else None,
                 "publish_times": timing.get("publish_times", []), "latencies": timing.get("latencies", []),

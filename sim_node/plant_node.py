@@ -10,9 +10,10 @@ lockstep: publish sample k, wait for the cmd_wrench stamped t_k, integrate to t_
   out only once the recorder holds sample k - RECORD_WINDOW, so a stopped recorder
   pauses the flight instead of losing messages (the window stays below the topics'
   queue depth).
-realtime: a 100 Hz wall timer steps with the newest valid command (ZOH); a command is
-  valid for command_timeout (sim time) after its stamp, then failsafe. A period over
-  1.5x nominal is an overrun (logged, counted).
+realtime: a 100 Hz wall timer steps with the newest valid command (ZOH), from the first
+  command on (sample 0 waits for it, step_timeout at most); a command is valid for
+  command_timeout (sim time) after its stamp, then failsafe. A period over 1.5x nominal
+  is an overrun (logged, counted).
 Failsafe (safety.failsafe_command): level, brake, descend for failsafe_duration, then the
 run ends as failed ("failsafe at t = ..."), in the diagnostics (so in the bag) and in
 the exit status. Both modes start once every link is matched (try_start).
@@ -46,6 +47,10 @@ from sim_node.simulator import Simulator
 # Samples the plant may run ahead of the recorder (lockstep): below LOOP_QOS's depth of
 # 100, so a reliable writer never overwrites a sample the recorder has not taken.
 RECORD_WINDOW = 50
+# Wall seconds a plant listens to the graph before its flight may start (two plants on
+# one domain: the second must see the first; localhost discovery takes ~0.1 s).
+DISCOVERY_S = 1.0
+CLOSE_WAIT = 0.3
 
 
 class PlantNode(Node):
@@ -145,9 +150,14 @@ class PlantNode(Node):
                 "late_commands": self.late_commands}
 
     def close(self) -> None:
-        """Flush the last status and ground truth to their readers, write the timing file."""
-        for pub in (self.health.pub, self.truth_pub, self.dist_pub, self.applied_pub):
-            pub.wait_for_all_acked(Duration(seconds=1.0))
+        """Flush the last status and ground truth to their readers (CLOSE_WAIT s in all, so a
+        failed run still exits at once: a reader that died never acknowledges), write the
+        timing file."""
+        end = time.monotonic() + CLOSE_WAIT
+        for pub in (self.health.pub, self.applied_pub, self.truth_pub, self.dist_pub):
+            left = end - time.monotonic()
+            if left <= 0 or not pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))):
+                break
         self.cmd_source.destroy()
         if self.timing_file:
             with open(self.timing_file, "w") as f:
@@ -342,7 +352,8 @@ class PlantNode(Node):
             self._ready_at = now
         elif why is not None:
             self._ready_at = None
-        if why is None and now - self._ready_at >= self.settle:
+        # and never before DISCOVERY_S after creation: a second plant must have seen the first
+        if why is None and now - self._ready_at >= self.settle and now - self._created >= DISCOVERY_S:
             sources = [i for i in self.get_publishers_info_by_topic(self.cmd_source.doorbell.topic_name)
                        if i.node_name != "_NODE_NAME_UNKNOWN_"]
             if len(sources) > 1:
@@ -404,6 +415,15 @@ class PlantNode(Node):
         if not self.in_flight():
             return
         now = time.monotonic()
+        if self.cmd_ns is None and self.failsafe_at is None:
+            # like an offboard mode that needs a setpoint stream before it is entered:
+            # sample 0 waits for the controller's first command (its first answer pays
+            # one-time costs), for step_timeout at most
+            self._last_tick = now
+            if now - self.publish_times[0] <= self.timeout:
+                return
+            self.deadline_misses += 1
+            self.engage_failsafe(f"no first cmd_wrench within {self.timeout} s")
         if now - self._last_tick > 1.5 * self.Ts:
             self.overruns += 1
             if now - self._last_overrun_log > 1.0:
@@ -414,8 +434,7 @@ class PlantNode(Node):
         if self.sim.k % 100 == 0:
             self.watch_publishers()
         if self.failsafe_at is None:
-            newest = self.cmd_ns if self.cmd_ns is not None else 0
-            if self.ns() - newest > M.step_ns(1, self.Ts) * round(self.command_timeout / self.Ts):
+            if self.ns() - self.cmd_ns > M.step_ns(1, self.Ts) * round(self.command_timeout / self.Ts):
                 self.deadline_misses += 1
                 self.engage_failsafe(f"no valid cmd_wrench for {self.command_timeout} s")
         self.advance(self.cmd if self.failsafe_at is None else self.failsafe_cmd())

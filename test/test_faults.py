@@ -116,7 +116,8 @@ def test_controller_killed_in_realtime_gives_a_failsafe_and_a_failed_run(tmp_pat
         atk.wait_for_time(3.0)
         procs["controller_node"].kill()
         marks["kill_wall"], marks["kill_t"] = time.monotonic(), atk.sim_time()
-        procs["plant_node"].wait(timeout=30)
+        while procs["plant_node"].poll() is None:
+            time.sleep(0.01)
         marks["exit_wall"] = time.monotonic()
 
     info, bag = fly(tmp_path, attack, mode="realtime", duration=20.0)
@@ -126,7 +127,7 @@ def test_controller_killed_in_realtime_gives_a_failsafe_and_a_failed_run(tmp_pat
     t_fs = float(s["failsafe_t"])
     assert marks["kill_t"] <= t_fs <= marks["kill_t"] + 0.2 + 0.05      # command_timeout 0.2 s
     # the failsafe engaged at most ~0.25 s after the kill; the run ended 0.5 s later
-    assert marks["exit_wall"] - marks["kill_wall"] <= 0.25 + 1.0
+    assert marks["exit_wall"] - marks["kill_wall"] <= 0.25 + 1.0, plant_log(bag)
     truth = read_bag(bag, topics=["/ground_truth/odom"])["/ground_truth/odom"]
     after = [m for _, m in truth if M.to_ns(m.header.stamp) * 1e-9 >= t_fs]
     assert len(after) >= 40
@@ -137,6 +138,7 @@ def test_controller_killed_in_realtime_gives_a_failsafe_and_a_failed_run(tmp_pat
 
 def test_a_future_stamped_odom_is_ignored(tmp_path):
     def attack(atk, procs):
+        atk.wait_for_time(1.0)     # joins the flight (a plant refuses to start beside a second odom source)
         pub = atk.node.create_publisher(Odometry, "odom", LOOP_QOS)
         atk.wait_for_time(2.0)
         m = atk.odom[-1][1]
@@ -148,8 +150,9 @@ def test_a_future_stamped_odom_is_ignored(tmp_path):
     s = score_bag(bag)
     assert info["done"] and s["complete"], s["problems"]
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
-    rejected = {k: v for counts in s["rejected"].values() for k, v in counts.items()}
-    assert rejected.get("odom: stamp ahead of the clock", 0) >= 2     # estimator and controller
+    for node in ("estimator_node", "controller_node"):   # the stamp gate's own test: test_safety
+        log = (bag.parent / "bag.logs" / f"{node}.log").read_text()
+        assert "odom: ignoring messages of a second publisher (/attacker)" in log
 
 
 def test_huge_and_nan_values_anywhere_are_never_published_by_a_node(tmp_path):
@@ -158,6 +161,7 @@ def test_huge_and_nan_values_anywhere_are_never_published_by_a_node(tmp_path):
     injected = {}
 
     def attack(atk, procs):
+        atk.wait_for_time(0.5)
         pubs = {"/odom": atk.node.create_publisher(Odometry, "odom", LOOP_QOS),
                 "/cmd_wrench": atk.node.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS),
                 "/disturbance": atk.node.create_publisher(AccelStamped, "disturbance", LOOP_QOS)}
@@ -188,6 +192,7 @@ def test_huge_and_nan_values_anywhere_are_never_published_by_a_node(tmp_path):
 def test_a_rogue_second_command_publisher_is_ignored_and_warned(tmp_path):
     """A second node answering each odom at once with u1 = 0 (it wins every race)."""
     def attack(atk, procs):
+        atk.wait_for_time(0.5)
         pub = atk.node.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
         atk.node.create_subscription(Odometry, "odom", lambda m: pub.publish(
             M.wrench_msg([0.0, 0.0, 0.0, 0.0], M.to_ns(m.header.stamp))), LOOP_QOS)
@@ -209,10 +214,12 @@ def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
 
     def attack(atk, procs):
         atk.wait_for_time(1.0)
-        subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "replay", str(old), "--topics", "/cmd_wrench",
-                        "--rate", "0"], capture_output=True, timeout=60)
+        replay.append(subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "replay", str(old), "--topics",
+                                      "/cmd_wrench", "--rate", "0"], capture_output=True, text=True, timeout=60))
 
-    info, bag = fly(tmp_path, attack, mode="realtime", duration=5.0)
+    replay = []
+    info, bag = fly(tmp_path, attack, mode="realtime", duration=8.0)
+    assert replay[0].returncode == 0, replay[0].stderr
     s = score_bag(bag)
     assert info["done"] and s["complete"], s["problems"]
     assert s["foreign_commands"] >= 100
@@ -242,10 +249,10 @@ def test_a_second_plant_is_refused_in_one_line(tmp_path):
         atk.wait_for_time(1.0)
         from rmfc_ros.stack import node_executable
         procs_of_attack["second"] = subprocess.run(
-            [node_executable("plant_node"), "--ros-args", "-p", "start_settle:=0.0", "-p", "wait_for_subscribers:=0"],
+            [node_executable("plant_node"), "--ros-args", "-p", "wait_for_subscribers:=0"],
             capture_output=True, text=True, timeout=60)
 
-    info, bag = fly(tmp_path, attack)
+    info, bag = fly(tmp_path, attack, duration=40.0)
     s = score_bag(bag)
     assert info["done"] and s["complete"], s["problems"]
     second = procs_of_attack["second"]
