@@ -315,12 +315,16 @@ def test_realtime_latency_counts_a_command_that_comes_after_the_next_tick():
         ex.add_node(slow)
         assert _spin_until(ex, lambda: plant.done, timeout=20.0)
         info = plant.timing()
+        plant.close()
+        slow.destroy_node()
+        plant.destroy_node()
     finally:
         rclpy.shutdown(context=ctx)
     lat = np.array(info["latencies"])
     assert len(lat) >= 40                        # of 51 samples; the last ones end with the flight
     assert np.median(lat) >= 0.025               # measured from each sample's own odom
-    assert info["late_commands"] == len(lat)     # every one came after the next tick
+    # every one came after the next tick but the first, which sample 0 waits for
+    assert info["late_commands"] == len(lat) - 1
 
 
 def test_nodes_load_their_params_files():
