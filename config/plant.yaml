@@ -11,6 +11,7 @@ plant_node:
     wait_for_recorder: false   # lockstep: pause for the recorder (rmfc run sets it)
     noise_seed: -1             # -1 = the scenario's seed
     wait_for_subscribers: 3    # odom subscribers before sample 0 (recorder, controller, estimator)
+    wait_for_nodes: ""         # comma-separated nodes whose diagnostics must say "links matched" first
     start_timeout: 30.0        # [s] give up if they never appear
     start_settle: 0.5          # [s] after they appear (both modes wait for them)
     abort_distance: 100.0      # [m] a run that leaves this ball has diverged

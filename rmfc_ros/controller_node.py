@@ -20,7 +20,7 @@ from rmfc_ros.health import Health
 from rmfc_ros.inputs import estimate_input, odom_input, reference_input
 from rmfc_ros.node_common import (LOOP_QOS, control_options_from_params, limits_from_params,
                                   live_parameters, run_node)
-from rmfc_ros.safety import OdomGate, StampGate, check_command
+from rmfc_ros.safety import OdomGate, StampGate, check_command, saturate_command
 from rmfc_ros.source_lock import SingleSource
 from rmfc_ros.validation import ConfigError
 
@@ -100,9 +100,7 @@ class ControllerNode(Node):
                 self.get_logger().warn(f"t={ns * 1e-9:.2f} s: the law gave a non-finite command; no command")
                 return
             self.health.count(f"cmd_wrench saturated: {why}")
-            lim = self.limits
-            cmd = np.clip(cmd, [0.0, -lim.max_torque, -lim.max_torque, -lim.max_torque],
-                          [lim.max_thrust, lim.max_torque, lim.max_torque, lim.max_torque])
+            cmd = saturate_command(cmd, self.limits)
         self.pub.publish(M.wrench_msg(cmd, ns, out=self.msg))
 
     def close(self) -> None:

@@ -30,15 +30,21 @@ def full_name(node) -> str:
     return f"{node.get_namespace().rstrip('/')}/{node.get_name()}"
 
 
-def _named(infos) -> int:
-    """Endpoints of named nodes: the graph keeps a gone participant's endpoints a while
-    without a node name (seen between runs in one process)."""
-    return sum(1 for i in infos if i.node_name != "_NODE_NAME_UNKNOWN_")
+def named(infos) -> list:
+    """Endpoints (TopicEndpointInfo) of named nodes: the graph keeps a gone participant's
+    endpoints a while without a node name (seen between runs in one process), and any
+    ROS node has a name."""
+    return [i for i in infos if i.node_name != "_NODE_NAME_UNKNOWN_"]
+
+
+def endpoint_name(info) -> str:
+    """The full name of the node behind a TopicEndpointInfo."""
+    return f"{info.node_namespace.rstrip('/')}/{info.node_name}"
 
 
 class Health:
     """counts: Counter of refusals and events by reason; set(key, value) for facts (the
-    outcome, the failsafe time); ready: links matched (sticky once true)."""
+    outcome, the failsafe time); ready: links matched, as of the last tick."""
 
     def __init__(self, node, required: dict | None = None, min_interval: float = 0.5, stamp=None):
         """stamp: () -> ns for the header (default: the node's clock, sim time with
@@ -56,7 +62,7 @@ class Health:
         self.sources = {}     # topic -> SingleSource whose twin must be matched too (watch)
         self._sent = None
         self._sent_at = -1e9
-        self._topic = node.resolve_topic_name("diagnostics")
+        self.topic = node.resolve_topic_name("diagnostics")
         self.pub = node.create_publisher(DiagnosticArray, "diagnostics", HEALTH_QOS)
         self._msg = DiagnosticArray()
         # wall clock: before the flight sim time stands still, and readiness must go out then
@@ -89,27 +95,29 @@ class Health:
         node, out = self.node, []
         for sub in node.subscriptions:
             t = sub.topic_name
-            if t.startswith(IGNORED_TOPICS) or t == self._topic:
+            if t.startswith(IGNORED_TOPICS) or t == self.topic:
                 continue
-            need = max(_named(node.get_publishers_info_by_topic(t)), self.required.get(t, 0))
+            need = max(len(named(node.get_publishers_info_by_topic(t))), self.required.get(t, 0))
             src = self.sources.get(t)
             if (src.publisher_count() if src else sub.get_publisher_count()) < need:
                 out.append(t)
         for pub in node.publishers:
             t = pub.topic_name
-            if t.startswith(IGNORED_TOPICS) or t == self._topic:
+            if t.startswith(IGNORED_TOPICS) or t == self.topic:
                 continue
-            if pub.get_subscription_count() < _named(node.get_subscriptions_info_by_topic(t)):
+            if pub.get_subscription_count() < len(named(node.get_subscriptions_info_by_topic(t))):
                 out.append(t)
         return out
 
     def tick(self) -> None:
-        if not self.ready:
+        """Recompute the link state (0.05 ms) and publish. Never sticky: a node that said
+        "matched" before the graph showed it a new peer (the plant's twin subscription,
+        say) takes it back until that peer is matched too, so the plant's start_settle
+        sees it."""
+        if self.level != DiagnosticStatus.ERROR:
             waiting = self.waiting_for()
-            if not waiting:
-                self.ready, self.message = True, READY
-            else:
-                self.message = "waiting for links: " + ", ".join(sorted(set(waiting)))
+            self.ready = not waiting
+            self.message = READY if self.ready else "waiting for links: " + ", ".join(sorted(set(waiting)))
         self.publish()
 
     def status(self) -> tuple:
@@ -123,7 +131,11 @@ class Health:
         delivered at matching (measured: the plant never heard a status sent before)."""
         st = self.status()
         now = time.monotonic()
-        due = now - self._sent_at >= self.heartbeat or (st != self._sent and now - self._sent_at >= self.min_interval)
+        # a change of the link state goes out at once: the plant's start_settle must see a
+        # node take back "matched" when its graph shows it a new peer (a twin subscription)
+        flipped = self._sent is not None and st[1] != self._sent[1]
+        due = (flipped or now - self._sent_at >= self.heartbeat
+               or (st != self._sent and now - self._sent_at >= self.min_interval))
         if not (force or due):
             return
         self._sent, self._sent_at = st, now

@@ -35,38 +35,32 @@ def odom_input(msg, gate: OdomGate, now_ns: int):
     return ns, q, q_dot
 
 
-def reference_input(msg, gate: StampGate, lim, now_ns: int):
-    """(ns, Reference) of a MultiDOFJointTrajectory that passes, else a reason."""
+def _stamped_input(msg, decode, check, gate: StampGate, now_ns: int):
+    """(ns, value) of a message in ODOM_FRAME whose decode(msg) passes check(value) and
+    the stamp gate (accepted into it), else a reason; decode raises ValueError(reason)."""
     why = _frame(msg, M.ODOM_FRAME)
     if why:
         return why
     try:
-        ref = M.reference_from_msg(msg)
+        value = decode(msg)
     except ValueError as e:
         return str(e)
     ns = M.to_ns(msg.header.stamp)
-    why = check_reference(ref.position, lim) or gate.check(ns, now_ns)
+    why = check(value) or gate.check(ns, now_ns)
     if why:
         return why
     gate.accept(ns)
-    return ns, ref
+    return ns, value
+
+
+def reference_input(msg, gate: StampGate, lim, now_ns: int):
+    """(ns, Reference) of a MultiDOFJointTrajectory that passes, else a reason."""
+    return _stamped_input(msg, M.reference_from_msg, lambda r: check_reference(r.position, lim), gate, now_ns)
 
 
 def estimate_input(msg, gate: StampGate, lim, now_ns: int):
     """(ns, estimate (6,)) of an AccelStamped that passes, else a reason."""
-    why = _frame(msg, M.ODOM_FRAME)
-    if why:
-        return why
-    try:
-        est = M.accel_from_msg(msg)
-    except ValueError:
-        return "non-finite estimate"
-    ns = M.to_ns(msg.header.stamp)
-    why = check_estimate(est, lim) or gate.check(ns, now_ns)
-    if why:
-        return why
-    gate.accept(ns)
-    return ns, est
+    return _stamped_input(msg, M.accel_from_msg, lambda a: check_estimate(a, lim), gate, now_ns)
 
 
 def wrench_input(msg, lim):

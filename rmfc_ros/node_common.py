@@ -172,6 +172,26 @@ def make_executor(context=None, kind: str | None = None):
     return SingleThreadedExecutor(context=context)
 
 
+def close_nodes(ex, nodes, context=None) -> None:
+    """End a run's nodes so that their endpoints leave the ROS graph now: each node's
+    close() (if it has one), the executor's shutdown (it holds their handles in use, so
+    destroy_node alone only marks them), destroy_node, the context's shutdown. Without
+    the executor's shutdown a run's publishers stayed in the graph until the garbage
+    collector found the executor's cycles, and the next plant in the same process saw a
+    second /clock or cmd_wrench publisher and refused to fly."""
+    import rclpy
+    for n in nodes:
+        close = getattr(n, "close", None)
+        if close:
+            close()
+    if ex is not None:
+        ex.shutdown(timeout_sec=1.0)
+    for n in nodes:
+        n.destroy_node()
+    if context is not None and context.ok():
+        rclpy.shutdown(context=context)
+
+
 @contextmanager
 def startup_objects_frozen():
     """For the flight, move everything built so far (modules, nodes, parameters) out of
@@ -200,7 +220,7 @@ def run_node(cls, args=None):
     except Exception as e:  # a malformed --ros-args: rcl's message, no traceback
         print(f"{cls.__name__}: error: {str(e).splitlines()[0]}", file=sys.stderr)
         return 2
-    node = None
+    node = ex = None
     try:
         kind = executor_kind()   # refused before the node exists (a recorder makes its bag)
         node = cls()
@@ -218,11 +238,7 @@ def run_node(cls, args=None):
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        if node is not None:
-            close = getattr(node, "close", None)
-            if close:
-                close()
-            node.destroy_node()
+        close_nodes(ex, [node] if node is not None else [])
         if rclpy.ok():
             rclpy.shutdown()
     return 0

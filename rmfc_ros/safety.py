@@ -74,6 +74,12 @@ def check_command(cmd, lim: Limits) -> str | None:
     return None
 
 
+def saturate_command(cmd, lim: Limits) -> np.ndarray:
+    """cmd (4,) clipped to thrust in [0, max_thrust] and |torques| <= max_torque."""
+    t = lim.max_torque
+    return np.clip(cmd, [0.0, -t, -t, -t], [lim.max_thrust, t, t, t])
+
+
 def check_estimate(a, lim: Limits) -> str | None:
     """None if a disturbance estimate, shape (6,), is finite and within the limit."""
     if not np.isfinite(a).all():

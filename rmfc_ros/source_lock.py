@@ -3,14 +3,19 @@
 rclpy hands a callback neither the publisher's GID nor, on the EventsExecutor, any
 message info, and a stream such as cmd_wrench must not be taken from whichever node
 answers first. So SingleSource keeps two subscriptions on the topic:
+- a raw rclpy subscription (the doorbell): it delivers every message, as any
+  subscription does;
 - a twin that no executor sees, read with rcl_take_serialized_message (ctypes into the
   librcl that rclpy itself loaded), which fills in rmw_message_info_t and so the
   publisher's GID (the same 16 bytes `ros2 topic info -v` and
-  Node.get_publishers_info_by_topic show);
-- a raw rclpy subscription that only wakes the executor: its callback drains the twin.
-The twin is created first, so DDS hands it a sample before the doorbell (readers are
-served in creation order); a doorbell that finds the twin still empty retries briefly,
-and the next doorbell or the owner's drain() takes anything left.
+  Node.get_publishers_info_by_topic show). It only says who sent each message: a
+  doorbell message is attributed to the GID of the twin's message with the same bytes.
+A twin copy a few microseconds behind is waited for briefly. A twin that never gets a
+message (it matched its writer later than the doorbell did: volatile durability loses
+what came before) leaves the message to the graph: the sole named publisher of the
+topic, else it is refused as unattributed. Measured: a lockstep flight whose first
+messages reached only the doorbells stalled at sample 0 in 1 run of 4 across processes
+when the twin alone delivered.
 
 The source is the publisher of the first message `callback` accepts (callback returns
 True); messages of any other publisher are counted as foreign and never delivered, and
@@ -20,12 +25,17 @@ from __future__ import annotations
 
 import ctypes
 import time
+from collections import OrderedDict, deque
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.serialization import deserialize_message
 from rclpy.type_support import check_for_type_support
 
+from rmfc_ros.health import endpoint_name, named
+
 GID_SIZE = 16   # RMW_GID_STORAGE_SIZE in Jazzy's rmw/types.h
+# twin copies kept for attribution: more than a topic's queue depth (LOOP_QOS 100)
+ATTRIBUTION_MEMORY = 256
 
 
 class _Allocator(ctypes.Structure):
@@ -69,15 +79,18 @@ def _libs():
 class SingleSource:
     """Subscribe `callback(msg) -> bool` to `topic`, from one publisher (module doc).
 
-    foreign: messages of other publishers (counted, dropped). source: the GID (bytes) of
-    the publisher taken, None until the first accepted message."""
+    foreign: messages of other publishers (counted, dropped); unattributed: messages no
+    publisher could be named for (counted, dropped). source: the GID (bytes) of the
+    publisher taken, None until the first accepted message (or the owner sets it)."""
 
     def __init__(self, node, msg_type, topic: str, qos, callback):
         self.node, self.msg_type, self.callback = node, msg_type, callback
         self.topic = topic
         self.source = None
         self.foreign = 0
+        self.unattributed = 0
         self._warned = set()
+        self._senders = OrderedDict()   # cdr bytes -> GIDs of the twin's copies not yet matched
         self._rcl, rcutils = _libs()
         check_for_type_support(msg_type)
         self._twin = _rclpy.Subscription(node.handle, msg_type, topic, qos.get_c_qos_profile())
@@ -97,36 +110,55 @@ class SingleSource:
             return None
         return ctypes.string_at(self._buf.buffer, self._buf.buffer_length), bytes(self._info.publisher_gid.data)
 
-    def _ring(self, _data) -> None:
-        if self.drain() == 0:
-            # the doorbell's copy came first: the twin's is a few microseconds behind
+    def _ring(self, data) -> None:
+        data = bytes(data)
+        gid = self._attribute(data)
+        if gid is None:      # the twin's copy a few microseconds behind the doorbell's
             for _ in range(20):
                 time.sleep(50e-6)
-                if self.drain():
+                if (gid := self._attribute(data)) is not None:
                     break
+            else:
+                gid = self._sole_publisher()
+        if gid is None:
+            self.unattributed += 1
+            if self.unattributed == 1:
+                self.node.get_logger().warn(f"{self.topic}: a message no publisher can be named for "
+                                            "(two publishers, the twin missed it): refused")
+            return
+        if self.source is not None and gid != self.source:
+            self.foreign += 1
+            if gid not in self._warned:
+                self._warned.add(gid)
+                self.node.get_logger().warn(
+                    f"{self.topic}: ignoring messages of a second publisher "
+                    f"({self.publisher_name(gid)}); the source is {self.publisher_name(self.source)}")
+            return
+        if self.callback(deserialize_message(data, self.msg_type)) and self.source is None:
+            self.source = gid
 
-    def drain(self) -> int:
-        """Deliver every message the twin holds; returns how many were taken."""
-        n = 0
+    def _attribute(self, data: bytes):
+        """The GID of the twin's copy of `data`, or None; moves the twin's messages in."""
         while (got := self._take()) is not None:
-            n += 1
-            data, gid = got
-            if self.source is not None and gid != self.source:
-                self.foreign += 1
-                if gid not in self._warned:
-                    self._warned.add(gid)
-                    self.node.get_logger().warn(
-                        f"{self.topic}: ignoring messages of a second publisher "
-                        f"({self.publisher_name(gid)}); the source is {self.publisher_name(self.source)}")
-                continue
-            if self.callback(deserialize_message(data, self.msg_type)) and self.source is None:
-                self.source = gid
-        return n
+            self._senders.setdefault(got[0], deque()).append(got[1])
+            while len(self._senders) > ATTRIBUTION_MEMORY:      # copies no doorbell asked for
+                self._senders.popitem(last=False)
+        q = self._senders.get(data)
+        if not q:
+            return None
+        gid = q.popleft()
+        if not q:
+            del self._senders[data]
+        return gid
+
+    def _sole_publisher(self):
+        infos = named(self.node.get_publishers_info_by_topic(self.doorbell.topic_name))
+        return bytes(infos[0].endpoint_gid) if len(infos) == 1 else None
 
     def publisher_name(self, gid: bytes) -> str:
         for info in self.node.get_publishers_info_by_topic(self.doorbell.topic_name):
             if bytes(info.endpoint_gid) == gid:
-                return f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+                return endpoint_name(info)
         return "a publisher no longer in the graph"
 
     def publisher_count(self) -> int:

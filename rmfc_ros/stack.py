@@ -14,7 +14,8 @@ from rclpy.parameter import Parameter
 
 from rmfc_ros.controller_node import ControllerNode
 from rmfc_ros.estimator_node import EstimatorNode
-from rmfc_ros.node_common import default_environment, executor_kind, make_executor, startup_objects_frozen
+from rmfc_ros.node_common import (close_nodes, default_environment, executor_kind, make_executor,
+                                  startup_objects_frozen)
 from rmfc_ros.recorder_node import RecorderNode
 from rmfc_ros.trajectory_node import TrajectoryNode
 from sim_node.plant_node import PlantNode
@@ -37,6 +38,7 @@ def node_params(bag, scenario: str, controller: str, options: dict | None, gains
         nodes.append(("estimator_node", {**ctrl, **sim}))
     nodes.append(("plant_node", {"scenario": scenario, "duration": duration, "noise_seed": noise_seed,
                                  "mode": mode, "wait_for_recorder": True,
+                                 "wait_for_nodes": ",".join(name for name, _ in nodes),
                                  # odom subscribers: recorder, controller and (but for BS) estimator
                                  "wait_for_subscribers": 2 if controller == "bs" else 3}))
     return nodes
@@ -58,7 +60,7 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
     executor = executor_kind(executor)   # a bad choice fails before any node or bag exists
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
-    nodes = []
+    nodes, ex = [], None
     try:
         # Created plant first, recorder last: DDS hands a message to its readers in the
         # order they were created, and the one executor runs their callbacks in that order,
@@ -93,12 +95,7 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
                 "counts": dict(recorder.writer.counts), "recorder": recorder.summary(),
                 "publish_times": list(plant.publish_times), "latencies": list(plant.latencies)}
     finally:
-        for n in nodes:
-            close = getattr(n, "close", None)
-            if close:
-                close()
-            n.destroy_node()
-        rclpy.shutdown(context=ctx)
+        close_nodes(ex, nodes, ctx)
 
 
 def _ros_args(params: dict) -> list[str]:

@@ -32,12 +32,12 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
 from rmfc_ros import messages as M
-from rmfc_ros.health import READY, Health, full_name, statuses
+from rmfc_ros.health import READY, Health, endpoint_name, full_name, named, statuses
 from rmfc_ros.node_common import (HEALTH_QOS, LOOP_QOS, PROGRESS_TOPIC, declare, limits_from_params,
                                   live_parameters, run_node)
 from rmfc_ros.rotations import body_rates_to_euler_rates
 from rmfc_ros.inputs import wrench_input
-from rmfc_ros.safety import FailsafeParams, failsafe_command
+from rmfc_ros.safety import FailsafeParams, failsafe_command, saturate_command
 from rmfc_ros.scenario import load_scenario
 from rmfc_ros.source_lock import SingleSource
 from rmfc_ros.validation import ConfigError
@@ -68,6 +68,10 @@ class PlantNode(Node):
                                          "failsafe before the run ends", 0.0, 600.0)
         seed = declare(self, "noise_seed", -1, "noise seed, -1 = the scenario's", -1, 2 ** 31 - 1)
         self.min_subs = declare(self, "wait_for_subscribers", 1, "odom subscribers to wait for", 0, 100)
+        names = declare(self, "wait_for_nodes", "", "comma-separated nodes (relative to this namespace) "
+                        "whose diagnostics must say their links are matched before the flight")
+        ns = self.get_namespace().rstrip("/")
+        self.wait_for_nodes = [n if n.startswith("/") else f"{ns}/{n}" for n in map(str.strip, names.split(",")) if n]
         self.wait_for_recorder = declare(self, "wait_for_recorder", False, "lockstep: pause for the "
                                          "recorder (recorder/progress), and start only once it is up")
         self.start_timeout = declare(self, "start_timeout", 30.0, "wall time to wait for them [s]", 0.1, 3600.0)
@@ -225,7 +229,8 @@ class PlantNode(Node):
         for key, value in (("outcome", outcome), ("samples", self.sim.k + 1), ("duration", self.duration),
                            ("period", self.Ts), ("deadline_misses", self.deadline_misses),
                            ("overruns", self.overruns), ("late_commands", self.late_commands),
-                           ("foreign_commands", self.cmd_source.foreign)):
+                           ("foreign_commands", self.cmd_source.foreign),
+                           ("unattributed_commands", self.cmd_source.unattributed)):
             h.set(key, value)
         h.publish(force=True)
 
@@ -262,9 +267,7 @@ class PlantNode(Node):
         p = self.sim.plant.p
         # the flight controller's own hover-thrust estimate: here the true flying mass
         cmd = failsafe_command(q, q_dot, self.sim.plant.mass, (p.Ix, p.Iy, p.Iz), p.g, self.failsafe_params)
-        return np.clip(cmd, [0.0, -self.limits.max_torque, -self.limits.max_torque, -self.limits.max_torque],
-                       [self.limits.max_thrust, self.limits.max_torque, self.limits.max_torque,
-                        self.limits.max_torque])
+        return saturate_command(cmd, self.limits)
 
     # ---- inputs ----------------------------------------------------------------------
     def on_cmd(self, msg: WrenchStamped) -> bool:
@@ -311,12 +314,12 @@ class PlantNode(Node):
 
     # ---- start-up ----------------------------------------------------------------------
     def other_publishers(self, topic: str) -> list[str]:
-        """Nodes other than this one publishing `topic`. Endpoints without a node name
-        are left out: the graph keeps those of a participant that has just gone (seen
-        between runs in one process), and any ROS node has a name."""
-        me = full_name(self)
-        names = [f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in self.get_publishers_info_by_topic(topic)]
-        return [n for n in names if n != me and "_NODE_NAME_UNKNOWN_" not in n]
+        """Named nodes (health.named) publishing `topic`, less this node's own publisher:
+        by count, not by name, since a second plant is usually called plant_node too."""
+        names = [endpoint_name(i) for i in named(self.get_publishers_info_by_topic(topic))]
+        if full_name(self) in names:
+            names.remove(full_name(self))
+        return names
 
     def waiting_for(self) -> str | None:
         """Why the flight cannot start yet, or None."""
@@ -329,10 +332,10 @@ class PlantNode(Node):
             return "links " + ", ".join(own)
         if self.wait_for_recorder and self.count_publishers(PROGRESS_TOPIC) < 1:
             return "the recorder"
-        me = full_name(self)
-        for info in self.get_publishers_info_by_topic(self.health._topic):
-            name = f"{info.node_namespace.rstrip('/')}/{info.node_name}"
-            if name != me and "_NODE_NAME_UNKNOWN_" not in name and self.peers.get(name, (None, ""))[1] != READY:
+        # the nodes named, and any other the graph shows publishing diagnostics: a node
+        # still starting may not be in this plant's graph yet, so the list is what counts
+        for name in dict.fromkeys(self.wait_for_nodes + self.other_publishers(self.health.topic)):
+            if self.peers.get(name, (None, ""))[1] != READY:
                 return f"{name} ({self.peers.get(name, (None, 'no status yet'))[1]})"
         return None
 
@@ -354,12 +357,10 @@ class PlantNode(Node):
             self._ready_at = None
         # and never before DISCOVERY_S after creation: a second plant must have seen the first
         if why is None and now - self._ready_at >= self.settle and now - self._created >= DISCOVERY_S:
-            sources = [i for i in self.get_publishers_info_by_topic(self.cmd_source.doorbell.topic_name)
-                       if i.node_name != "_NODE_NAME_UNKNOWN_"]
+            sources = named(self.get_publishers_info_by_topic(self.cmd_source.doorbell.topic_name))
             if len(sources) > 1:
-                names = [f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in sources]
-                self.fail(f"{len(sources)} publishers on cmd_wrench ({', '.join(names)}): exactly one "
-                          "controller may command the vehicle")
+                self.fail(f"{len(sources)} publishers on cmd_wrench ({', '.join(map(endpoint_name, sources))}): "
+                          "exactly one controller may command the vehicle")
                 return
             if sources:
                 self.cmd_source.source = bytes(sources[0].endpoint_gid)
@@ -397,7 +398,6 @@ class PlantNode(Node):
     def on_watchdog(self) -> None:
         if not self.in_flight():
             return
-        self.cmd_source.drain()
         self.watch_publishers()
         if self._waiting_record:
             if self.count_publishers(PROGRESS_TOPIC) < 1:

@@ -20,17 +20,12 @@ from rmfc_ros import messages as M
 from rmfc_ros.bag import read_bag
 from rmfc_ros.factory import ControlOptions
 from rmfc_ros.headless import simulate
-from rmfc_ros.node_common import LOOP_QOS
+from rmfc_ros.node_common import LOOP_QOS, close_nodes
 from rmfc_ros.scenario import load_scenario
 from rmfc_ros.score import score_bag
 from rmfc_ros.stack import run_processes
 
 DURATION = 6.0
-# Each of these passes alone; run after other fault tests in one pytest process, a flight
-# sometimes never starts (the attacker hears no odom for 60 s), the realtime replay
-# reaches the plant with only a few commands, and the full-filesystem run outlived its
-# timeout. Not yet understood: issue 9 stays open until they pass in sequence.
-FLAKY = pytest.mark.xfail(strict=False, reason="passes alone, flaky after other fault tests (issue 9, open)")
 
 
 def clean_ise(scenario="basic", controller="rmfc", duration=DURATION):
@@ -69,8 +64,7 @@ class Attacker:
     def close(self):
         self._stop = True
         self._thread.join(timeout=5)
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.ctx)
+        close_nodes(self.ex, [self.node], self.ctx)   # gone from the graph before the next test
 
 
 def fly(tmp_path, attack, mode="lockstep", scenario="basic", controller="rmfc", duration=DURATION,
@@ -112,7 +106,6 @@ def all_values(msg) -> list[float]:
     return [tr.x, tr.y, tr.z, pt.velocities[0].linear.x, pt.accelerations[0].linear.x]
 
 
-@FLAKY
 def test_controller_killed_in_realtime_gives_a_failsafe_and_a_failed_run(tmp_path):
     """kill -9 of the controller: failsafe within command_timeout, the plant exits
     non-zero within 1 s after it, and the vehicle stays slow from then on."""
@@ -142,7 +135,6 @@ def test_controller_killed_in_realtime_gives_a_failsafe_and_a_failed_run(tmp_pat
     assert "FAILSAFE" in plant_log(bag)
 
 
-@FLAKY
 def test_a_future_stamped_odom_is_ignored(tmp_path):
     def attack(atk, procs):
         atk.wait_for_time(1.0)     # joins the flight (a plant refuses to start beside a second odom source)
@@ -215,15 +207,15 @@ def test_a_rogue_second_command_publisher_is_ignored_and_warned(tmp_path):
                                       rel=1e-6)
 
 
-@FLAKY
 def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
     old = tmp_path / "old"
     assert run_processes(old, "basic", "bs", duration=2.0)["done"]
 
     def attack(atk, procs):
         atk.wait_for_time(1.0)
+        # paced as recorded: every old command reaches the live plant, none is applied
         replay.append(subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "replay", str(old), "--topics",
-                                      "/cmd_wrench", "--rate", "0"], capture_output=True, text=True, timeout=60))
+                                      "/cmd_wrench", "--rate", "1"], capture_output=True, text=True, timeout=60))
 
     replay = []
     info, bag = fly(tmp_path, attack, mode="realtime", duration=8.0)
@@ -234,7 +226,6 @@ def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
     assert s["ise"] < 1e-3
 
 
-@FLAKY
 def test_a_stopped_recorder_pauses_lockstep_and_loses_nothing(tmp_path):
     def attack(atk, procs):
         atk.wait_for_time(1.0)
@@ -252,7 +243,6 @@ def test_a_stopped_recorder_pauses_lockstep_and_loses_nothing(tmp_path):
         assert counts[topic] == n, topic
 
 
-@FLAKY
 def test_a_second_plant_is_refused_in_one_line(tmp_path):
     procs_of_attack = {}
     def attack(atk, procs):
@@ -331,7 +321,6 @@ def small_fs(tmp_path):
     subprocess.run(["umount", "-l", str(d)])
 
 
-@FLAKY
 def test_a_full_filesystem_is_one_line_and_the_bag_stays_readable(small_fs):
     bag = small_fs / "b"
     p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "run", "--bag", str(bag), "--controller", "bs"],

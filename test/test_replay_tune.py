@@ -8,6 +8,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
 from rmfc_ros import messages as M
+from rmfc_ros.node_common import LOOP_QOS, close_nodes
 from rmfc_ros.replay import Replayer
 from rmfc_ros.score import bag_series, score_bag
 from rmfc_ros.stack import run_stack
@@ -30,12 +31,13 @@ def test_controller_driven_by_replayed_odometry_repeats_its_commands(short_bag):
     from geometry_msgs.msg import WrenchStamped
 
     from rmfc_ros.controller_node import ControllerNode
-    from rmfc_ros.node_common import LOOP_QOS
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
+    ex, nodes = None, []
     try:
         ctrl = ControllerNode(context=ctx, parameter_overrides=[Parameter("scenario", value="wind")])
         player = rclpy.create_node("player", context=ctx)
+        nodes += [ctrl, player]
         got = {}
         player.create_subscription(WrenchStamped, "cmd_wrench",
                                    lambda m: got.__setitem__(M.to_ns(m.header.stamp), M.wrench_from_msg(m)), LOOP_QOS)
@@ -55,16 +57,18 @@ def test_controller_driven_by_replayed_odometry_repeats_its_commands(short_bag):
         replayed = np.array([got[s] for s in stamps])
         np.testing.assert_allclose(replayed, recorded["cmd"], atol=1e-12, rtol=0)
     finally:
-        rclpy.shutdown(context=ctx)
+        close_nodes(ex, nodes, ctx)
 
 
 def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
     from rmfc_ros.recorder_node import RecorderNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
+    ex, nodes = None, []
     try:
         rec = RecorderNode(context=ctx, parameter_overrides=[Parameter("bag", value=str(tmp_path / "again"))])
         player = rclpy.create_node("player", context=ctx)
+        nodes += [rec, player]
         rep = Replayer(player, short_bag)
         ex = SingleThreadedExecutor(context=ctx)
         ex.add_node(rec)
@@ -74,9 +78,8 @@ def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
         end = time.monotonic() + 3
         while time.monotonic() < end:
             ex.spin_once(timeout_sec=0.02)
-        rec.close()
     finally:
-        rclpy.shutdown(context=ctx)
+        close_nodes(ex, nodes, ctx)    # the recorder closes its bag
     assert score_bag(tmp_path / "again")["ise"] == pytest.approx(score_bag(short_bag)["ise"], rel=1e-12)
     assert rec.writer.counts == {t: n for t, n in rec.writer.counts.items()}  # closed cleanly
     assert rec.count("/odom") == 1501

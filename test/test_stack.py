@@ -14,7 +14,7 @@ from rclpy.parameter import Parameter
 from rmfc_ros import messages as M
 from rmfc_ros.factory import ControlOptions
 from rmfc_ros.headless import simulate
-from rmfc_ros.node_common import LOOP_QOS
+from rmfc_ros.node_common import LOOP_QOS, close_nodes
 from rmfc_ros.odometry import odom_from_state
 from rmfc_ros.scenario import load_scenario
 from rmfc_ros.score import bag_series, score_bag
@@ -154,9 +154,11 @@ def test_controller_node_alone_answers_its_inputs():
     from rmfc_ros.controller_node import ControllerNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
+    ex, nodes = None, []
     try:
         node = ControllerNode(context=ctx)
         feeder = rclpy.create_node("feeder", context=ctx)
+        nodes += [node, feeder]
         got = []
         feeder.create_subscription(WrenchStamped, "cmd_wrench", got.append, LOOP_QOS)
         pubs = [feeder.create_publisher(Odometry, "odom", LOOP_QOS),
@@ -183,7 +185,7 @@ def test_controller_node_alone_answers_its_inputs():
         assert _spin_until(ex, lambda: node.rejected == 1)
         assert len(got) == 1
     finally:
-        rclpy.shutdown(context=ctx)
+        close_nodes(ex, nodes, ctx)
 
 
 def test_recorder_on_odometry_alone_holds_a_bounded_few_and_loses_none_at_close(tmp_path):
@@ -197,9 +199,11 @@ def test_recorder_on_odometry_alone_holds_a_bounded_few_and_loses_none_at_close(
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     bag = tmp_path / "odom-only"
+    ex, nodes = None, []
     try:
         node = RecorderNode(context=ctx, parameter_overrides=[Parameter("bag", value=str(bag))])
         feeder = rclpy.create_node("feeder", context=ctx)
+        nodes += [node, feeder]
         pub = feeder.create_publisher(Odometry, "odom", LOOP_QOS)
         ex = SingleThreadedExecutor(context=ctx)
         ex.add_node(node)
@@ -212,10 +216,8 @@ def test_recorder_on_odometry_alone_holds_a_bounded_few_and_loses_none_at_close(
         assert _spin_until(ex, lambda: node.count("/odom") >= 2 * FLUSH_AT)
         _spin_until(ex, lambda: False, timeout=0.5)   # the last few come in ...
         assert node.count("/odom") == 2 * FLUSH_AT    # ... and are held, fewer than FLUSH_AT ...
-        node.close()                           # ... and written at close
-        node.destroy_node()
-    finally:
-        rclpy.shutdown(context=ctx)
+    finally:                                   # ... and written at close
+        close_nodes(ex, nodes, ctx)
     with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
         z = [reader.deserialize(raw, c.msgtype).pose.pose.position.z
              for c, _, raw in reader.messages(connections=[c for c in reader.connections if c.topic == "/odom"])]
@@ -295,11 +297,13 @@ def test_realtime_latency_counts_a_command_that_comes_after_the_next_tick():
     from sim_node.plant_node import PlantNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
+    ex, nodes = None, []
     try:
         plant = PlantNode(context=ctx, parameter_overrides=[
             Parameter("mode", value="realtime"), Parameter("duration", value=0.5),
             Parameter("start_settle", value=0.1)])
         slow = rclpy.create_node("slow_controller", context=ctx)
+        nodes += [plant, slow]
         pub = slow.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
         waiting = []      # (wall time it came, stamp) of each odom not yet answered
 
@@ -315,11 +319,8 @@ def test_realtime_latency_counts_a_command_that_comes_after_the_next_tick():
         ex.add_node(slow)
         assert _spin_until(ex, lambda: plant.done, timeout=20.0)
         info = plant.timing()
-        plant.close()
-        slow.destroy_node()
-        plant.destroy_node()
     finally:
-        rclpy.shutdown(context=ctx)
+        close_nodes(ex, nodes, ctx)
     lat = np.array(info["latencies"])
     assert len(lat) >= 40                        # of 51 samples; the last ones end with the flight
     assert np.median(lat) >= 0.025               # measured from each sample's own odom
@@ -347,8 +348,6 @@ def test_nodes_load_their_params_files():
         rclpy.shutdown(context=ctx)
 
 
-@pytest.mark.xfail(strict=False, reason="after the slow-controller test in one process the plant sees its gone "
-                   "cmd_wrench publisher in the graph and refuses to start (issue 9, open)")
 def test_a_diverging_run_ends_quickly_and_says_so(tmp_path):
     from rmfc_ros.controllers import RMFCGains
     import yaml
