@@ -214,7 +214,7 @@ def cmd_replay(args) -> int:
     try:
         rep = Replayer(node, args.bag, args.topics or None)
         end = time.monotonic() + args.wait
-        while time.monotonic() < end and not all(p.get_subscription_count() for p in rep.pubs.values()):
+        while time.monotonic() < end and not rep.matched():
             time.sleep(0.05)
         t0 = time.monotonic()
         n = rep.play(args.rate)

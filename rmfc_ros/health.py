@@ -30,15 +30,12 @@ def full_name(node) -> str:
     return f"{node.get_namespace().rstrip('/')}/{node.get_name()}"
 
 
-def named(infos) -> list:
-    """Endpoints (TopicEndpointInfo) of named nodes: the graph keeps a gone participant's
-    endpoints a while without a node name (seen between runs in one process), and any
-    ROS node has a name."""
-    return [i for i in infos if i.node_name != "_NODE_NAME_UNKNOWN_"]
-
-
 def endpoint_name(info) -> str:
-    """The full name of the node behind a TopicEndpointInfo."""
+    """The full name of the node behind a TopicEndpointInfo. The graph learns an
+    endpoint's node name after the endpoint itself, so a new node may be unnamed for a
+    moment: it still counts everywhere (a second plant too)."""
+    if info.node_name == "_NODE_NAME_UNKNOWN_":
+        return "a node not yet named in the graph"
     return f"{info.node_namespace.rstrip('/')}/{info.node_name}"
 
 
@@ -90,22 +87,42 @@ class Health:
     def set(self, key: str, value) -> None:
         self.facts[key] = value
 
+    def _loop_endpoints(self):
+        """(kind, topic, endpoints, their fewest matched peers) of each of the node's
+        subscriptions ("sub") and publishers ("pub"); a SingleSource is its two."""
+        node = self.node
+        for sub in node.subscriptions:
+            t = sub.topic_name
+            if not (t.startswith(IGNORED_TOPICS) or t == self.topic):
+                src = self.sources.get(t)
+                if src is not None and src.doorbell is sub:
+                    yield "sub", t, 2, src.publisher_count()
+                else:    # any other subscription, the time source's /clock among them
+                    yield "sub", t, 1, sub.get_publisher_count()
+        for pub in node.publishers:
+            t = pub.topic_name
+            if not (t.startswith(IGNORED_TOPICS) or t == self.topic):
+                yield "pub", t, 1, pub.get_subscription_count()
+
+    def endpoints(self) -> dict:
+        """{"sub /topic" or "pub /topic": (endpoints, fewest matched)}: what the plant adds
+        up over every node before the flight (topology_waiting)."""
+        out = {}
+        for kind, t, n, matched in self._loop_endpoints():
+            key = f"{kind} {t}"
+            had = out.get(key, (0, matched))
+            out[key] = (had[0] + n, min(had[1], matched))
+        return out
+
     def waiting_for(self) -> list[str]:
         """Topics whose graph endpoints are not all matched (or fewer than required)."""
         node, out = self.node, []
-        for sub in node.subscriptions:
-            t = sub.topic_name
-            if t.startswith(IGNORED_TOPICS) or t == self.topic:
-                continue
-            need = max(len(named(node.get_publishers_info_by_topic(t))), self.required.get(t, 0))
-            src = self.sources.get(t)
-            if (src.publisher_count() if src else sub.get_publisher_count()) < need:
-                out.append(t)
-        for pub in node.publishers:
-            t = pub.topic_name
-            if t.startswith(IGNORED_TOPICS) or t == self.topic:
-                continue
-            if pub.get_subscription_count() < len(named(node.get_subscriptions_info_by_topic(t))):
+        for kind, t, _, matched in self._loop_endpoints():
+            if kind == "sub":
+                need = max(node.count_publishers(t), self.required.get(t, 0))
+            else:
+                need = node.count_subscribers(t)
+            if matched < need:
                 out.append(t)
         return out
 
@@ -114,6 +131,8 @@ class Health:
         "matched" before the graph showed it a new peer (the plant's twin subscription,
         say) takes it back until that peer is matched too, so the plant's start_settle
         sees it."""
+        if not self.node.context.ok():   # shutting down (SIGINT): nothing to report to
+            return
         if self.level != DiagnosticStatus.ERROR:
             waiting = self.waiting_for()
             self.ready = not waiting
@@ -121,8 +140,9 @@ class Health:
         self.publish()
 
     def status(self) -> tuple:
+        links = {k: f"{n} {m}" for k, (n, m) in self.endpoints().items()}
         return (self.level, self.message, tuple(sorted(self.counts.items())),
-                tuple(sorted((k, str(v)) for k, v in self.facts.items())))
+                tuple(sorted((k, str(v)) for k, v in {**self.facts, **links}.items())))
 
     def publish(self, force: bool = False) -> None:
         """Send the status if it changed (and min_interval passed), every `heartbeat` s
@@ -144,6 +164,35 @@ class Health:
         values = [KeyValue(key=k, value=str(v)) for k, v in st[2]] + [KeyValue(key=k, value=v) for k, v in st[3]]
         m.status = [DiagnosticStatus(level=st[0], name=full_name(self.node), message=st[1], values=values)]
         self.pub.publish(m)
+
+
+def topology_waiting(reports: dict) -> str | None:
+    """Why the reported topology is not matched yet, or None. reports: {node name:
+    endpoints() of that node}. Each endpoint must be matched with every endpoint of the
+    other kind that any node reports on its topic: each node alone only knows the peers
+    its graph shows, and two nodes that have not discovered each other both say matched
+    (measured: a recorder's disturbance subscription matched at t = 2.1 s, 211 samples late)."""
+    total = {}
+    for eps in reports.values():
+        for key, (n, _) in eps.items():
+            total[key] = total.get(key, 0) + n
+    for name, eps in reports.items():
+        for key, (_, matched) in eps.items():
+            kind, topic = key.split(" ", 1)
+            need = total.get(f"{'pub' if kind == 'sub' else 'sub'} {topic}", 0)
+            if matched < need:
+                return f"{name}: {key} matched with {matched} of {need}"
+    return None
+
+
+def reported_endpoints(values: dict) -> dict:
+    """The endpoints() a node's status carries, from its key-values."""
+    out = {}
+    for k, v in values.items():
+        if k.startswith(("sub /", "pub /")):
+            n, m = v.split()
+            out[k] = (int(n), int(m))
+    return out
 
 
 def statuses(msg: DiagnosticArray) -> dict:

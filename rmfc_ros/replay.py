@@ -40,6 +40,14 @@ class Replayer:
         if self.own_clock:
             self.pubs["/clock"] = node.create_publisher(Clock, "/clock", LOOP_QOS)
 
+    def matched(self) -> bool:
+        """Every publisher has a subscriber and is matched with each one the ROS graph
+        shows: a volatile subscriber matched later loses what came before."""
+        for topic, p in self.pubs.items():
+            if p.get_subscription_count() < max(1, self.node.count_subscribers(topic)):
+                return False
+        return True
+
     def play(self, rate: float = 1.0, after_each=None, ack_timeout: float = 5.0) -> int:
         """Publish every stamp's messages; after_each(stamp_ns) runs after each stamp (a
         caller spinning its own executor). Returns the number of messages sent."""

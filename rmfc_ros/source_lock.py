@@ -12,7 +12,7 @@ answers first. So SingleSource keeps two subscriptions on the topic:
   doorbell message is attributed to the GID of the twin's message with the same bytes.
 A twin copy a few microseconds behind is waited for briefly. A twin that never gets a
 message (it matched its writer later than the doorbell did: volatile durability loses
-what came before) leaves the message to the graph: the sole named publisher of the
+what came before) leaves the message to the graph: the sole publisher of the
 topic, else it is refused as unattributed. Measured: a lockstep flight whose first
 messages reached only the doorbells stalled at sample 0 in 1 run of 4 across processes
 when the twin alone delivered.
@@ -31,7 +31,7 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.serialization import deserialize_message
 from rclpy.type_support import check_for_type_support
 
-from rmfc_ros.health import endpoint_name, named
+from rmfc_ros.health import endpoint_name
 
 GID_SIZE = 16   # RMW_GID_STORAGE_SIZE in Jazzy's rmw/types.h
 # twin copies kept for attribution: more than a topic's queue depth (LOOP_QOS 100)
@@ -152,7 +152,7 @@ class SingleSource:
         return gid
 
     def _sole_publisher(self):
-        infos = named(self.node.get_publishers_info_by_topic(self.doorbell.topic_name))
+        infos = self.node.get_publishers_info_by_topic(self.doorbell.topic_name)
         return bytes(infos[0].endpoint_gid) if len(infos) == 1 else None
 
     def publisher_name(self, gid: bytes) -> str:

@@ -32,7 +32,8 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
 from rmfc_ros import messages as M
-from rmfc_ros.health import READY, Health, endpoint_name, full_name, named, statuses
+from rmfc_ros.health import (READY, Health, endpoint_name, full_name, reported_endpoints, statuses,
+                             topology_waiting)
 from rmfc_ros.node_common import (HEALTH_QOS, LOOP_QOS, PROGRESS_TOPIC, declare, limits_from_params,
                                   live_parameters, run_node)
 from rmfc_ros.rotations import body_rates_to_euler_rates
@@ -62,6 +63,9 @@ class PlantNode(Node):
         Ts = declare(self, "period", 0.01, "control period [s]", 0.001, 0.1)
         self.timeout = declare(self, "step_timeout", 2.0, "lockstep: wall seconds to wait for a "
                                "sample's command before the controller counts as lost", 0.001, 60.0)
+        # 0.2 s: a held wrench holds its torques too, so the tilt error grows with the square
+        # of the hold (measured: held 0.5 s from t = 2 s of the square the vehicle reached
+        # 2.2 m/s; 0.2 s stays below 1 m/s). PX4's 1 s (COM_OF_LOSS_T) is for setpoints.
         self.command_timeout = declare(self, "command_timeout", 0.2, "realtime: sim seconds a "
                                        "command stays valid after its stamp", 0.001, 10.0)
         self.failsafe_duration = declare(self, "failsafe_duration", 0.5, "sim seconds flown on the "
@@ -124,6 +128,8 @@ class PlantNode(Node):
         self.health.watch(self.cmd_source)
         self.create_subscription(Clock, PROGRESS_TOPIC, self.on_progress, LOOP_QOS)
         self.peers = {}                # node name -> (level, message, values) from diagnostics
+        self.plants_started = set()    # wall time [s] each plant heard of started its flight
+        self.started_at = None
         self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, HEALTH_QOS)
         self._ready_at = None
         self._held = []            # (publisher, message) of the ground truth, see publish_sample
@@ -310,13 +316,23 @@ class PlantNode(Node):
                 self.fly_failsafe()
 
     def on_diagnostics(self, msg: DiagnosticArray) -> None:
-        self.peers.update(statuses(msg))
+        got = statuses(msg)
+        self.peers.update(got)
+        for _, _, values in got.values():   # flight start times of plants, this one's too
+            if "started_at" in values:
+                self.plants_started.add(float(values["started_at"]))
+
+    def earlier_plant(self) -> bool:
+        """Has a plant that started its flight before this one been heard of? Discovery
+        has no bound (a missed announcement waits for the next, 3 s later), so two plants
+        can both start; the one that started later yields, whichever sees it first."""
+        return any(t < self.started_at for t in self.plants_started if t != self.started_at)
 
     # ---- start-up ----------------------------------------------------------------------
     def other_publishers(self, topic: str) -> list[str]:
-        """Named nodes (health.named) publishing `topic`, less this node's own publisher:
-        by count, not by name, since a second plant is usually called plant_node too."""
-        names = [endpoint_name(i) for i in named(self.get_publishers_info_by_topic(topic))]
+        """Nodes publishing `topic`, less this node's own publisher: by count, not by name,
+        since a second plant is usually called plant_node too."""
+        names = [endpoint_name(i) for i in self.get_publishers_info_by_topic(topic)]
         if full_name(self) in names:
             names.remove(full_name(self))
         return names
@@ -334,22 +350,21 @@ class PlantNode(Node):
             return "the recorder"
         # the nodes named, and any other the graph shows publishing diagnostics: a node
         # still starting may not be in this plant's graph yet, so the list is what counts
-        for name in dict.fromkeys(self.wait_for_nodes + self.other_publishers(self.health.topic)):
+        names = list(dict.fromkeys(self.wait_for_nodes + self.other_publishers(self.health.topic)))
+        for name in names:
             if self.peers.get(name, (None, ""))[1] != READY:
                 return f"{name} ({self.peers.get(name, (None, 'no status yet'))[1]})"
-        return None
+        reports = {name: reported_endpoints(self.peers[name][2]) for name in names}
+        reports[full_name(self)] = self.health.endpoints()
+        return topology_waiting(reports)
 
     def try_start(self) -> None:
         """Publish sample 0 once every link is matched (health.py) and has stayed so for
         start_settle s; refuse to fly beside a second plant or with two command sources;
         fail the run after start_timeout."""
         now = time.monotonic()
-        for topic in ("/clock", self.odom_pub.topic_name):
-            others = self.other_publishers(topic)
-            if others:
-                self.fail(f"{topic} already has a publisher ({', '.join(others)}): one plant per "
-                          "namespace and one clock")
-                return
+        if self.refuse_second_plant():
+            return
         why = self.waiting_for()
         if why is None and self._ready_at is None:
             self._ready_at = now
@@ -357,7 +372,7 @@ class PlantNode(Node):
             self._ready_at = None
         # and never before DISCOVERY_S after creation: a second plant must have seen the first
         if why is None and now - self._ready_at >= self.settle and now - self._created >= DISCOVERY_S:
-            sources = named(self.get_publishers_info_by_topic(self.cmd_source.doorbell.topic_name))
+            sources = self.get_publishers_info_by_topic(self.cmd_source.doorbell.topic_name)
             if len(sources) > 1:
                 self.fail(f"{len(sources)} publishers on cmd_wrench ({', '.join(map(endpoint_name, sources))}): "
                           "exactly one controller may command the vehicle")
@@ -365,14 +380,29 @@ class PlantNode(Node):
             if sources:
                 self.cmd_source.source = bytes(sources[0].endpoint_gid)
             self.started = True
+            self.started_at = time.time()
+            self.health.set("started_at", repr(self.started_at))
             self._last_tick = now
             self.publish_sample()
         elif now - self._created > self.start_timeout:
             self.fail(f"not started after {self.start_timeout} s: waiting for {why}")
 
+    def refuse_second_plant(self) -> bool:
+        """Before the flight: fail if /clock or odom has another publisher. In flight: fail
+        if a plant that started earlier is heard of (earlier_plant)."""
+        for topic in ("/clock", self.odom_pub.topic_name):
+            others = self.other_publishers(topic)
+            if others and (not self.started or self.earlier_plant()):
+                self.fail(f"{topic} already has a publisher ({', '.join(others)}): one plant per "
+                          "namespace and one clock")
+                return True
+        return False
+
     def watch_publishers(self) -> None:
-        """Warn once for each second publisher of /clock or odom (a second plant refuses to
-        start, but any node can publish)."""
+        """In flight: yield to an earlier plant (refuse_second_plant); warn once for each
+        other publisher of /clock or odom (any node can publish)."""
+        if self.refuse_second_plant():
+            return
         for topic in ("/clock", self.odom_pub.topic_name):
             for name in self.other_publishers(topic):
                 if (topic, name) not in self._warned_publishers:
@@ -399,6 +429,8 @@ class PlantNode(Node):
         if not self.in_flight():
             return
         self.watch_publishers()
+        if self.done:
+            return
         if self._waiting_record:
             if self.count_publishers(PROGRESS_TOPIC) < 1:
                 self.fail(f"the recorder is gone at t={self.sim.t:.2f} s: nothing records the flight")
@@ -433,6 +465,8 @@ class PlantNode(Node):
         self._last_tick = now
         if self.sim.k % 100 == 0:
             self.watch_publishers()
+            if self.done:
+                return
         if self.failsafe_at is None:
             if self.ns() - self.cmd_ns > M.step_ns(1, self.Ts) * round(self.command_timeout / self.Ts):
                 self.deadline_misses += 1

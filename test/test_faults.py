@@ -114,10 +114,10 @@ def test_controller_killed_in_realtime_gives_a_failsafe_and_a_failed_run(tmp_pat
     def attack(atk, procs):
         atk.wait_for_time(3.0)
         procs["controller_node"].kill()
-        marks["kill_wall"], marks["kill_t"] = time.monotonic(), atk.sim_time()
+        marks["kill_t"] = atk.sim_time()
         while procs["plant_node"].poll() is None:
             time.sleep(0.01)
-        marks["exit_wall"] = time.monotonic()
+        marks["exit_wall"] = time.time()
 
     info, bag = fly(tmp_path, attack, mode="realtime", duration=20.0)
     assert info["plant_rc"] not in (0, None)
@@ -125,8 +125,12 @@ def test_controller_killed_in_realtime_gives_a_failsafe_and_a_failed_run(tmp_pat
     assert not s["complete"] and s["outcome"] == "failed" and "failsafe" in s["reason"]
     t_fs = float(s["failsafe_t"])
     assert marks["kill_t"] <= t_fs <= marks["kill_t"] + 0.2 + 0.05      # command_timeout 0.2 s
-    # the failsafe engaged at most ~0.25 s after the kill; the run ended 0.5 s later
-    assert marks["exit_wall"] - marks["kill_wall"] <= 0.25 + 1.0, plant_log(bag)
+    # the plant exits within 1 s of the failsafe (it flies it for failsafe_duration, 0.5 s);
+    # the failsafe's wall time is its log line's stamp. (The kill itself stalled the
+    # plant's next tick by 1.0 s in one run: README "Faults and bad input".)
+    line = next(ln for ln in plant_log(bag).splitlines() if "FAILSAFE" in ln)
+    failsafe_wall = float(line.split("] [", 1)[1].split("]", 1)[0])
+    assert marks["exit_wall"] - failsafe_wall <= 1.0, plant_log(bag)
     truth = read_bag(bag, topics=["/ground_truth/odom"])["/ground_truth/odom"]
     after = [m for _, m in truth if M.to_ns(m.header.stamp) * 1e-9 >= t_fs]
     assert len(after) >= 40
@@ -207,18 +211,102 @@ def test_a_rogue_second_command_publisher_is_ignored_and_warned(tmp_path):
                                       rel=1e-6)
 
 
+def test_spoofed_odometry_at_the_next_stamp_is_ignored(tmp_path):
+    """Five odom messages with the true pose + 0.5 m, stamped for the next sample."""
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        pub = atk.node.create_publisher(Odometry, "odom", LOOP_QOS)
+        time.sleep(0.5)
+        for _ in range(5):
+            m = atk.odom[-1][1]
+            M.set_stamp(m.header.stamp, M.to_ns(m.header.stamp) + 10_000_000)
+            m.pose.pose.position.x += 0.5
+            pub.publish(m)
+            time.sleep(0.05)
+
+    info, bag = fly(tmp_path, attack)
+    s = score_bag(bag)
+    assert info["done"] and s["complete"], s["problems"]
+    assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
+
+
+def test_a_stopped_estimator_in_realtime_gives_a_failsafe(tmp_path):
+    """SIGSTOP of the estimator for 3 s: no disturbance, no command, failsafe; the commands
+    that come once it runs again are stale and never applied."""
+    marks = {}
+
+    def attack(atk, procs):
+        atk.wait_for_time(2.0)
+        procs["estimator_node"].send_signal(signal.SIGSTOP)
+        marks["t"] = atk.sim_time()
+        time.sleep(3.0)
+        procs["estimator_node"].send_signal(signal.SIGCONT)
+
+    info, bag = fly(tmp_path, attack, mode="realtime", duration=10.0)
+    s = score_bag(bag)
+    assert info["plant_rc"] == 1 and s["outcome"] == "failed" and "failsafe" in s["reason"]
+    t_fs = float(s["failsafe_t"])
+    assert marks["t"] <= t_fs <= marks["t"] + 0.2 + 0.05
+    assert s["t_end"] <= t_fs + 0.5 + 0.02     # failsafe_duration, then the end
+    truth = read_bag(bag, topics=["/ground_truth/odom"])["/ground_truth/odom"]
+    assert max(math.hypot(*M.generalized_from_msg(m)[1][:3]) for _, m in truth
+               if M.to_ns(m.header.stamp) * 1e-9 >= t_fs) < 2.0
+
+
+@pytest.mark.parametrize("topic", ["cmd_wrench", "odom"])
+def test_a_flood_of_10000_messages_never_gives_a_false_success(tmp_path, topic):
+    """10,000 messages as fast as the attacker can publish (u1 = 0 commands, or copies of
+    the last odometry moved 1 m) during a lockstep flight across processes."""
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        if topic == "cmd_wrench":
+            pub = atk.node.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
+            make = lambda: M.wrench_msg([0.0, 0.0, 0.0, 0.0], M.to_ns(atk.odom[-1][1].header.stamp))  # noqa: E731
+        else:
+            pub = atk.node.create_publisher(Odometry, "odom", LOOP_QOS)
+
+            def make():
+                m = atk.odom[-1][1]
+                m.pose.pose.position.z += 1.0
+                return m
+        time.sleep(0.3)
+        for _ in range(10_000):
+            pub.publish(make())
+
+    info, bag = fly(tmp_path, attack, duration=10.0)
+    s = score_bag(bag)
+    # The flood overflows the topic's queue (depth 100) in the nodes that read it, so a real
+    # message may be lost with it: then the loop waits, the plant fails safe after
+    # step_timeout and the run ends as failed, saying so. Never a false success.
+    if info["done"]:
+        assert s["complete"], s["problems"]
+        assert s["ise"] == pytest.approx(clean_ise(duration=10.0), rel=0.10)
+    else:
+        assert info["plant_rc"] == 1 and s["outcome"] == "failed" and "failsafe" in s["reason"]
+        assert not s["complete"]
+        p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "score", str(bag)], capture_output=True,
+                           text=True, timeout=60)
+        assert p.returncode == 1 and "INCOMPLETE" in p.stdout
+    if topic == "cmd_wrench":
+        assert s["foreign_commands"] > 1000
+
+
 def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
-    old = tmp_path / "old"
-    assert run_processes(old, "basic", "bs", duration=2.0)["done"]
+    old = tmp_path / "old"      # 6 s of old commands: the replay's discovery of the plant may take a while
+    assert run_processes(old, "basic", "bs", duration=6.0)["done"]
 
     def attack(atk, procs):
         atk.wait_for_time(1.0)
-        # paced as recorded: every old command reaches the live plant, none is applied
-        replay.append(subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "replay", str(old), "--topics",
-                                      "/cmd_wrench", "--rate", "1"], capture_output=True, text=True, timeout=60))
+        # paced as recorded: every old command reaches the live plant, none is applied. At
+        # nice 19: on 2 cores the replay's start-up (imports, reading the bag) otherwise
+        # starves the realtime loop until the failsafe takes over (tested on its own, the
+        # stopped-estimator test), and this test is about the old commands.
+        replay.append(subprocess.run(["nice", "-n", "19", sys.executable, "-m", "rmfc_ros.cli", "replay", str(old),
+                                      "--topics", "/cmd_wrench", "--rate", "1", "--wait", "10"],
+                                     capture_output=True, text=True, timeout=60))
 
     replay = []
-    info, bag = fly(tmp_path, attack, mode="realtime", duration=8.0)
+    info, bag = fly(tmp_path, attack, mode="realtime", duration=20.0)
     assert replay[0].returncode == 0, replay[0].stderr
     s = score_bag(bag)
     assert info["done"] and s["complete"], s["problems"]
@@ -260,35 +348,60 @@ def test_a_second_plant_is_refused_in_one_line(tmp_path):
     assert "/clock already has a publisher (/plant_node)" in second.stderr
 
 
-def test_parameters_act_from_the_next_sample_or_are_refused(tmp_path):
+def set_parameter(atk, node, name, value):
+    """One set_parameters call from the attacker; the SetParametersResult."""
     from rcl_interfaces.msg import Parameter as P, ParameterType, ParameterValue
     from rcl_interfaces.srv import SetParameters
-    answers = {}
+    cli = atk.node.create_client(SetParameters, f"/{node}/set_parameters")
+    assert cli.wait_for_service(timeout_sec=10)
+    kind = {float: ("PARAMETER_DOUBLE", "double_value"), bool: ("PARAMETER_BOOL", "bool_value"),
+            str: ("PARAMETER_STRING", "string_value")}[type(value)]
+    v = ParameterValue(type=getattr(ParameterType, kind[0]), **{kind[1]: value})
+    fut = cli.call_async(SetParameters.Request(parameters=[P(name=name, value=v)]))
+    end = time.monotonic() + 30
+    while not fut.done() and time.monotonic() < end:
+        time.sleep(0.01)
+    return fut.result().results[0]
 
-    def call(atk, node, name, value):
-        cli = atk.node.create_client(SetParameters, f"/{node}/set_parameters")
-        assert cli.wait_for_service(timeout_sec=10)
-        v = (ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=value) if isinstance(value, float)
-             else ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=value))
-        fut = cli.call_async(SetParameters.Request(parameters=[P(name=name, value=v)]))
-        end = time.monotonic() + 10
-        while not fut.done() and time.monotonic() < end:
-            time.sleep(0.01)
-        return fut.result().results[0]
+
+def test_parameters_act_from_the_next_sample_or_are_refused(tmp_path):
+    answers = {}
 
     def attack(atk, procs):
         atk.wait_for_time(0.5)
-        answers["filter"] = call(atk, "controller_node", "command_filter_wn", 30.0)
-        answers["huge"] = call(atk, "controller_node", "gains_file", "x" * (64 << 20))
-        answers["abort"] = call(atk, "plant_node", "abort_distance", 1.5)   # acts: the square leaves 1.5 m
+        answers["filter"] = set_parameter(atk, "controller_node", "command_filter_wn", 30.0)
+        answers["ff"] = set_parameter(atk, "controller_node", "feedforward", False)      # acts: tracks worse
+        atk.wait_for_time(3.0)
+        answers["abort"] = set_parameter(atk, "plant_node", "abort_distance", 1.0)     # acts: the square is past 1 m
 
     info, bag = fly(tmp_path, attack, duration=20.0)
     assert not answers["filter"].successful and "fixed for the run" in answers["filter"].reason
-    assert not answers["huge"].successful and "longer than" in answers["huge"].reason
-    assert answers["abort"].successful
+    assert answers["ff"].successful and answers["abort"].successful
     s = score_bag(bag)
-    assert s["outcome"] == "failed" and "diverged" in s["reason"] and s["t_end"] < 20.0
+    assert s["outcome"] == "failed" and "diverged" in s["reason"] and 3.0 <= s["t_end"] < 4.0
     assert info["plant_rc"] == 1
+    # without chi_r'' from 0.5 s on the vehicle lags the square: README's 0.0006 -> 0.08 over 40 s
+    assert s["ise"] > 5 * clean_ise(duration=s["t_end"])
+
+
+def test_a_huge_string_parameter_is_refused_and_never_gives_a_false_success(tmp_path):
+    """64 MiB for a string parameter: refused by its length. rclpy turns the whole request
+    into Python objects before any callback can refuse it (measured alone: 0.54 s for the
+    call, one 209 ms stall of the node's executor), so under load the lockstep step can
+    outwait step_timeout and the plant fails safe: then the run says so."""
+    answers = {}
+
+    def attack(atk, procs):
+        atk.wait_for_time(0.5)
+        answers["huge"] = set_parameter(atk, "controller_node", "gains_file", "x" * (64 << 20))
+
+    info, bag = fly(tmp_path, attack, duration=10.0)
+    assert not answers["huge"].successful and "longer than" in answers["huge"].reason
+    s = score_bag(bag)
+    if info["done"]:
+        assert s["complete"] and s["ise"] == pytest.approx(clean_ise(duration=10.0), rel=0.10)
+    else:
+        assert s["outcome"] == "failed" and "failsafe" in s["reason"] and not s["complete"]
 
 
 @pytest.mark.parametrize("what", ["file", "readonly", "long"])

@@ -21,9 +21,9 @@ def short_bag(tmp_path_factory):
     return bag
 
 
-def _wait_matched(ex, pubs, timeout=10.0):
+def _wait_matched(ex, rep, timeout=10.0):
     end = time.monotonic() + timeout
-    while time.monotonic() < end and not all(p.get_subscription_count() for p in pubs):
+    while time.monotonic() < end and not rep.matched():
         ex.spin_once(timeout_sec=0.05)
 
 
@@ -45,7 +45,7 @@ def test_controller_driven_by_replayed_odometry_repeats_its_commands(short_bag):
         ex = SingleThreadedExecutor(context=ctx)
         ex.add_node(ctrl)
         ex.add_node(player)
-        _wait_matched(ex, rep.pubs.values())
+        _wait_matched(ex, rep)
 
         def wait_for(ns):   # as fast as the controller takes them, open loop
             end = time.monotonic() + 5
@@ -73,7 +73,7 @@ def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
         ex = SingleThreadedExecutor(context=ctx)
         ex.add_node(rec)
         ex.add_node(player)
-        _wait_matched(ex, rep.pubs.values())
+        _wait_matched(ex, rep)
         rep.play(rate=0, after_each=lambda ns: [ex.spin_once(timeout_sec=0) for _ in range(10)])
         end = time.monotonic() + 3
         while time.monotonic() < end:

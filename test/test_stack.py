@@ -351,14 +351,18 @@ def test_nodes_load_their_params_files():
 def test_a_diverging_run_ends_quickly_and_says_so(tmp_path):
     from rmfc_ros.controllers import RMFCGains
     import yaml
-    # the literal estimator with kappa = 0 is unstable (READING.md): the run must end, not hang
+    # the literal estimator with kappa = 0 is unstable (READING.md): the run must end, not
+    # hang. The nodes refuse the odometry once the vehicle is faster than limits.max_speed,
+    # no command comes, and the plant's failsafe ends the run.
     gains = tmp_path / "g.yaml"
     gains.write_text(yaml.safe_dump({"rmfc": {"kappa": [0.0] * 6}}))
     t0 = time.monotonic()
     info = run_stack(tmp_path / "div", "basic", "rmfc", {"estimator_mode": "literal"}, str(gains),
                      wall_timeout=120)
-    assert not info["done"] and "diverged" in info["error"]
+    assert not info["done"] and "failsafe" in info["error"]
     assert time.monotonic() - t0 < 60
+    refused = score_bag(tmp_path / "div")["rejected"]
+    assert refused["/controller_node"]["odom: speed out of bounds"] >= 1
     assert score_bag(tmp_path / "div")["t_end"] < 40.0     # the bag holds the run up to the end
 
 

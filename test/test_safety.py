@@ -1,0 +1,84 @@
+"""The gates and the failsafe law of rmfc_ros.safety (numpy only)."""
+import math
+
+import numpy as np
+import pytest
+
+from rmfc_ros.rotations import body_rates_to_euler_rates
+from rmfc_ros.safety import (FailsafeParams, JumpGate, Limits, OdomGate, StampGate, check_command,
+                             check_estimate, check_state, failsafe_command, saturate_command)
+from rmfc_ros.validation import ConfigError
+from sim_node.dynamics import PlantParams, Quadrotor
+
+TS = 10_000_000   # 10 ms in ns
+
+
+def test_stamp_gate_takes_the_next_sample_even_before_its_clock_and_refuses_the_rest():
+    g = StampGate(TS)
+    assert g.check(0, now_ns=0) is None
+    g.accept(0)
+    assert g.check(TS, now_ns=0) is None                  # the clock message still in flight
+    assert g.check(0, now_ns=0) == "stamp not newer than the last accepted"
+    assert g.check(1000 * 10 ** 9, now_ns=0) == "stamp ahead of the clock"
+    assert g.check(2 * TS, now_ns=0) == "stamp ahead of the clock"
+    g.accept(TS)
+    # a refused future stamp did not move the gate: the real stream goes on
+    assert g.check(2 * TS, now_ns=TS) is None
+
+
+def test_jump_gate_refuses_a_teleport_and_widens_with_the_gap():
+    lim = Limits()
+    g = JumpGate(lim)
+    q, qd = np.zeros(6), np.array([1.0, 0, 0, 0, 0, 0])
+    g.accept(q, qd, 0)
+    assert g.check(np.array([0.01, 0, 0, 0, 0, 0]), TS) is None          # 1 m/s for 10 ms
+    assert g.check(np.array([0.01, 0.5, 0, 0, 0, 0]), TS) == "position jump"  # spoofed +0.5 m
+    # after 1 s without a sample the tolerance is 0.25 + 25 m: a real manoeuvre is taken
+    assert g.check(np.array([1.0, 5.0, 0, 0, 0, 0]), 100 * TS) is None
+
+
+def test_odom_gate_checks_bounds_before_the_jump():
+    g = OdomGate(TS, Limits())
+    assert g.check(np.array([1e308, 0, 0, 0, 0, 0]), np.zeros(6), 0, 0) == "position out of bounds"
+    assert g.check(np.zeros(6), np.array([0, 0, 0, 0, 0, math.nan]), 0, 0) == "non-finite state"
+    assert g.check(np.zeros(6), np.array([40.0, 0, 0, 0, 0, 0]), 0, 0) == "speed out of bounds"
+    assert g.check(np.array([0, 0, 0, 1.5, 0, 0]), np.zeros(6), 0, 0) == "attitude out of bounds"
+
+
+def test_command_and_estimate_limits():
+    lim = Limits()
+    assert check_command(np.array([4.2, 0, 0, 0]), lim) is None
+    assert check_command(np.array([1e308, 0, 0, 0]), lim) == "thrust out of bounds"
+    assert check_command(np.array([-1.0, 0, 0, 0]), lim) == "thrust out of bounds"
+    assert check_command(np.array([4.2, math.nan, 0, 0]), lim) == "non-finite command"
+    assert check_command(np.array([4.2, 0, 9.0, 0]), lim) == "torque out of bounds"
+    np.testing.assert_array_equal(saturate_command(np.array([99.0, -9, 9, 0.1]), lim), [60.0, -5, 5, 0.1])
+    assert check_estimate(np.full(6, 1e308), lim) == "estimate out of bounds"
+    assert check_state(np.zeros(6), np.zeros(6), lim) is None
+    with pytest.raises(ConfigError, match="limits.jump"):
+        Limits(jump=-1.0)
+
+
+@pytest.mark.parametrize("v0, tilt", [((1.5, -1.0, 0.8), 0.3), ((0.0, 0.0, -3.0), 0.0), ((0.5, 0.5, 2.0), -0.4)])
+def test_failsafe_brakes_levels_and_descends_the_true_plant(v0, tilt):
+    """From a moving, tilted vehicle the failsafe law flown on the simulated plant brings
+    the speed down, levels it and settles into the 0.5 m/s descent; nothing non-finite."""
+    p = PlantParams()
+    plant = Quadrotor(p)
+    plant.reset(position=(1.0, 2.0, 3.0), eta=(tilt, -tilt, 0.7))
+    plant.state[3:6] = v0
+    speeds = []
+    for k in range(300):
+        x = plant.state
+        eta = x[6:9]
+        q = np.concatenate((x[0:3], eta))
+        q_dot = np.concatenate((x[3:6], body_rates_to_euler_rates(eta, x[9:12])))
+        cmd = failsafe_command(q, q_dot, p.m, (p.Ix, p.Iy, p.Iz), p.g)
+        assert np.isfinite(cmd).all() and cmd[0] >= 0
+        plant.step(cmd, k * 0.01, 0.01)
+        speeds.append(np.linalg.norm(plant.state[3:6]))
+    assert max(speeds) <= max(2.0, np.linalg.norm(v0) + 0.1)      # never faster than it was
+    x = plant.state
+    assert abs(x[3]) < 0.05 and abs(x[4]) < 0.05                  # horizontal speed gone
+    assert x[5] == pytest.approx(-FailsafeParams().descent_rate, abs=0.05)
+    assert abs(x[6]) < 0.02 and abs(x[7]) < 0.02                  # level
