@@ -1,7 +1,7 @@
 """controller_node: R-MFC, MFC or BS (parameter `controller`) on ROS.
 
-sub: odom, reference, disturbance (not for BS), each from one publisher (source_lock.py);
-pub: cmd_wrench stamped as the odom it answers, diagnostics. It computes once it holds
+sub: odom, reference, disturbance (not for BS); pub: cmd_wrench stamped as the odom it
+answers, diagnostics. It computes once it holds
 odom, reference and (if used) disturbance of one stamp. Every input passes the gates
 (inputs.py), the first valid message of a stamp wins, and a command is published only
 if finite, saturated to the limits (counted) otherwise.
@@ -21,7 +21,6 @@ from rmfc_ros.inputs import estimate_input, odom_input, reference_input
 from rmfc_ros.node_common import (LOOP_QOS, control_options_from_params, limits_from_params,
                                   live_parameters, run_node)
 from rmfc_ros.safety import OdomGate, StampGate, check_command, saturate_command
-from rmfc_ros.source_lock import SingleSource
 from rmfc_ros.validation import ConfigError
 
 
@@ -48,11 +47,14 @@ class ControllerNode(Node):
         self.health = Health(self, required=required)
         self.pub = self.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
         self.msg = WrenchStamped()   # refilled every period (messages.py)
-        self.sources = [SingleSource(self, Odometry, "odom", LOOP_QOS, self.on_odom),
-                        SingleSource(self, MultiDOFJointTrajectory, "reference", LOOP_QOS, self.on_reference)]
+        # plain subscriptions: the gates refuse what a second publisher can send that would
+        # hurt (a stamp out of the window, an implausible value, a jump), and the first valid
+        # message of a stamp wins. Only cmd_wrench, the actuator command, has one source
+        # (source_lock.py): its twin subscription doubles the topic's DDS delivery.
+        self.create_subscription(Odometry, "odom", self.on_odom, LOOP_QOS)
+        self.create_subscription(MultiDOFJointTrajectory, "reference", self.on_reference, LOOP_QOS)
         if self.needs_estimate:
-            self.sources.append(SingleSource(self, AccelStamped, "disturbance", LOOP_QOS, self.on_disturbance))
-        self.health.watch(*self.sources)
+            self.create_subscription(AccelStamped, "disturbance", self.on_disturbance, LOOP_QOS)
 
     @property
     def rejected(self) -> int:
@@ -102,11 +104,6 @@ class ControllerNode(Node):
             self.health.count(f"cmd_wrench saturated: {why}")
             cmd = saturate_command(cmd, self.limits)
         self.pub.publish(M.wrench_msg(cmd, ns, out=self.msg))
-
-    def close(self) -> None:
-        for s in self.sources:
-            s.destroy()
-
 
 def main(args=None):
     return run_node(ControllerNode, args)

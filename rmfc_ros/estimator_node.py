@@ -1,6 +1,6 @@
 """estimator_node: dF^ (R-MFC) or F^ (MFC) from odom and the last cmd_wrench.
 
-sub: odom, cmd_wrench (each from one publisher, source_lock.py); pub: disturbance
+sub: odom, cmd_wrench (from one publisher, source_lock.py); pub: disturbance
 (AccelStamped, 6 generalized accelerations in linear/angular, stamped as the odom it
 belongs to), diagnostics. The estimate for odom_k uses the command stamped t_{k-1}; if
 odom_k arrives first it waits for it (lockstep), and a newer odom ends the wait with the
@@ -45,9 +45,9 @@ class EstimatorNode(Node):
                                              self.resolve_topic_name("cmd_wrench"): 1})
         self.pub = self.create_publisher(AccelStamped, "disturbance", LOOP_QOS)
         self.msg = AccelStamped()   # refilled every period (messages.py)
-        self.sources = [SingleSource(self, Odometry, "odom", LOOP_QOS, self.on_odom),
-                        SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)]
-        self.health.watch(*self.sources)
+        self.create_subscription(Odometry, "odom", self.on_odom, LOOP_QOS)   # gated (controller_node)
+        self.cmd_source = SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)
+        self.health.watch(self.cmd_source)
 
     def on_cmd(self, msg: WrenchStamped) -> bool:
         got = wrench_input(msg, self.limits)
@@ -93,8 +93,7 @@ class EstimatorNode(Node):
         self.pub.publish(M.accel_msg(d, ns, out=self.msg))
 
     def close(self) -> None:
-        for s in self.sources:
-            s.destroy()
+        self.cmd_source.destroy()
 
 
 def main(args=None):

@@ -99,13 +99,14 @@ class SingleSource:
         if rcutils.rcutils_uint8_array_init(ctypes.byref(self._buf), 0, ctypes.byref(alloc)) != 0:
             raise RuntimeError("cannot allocate a serialized message buffer")
         self._info = _MessageInfo()
+        self._buf_ref, self._info_ref = ctypes.byref(self._buf), ctypes.byref(self._info)
+        self._rcl_take = self._rcl.rcl_take_serialized_message
         self.doorbell = node.create_subscription(msg_type, topic, self._ring, qos, raw=True)
 
     def _take(self):
         """(cdr bytes, publisher gid) of the twin's next message, or None."""
         with self._twin:
-            rc = self._rcl.rcl_take_serialized_message(self._twin.pointer, ctypes.byref(self._buf),
-                                                       ctypes.byref(self._info), None)
+            rc = self._rcl_take(self._twin.pointer, self._buf_ref, self._info_ref, None)
         if rc != 0:      # RCL_RET_SUBSCRIPTION_TAKE_FAILED: nothing there
             return None
         return ctypes.string_at(self._buf.buffer, self._buf.buffer_length), bytes(self._info.publisher_gid.data)
@@ -138,14 +139,20 @@ class SingleSource:
             self.source = gid
 
     def _attribute(self, data: bytes):
-        """The GID of the twin's copy of `data`, or None; moves the twin's messages in."""
-        while (got := self._take()) is not None:
+        """The GID of the twin's copy of `data`, or None. Takes from the twin only as far
+        as that copy (it is usually the first there: one take a message); the copies
+        taken before it wait in _senders for their own doorbell."""
+        q = self._senders.get(data)
+        while not q:
+            got = self._take()
+            if got is None:
+                return None
+            if got[0] == data:
+                return got[1]
             self._senders.setdefault(got[0], deque()).append(got[1])
             while len(self._senders) > ATTRIBUTION_MEMORY:      # copies no doorbell asked for
                 self._senders.popitem(last=False)
-        q = self._senders.get(data)
-        if not q:
-            return None
+            q = self._senders.get(data)
         gid = q.popleft()
         if not q:
             del self._senders[data]

@@ -1,5 +1,5 @@
-"""trajectory_node: publishes the eq. (36) reference for every /clock tick it hears
-(from one /clock publisher, source_lock.py, each tick newer than the last)."""
+"""trajectory_node: publishes the eq. (36) reference for every /clock tick it hears that
+is newer than the last (a replayed or second clock running behind is refused)."""
 from __future__ import annotations
 
 from rclpy.node import Node
@@ -10,7 +10,6 @@ from rmfc_ros import messages as M
 from rmfc_ros.health import Health
 from rmfc_ros.node_common import LOOP_QOS, declare, limits_from_params, live_parameters, run_node
 from rmfc_ros.safety import check_reference
-from rmfc_ros.source_lock import SingleSource
 from rmfc_ros.trajectory import SquareTrajectory
 
 
@@ -26,8 +25,7 @@ class TrajectoryNode(Node):
         self.health = Health(self, required={"/clock": 1})
         self.pub = self.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS)
         self.msg = MultiDOFJointTrajectory()   # refilled every tick (messages.py)
-        self.clock = SingleSource(self, Clock, "/clock", LOOP_QOS, self.on_clock)
-        self.health.watch(self.clock)
+        self.create_subscription(Clock, "/clock", self.on_clock, LOOP_QOS)
 
     def on_clock(self, msg: Clock) -> bool:
         ns = M.to_ns(msg.clock)
@@ -40,10 +38,6 @@ class TrajectoryNode(Node):
         self.last_ns = ns
         self.pub.publish(M.reference_msg(ref, ns, out=self.msg))
         return True
-
-    def close(self) -> None:
-        self.clock.destroy()
-
 
 def main(args=None):
     return run_node(TrajectoryNode, args)

@@ -153,9 +153,8 @@ def test_a_future_stamped_odom_is_ignored(tmp_path):
     s = score_bag(bag)
     assert info["done"] and s["complete"], s["problems"]
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
-    for node in ("estimator_node", "controller_node"):   # the stamp gate's own test: test_safety
-        log = (bag.parent / "bag.logs" / f"{node}.log").read_text()
-        assert "odom: ignoring messages of a second publisher (/attacker)" in log
+    for node in ("/estimator_node", "/controller_node"):
+        assert s["rejected"][node]["odom: stamp ahead of the clock"] == 1
 
 
 def test_huge_and_nan_values_anywhere_are_never_published_by_a_node(tmp_path):
@@ -228,6 +227,9 @@ def test_spoofed_odometry_at_the_next_stamp_is_ignored(tmp_path):
     s = score_bag(bag)
     assert info["done"] and s["complete"], s["problems"]
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
+    refused = sum(n for node in ("/estimator_node", "/controller_node") for reason, n in s["rejected"][node].items()
+                  if reason in ("odom: position jump", "odom: stamp not newer than the last accepted"))
+    assert refused == 2 * 5      # each spoof refused by both nodes: a jump, or a stamp already taken
 
 
 def test_a_stopped_estimator_in_realtime_gives_a_failsafe(tmp_path):
