@@ -51,7 +51,7 @@ RECORD_WINDOW = 50
 # Wall seconds a plant listens to the graph before its flight may start (two plants on
 # one domain: the second must see the first; localhost discovery takes ~0.1 s).
 DISCOVERY_S = 1.0
-CLOSE_WAIT = 0.3
+CLOSE_WAIT = 0.15
 
 
 class PlantNode(Node):
