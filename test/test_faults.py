@@ -353,7 +353,9 @@ def test_a_second_plant_is_refused_in_one_line(tmp_path):
     assert info["done"] and s["complete"], s["problems"]
     second = procs_of_attack["second"]
     assert second.returncode == 1 and "Traceback" not in second.stderr
-    assert "/clock already has a publisher (/plant_node)" in second.stderr
+    # the first plant by name, or before its name reaches the graph as an unnamed node
+    assert ("/clock already has a publisher (/plant_node)" in second.stderr
+            or "/clock already has a publisher (a node not yet named in the graph)" in second.stderr)
 
 
 def set_parameter(atk, node, name, value):
