@@ -2,14 +2,14 @@
 lib/rmfc_ros (where `ros2 run rmfc_ros <node>` looks) and config/ under share/rmfc_ros."""
 from glob import glob
 
-from setuptools import setup
+from setuptools import find_packages, setup
 
 package_name = "rmfc_ros"
 
 setup(
     name=package_name,
     version="0.1.0",
-    packages=["rmfc_ros", "sim_node"],
+    packages=find_packages(include=["rmfc_ros", "rmfc_ros.*", "sim_node"]),
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
@@ -27,10 +27,10 @@ setup(
         "console_scripts": [
             "rmfc = rmfc_ros.cli:main",
             "plant_node = sim_node.plant_node:main",
-            "trajectory_node = rmfc_ros.trajectory_node:main",
-            "estimator_node = rmfc_ros.estimator_node:main",
-            "controller_node = rmfc_ros.controller_node:main",
-            "recorder_node = rmfc_ros.recorder_node:main",
+            "trajectory_node = rmfc_ros.ros.nodes.trajectory_node:main",
+            "estimator_node = rmfc_ros.ros.nodes.estimator_node:main",
+            "controller_node = rmfc_ros.ros.nodes.controller_node:main",
+            "recorder_node = rmfc_ros.ros.nodes.recorder_node:main",
         ],
     },
 )

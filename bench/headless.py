@@ -13,9 +13,9 @@ import time
 
 import numpy as np
 
-from rmfc_ros.factory import ControlOptions
-from rmfc_ros.headless import simulate
-from rmfc_ros.scenario import load_scenario
+from rmfc_ros.core.control.factory import ControlOptions
+from rmfc_ros.experiments.closed_loop import simulate
+from rmfc_ros.core.scenario import load_scenario
 from sim_node.simulator import Simulator
 
 DURATION = 40.0

@@ -17,9 +17,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from rmfc_ros.bag import read_bag  # noqa: E402
-from rmfc_ros.score import score_bag  # noqa: E402
-from rmfc_ros.stack import run_processes  # noqa: E402
+from rmfc_ros.bag.mcap_io import read_bag  # noqa: E402
+from rmfc_ros.experiments.score import score_bag  # noqa: E402
+from rmfc_ros.ros.stack import run_processes  # noqa: E402
 
 TOPICS = ("/clock", "/odom", "/ground_truth/odom", "/reference", "/disturbance", "/cmd_wrench",
           "/ground_truth/disturbance", "/ground_truth/cmd_wrench")

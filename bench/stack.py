@@ -35,19 +35,19 @@ from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from rmfc_ros import messages as M
-from rmfc_ros.node_common import (LOOP_QOS, TOPICS, default_environment, make_executor,
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.node_common import (LOOP_QOS, TOPICS, default_environment, make_executor,
                                   startup_objects_frozen)
-from rmfc_ros.bag import message_class
-from rmfc_ros.stack import run_processes, run_stack
+from rmfc_ros.bag.mcap_io import message_class
+from rmfc_ros.ros.stack import run_processes, run_stack
 
 SIM = [Parameter("use_sim_time", value=True)]
 
 
 def _loop_messages():
     """One message of each loop topic with the content the stack's nodes put in it."""
-    from rmfc_ros.odometry import Odom
-    from rmfc_ros.trajectory import SquareTrajectory
+    from rmfc_ros.core.odometry import Odom
+    from rmfc_ros.core.trajectories.square import SquareTrajectory
     one = np.ones(3)
     odom = M.odom_msg(Odom(0.0, one, np.array([0.0, 0.0, 0.0, 1.0]), one, one), 0)
     return (odom, M.reference_msg(SquareTrajectory().sample(1.0), 0), M.accel_msg(np.ones(6), 0),
@@ -55,7 +55,7 @@ def _loop_messages():
 
 
 # the stack's start order across processes; in one process they are created in reverse,
-# the plant first, as rmfc_ros.stack.run_stack creates its nodes
+# the plant first, as rmfc_ros.ros.stack.run_stack creates its nodes
 ROLES = ("recorder", "trajectory", "controller", "estimator", "plant")
 CLOCK_SUBSCRIBERS = 5   # the trajectory's own, the time sources of the 3 sim-time nodes, the recorder
 

@@ -19,8 +19,8 @@ import time
 import numpy as np
 from rclpy.node import Node
 
-from rmfc_ros.node_common import default_environment
-from rmfc_ros.stack import run_stack
+from rmfc_ros.ros.node_common import default_environment
+from rmfc_ros.ros.stack import run_stack
 
 
 def timed_run(duration: float, executor: str):

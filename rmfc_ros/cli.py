@@ -15,21 +15,21 @@ from pathlib import Path
 
 import numpy as np
 
-from rmfc_ros.experiment import TABLE_SCENARIOS
-from rmfc_ros.node_common import EXECUTORS
-from rmfc_ros.validation import ConfigError
+from rmfc_ros.experiments.runs import TABLE_SCENARIOS
+from rmfc_ros.ros.node_common import EXECUTORS
+from rmfc_ros.core.validation import ConfigError
 
 
 def _headless_run(spec) -> dict:
     """Worker: fly one RunSpec headless and return its table row."""
-    from rmfc_ros.headless import simulate
-    from rmfc_ros.scenario import load_scenario
-    from rmfc_ros.table import row
+    from rmfc_ros.experiments.closed_loop import simulate
+    from rmfc_ros.core.scenario import load_scenario
+    from rmfc_ros.experiments.table import row
     scenario = load_scenario(spec.scenario)
     if spec.seed is not None:
         scenario = scenario.with_seed(spec.seed)
     opts = spec.control_options()
-    from rmfc_ros.trajectory import SquareTrajectory
+    from rmfc_ros.core.trajectories.square import SquareTrajectory
     log = simulate(scenario, opts, spec.gains)
     diverged = len(log.t) < int(round(SquareTrajectory().duration / opts.Ts)) + 1
     return row(spec.scenario, spec.controller, log.ise(), log.isci(), spec.variant,
@@ -46,7 +46,7 @@ def _estimate_rms_error(estimate, true) -> list[float] | None:
 
 
 def cmd_run(args) -> int:
-    from rmfc_ros.experiment import RunSpec
+    from rmfc_ros.experiments.runs import RunSpec
     opts = {}
     if args.no_feedforward:
         opts["feedforward"] = False
@@ -54,7 +54,7 @@ def cmd_run(args) -> int:
         opts["estimator_mode"] = args.estimator
     spec = RunSpec(args.scenario, args.controller, seed=args.seed, options=opts)
     if args.gains:
-        from rmfc_ros.factory import load_gains
+        from rmfc_ros.core.control.factory import load_gains
         spec.gains = load_gains(args.controller, args.gains)
     spec.control_options()  # validate before flying
     if not args.headless:
@@ -70,10 +70,10 @@ def cmd_run(args) -> int:
 
 
 def _ros_run(args, opts) -> int:
-    from rmfc_ros.bag import check_new_bag
-    from rmfc_ros.scenario import load_scenario
-    from rmfc_ros.score import score_bag
-    from rmfc_ros.stack import run_processes, run_stack
+    from rmfc_ros.bag.mcap_io import check_new_bag
+    from rmfc_ros.core.scenario import load_scenario
+    from rmfc_ros.experiments.score import score_bag
+    from rmfc_ros.ros.stack import run_processes, run_stack
     load_scenario(args.scenario)
     bag = Path(args.bag or f"bags/{args.scenario}-{args.controller}-{time.strftime('%Y%m%d-%H%M%S')}")
     check_new_bag(bag)
@@ -115,7 +115,7 @@ def _score_line(r: dict) -> str:
 
 def cmd_score(args) -> int:
     """Exit 0 only if every bag holds a complete run; 1 if any is INCOMPLETE."""
-    from rmfc_ros.score import score_bag
+    from rmfc_ros.experiments.score import score_bag
     rows = [score_bag(b, args.namespace) for b in args.bags]
     if args.json:
         print(json.dumps(rows, indent=2))
@@ -137,10 +137,10 @@ def _ros_run_job(job) -> dict:
     """Worker: fly one RunSpec through the ROS stack into DIR/<name>, score it from the bag."""
     import yaml
 
-    from rmfc_ros.controllers import gains_to_dict
-    from rmfc_ros.score import bag_series, score_series
-    from rmfc_ros.stack import run_stack
-    from rmfc_ros.table import row
+    from rmfc_ros.core.control.base import gains_to_dict
+    from rmfc_ros.experiments.score import bag_series, score_series
+    from rmfc_ros.ros.stack import run_stack
+    from rmfc_ros.experiments.table import row
     spec, out = job
     bag = out / spec.name()
     gains_file = ""
@@ -161,9 +161,9 @@ def _ros_run_job(job) -> dict:
 def cmd_table(args) -> int:
     from tqdm import tqdm
 
-    from rmfc_ros import table
-    from rmfc_ros.experiment import aggregate, table_runs
-    from rmfc_ros.scenario import load_scenario
+    from rmfc_ros.experiments import table
+    from rmfc_ros.experiments.runs import aggregate, table_runs
+    from rmfc_ros.core.scenario import load_scenario
     for sc in args.scenarios:
         load_scenario(sc)
     runs = table_runs(args.scenarios, args.controllers, noise_seeds=args.seeds,
@@ -187,7 +187,7 @@ def cmd_table(args) -> int:
             results.append(r)
     rows = aggregate(results)
     if not args.headless:
-        from rmfc_ros.plots import plot_bags
+        from rmfc_ros.experiments.plots import plot_bags
         for scen in dict.fromkeys(r["scenario"] for r in results):
             main_runs = [r for r in results if r["scenario"] == scen and not r["variant"]
                          and r.get("seed") in (None, 1)]
@@ -206,7 +206,7 @@ def cmd_table(args) -> int:
 def cmd_replay(args) -> int:
     import rclpy
 
-    from rmfc_ros.replay import Replayer
+    from rmfc_ros.ros.replay import Replayer
     if args.rate < 0:
         raise ConfigError(f"--rate must be >= 0, got {args.rate}")
     rclpy.init()
@@ -229,7 +229,7 @@ def cmd_replay(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    from rmfc_ros.plots import plot_bags
+    from rmfc_ros.experiments.plots import plot_bags
     drawn = plot_bags(args.bags, args.out)
     print(f"wrote {', '.join(sorted(drawn))} to {args.out}")
     return 0
@@ -241,9 +241,9 @@ def cmd_tune(args) -> int:
     import yaml
     from tqdm import tqdm
 
-    from rmfc_ros.controllers import TABLE2_K_DI, TABLE2_K_ES, gains_to_dict
-    from rmfc_ros.factory import gains_path
-    from rmfc_ros.tuning import decode, tune
+    from rmfc_ros.core.control.base import TABLE2_K_DI, TABLE2_K_ES, gains_to_dict
+    from rmfc_ros.core.control.factory import gains_path
+    from rmfc_ros.experiments.tuning import decode, tune
     for name in ("generations", "population", "workers"):
         if getattr(args, name) < 1:
             raise ConfigError(f"--{name} must be >= 1")

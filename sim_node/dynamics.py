@@ -1,6 +1,6 @@
 """The "true" quadrotor the simulator integrates (READING.md "Plant beyond the nominal model").
 
-It is deliberately richer than the controller's nominal model (rmfc_ros.model):
+It is deliberately richer than the controller's nominal model (rmfc_ros.core.model):
 - full rigid-body rotation: body rates omega = (p, q, r) with Euler's equations
   I omega' = tau - omega x I omega - Kfa omega + gyro, and ZYX Euler kinematics
   eta' = W(eta)^-1 omega (the nominal model uses eta'' directly);
@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rmfc_ros.rotations import body_rates_to_euler_rates
-from rmfc_ros.validation import ConfigError, require_nonnegative, require_positive, require_vector
+from rmfc_ros.core.rotations import body_rates_to_euler_rates
+from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive, require_vector
 
 
 @dataclass(frozen=True)

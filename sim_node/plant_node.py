@@ -31,17 +31,17 @@ from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from rmfc_ros import messages as M
-from rmfc_ros.health import (READY, Health, endpoint_name, full_name, reported_endpoints, statuses,
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.health import (READY, Health, endpoint_name, full_name, reported_endpoints, statuses,
                              topology_waiting)
-from rmfc_ros.node_common import (HEALTH_QOS, LOOP_QOS, PROGRESS_TOPIC, declare, limits_from_params,
+from rmfc_ros.ros.node_common import (HEALTH_QOS, LOOP_QOS, PROGRESS_TOPIC, declare, limits_from_params,
                                   live_parameters, run_node)
-from rmfc_ros.rotations import body_rates_to_euler_rates
-from rmfc_ros.inputs import wrench_input
-from rmfc_ros.safety import FailsafeParams, failsafe_command, saturate_command
-from rmfc_ros.scenario import load_scenario
-from rmfc_ros.source_lock import SingleSource
-from rmfc_ros.validation import ConfigError
+from rmfc_ros.core.rotations import body_rates_to_euler_rates
+from rmfc_ros.ros.inputs import wrench_input
+from rmfc_ros.core.safety import FailsafeParams, failsafe_command, saturate_command
+from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.ros.source_lock import SingleSource
+from rmfc_ros.core.validation import ConfigError
 from sim_node.dynamics import PlantParams
 from sim_node.simulator import Simulator
 

@@ -8,14 +8,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from rmfc_ros.model import ModelParams, NominalModel, generalized_input
-from rmfc_ros.odometry import Odom, odom_from_state
-from rmfc_ros.rotations import body_rates_to_euler_rates, thrust_direction
-from rmfc_ros.scenario import Scenario
-from rmfc_ros.timebase import step_time
-from rmfc_ros.validation import require_positive
+from rmfc_ros.core.model import ModelParams, NominalModel, generalized_input
+from rmfc_ros.core.odometry import Odom, odom_from_state
+from rmfc_ros.core.rotations import body_rates_to_euler_rates, thrust_direction
+from rmfc_ros.core.scenario import Scenario
+from rmfc_ros.core.timebase import step_time
+from rmfc_ros.core.validation import require_positive
 from sim_node.dynamics import PlantParams, Quadrotor
-from sim_node.effects import SensorNoise, WindGust
+from rmfc_ros.core.disturbances.effects import SensorNoise, WindGust
 
 
 class Simulator:

@@ -8,11 +8,11 @@ import functools
 import numpy as np
 import pytest
 
-from rmfc_ros.controllers import GAINS
-from rmfc_ros.factory import ControlOptions
-from rmfc_ros.headless import simulate
-from rmfc_ros.paper import paper_value
-from rmfc_ros.scenario import SCENARIOS, load_scenario
+from rmfc_ros.core.control.base import GAINS
+from rmfc_ros.core.control.factory import ControlOptions
+from rmfc_ros.experiments.closed_loop import simulate
+from rmfc_ros.experiments.paper import paper_value
+from rmfc_ros.core.scenario import SCENARIOS, load_scenario
 
 
 @functools.lru_cache(maxsize=None)

@@ -52,11 +52,11 @@ def test_installed_command_runs_from_the_install_tree(install):
     p = subprocess.run([str(exe), "run", "--headless", "--scenario", "wind", "--controller", "bs"],
                        env=env, cwd=install, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
-    from rmfc_ros.factory import ControlOptions
-    from rmfc_ros.headless import simulate
-    from rmfc_ros.scenario import load_scenario
+    from rmfc_ros.core.control.factory import ControlOptions
+    from rmfc_ros.experiments.closed_loop import simulate
+    from rmfc_ros.core.scenario import load_scenario
     expected = simulate(load_scenario("wind"), ControlOptions(controller="bs")).ise()
     assert f"ISE={expected:.6f}" in p.stdout   # the installed copy flies what the source tree flies
-    where = subprocess.run([sys.executable, "-c", "import rmfc_ros.paths as p; print(p.config_dir())"],
+    where = subprocess.run([sys.executable, "-c", "import rmfc_ros.core.paths as p; print(p.config_dir())"],
                            env=env, cwd=install, capture_output=True, text=True)
     assert str(install) in where.stdout   # scenarios come from share/rmfc_ros/config

@@ -1,12 +1,12 @@
 import numpy as np
 import pytest
 
-from rmfc_ros.controllers import MFC, RMFC, MFCGains, RMFCGains
-from rmfc_ros.differentiator import Differentiator, known_kernel
-from rmfc_ros.estimator import DisturbanceEstimator
-from rmfc_ros.model import NominalModel
-from rmfc_ros.rotations import thrust_direction
-from rmfc_ros.trajectory import Reference
+from rmfc_ros.core.control.base import MFC, RMFC, MFCGains, RMFCGains
+from rmfc_ros.core.estimation.differentiator import Differentiator, known_kernel
+from rmfc_ros.core.estimation.estimator import DisturbanceEstimator
+from rmfc_ros.core.model import NominalModel
+from rmfc_ros.core.rotations import thrust_direction
+from rmfc_ros.core.trajectories.square import Reference
 
 Ts = 0.01
 

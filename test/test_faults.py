@@ -16,14 +16,14 @@ from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
 
-from rmfc_ros import messages as M
-from rmfc_ros.bag import read_bag
-from rmfc_ros.factory import ControlOptions
-from rmfc_ros.headless import simulate
-from rmfc_ros.node_common import LOOP_QOS, close_nodes
-from rmfc_ros.scenario import load_scenario
-from rmfc_ros.score import score_bag
-from rmfc_ros.stack import run_processes
+from rmfc_ros.ros import messages as M
+from rmfc_ros.bag.mcap_io import read_bag
+from rmfc_ros.core.control.factory import ControlOptions
+from rmfc_ros.experiments.closed_loop import simulate
+from rmfc_ros.ros.node_common import LOOP_QOS, close_nodes
+from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.experiments.score import score_bag
+from rmfc_ros.ros.stack import run_processes
 
 DURATION = 6.0
 
@@ -298,7 +298,7 @@ def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
     assert run_processes(old, "basic", "bs", duration=6.0)["done"]
 
     def attack(atk, procs):
-        from rmfc_ros.replay import Replayer
+        from rmfc_ros.ros.replay import Replayer
         atk.wait_for_time(1.0)
         # what `rmfc replay OLD --topics /cmd_wrench --rate 1` runs, from the attacker node,
         # which every node has long discovered: the old commands reach the live plant
@@ -343,7 +343,7 @@ def test_a_second_plant_is_refused_in_one_line(tmp_path):
     procs_of_attack = {}
     def attack(atk, procs):
         atk.wait_for_time(1.0)
-        from rmfc_ros.stack import node_executable
+        from rmfc_ros.ros.stack import node_executable
         procs_of_attack["second"] = subprocess.run(
             [node_executable("plant_node"), "--ros-args", "-p", "wait_for_subscribers:=0"],
             capture_output=True, text=True, timeout=60)
@@ -513,7 +513,7 @@ def test_a_nan_command_in_a_bag_is_one_line(short_bag, tmp_path):
     """A bag whose applied commands hold a NaN (written with our writer) is refused."""
     from rclpy.serialization import serialize_message
 
-    from rmfc_ros.bag import BagWriter, qos_yaml
+    from rmfc_ros.bag.mcap_io import BagWriter, qos_yaml
     data = read_bag(short_bag)
     out = tmp_path / "nan"
     topics = {t: (type(msgs[0][1]).__module__.split(".")[0] + "/msg/" + type(msgs[0][1]).__name__, qos_yaml(True, 100))

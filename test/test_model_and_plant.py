@@ -3,13 +3,13 @@ import math
 import numpy as np
 import pytest
 
-from rmfc_ros.controllers import RMFCGains, BSGains, MFCGains
-from rmfc_ros.factory import ControlOptions, make_controller, make_estimator
-from rmfc_ros.model import ModelParams, NominalModel, thrust_vector_to_attitude
-from rmfc_ros.odometry import generalized_from_odom, odom_from_state
-from rmfc_ros.rotations import thrust_direction
-from rmfc_ros.trajectory import Reference
-from rmfc_ros.validation import ConfigError
+from rmfc_ros.core.control.base import RMFCGains, BSGains, MFCGains
+from rmfc_ros.core.control.factory import ControlOptions, make_controller, make_estimator
+from rmfc_ros.core.model import ModelParams, NominalModel, thrust_vector_to_attitude
+from rmfc_ros.core.odometry import generalized_from_odom, odom_from_state
+from rmfc_ros.core.rotations import thrust_direction
+from rmfc_ros.core.trajectories.square import Reference
+from rmfc_ros.core.validation import ConfigError
 from sim_node.dynamics import PlantParams, Quadrotor
 
 

@@ -7,11 +7,11 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
-from rmfc_ros import messages as M
-from rmfc_ros.node_common import LOOP_QOS, close_nodes
-from rmfc_ros.replay import Replayer
-from rmfc_ros.score import bag_series, score_bag
-from rmfc_ros.stack import run_stack
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.node_common import LOOP_QOS, close_nodes
+from rmfc_ros.ros.replay import Replayer
+from rmfc_ros.experiments.score import bag_series, score_bag
+from rmfc_ros.ros.stack import run_stack
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +30,7 @@ def _wait_matched(ex, rep, timeout=10.0):
 def test_controller_driven_by_replayed_odometry_repeats_its_commands(short_bag):
     from geometry_msgs.msg import WrenchStamped
 
-    from rmfc_ros.controller_node import ControllerNode
+    from rmfc_ros.ros.nodes.controller_node import ControllerNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     ex, nodes = None, []
@@ -61,7 +61,7 @@ def test_controller_driven_by_replayed_odometry_repeats_its_commands(short_bag):
 
 
 def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
-    from rmfc_ros.recorder_node import RecorderNode
+    from rmfc_ros.ros.nodes.recorder_node import RecorderNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     ex, nodes = None, []
@@ -86,7 +86,7 @@ def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
 
 
 def test_ga_improves_a_bad_population_and_is_reproducible():
-    from rmfc_ros.tuning import Evaluator, bounds, tune
+    from rmfc_ros.experiments.tuning import Evaluator, bounds, tune
     rng = np.random.default_rng(0)
     lo, hi = bounds("rmfc")
     # stiff and barely damped: K_ES near its upper bound, K_DI at its lower bound
@@ -100,7 +100,7 @@ def test_ga_improves_a_bad_population_and_is_reproducible():
 
 
 def test_plots_come_from_the_bag_alone(short_bag, tmp_path):
-    from rmfc_ros.plots import plot_bags
+    from rmfc_ros.experiments.plots import plot_bags
     drawn = plot_bags([short_bag], tmp_path)
     s = bag_series(short_bag)
     for name in ("figure3_errors.png", "figure4_inputs.png", "path_xy.png", f"disturbance_{short_bag.name}.png"):

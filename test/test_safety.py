@@ -1,13 +1,13 @@
-"""The gates and the failsafe law of rmfc_ros.safety (numpy only)."""
+"""The gates and the failsafe law of rmfc_ros.core.safety (numpy only)."""
 import math
 
 import numpy as np
 import pytest
 
-from rmfc_ros.rotations import body_rates_to_euler_rates
-from rmfc_ros.safety import (FailsafeParams, JumpGate, Limits, OdomGate, StampGate, check_command,
+from rmfc_ros.core.rotations import body_rates_to_euler_rates
+from rmfc_ros.core.safety import (FailsafeParams, JumpGate, Limits, OdomGate, StampGate, check_command,
                              check_estimate, check_state, failsafe_command, saturate_command)
-from rmfc_ros.validation import ConfigError
+from rmfc_ros.core.validation import ConfigError
 from sim_node.dynamics import PlantParams, Quadrotor
 
 TS = 10_000_000   # 10 ms in ns

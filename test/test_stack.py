@@ -11,15 +11,15 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
-from rmfc_ros import messages as M
-from rmfc_ros.factory import ControlOptions
-from rmfc_ros.headless import simulate
-from rmfc_ros.node_common import LOOP_QOS, close_nodes
-from rmfc_ros.odometry import odom_from_state
-from rmfc_ros.scenario import load_scenario
-from rmfc_ros.score import bag_series, score_bag
-from rmfc_ros.stack import run_stack
-from rmfc_ros.trajectory import SquareTrajectory
+from rmfc_ros.ros import messages as M
+from rmfc_ros.core.control.factory import ControlOptions
+from rmfc_ros.experiments.closed_loop import simulate
+from rmfc_ros.ros.node_common import LOOP_QOS, close_nodes
+from rmfc_ros.core.odometry import odom_from_state
+from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.experiments.score import bag_series, score_bag
+from rmfc_ros.ros.stack import run_stack
+from rmfc_ros.core.trajectories.square import SquareTrajectory
 
 
 @pytest.fixture(scope="module")
@@ -52,7 +52,7 @@ def test_short_lockstep_runs_reproduce_headless_on_either_executor(tmp_path, sce
 
 def test_an_rclpy_without_the_events_executor_falls_back_to_single(monkeypatch, capsys):
     from rclpy.executors import SingleThreadedExecutor
-    from rmfc_ros.node_common import make_executor
+    from rmfc_ros.ros.node_common import make_executor
     monkeypatch.setitem(sys.modules, "rclpy.experimental", None)   # import fails as on an older rclpy
     monkeypatch.delenv("RMFC_EXECUTOR", raising=False)
     ctx = rclpy.Context()
@@ -151,7 +151,7 @@ def test_controller_node_alone_answers_its_inputs():
     from nav_msgs.msg import Odometry
     from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-    from rmfc_ros.controller_node import ControllerNode
+    from rmfc_ros.ros.nodes.controller_node import ControllerNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     ex, nodes = None, []
@@ -195,7 +195,7 @@ def test_recorder_on_odometry_alone_holds_a_bounded_few_and_loses_none_at_close(
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
 
-    from rmfc_ros.recorder_node import FLUSH_AT, RecorderNode
+    from rmfc_ros.ros.nodes.recorder_node import FLUSH_AT, RecorderNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     bag = tmp_path / "odom-only"
@@ -225,7 +225,7 @@ def test_recorder_on_odometry_alone_holds_a_bounded_few_and_loses_none_at_close(
 
 
 def test_parameters_out_of_range_are_refused():
-    from rmfc_ros.controller_node import ControllerNode
+    from rmfc_ros.ros.nodes.controller_node import ControllerNode
     from sim_node.plant_node import PlantNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
@@ -250,7 +250,7 @@ def test_parameters_out_of_range_are_refused():
     ("scenario:=mars", "unknown scenario"),
 ])
 def test_a_node_started_with_a_bad_parameter_exits_2_in_one_line(arg, message):
-    from rmfc_ros.stack import node_executable
+    from rmfc_ros.ros.stack import node_executable
     p = subprocess.run([node_executable("plant_node"), "--ros-args", "-p", arg],
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 2
@@ -258,7 +258,7 @@ def test_a_node_started_with_a_bad_parameter_exits_2_in_one_line(arg, message):
 
 
 def test_run_across_processes_gives_the_same_ise(rmfc_bag, tmp_path):
-    from rmfc_ros.stack import run_processes
+    from rmfc_ros.ros.stack import run_processes
     bag = tmp_path / "basic-rmfc-processes"
     info = run_processes(bag, "basic", "rmfc")
     assert info["done"], info
@@ -269,7 +269,7 @@ def test_run_across_processes_gives_the_same_ise(rmfc_bag, tmp_path):
 
 @pytest.mark.parametrize("processes", [False, True], ids=["one-process", "processes"])
 def test_realtime_mode_steps_on_the_wall_clock_and_every_sample_is_answered(tmp_path, processes):
-    from rmfc_ros.stack import run_processes
+    from rmfc_ros.ros.stack import run_processes
     run = run_processes if processes else run_stack
     info = run(tmp_path / "rt", "basic", "rmfc", duration=3.0, mode="realtime")
     assert info["done"] and info["steps"] == 300
@@ -329,9 +329,9 @@ def test_realtime_latency_counts_a_command_that_comes_after_the_next_tick():
 
 
 def test_nodes_load_their_params_files():
-    from rmfc_ros.controller_node import ControllerNode
+    from rmfc_ros.ros.nodes.controller_node import ControllerNode
     from sim_node.plant_node import PlantNode
-    from rmfc_ros.paths import config_dir
+    from rmfc_ros.core.paths import config_dir
     ctx = rclpy.Context()
     rclpy.init(context=ctx, args=["--ros-args", "--params-file", str(config_dir() / "plant.yaml"),
                                   "--params-file", str(config_dir() / "controller.yaml"),
@@ -349,7 +349,7 @@ def test_nodes_load_their_params_files():
 
 
 def test_a_diverging_run_ends_quickly_and_says_so(tmp_path):
-    from rmfc_ros.controllers import RMFCGains
+    from rmfc_ros.core.control.base import RMFCGains
     import yaml
     # the literal estimator with kappa = 0 is unstable (READING.md): the run must end, not
     # hang. The nodes refuse the odometry once the vehicle is faster than limits.max_speed,
@@ -368,7 +368,7 @@ def test_a_diverging_run_ends_quickly_and_says_so(tmp_path):
 
 def test_a_bag_cut_short_reads_up_to_its_last_chunk(rmfc_bag, tmp_path):
     """What a recorder killed outright leaves: no summary, no footer, a cut chunk."""
-    from rmfc_ros.bag import bag_messages
+    from rmfc_ros.bag.mcap_io import bag_messages
     whole = next(rmfc_bag.glob("*.mcap")).read_bytes()
     cut = tmp_path / "cut.mcap"
     cut.write_bytes(whole[: int(len(whole) * 0.6)])

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from rmfc_ros.trajectory import SquareTrajectory, smooth_step
-from rmfc_ros.validation import ConfigError
+from rmfc_ros.core.trajectories.square import SquareTrajectory, smooth_step
+from rmfc_ros.core.validation import ConfigError
 
 
 def test_derivatives_match_finite_differences():

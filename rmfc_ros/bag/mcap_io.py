@@ -1,0 +1,292 @@
+"""rosbag2 directories with one MCAP file (DESIGN.md section 6): what `ros2 bag record
+-s mcap` writes -- profile ros2, ros2msg schemas, cdr messages, metadata.yaml version 9.
+
+BagWriter takes raw CDR bytes as rclpy hands them to a raw subscription; read_bag gives
+them back deserialized. Schemas are built from the installed .msg files.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import sys
+from pathlib import Path
+
+import yaml
+from mcap.writer import CompressionType, Writer
+
+from rmfc_ros.core.validation import ConfigError
+
+PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
+              "int32", "uint32", "int64", "uint64", "string", "wstring"}
+SEPARATOR = "=" * 80
+
+
+def _share_dirs() -> list[Path]:
+    dirs = [Path(p) / "share" for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    return dirs + [Path(sys.prefix) / "share"]
+
+
+def _interface_file(type_name: str, ext: str) -> Path:
+    pkg, _, name = type_name.split("/")
+    for d in _share_dirs():
+        p = d / pkg / "msg" / f"{name}.{ext}"
+        if p.is_file():
+            return p
+    raise ConfigError(f"no {ext} file for {type_name} under {[str(d) for d in _share_dirs()]}")
+
+
+def _field_types(text: str, pkg: str) -> list[str]:
+    out = []
+    for line in text.splitlines():
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        ftype, rest = line.split(None, 1)
+        if "=" in rest.split()[0] or (len(rest.split()) > 1 and rest.split()[1].startswith("=")):
+            continue  # a constant
+        base = re.sub(r"\[.*\]$", "", ftype)
+        base = re.sub(r"<=\d+$", "", base)
+        if base in PRIMITIVES:
+            continue
+        if base == "Header":
+            base = "std_msgs/Header"
+        if "/" not in base:
+            base = f"{pkg}/{base}"
+        p, n = base.split("/")[0], base.split("/")[-1]
+        out.append(f"{p}/msg/{n}")
+    return out
+
+
+def message_definition(type_name: str) -> str:
+    """The ros2msg schema text of a type: its .msg then every nested type's, each after
+    the 80 '=' separator line and 'MSG: pkg/Type' (the format rosbag2 and Foxglove read)."""
+    seen, order = set(), []
+
+    def visit(t):
+        for dep in _field_types(_interface_file(t, "msg").read_text(), t.split("/")[0]):
+            if dep not in seen:
+                seen.add(dep)
+                order.append(dep)
+                visit(dep)
+
+    visit(type_name)
+    parts = [_interface_file(type_name, "msg").read_text().rstrip("\n")]
+    for dep in order:
+        pkg, _, name = dep.split("/")
+        parts.append(f"{SEPARATOR}\nMSG: {pkg}/{name}\n" + _interface_file(dep, "msg").read_text().rstrip("\n"))
+    return "\n".join(parts) + "\n"
+
+
+def message_class(type_name: str):
+    """The Python message class of 'pkg/msg/Type'."""
+    import importlib
+    pkg, _, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.msg"), name)
+
+
+def type_hash(type_name: str) -> str:
+    data = json.loads(_interface_file(type_name, "json").read_text())
+    return next(h["hash_string"] for h in data["type_hashes"] if h["type_name"] == type_name)
+
+
+def qos_yaml(reliable: bool, depth: int, transient_local: bool = False) -> list[dict]:
+    """offered_qos_profiles entry as rosbag2 writes it (enum values as integers)."""
+    inf = {"sec": 2147483647, "nsec": 4294967295}
+    return [{"history": 1, "depth": depth, "reliability": 1 if reliable else 2,
+             "durability": 1 if transient_local else 2, "deadline": inf, "lifespan": inf,
+             "liveliness": 1, "liveliness_lease_duration": inf,
+             "avoid_ros_namespace_conventions": False}]
+
+
+def check_new_bag(path) -> None:
+    """ConfigError unless `path` can become a new bag directory: absent or empty, not a
+    file, a name the filesystem takes."""
+    p = Path(path)
+    try:
+        if p.exists() and not p.is_dir():
+            raise ConfigError(f"bag path {p} is a file, not a directory")
+        if p.exists() and any(p.iterdir()):
+            raise ConfigError(f"bag directory {p} exists and is not empty")
+        if any(len(part.encode()) > 255 for part in p.parts):
+            raise ConfigError(f"bag path {p}: a name longer than 255 bytes")
+    except OSError as e:
+        raise ConfigError(f"bag path {p}: {e.strerror or e}") from None
+
+
+class BagWriter:
+    """Writes one rosbag2 directory. topics: {name: (type like 'nav_msgs/msg/Odometry',
+    qos list from qos_yaml)}. write(topic, cdr_bytes, log_time_ns); close() finishes the
+    MCAP (summary, index, rosbag2 metadata record) and metadata.yaml."""
+
+    def __init__(self, directory: str | Path, topics: dict[str, tuple[str, list]]):
+        self.dir = Path(directory)
+        try:
+            self._open(topics)
+        except OSError as e:   # a file in the way, read-only, full, a name too long
+            raise ConfigError(f"cannot write the bag {self.dir}: {e.strerror or e}") from None
+
+    def _open(self, topics) -> None:
+        check_new_bag(self.dir)
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.file = self.dir / f"{self.dir.name}_0.mcap"
+        self._fh = open(self.file, "wb")
+        # uncompressed chunks, as `ros2 bag record -s mcap` writes by default. 128 KiB, not
+        # 1 MiB: closing a chunk stalls the write that fills it (measured max 0.35 ms against
+        # 3.3 ms for 1 MiB, a missed realtime period's worth), and a recorder killed outright
+        # loses at most the open chunk (~0.6 s of a run).
+        self._w = Writer(self._fh, chunk_size=128 * 1024, compression=CompressionType.NONE)
+        self._w.start(profile="ros2", library="rmfc_ros")
+        self.topics = topics
+        self.counts = {t: 0 for t in topics}
+        self._channels = {}
+        for name, (tname, qos) in topics.items():
+            sid = self._w.register_schema(name=tname, encoding="ros2msg",
+                                          data=message_definition(tname).encode())
+            self._channels[name] = self._w.register_channel(
+                topic=name, message_encoding="cdr", schema_id=sid,
+                metadata={"offered_qos_profiles": yaml.safe_dump(qos, sort_keys=False),
+                          "topic_type_hash": type_hash(tname)})
+        self._t0 = self._t1 = None
+        self.closed = False
+        self.custom_data = {}
+        self._write_metadata()   # a killed recorder still leaves a bag readers can open
+        self._fh.flush()         # and a full disk shows now, before the flight
+
+    def write(self, topic: str, data: bytes, log_time_ns: int) -> None:
+        seq = self.counts[topic]
+        self._w.add_message(self._channels[topic], log_time=log_time_ns, data=bytes(data),
+                            publish_time=log_time_ns, sequence=seq)
+        self.counts[topic] = seq + 1
+        self._t0 = log_time_ns if self._t0 is None else min(self._t0, log_time_ns)
+        self._t1 = log_time_ns if self._t1 is None else max(self._t1, log_time_ns)
+
+    def _metadata(self) -> dict:
+        t0, t1 = self._t0 or 0, self._t1 or 0
+        total = sum(self.counts.values())
+        return {"rosbag2_bagfile_information": {
+            "version": 9, "storage_identifier": "mcap",
+            "duration": {"nanoseconds": t1 - t0},
+            "starting_time": {"nanoseconds_since_epoch": t0},
+            "message_count": total,
+            "topics_with_message_count": [
+                {"topic_metadata": {"name": n, "type": tn, "serialization_format": "cdr",
+                                    "offered_qos_profiles": qos, "type_description_hash": type_hash(tn)},
+                 "message_count": self.counts[n]} for n, (tn, qos) in self.topics.items()],
+            "compression_format": "", "compression_mode": "",
+            "relative_file_paths": [self.file.name],
+            "files": [{"path": self.file.name, "starting_time": {"nanoseconds_since_epoch": t0},
+                       "duration": {"nanoseconds": t1 - t0}, "message_count": total}],
+            "custom_data": dict(self.custom_data), "ros_distro": "jazzy"}}
+
+    def _write_metadata(self) -> str:
+        text = yaml.safe_dump(self._metadata(), sort_keys=False)
+        (self.dir / "metadata.yaml").write_text(text)
+        return text
+
+    def close(self, custom_data: dict | None = None) -> None:
+        """Finish the MCAP and metadata.yaml; custom_data: {str: str} for metadata.yaml."""
+        if self.closed:
+            return
+        self.closed = True
+        self.custom_data.update(custom_data or {})
+        text = self._write_metadata()   # final counts, in metadata.yaml and the MCAP record
+        self._w.add_metadata("rosbag2", {"serialized_metadata": text})
+        self._w.finish()
+        self._fh.close()
+
+
+def _mcap_files(path) -> list[Path]:
+    """The files of a bag: those metadata.yaml lists (rosbag2's own list), else every
+    .mcap of the directory in name order (a split bag without metadata), or the file."""
+    p = Path(path)
+    if not p.exists():
+        raise ConfigError(f"{path} is not a bag: it does not exist")
+    if not p.is_dir():
+        return [p]
+    meta = p / "metadata.yaml"
+    if meta.is_file():
+        try:
+            info = yaml.safe_load(meta.read_text())["rosbag2_bagfile_information"]
+            files = [p / f for f in info["relative_file_paths"]]
+        except Exception:
+            raise ConfigError(f"{meta}: not a rosbag2 metadata file") from None
+        missing = [str(f) for f in files if not f.is_file()]
+        if missing:
+            raise ConfigError(f"{path}: metadata.yaml lists {missing}, which are not there")
+        return files
+    files = sorted(p.glob("*.mcap"))
+    if not files:
+        raise ConfigError(f"{path} is not a bag: no .mcap file")
+    return files
+
+
+def _read_file(f: Path, topics) -> tuple[list, bool]:
+    """(messages, complete) of one MCAP file, read front to back with every chunk's CRC
+    checked: a CRC mismatch or a record that is not MCAP raises ConfigError; a file cut
+    anywhere (a recorder killed outright, a disk that filled) gives every message of its
+    complete chunks, and complete=False if the data section's end was never reached."""
+    from mcap.exceptions import EndOfFile, InvalidMagic
+    from mcap.records import Channel, DataEnd, Message, Schema
+    from mcap.stream_reader import CRCValidationError, StreamReader
+    schemas, channels, out = {}, {}, []
+    complete = False
+    with open(f, "rb") as fh:
+        try:
+            for r in StreamReader(fh, skip_magic=False, validate_crcs=True).records:
+                if isinstance(r, Schema):
+                    schemas[r.id] = r.name
+                elif isinstance(r, Channel):
+                    channels[r.id] = (r.topic, r.schema_id)
+                elif isinstance(r, Message):
+                    if r.channel_id not in channels:
+                        raise ConfigError(f"{f}: corrupt: a message of an unknown channel")
+                    topic, sid = channels[r.channel_id]
+                    if topics is None or topic in topics:
+                        out.append((r.log_time, topic, schemas.get(sid, ""), r.data))
+                elif isinstance(r, DataEnd):
+                    complete = True
+                    break
+        except CRCValidationError as e:
+            raise ConfigError(f"{f}: corrupt: {e}") from None
+        except InvalidMagic:
+            raise ConfigError(f"{f} is not a readable MCAP bag (no MCAP magic)") from None
+        except ConfigError:
+            raise
+        except EndOfFile:
+            pass
+        except Exception as e:   # a record cut or mangled mid-file: keep what came before
+            if not out:
+                raise ConfigError(f"{f} is not a readable MCAP bag ({type(e).__name__})") from None
+    return out, complete
+
+
+def bag_messages(path, topics=None, truncated: list | None = None):
+    """(log_time_ns, topic, type name, cdr bytes) of every message of a rosbag2 MCAP
+    directory or .mcap file, in log-time order (_read_file). The name of each file cut
+    short is appended to `truncated`. A path that is not a bag, or a corrupt one, raises
+    ConfigError."""
+    out = []
+    for f in _mcap_files(path):
+        got, complete = _read_file(f, topics)
+        if not complete and truncated is not None:
+            truncated.append(str(f))
+        out += got
+    out.sort(key=lambda m: m[0])
+    return out
+
+
+def read_bag(path: str | Path, topics=None, truncated: list | None = None) -> dict[str, list]:
+    """{topic: [(log_time_ns, message), ...]} of a rosbag2 MCAP directory or .mcap file."""
+    from rclpy.serialization import deserialize_message
+    out: dict[str, list] = {}
+    types = {}
+    for t, topic, tname, data in bag_messages(path, topics, truncated):
+        try:
+            if topic not in types:
+                types[topic] = message_class(tname)
+            msg = deserialize_message(data, types[topic])
+        except Exception:
+            raise ConfigError(f"{path}: corrupt: a {tname or 'message'} on {topic} does not deserialize") from None
+        out.setdefault(topic, []).append((t, msg))
+    return out

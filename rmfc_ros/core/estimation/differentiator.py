@@ -1,0 +1,83 @@
+"""Streaming algebraic (Mboup-Join-Fliess) differentiator of sampled q, refs [5], [10].
+
+The minimal algebraic estimator of a second derivative equals the second derivative of
+a least-squares quadratic fit over a sliding window (a Savitzky-Golay FIR filter):
+window N = 2h + 1 samples, Ts [s] apart, weights
+
+    w_j = 30 (3 j^2 - h(h+1)) / (Ts^2 h(h+1)(2h+1)(2h-1)(2h+3)),   j = -h..h
+
+estimating q'' at the window centre: exact on cubics with a delay of h Ts, noise gain
+about sqrt(720) / (Ts^2 N^2.5). `known_kernel` gives the weights that the same filter puts
+on a zero-order-held acceleration over the window's N-1 intervals (they sum to 1): the
+discrete form of the continuous MFC estimator of READING.md, used by the estimator to
+time-align what it already knows.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.signal import savgol_coeffs
+
+from rmfc_ros.core.validation import ConfigError, require_positive
+
+
+def second_derivative_weights(window: int, Ts: float) -> np.ndarray:
+    """w, shape (window,), oldest sample first: q''(t_k - h Ts) ~= w @ q[k-N+1 .. k]."""
+    _check_window(window)
+    # savgol_coeffs with use="dot" returns weights in sample order for the centre point.
+    return savgol_coeffs(window, 2, deriv=2, delta=Ts, use="dot")
+
+
+def first_derivative_weights(window: int, Ts: float) -> np.ndarray:
+    """Weights, shape (window,), of q'(t_k - h Ts) from a quadratic fit (oldest first)."""
+    _check_window(window)
+    return savgol_coeffs(window, 2, deriv=1, delta=Ts, use="dot")
+
+
+def known_kernel(window: int, Ts: float) -> np.ndarray:
+    """d, shape (window-1,): w @ q == d @ a for q driven by a ZOH acceleration a.
+
+    a[m] is the acceleration held over interval m (samples m -> m+1 of the window). Found by
+    deconvolving w by the second difference (w = conv(c, [1,-2,1]) / Ts^2), then
+    d[m] = (c[m-1] + c[m]) / 2 since a second difference of a ZOH-driven signal is the mean
+    of its two intervals' accelerations.
+    """
+    w = second_derivative_weights(window, Ts) * Ts * Ts
+    c = np.zeros(window - 2)
+    for j in range(window - 2):
+        c[j] = w[j] + (2.0 * c[j - 1] if j >= 1 else 0.0) - (c[j - 2] if j >= 2 else 0.0)
+    padded = np.concatenate(([0.0], c, [0.0]))
+    return 0.5 * (padded[:-1] + padded[1:])
+
+
+def _check_window(window: int) -> None:
+    if not isinstance(window, (int, np.integer)) or window < 5 or window % 2 == 0:
+        raise ConfigError(f"differentiator window must be an odd integer >= 5, got {window!r}")
+
+
+class Differentiator:
+    """Sliding-window estimate of q' and q'' (both at the window centre, delay h Ts).
+
+    update(q) takes one sample, shape (n,), and returns (q_dot_hat, q_ddot_hat), each (n,).
+    `prime(q)` fills the window with one sample (the vehicle was at rest before it).
+    """
+
+    def __init__(self, window: int, Ts: float, n: int = 6):
+        require_positive("Ts", Ts)
+        self.window = int(window)
+        self.w2 = second_derivative_weights(window, Ts)
+        self.w1 = first_derivative_weights(window, Ts)
+        self.delay = (window // 2) * Ts
+        self._buf = np.zeros((window, n))
+        self._primed = False
+
+    def prime(self, q) -> None:
+        self._buf[:] = q
+        self._primed = True
+
+    def update(self, q) -> tuple[np.ndarray, np.ndarray]:
+        if not self._primed:
+            self.prime(q)
+        buf = self._buf
+        buf[:-1] = buf[1:]
+        buf[-1] = q
+        return self.w1 @ buf, self.w2 @ buf

@@ -1,0 +1,92 @@
+"""rmfc plot: the paper's Figure 3 (x, y, z tracking errors) and Figure 4 (u1..u4) style
+PNGs, the x-y path against the square, and dF^ against the disturbance the plant applied --
+all from bags alone. plot_bags returns, per figure, the series it drew (read back from the
+matplotlib lines), so a test can compare them with the bag."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from rmfc_ros.experiments.score import bag_series  # noqa: E402
+
+AXES = ("x", "y", "z", "phi", "theta", "psi")
+
+
+def _lines(fig) -> dict:
+    return {f"{i}:{ln.get_label()}": (ln.get_xdata(), ln.get_ydata())
+            for i, ax in enumerate(fig.axes) for ln in ax.get_lines() if not ln.get_label().startswith("_")}
+
+
+def _save_time_panels(fig, axes, ylabels, title, path) -> dict:
+    """Label a column of time-series panels, save the PNG, return what was drawn."""
+    for ax, name in zip(axes, ylabels):
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("Time [s]")
+    axes[0].legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    drawn = _lines(fig)
+    plt.close(fig)
+    return drawn
+
+
+def plot_bags(bags, out, labels=None) -> dict:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    labels = labels or [Path(b).name for b in bags]
+    series = [bag_series(b) for b in bags]
+    drawn = {}
+
+    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    for s, lab in zip(series, labels):
+        e = s["reference"] - s["position"]
+        for i, ax in enumerate(axes):
+            ax.plot(s["t"], e[:, i], label=lab, lw=0.9)
+    drawn["figure3_errors.png"] = _save_time_panels(fig, axes, [f"Error {n} [m]" for n in AXES[:3]],
+                                                     "Tracking errors (Figure 3)", out / "figure3_errors.png")
+
+    fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
+    for s, lab in zip(series, labels):
+        for i, ax in enumerate(axes):
+            ax.plot(s["t"], s["cmd"][:, i], label=lab, lw=0.9)
+    drawn["figure4_inputs.png"] = _save_time_panels(
+        fig, axes, ["Thrust u1 [N]", "u2 [N m]", "u3 [N m]", "u4 [N m]"],
+        "Control inputs (Figure 4)", out / "figure4_inputs.png")
+
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.plot(series[0]["reference"][:, 0], series[0]["reference"][:, 1], "k--", label="reference", lw=1)
+    for s, lab in zip(series, labels):
+        ax.plot(s["position"][:, 0], s["position"][:, 1], label=lab, lw=0.9)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "path_xy.png", dpi=110)
+    drawn["path_xy.png"] = _lines(fig)
+    plt.close(fig)
+
+    for s, lab in zip(series, labels):
+        if s["estimate"] is None or s["true_disturbance"] is None:
+            continue
+        fig, axes = plt.subplots(3, 2, figsize=(9, 7), sharex=True)
+        for i, ax in enumerate(axes.T.flat):
+            ax.plot(s["t"], s["true_disturbance"][:, i], "k", lw=1, label="applied")
+            ax.plot(s["t"], s["estimate"][:, i], lw=0.8, label="estimate")
+            ax.set_ylabel(AXES[i] + (" [m/s²]" if i < 3 else " [rad/s²]"))
+            ax.grid(alpha=0.3)
+        axes[0, 0].legend(fontsize=7)
+        fig.suptitle(f"{lab}: estimated vs applied disturbance")
+        fig.tight_layout()
+        name = f"disturbance_{lab}.png"
+        fig.savefig(out / name, dpi=110)
+        drawn[name] = _lines(fig)
+        plt.close(fig)
+    return drawn

@@ -1,0 +1,141 @@
+"""ISE and ISCI of a run from its bag alone (rmfc score), and what the bag covers.
+
+The score uses what the plant recorded of each sample: ground_truth/odom, and the
+command it applied (ground_truth/cmd_wrench; cmd_wrench for bags without it), beside
+the reference. The audit says whether the run is complete: the plant's last status in
+diagnostics says it completed, every sample of its duration is in the bag, the file
+was not cut and the recorder lost nothing. Anything else makes the score INCOMPLETE.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from rmfc_ros.ros import messages as M
+from rmfc_ros.core import metrics
+from rmfc_ros.bag.mcap_io import read_bag
+from rmfc_ros.ros.health import statuses
+from rmfc_ros.core.validation import ConfigError
+
+
+def _first_per_stamp(msgs) -> tuple[dict, int]:
+    """{stamp ns: first message of that stamp}, and how many later ones shared a stamp."""
+    out, dups = {}, 0
+    for _, m in msgs:
+        ns = M.to_ns(m.header.stamp)
+        if ns in out:
+            dups += 1
+        else:
+            out[ns] = m
+    return out, dups
+
+
+def _custom_data(path) -> dict:
+    meta = Path(path) / "metadata.yaml"
+    try:
+        return yaml.safe_load(meta.read_text())["rosbag2_bagfile_information"].get("custom_data") or {}
+    except Exception:
+        return {}
+
+
+def _statuses(data, topic) -> dict:
+    """{node: (level, message, values)}: the last status of each node in the bag."""
+    out = {}
+    for _, m in data.get(topic, []):
+        out.update(statuses(m))
+    return out
+
+
+def bag_series(path, namespace: str = "") -> dict:
+    """Time-aligned arrays of a run: t (n,), position and reference (n, 3), u1 (n,),
+    cmd (n, 4), q_true (n, 6), estimate and true_disturbance (n, 6) where recorded (else
+    None), and `audit` (see audit())."""
+    ns = namespace.rstrip("/")
+    truncated = []
+    data = read_bag(path, truncated=truncated)
+    applied = f"{ns}/ground_truth/cmd_wrench" if data.get(f"{ns}/ground_truth/cmd_wrench") else f"{ns}/cmd_wrench"
+    need = [f"{ns}/ground_truth/odom", f"{ns}/reference", applied]
+    missing = [t for t in need if not data.get(t)]
+    if missing:
+        raise ConfigError(f"{path}: bag has no messages on {missing}")
+    (truth, d_truth), (ref, d_ref), (cmd, d_cmd) = (_first_per_stamp(data[t]) for t in need)
+    stamps = sorted(set(truth) & set(ref) & set(cmd))
+    if len(stamps) < 2:
+        raise ConfigError(f"{path}: fewer than two samples with odometry, reference and command")
+    try:
+        q_true = np.array([M.generalized_from_msg(truth[s])[0] for s in stamps])
+        cmds = np.array([M.wrench_from_msg(cmd[s]) for s in stamps])
+        refs = np.array([M.reference_from_msg(ref[s]).position for s in stamps])
+    except ValueError as e:
+        raise ConfigError(f"{path}: {e} in a recorded sample") from None
+    out = {"t": np.array(stamps) * 1e-9, "q_true": q_true, "position": q_true[:, :3],
+           "reference": refs, "u1": cmds[:, 0], "cmd": cmds}
+    for key, topic in (("estimate", f"{ns}/disturbance"), ("true_disturbance", f"{ns}/ground_truth/disturbance")):
+        msgs, _ = _first_per_stamp(data.get(topic, []))
+        try:
+            out[key] = (np.array([M.accel_from_msg(msgs[s]) for s in stamps])
+                        if msgs and all(s in msgs for s in stamps) else None)
+        except ValueError:
+            out[key] = None
+    out["odom_count"] = len(data.get(f"{ns}/odom", []))
+    out["truncated"] = bool(truncated)
+    out["audit"] = audit(stamps, _statuses(data, f"{ns}/diagnostics"), _custom_data(path), bool(truncated),
+                         {"ground_truth/odom": d_truth, "reference": d_ref, "cmd_wrench": d_cmd,
+                          "cmd_wrench (on the wire)": _first_per_stamp(data.get(f"{ns}/cmd_wrench", []))[1]},
+                         ns)
+    return out
+
+
+def audit(stamps, status: dict, custom: dict, truncated: bool, duplicates: dict, ns: str = "") -> dict:
+    """What a bag covers and how its run ended. problems: why it is INCOMPLETE (empty
+    when complete). stamps: the scored samples [ns]."""
+    plant = status.get(f"{ns}/plant_node", (None, "", {}))[2]
+    problems = []
+    outcome = plant.get("outcome")
+    if outcome is None:
+        problems.append("no plant status in the bag: the outcome of the run is unknown")
+    elif outcome != "completed":
+        problems.append(f"the run failed: {plant.get('reason', 'no reason recorded')}")
+    period = float(plant.get("period", 0.01))
+    step = int(round(period * 1e9))
+    expected = int(plant.get("samples", 0)) or None
+    if expected is None and outcome is not None:
+        expected = int(round(float(plant.get("duration", 0)) / period)) + 1
+    gaps = int(sum((b - a) // step - 1 for a, b in zip(stamps, stamps[1:]) if b - a > step))
+    if gaps:
+        problems.append(f"{gaps} samples missing between the first and the last")
+    coverage = None
+    if expected:
+        coverage = len(stamps) / expected
+        if len(stamps) < expected:
+            problems.append(f"{len(stamps)} of {expected} samples")
+    if truncated:
+        problems.append("the bag file is cut short (read up to its last complete chunk)")
+    lost = int(custom.get("rmfc.lost_messages", "0") or 0)
+    if lost:
+        problems.append(f"the recorder lost {lost} messages")
+    if custom.get("rmfc.write_error"):
+        problems.append(f"the recorder could not write: {custom['rmfc.write_error']}")
+    rejected = {name: {k: int(v) for k, v in vals.items() if ": " in k}
+                for name, (_, _, vals) in status.items()}
+    return {"outcome": outcome, "reason": plant.get("reason"), "failsafe_t": plant.get("failsafe_t"),
+            "expected_samples": expected, "coverage": coverage, "gaps": gaps,
+            "duplicate_stamps": {k: v for k, v in duplicates.items() if v},
+            "foreign_commands": int(plant.get("foreign_commands", 0)),
+            "deadline_misses": int(plant.get("deadline_misses", 0)), "overruns": int(plant.get("overruns", 0)),
+            "rejected": {n: r for n, r in rejected.items() if r}, "lost_messages": lost,
+            "sample_gaps_recorder": int(custom.get("rmfc.sample_gaps", "0") or 0),
+            "complete": not problems, "problems": problems}
+
+
+def score_series(s: dict, path="") -> dict:
+    """ISE, ISCI of bag_series output, with its audit."""
+    return {"bag": str(path), "ise": metrics.ise(s["t"], s["position"], s["reference"]),
+            "isci": metrics.isci(s["t"], s["u1"]), "samples": len(s["t"]),
+            "t_end": float(s["t"][-1]), "truncated": s.get("truncated", False), **s["audit"]}
+
+
+def score_bag(path, namespace: str = "") -> dict:
+    return score_series(bag_series(path, namespace), path)

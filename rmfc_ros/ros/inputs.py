@@ -1,0 +1,80 @@
+"""Messages through the gates (safety.py): each function returns the decoded values, or
+a str naming why the message is refused. The nodes count refusals by that reason.
+
+Frames are the stack's (messages.py): odometry in ODOM_FRAME with child BASE_FRAME,
+references and estimates in ODOM_FRAME, wrenches in BASE_FRAME.
+"""
+from __future__ import annotations
+
+from rmfc_ros.ros import messages as M
+from rmfc_ros.core.safety import StampGate, OdomGate, check_estimate, check_reference
+
+
+def _frame(msg, frame: str) -> str | None:
+    if msg.header.frame_id != frame:
+        return f"frame {msg.header.frame_id!r} is not {frame!r}"
+    return None
+
+
+def odom_input(msg, gate: OdomGate, now_ns: int):
+    """(ns, q, q_dot) of an Odometry that passes `gate` (accepted into it), else a reason."""
+    why = _frame(msg, M.ODOM_FRAME)
+    if why is None and msg.child_frame_id != M.BASE_FRAME:
+        why = f"child frame {msg.child_frame_id!r} is not {M.BASE_FRAME!r}"
+    if why:
+        return why
+    try:
+        q, q_dot = M.generalized_from_msg(msg)
+    except ValueError:
+        return "non-finite or degenerate odometry"
+    ns = M.to_ns(msg.header.stamp)
+    why = gate.check(q, q_dot, ns, now_ns)
+    if why:
+        return why
+    gate.accept(q, q_dot, ns)
+    return ns, q, q_dot
+
+
+def _stamped_input(msg, decode, check, gate: StampGate, now_ns: int):
+    """(ns, value) of a message in ODOM_FRAME whose decode(msg) passes check(value) and
+    the stamp gate (accepted into it), else a reason; decode raises ValueError(reason)."""
+    why = _frame(msg, M.ODOM_FRAME)
+    if why:
+        return why
+    try:
+        value = decode(msg)
+    except ValueError as e:
+        return str(e)
+    ns = M.to_ns(msg.header.stamp)
+    why = check(value) or gate.check(ns, now_ns)
+    if why:
+        return why
+    gate.accept(ns)
+    return ns, value
+
+
+def reference_input(msg, gate: StampGate, lim, now_ns: int):
+    """(ns, Reference) of a MultiDOFJointTrajectory that passes, else a reason."""
+    return _stamped_input(msg, M.reference_from_msg, lambda r: check_reference(r.position, lim), gate, now_ns)
+
+
+def estimate_input(msg, gate: StampGate, lim, now_ns: int):
+    """(ns, estimate (6,)) of an AccelStamped that passes, else a reason."""
+    return _stamped_input(msg, M.accel_from_msg, lambda a: check_estimate(a, lim), gate, now_ns)
+
+
+def wrench_input(msg, lim):
+    """(ns, cmd (4,)) of a WrenchStamped in BASE_FRAME within the limits, else a reason
+    (stamps are the receiver's to judge: what is current differs by node)."""
+    from rmfc_ros.core.safety import check_command
+    why = _frame(msg, M.BASE_FRAME)
+    if why:
+        return why
+    try:
+        cmd = M.wrench_from_msg(msg)
+    except ValueError:
+        return "non-finite command"
+    why = check_command(cmd, lim)
+    if why:
+        return why
+    return M.to_ns(msg.header.stamp), cmd

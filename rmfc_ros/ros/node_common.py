@@ -1,0 +1,244 @@
+"""What every node shares: topic names and QoS, parameter declaration with ranges, and
+the environment defaults (DDS on this machine unless the user says otherwise)."""
+from __future__ import annotations
+
+import gc
+import os
+from contextlib import contextmanager
+
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                SetParametersResult)
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+# Reliable, keep-last 100: the lockstep loop must not lose a sample; depth covers bursts
+# when a subscriber lags (the recorder). Names are relative so a namespace per vehicle works.
+LOOP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                      reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+TOPICS = {
+    "/clock": "rosgraph_msgs/msg/Clock",
+    "odom": "nav_msgs/msg/Odometry",
+    "ground_truth/odom": "nav_msgs/msg/Odometry",
+    "reference": "trajectory_msgs/msg/MultiDOFJointTrajectory",
+    "disturbance": "geometry_msgs/msg/AccelStamped",
+    "cmd_wrench": "geometry_msgs/msg/WrenchStamped",
+    "ground_truth/disturbance": "geometry_msgs/msg/AccelStamped",
+    "ground_truth/cmd_wrench": "geometry_msgs/msg/WrenchStamped",
+    "diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
+}
+# Node health (counters, link state, the run's outcome): the last status of each node is
+# kept for late joiners, so a plant started after the others still hears that they are ready.
+HEALTH_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                        reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# The recorder's progress: the newest sample it holds (lockstep flow control, plant_node).
+PROGRESS_TOPIC = "recorder/progress"
+# Strings and arrays a parameter may hold: a path or a name, never a payload.
+MAX_PARAMETER_LENGTH = 4096
+
+
+def default_environment() -> None:
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+
+def declare(node, name, default, description, lo=None, hi=None, choices=None):
+    """Declare a parameter with a descriptor (and a range for numbers) and return its value."""
+    d = ParameterDescriptor(description=description + (f" (one of {choices})" if choices else ""))
+    if isinstance(default, bool):
+        pass
+    elif isinstance(default, int) and lo is not None:
+        d.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=0)]
+    elif isinstance(default, float) and lo is not None:
+        d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
+    from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+    try:
+        value = node.declare_parameter(name, default, d).value
+    except InvalidParameterValueException as e:
+        raise ValueError(f"parameter {name}: {e}") from None
+    except InvalidParameterTypeException:
+        kind = {bool: "true or false", int: "an integer", float: "a floating-point number "
+                "(write 20.0, not 20)", str: "a string"}[type(default)]
+        raise ValueError(f"parameter {name} must be {kind}") from None
+    if choices is not None and value not in choices:
+        raise ValueError(f"parameter {name}={value!r} must be one of {choices}")
+    if isinstance(value, str) and len(value) > MAX_PARAMETER_LENGTH:
+        raise ValueError(f"parameter {name} is {len(value)} characters long, at most "
+                         f"{MAX_PARAMETER_LENGTH}")
+    return value
+
+
+def live_parameters(node, setters: dict, choices: dict | None = None):
+    """Make a node's parameters act or refuse: a name in `setters` is applied from the
+    next sample (setter(value) stores it where the loop reads it); every other parameter
+    is fixed for the run and a set_parameters call on it is refused with that reason.
+    Strings and arrays longer than MAX_PARAMETER_LENGTH are refused whatever their name.
+    Ranges are rclpy's (the descriptors of `declare`); `choices`: {name: allowed values}."""
+    choices = choices or {}
+
+    def cb(params):
+        for p in params:
+            v = p.value
+            if isinstance(v, (str, bytes, list, tuple)) and len(v) > MAX_PARAMETER_LENGTH:
+                return SetParametersResult(successful=False, reason=f"{p.name}: longer than "
+                                           f"{MAX_PARAMETER_LENGTH}")
+            if p.name == "use_sim_time":
+                continue        # rclpy's own; the time source handles it
+            if p.name not in setters:
+                return SetParametersResult(successful=False, reason=f"{p.name} is fixed for the "
+                                           "run: restart the node to change it")
+            if p.name in choices and v not in choices[p.name]:
+                return SetParametersResult(successful=False, reason=f"{p.name} must be one of "
+                                           f"{choices[p.name]}")
+        for p in params:
+            if p.name in setters:
+                setters[p.name](p.value)
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(cb)
+
+
+def limits_from_params(node):
+    """The input/output gates' bounds (safety.Limits), one parameter per field, live."""
+    from dataclasses import fields
+
+    from rmfc_ros.core.safety import Limits
+    lim = Limits()
+    setters = {}
+    for f in fields(lim):
+        name = f"limits.{f.name}"
+        setattr(lim, f.name, declare(node, name, float(getattr(lim, f.name)), f"gate bound {f.name} "
+                                     "(rmfc_ros.core.safety.Limits)", 1e-6, 1e12))
+        setters[name] = (lambda k: lambda v: setattr(lim, k, float(v)))(f.name)
+    return lim, setters
+
+
+def control_options_from_params(node) -> tuple:
+    """(ControlOptions, gains, NominalModel) from the controller-side parameters shared by
+    the estimator and controller nodes."""
+    c = declare(node, "controller", "rmfc", "control law", choices=("rmfc", "mfc", "bs"))
+    mode = declare(node, "estimator_mode", "default", "estimator mode; default = the controller's")
+    wp = declare(node, "window_position", 31, "differentiator window, position rows (odd)", 5, 401)
+    wa = declare(node, "window_attitude", 11, "differentiator window, attitude rows (odd)", 5, 401)
+    ff = declare(node, "feedforward", True, "add chi_r'' to the position law")
+    wn = declare(node, "command_filter_wn", 60.0, "reference-angle filter [rad/s], 0 = differences", 0.0, 1000.0)
+    tilt = declare(node, "max_tilt", 1.0471975511965976, "tilt limit of eq. 5 [rad]", 0.01, 1.5)
+    Ts = declare(node, "period", 0.01, "control period [s]", 0.001, 0.1)
+    gains_file = declare(node, "gains_file", "", "gains YAML; empty = config/gains/<controller>.yaml")
+    scenario = declare(node, "scenario", "basic", "scenario whose model error the controller has")
+    from rmfc_ros.core.control.factory import ControlOptions, load_gains
+    from rmfc_ros.core.model import NominalModel
+    from rmfc_ros.core.scenario import load_scenario
+    from rmfc_ros.core.validation import ConfigError
+    try:
+        opts = ControlOptions(controller=c, estimator_mode=mode, window_position=wp,
+                              window_attitude=wa, feedforward=ff, command_filter_wn=wn,
+                              max_tilt=tilt, Ts=Ts)
+        gains = load_gains(c, gains_file or None)
+        model = NominalModel(load_scenario(scenario).controller_model())
+    except ConfigError as e:
+        raise ValueError(str(e)) from None
+    return opts, gains, model
+
+
+EXECUTORS = ("events", "single")
+
+
+def executor_kind(kind: str | None = None) -> str:
+    """`kind`, else $RMFC_EXECUTOR, else "events"; ConfigError for anything else."""
+    from rmfc_ros.core.validation import ConfigError
+    kind = kind or os.environ.get("RMFC_EXECUTOR", "") or "events"
+    if kind not in EXECUTORS:
+        raise ConfigError(f"executor {kind!r} must be one of {EXECUTORS} (RMFC_EXECUTOR)")
+    return kind
+
+
+def make_executor(context=None, kind: str | None = None):
+    """The executor that spins a run's nodes: `kind`, else $RMFC_EXECUTOR, else "events".
+
+    events: rclpy's EventsExecutor (rclpy.experimental, in Jazzy since rclpy 7.1): a C++
+      event queue, no wait set rebuilt per callback -- measured 4-5x less executor cost
+      per step than single (bench/stack.py). Lockstep results are the same bit for bit.
+    single: rclpy.executors.SingleThreadedExecutor, what a plain rclpy.spin() uses.
+    An rclpy without the EventsExecutor falls back to single, saying so on stderr.
+    """
+    import sys
+    if executor_kind(kind) == "events":
+        try:
+            from rclpy.experimental import EventsExecutor
+        except ImportError:
+            print("rmfc_ros: this rclpy has no EventsExecutor; using the SingleThreadedExecutor",
+                  file=sys.stderr)
+        else:
+            return EventsExecutor(context=context)
+    from rclpy.executors import SingleThreadedExecutor
+    return SingleThreadedExecutor(context=context)
+
+
+def close_nodes(ex, nodes, context=None) -> None:
+    """End a run's nodes so that their endpoints leave the ROS graph now: each node's
+    close() (if it has one), the executor's shutdown (it holds their handles in use, so
+    destroy_node alone only marks them), destroy_node, the context's shutdown. Without
+    the executor's shutdown a run's publishers stayed in the graph until the garbage
+    collector found the executor's cycles, and the next plant in the same process saw a
+    second /clock or cmd_wrench publisher and refused to fly."""
+    import rclpy
+    for n in nodes:
+        close = getattr(n, "close", None)
+        if close:
+            close()
+    if ex is not None:
+        ex.shutdown(timeout_sec=1.0)
+    for n in nodes:
+        n.destroy_node()
+    if context is not None and context.ok():
+        rclpy.shutdown(context=context)
+
+
+@contextmanager
+def startup_objects_frozen():
+    """For the flight, move everything built so far (modules, nodes, parameters) out of
+    the cyclic garbage collector's generations: a full collection in flight then scans
+    only what the loop allocates. Measured: a full collection at start-up size pauses
+    15-20 ms, which in realtime mode is a missed 10 ms period. Unfrozen afterwards, so
+    that many runs in one process (tests, rmfc table workers) free their nodes' cycles."""
+    gc.collect()
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
+def run_node(cls, args=None):
+    """main() of a node: init, spin, destroy, shutdown; a bad parameter exits 2 in one line.
+    A node with a `done` attribute (the plant at the end of its flight) ends the spin."""
+    import sys
+
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    default_environment()
+    try:
+        rclpy.init(args=args)
+    except Exception as e:  # a malformed --ros-args: rcl's message, no traceback
+        print(f"{cls.__name__}: error: {str(e).splitlines()[0]}", file=sys.stderr)
+        return 2
+    node = ex = None
+    try:
+        kind = executor_kind()   # refused before the node exists (a recorder makes its bag)
+        node = cls()
+        ex = make_executor(kind=kind)
+        ex.add_node(node)
+        with startup_objects_frozen():
+            while rclpy.ok() and not getattr(node, "done", False):
+                ex.spin_once(timeout_sec=0.1)
+        if getattr(node, "failed", None):
+            print(f"{cls.__name__}: error: {node.failed}", file=sys.stderr)
+            return 1
+    except ValueError as e:
+        print(f"{cls.__name__}: error: {e}", file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        close_nodes(ex, [node] if node is not None else [])
+        if rclpy.ok():
+            rclpy.shutdown()
+    return 0

@@ -1,0 +1,109 @@
+"""controller_node: R-MFC, MFC or BS (parameter `controller`) on ROS.
+
+sub: odom, reference, disturbance (not for BS); pub: cmd_wrench stamped as the odom it
+answers, diagnostics. It computes once it holds
+odom, reference and (if used) disturbance of one stamp. Every input passes the gates
+(inputs.py), the first valid message of a stamp wins, and a command is published only
+if finite, saturated to the limits (counted) otherwise.
+"""
+from __future__ import annotations
+
+import numpy as np
+from geometry_msgs.msg import AccelStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from trajectory_msgs.msg import MultiDOFJointTrajectory
+
+from rmfc_ros.ros import messages as M
+from rmfc_ros.core.control.factory import make_controller
+from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.inputs import estimate_input, odom_input, reference_input
+from rmfc_ros.ros.node_common import (LOOP_QOS, control_options_from_params, limits_from_params,
+                                  live_parameters, run_node)
+from rmfc_ros.core.safety import OdomGate, StampGate, check_command, saturate_command
+from rmfc_ros.core.validation import ConfigError
+
+
+class ControllerNode(Node):
+    def __init__(self, **kw):
+        super().__init__("controller_node", **kw)
+        opts, gains, model = control_options_from_params(self)
+        self.limits, setters = limits_from_params(self)
+        try:
+            self.ctrl = make_controller(model, opts, gains)
+        except ConfigError as e:
+            raise ValueError(str(e)) from None
+        setters["feedforward"] = lambda v: setattr(self.ctrl, "feedforward", bool(v))
+        setters["max_tilt"] = lambda v: setattr(self.ctrl, "max_tilt", float(v))
+        live_parameters(self, setters)
+        self.needs_estimate = opts.estimator_mode is not None
+        Ts_ns = M.step_ns(1, opts.Ts)
+        self.gates = {"odom": OdomGate(Ts_ns, self.limits), "reference": StampGate(Ts_ns),
+                      "disturbance": StampGate(Ts_ns)}
+        self.inputs = {"odom": {}, "reference": {}, "disturbance": {}}
+        self.needed = ("odom", "reference", "disturbance") if self.needs_estimate else ("odom", "reference")
+        self.last_ns = None
+        required = {self.resolve_topic_name(k): 1 for k in self.needed}
+        self.health = Health(self, required=required)
+        self.pub = self.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
+        self.msg = WrenchStamped()   # refilled every period (messages.py)
+        # plain subscriptions: the gates refuse what a second publisher can send that would
+        # hurt (a stamp out of the window, an implausible value, a jump), and the first valid
+        # message of a stamp wins. Only cmd_wrench, the actuator command, has one source
+        # (source_lock.py): its twin subscription doubles the topic's DDS delivery.
+        self.create_subscription(Odometry, "odom", self.on_odom, LOOP_QOS)
+        self.create_subscription(MultiDOFJointTrajectory, "reference", self.on_reference, LOOP_QOS)
+        if self.needs_estimate:
+            self.create_subscription(AccelStamped, "disturbance", self.on_disturbance, LOOP_QOS)
+
+    @property
+    def rejected(self) -> int:
+        return sum(self.health.counts.values())
+
+    def now(self) -> int:
+        return self.get_clock().now().nanoseconds
+
+    def on_odom(self, msg) -> bool:
+        got = odom_input(msg, self.gates["odom"], self.now())
+        return self.take("odom", got if isinstance(got, str) else (got[0], got[1:]))
+
+    def on_reference(self, msg) -> bool:
+        return self.take("reference", reference_input(msg, self.gates["reference"], self.limits, self.now()))
+
+    def on_disturbance(self, msg) -> bool:
+        return self.take("disturbance", estimate_input(msg, self.gates["disturbance"], self.limits, self.now()))
+
+    def take(self, kind: str, got) -> bool:
+        if isinstance(got, str):
+            return self.health.refuse(kind, got)
+        ns, value = got
+        if self.last_ns is not None and ns <= self.last_ns:
+            return self.health.refuse(kind, "a sample already answered")
+        self.inputs[kind][ns] = value
+        if all(ns in self.inputs[k] for k in self.needed):
+            self.answer(ns, *(self.inputs[k].pop(ns) for k in self.needed))
+        return True
+
+    def answer(self, ns: int, odom, ref, est=None) -> None:
+        self.last_ns = ns
+        for box in self.inputs.values():
+            for old in [k for k in box if k <= ns]:
+                del box[old]
+        q, q_dot = odom
+        try:
+            cmd = self.ctrl.compute(q, q_dot, ref, est)
+        except ValueError as e:
+            self.health.refuse("cmd_wrench (own output)", str(e))
+            return
+        why = check_command(cmd, self.limits)
+        if why:
+            if not np.isfinite(cmd).all():
+                self.health.refuse("cmd_wrench (own output)", why)
+                self.get_logger().warn(f"t={ns * 1e-9:.2f} s: the law gave a non-finite command; no command")
+                return
+            self.health.count(f"cmd_wrench saturated: {why}")
+            cmd = saturate_command(cmd, self.limits)
+        self.pub.publish(M.wrench_msg(cmd, ns, out=self.msg))
+
+def main(args=None):
+    return run_node(ControllerNode, args)

@@ -1,0 +1,100 @@
+"""estimator_node: dF^ (R-MFC) or F^ (MFC) from odom and the last cmd_wrench.
+
+sub: odom, cmd_wrench (from one publisher, source_lock.py); pub: disturbance
+(AccelStamped, 6 generalized accelerations in linear/angular, stamped as the odom it
+belongs to), diagnostics. The estimate for odom_k uses the command stamped t_{k-1}; if
+odom_k arrives first it waits for it (lockstep), and a newer odom ends the wait with the
+last command held. Every input passes the gates (inputs.py) and the first valid message
+of a stamp wins; an estimate outside the limits is never published.
+"""
+from __future__ import annotations
+
+from geometry_msgs.msg import AccelStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+
+from rmfc_ros.ros import messages as M
+from rmfc_ros.core.control.factory import make_controller, make_estimator
+from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.inputs import odom_input, wrench_input
+from rmfc_ros.ros.node_common import (LOOP_QOS, control_options_from_params, limits_from_params,
+                                  live_parameters, run_node)
+from rmfc_ros.core.safety import OdomGate, check_estimate
+from rmfc_ros.ros.source_lock import SingleSource
+from rmfc_ros.core.validation import ConfigError
+
+
+class EstimatorNode(Node):
+    def __init__(self, **kw):
+        super().__init__("estimator_node", **kw)
+        opts, gains, model = control_options_from_params(self)
+        self.limits, setters = limits_from_params(self)
+        live_parameters(self, setters)
+        try:
+            self.est = make_estimator(model, opts, make_controller(model, opts, gains))
+        except ConfigError as e:
+            raise ValueError(str(e)) from None
+        if self.est is None:
+            self.get_logger().info("backstepping needs no estimate: publishing nothing")
+        self.Ts_ns = M.step_ns(1, opts.Ts)
+        self.gate = OdomGate(self.Ts_ns, self.limits)
+        self.cmds = {}          # stamp ns -> wrench
+        self.pending = None     # (ns, q, q_dot) of an odom waiting for its previous command
+        self.last_ns = None     # newest odom estimated
+        self.health = Health(self, required={self.resolve_topic_name("odom"): 1,
+                                             self.resolve_topic_name("cmd_wrench"): 1})
+        self.pub = self.create_publisher(AccelStamped, "disturbance", LOOP_QOS)
+        self.msg = AccelStamped()   # refilled every period (messages.py)
+        self.create_subscription(Odometry, "odom", self.on_odom, LOOP_QOS)   # gated (controller_node)
+        self.cmd_source = SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)
+        self.health.watch(self.cmd_source)
+
+    def on_cmd(self, msg: WrenchStamped) -> bool:
+        got = wrench_input(msg, self.limits)
+        if isinstance(got, str):
+            return self.health.refuse("cmd_wrench", got)
+        ns, cmd = got
+        if ns in self.cmds or (self.last_ns is not None and ns < self.last_ns - self.Ts_ns):
+            return self.health.refuse("cmd_wrench", "a second command for a stamp, or an old one")
+        self.cmds[ns] = cmd
+        if self.pending is not None:
+            self.try_estimate(*self.pending)
+        return True
+
+    def on_odom(self, msg: Odometry) -> bool:
+        if self.est is None:
+            return True
+        got = odom_input(msg, self.gate, self.get_clock().now().nanoseconds)
+        if isinstance(got, str):
+            return self.health.refuse("odom", got)
+        if self.pending is not None:      # a newer sample: estimate the old one, command held
+            self.estimate(*self.pending, None)
+        self.try_estimate(*got)
+        return True
+
+    def try_estimate(self, ns, q, q_dot) -> None:
+        if self.last_ns is None:
+            self.estimate(ns, q, q_dot, None)
+        elif ns - self.Ts_ns in self.cmds:
+            self.estimate(ns, q, q_dot, self.cmds.pop(ns - self.Ts_ns))
+        else:
+            self.pending = (ns, q, q_dot)
+
+    def estimate(self, ns, q, q_dot, wrench) -> None:
+        self.pending = None
+        self.last_ns = ns
+        for old in [k for k in self.cmds if k < ns - self.Ts_ns]:
+            del self.cmds[old]
+        d = self.est.update(q, q_dot, wrench)
+        why = check_estimate(d, self.limits)
+        if why:
+            self.health.refuse("disturbance (own output)", why)
+            return
+        self.pub.publish(M.accel_msg(d, ns, out=self.msg))
+
+    def close(self) -> None:
+        self.cmd_source.destroy()
+
+
+def main(args=None):
+    return run_node(EstimatorNode, args)

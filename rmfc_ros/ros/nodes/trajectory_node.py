@@ -1,0 +1,43 @@
+"""trajectory_node: publishes the eq. (36) reference for every /clock tick it hears that
+is newer than the last (a replayed or second clock running behind is refused)."""
+from __future__ import annotations
+
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from trajectory_msgs.msg import MultiDOFJointTrajectory
+
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.node_common import LOOP_QOS, declare, limits_from_params, live_parameters, run_node
+from rmfc_ros.core.safety import check_reference
+from rmfc_ros.core.trajectories.square import SquareTrajectory
+
+
+class TrajectoryNode(Node):
+    def __init__(self, **kw):
+        super().__init__("trajectory_node", **kw)
+        T = declare(self, "step_duration", 5.0, "T of eq. 36 [s]", 0.1, 100.0)
+        Lr = declare(self, "side", 2.0, "Lr of eq. 36 [m]", -100.0, 100.0)
+        self.limits, setters = limits_from_params(self)
+        live_parameters(self, setters)
+        self.traj = SquareTrajectory(T=T, Lr=Lr)
+        self.last_ns = None
+        self.health = Health(self, required={"/clock": 1})
+        self.pub = self.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS)
+        self.msg = MultiDOFJointTrajectory()   # refilled every tick (messages.py)
+        self.create_subscription(Clock, "/clock", self.on_clock, LOOP_QOS)
+
+    def on_clock(self, msg: Clock) -> bool:
+        ns = M.to_ns(msg.clock)
+        if self.last_ns is not None and ns <= self.last_ns:
+            return self.health.refuse("/clock", "not newer than the last tick")
+        ref = self.traj.sample(ns * 1e-9)
+        why = check_reference(ref.position, self.limits)
+        if why:
+            return self.health.refuse("reference (own output)", why)
+        self.last_ns = ns
+        self.pub.publish(M.reference_msg(ref, ns, out=self.msg))
+        return True
+
+def main(args=None):
+    return run_node(TrajectoryNode, args)

@@ -1,0 +1,74 @@
+"""rmfc replay: republish a bag's messages on their topics, in stamp order, with the
+bag's sim-time /clock -- paced at a rate factor of sim time, or (rate 0) as fast as the
+subscribers acknowledge them (reliable QoS, wait_for_all_acked)."""
+from __future__ import annotations
+
+import time
+from itertools import groupby
+
+from rclpy.duration import Duration
+from rosgraph_msgs.msg import Clock
+
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.node_common import LOOP_QOS
+from rmfc_ros.bag.mcap_io import bag_messages, message_class
+from rmfc_ros.core.validation import ConfigError
+
+
+def raw_messages(path, topics=None) -> list[tuple[int, str, str, bytes]]:
+    """[(log_time_ns, topic, type, cdr_bytes)] of a bag, in log-time order."""
+    out = bag_messages(path, topics)
+    if topics:
+        missing = set(topics) - {t for _, t, _, _ in out}
+        if missing:
+            raise ConfigError(f"{path} has no messages on {sorted(missing)}")
+    return out
+
+
+class Replayer:
+    """Publishers for a bag's topics on `node`; play() sends the messages."""
+
+    def __init__(self, node, bag, topics=None):
+        self.node = node
+        self.messages = raw_messages(bag, topics)
+        self.pubs = {}
+        for _, topic, tname, _ in self.messages:
+            if topic not in self.pubs:
+                self.pubs[topic] = node.create_publisher(message_class(tname), topic, LOOP_QOS)
+        # a replay without the bag's /clock still drives sim-time subscribers
+        self.own_clock = "/clock" not in self.pubs
+        if self.own_clock:
+            self.pubs["/clock"] = node.create_publisher(Clock, "/clock", LOOP_QOS)
+
+    def matched(self) -> bool:
+        """Every publisher has a subscriber and is matched with each one the ROS graph
+        shows: a volatile subscriber matched later loses what came before."""
+        for topic, p in self.pubs.items():
+            if p.get_subscription_count() < max(1, self.node.count_subscribers(topic)):
+                return False
+        return True
+
+    def play(self, rate: float = 1.0, after_each=None, ack_timeout: float = 5.0) -> int:
+        """Publish every stamp's messages; after_each(stamp_ns) runs after each stamp (a
+        caller spinning its own executor). Returns the number of messages sent."""
+        if rate < 0:
+            raise ConfigError(f"rate must be >= 0, got {rate}")
+        sent, t_bag0, t_wall0 = 0, None, time.monotonic()
+        for ns, group in groupby(self.messages, key=lambda m: m[0]):
+            if t_bag0 is None:
+                t_bag0 = ns
+            if rate > 0:
+                delay = t_wall0 + (ns - t_bag0) * 1e-9 / rate - time.monotonic()
+                if delay > 0:
+                    time.sleep(delay)
+            if self.own_clock:
+                self.pubs["/clock"].publish(M.clock_msg(ns))
+            for _, topic, _, data in group:
+                self.pubs[topic].publish(bytes(data))
+                sent += 1
+            if rate == 0 and after_each is None:
+                for p in self.pubs.values():
+                    p.wait_for_all_acked(Duration(seconds=ack_timeout))
+            if after_each:
+                after_each(ns)
+        return sent

@@ -1,0 +1,180 @@
+"""A subscription that takes its messages from one publisher, identified by its GID.
+
+rclpy hands a callback neither the publisher's GID nor, on the EventsExecutor, any
+message info, and a stream such as cmd_wrench must not be taken from whichever node
+answers first. So SingleSource keeps two subscriptions on the topic:
+- a raw rclpy subscription (the doorbell): it delivers every message, as any
+  subscription does;
+- a twin that no executor sees, read with rcl_take_serialized_message (ctypes into the
+  librcl that rclpy itself loaded), which fills in rmw_message_info_t and so the
+  publisher's GID (the same 16 bytes `ros2 topic info -v` and
+  Node.get_publishers_info_by_topic show). It only says who sent each message: a
+  doorbell message is attributed to the GID of the twin's message with the same bytes.
+A twin copy a few microseconds behind is waited for briefly. A twin that never gets a
+message (it matched its writer later than the doorbell did: volatile durability loses
+what came before) leaves the message to the graph: the sole publisher of the
+topic, else it is refused as unattributed. Measured: a lockstep flight whose first
+messages reached only the doorbells stalled at sample 0 in 1 run of 4 across processes
+when the twin alone delivered.
+
+The source is the publisher of the first message `callback` accepts (callback returns
+True); messages of any other publisher are counted as foreign and never delivered, and
+each new foreign publisher is warned about once.
+"""
+from __future__ import annotations
+
+import ctypes
+import time
+from collections import OrderedDict, deque
+
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.serialization import deserialize_message
+from rclpy.type_support import check_for_type_support
+
+from rmfc_ros.ros.health import endpoint_name
+
+GID_SIZE = 16   # RMW_GID_STORAGE_SIZE in Jazzy's rmw/types.h
+# twin copies kept for attribution: more than a topic's queue depth (LOOP_QOS 100)
+ATTRIBUTION_MEMORY = 256
+
+
+class _Allocator(ctypes.Structure):
+    _fields_ = [("allocate", ctypes.c_void_p), ("deallocate", ctypes.c_void_p),
+                ("reallocate", ctypes.c_void_p), ("zero_allocate", ctypes.c_void_p),
+                ("state", ctypes.c_void_p)]
+
+
+class _SerializedMessage(ctypes.Structure):   # rcutils_uint8_array_t
+    _fields_ = [("buffer", ctypes.POINTER(ctypes.c_uint8)), ("buffer_length", ctypes.c_size_t),
+                ("buffer_capacity", ctypes.c_size_t), ("allocator", _Allocator)]
+
+
+class _Gid(ctypes.Structure):
+    _fields_ = [("implementation_identifier", ctypes.c_char_p), ("data", ctypes.c_uint8 * GID_SIZE)]
+
+
+class _MessageInfo(ctypes.Structure):          # rmw_message_info_t
+    _fields_ = [("source_timestamp", ctypes.c_int64), ("received_timestamp", ctypes.c_int64),
+                ("publication_sequence_number", ctypes.c_uint64),
+                ("reception_sequence_number", ctypes.c_uint64),
+                ("publisher_gid", _Gid), ("from_intra_process", ctypes.c_bool)]
+
+
+_LIBS = {}
+
+
+def _libs():
+    if not _LIBS:
+        rcl, rcutils = ctypes.CDLL("librcl.so"), ctypes.CDLL("librcutils.so")
+        rcutils.rcutils_get_default_allocator.restype = _Allocator
+        rcutils.rcutils_uint8_array_init.argtypes = [ctypes.POINTER(_SerializedMessage), ctypes.c_size_t,
+                                                     ctypes.POINTER(_Allocator)]
+        rcutils.rcutils_uint8_array_fini.argtypes = [ctypes.POINTER(_SerializedMessage)]
+        rcl.rcl_take_serialized_message.argtypes = [ctypes.c_void_p, ctypes.POINTER(_SerializedMessage),
+                                                    ctypes.POINTER(_MessageInfo), ctypes.c_void_p]
+        _LIBS.update(rcl=rcl, rcutils=rcutils)
+    return _LIBS["rcl"], _LIBS["rcutils"]
+
+
+class SingleSource:
+    """Subscribe `callback(msg) -> bool` to `topic`, from one publisher (module doc).
+
+    foreign: messages of other publishers (counted, dropped); unattributed: messages no
+    publisher could be named for (counted, dropped). source: the GID (bytes) of the
+    publisher taken, None until the first accepted message (or the owner sets it)."""
+
+    def __init__(self, node, msg_type, topic: str, qos, callback):
+        self.node, self.msg_type, self.callback = node, msg_type, callback
+        self.topic = topic
+        self.source = None
+        self.foreign = 0
+        self.unattributed = 0
+        self._warned = set()
+        self._senders = OrderedDict()   # cdr bytes -> GIDs of the twin's copies not yet matched
+        self._rcl, rcutils = _libs()
+        check_for_type_support(msg_type)
+        self._twin = _rclpy.Subscription(node.handle, msg_type, topic, qos.get_c_qos_profile())
+        self._buf = _SerializedMessage()
+        alloc = rcutils.rcutils_get_default_allocator()
+        if rcutils.rcutils_uint8_array_init(ctypes.byref(self._buf), 0, ctypes.byref(alloc)) != 0:
+            raise RuntimeError("cannot allocate a serialized message buffer")
+        self._info = _MessageInfo()
+        self._buf_ref, self._info_ref = ctypes.byref(self._buf), ctypes.byref(self._info)
+        self._rcl_take = self._rcl.rcl_take_serialized_message
+        self.doorbell = node.create_subscription(msg_type, topic, self._ring, qos, raw=True)
+
+    def _take(self):
+        """(cdr bytes, publisher gid) of the twin's next message, or None."""
+        with self._twin:
+            rc = self._rcl_take(self._twin.pointer, self._buf_ref, self._info_ref, None)
+        if rc != 0:      # RCL_RET_SUBSCRIPTION_TAKE_FAILED: nothing there
+            return None
+        return ctypes.string_at(self._buf.buffer, self._buf.buffer_length), bytes(self._info.publisher_gid.data)
+
+    def _ring(self, data) -> None:
+        data = bytes(data)
+        gid = self._attribute(data)
+        if gid is None:      # the twin's copy a few microseconds behind the doorbell's
+            for _ in range(20):
+                time.sleep(50e-6)
+                if (gid := self._attribute(data)) is not None:
+                    break
+            else:
+                gid = self._sole_publisher()
+        if gid is None:
+            self.unattributed += 1
+            if self.unattributed == 1:
+                self.node.get_logger().warn(f"{self.topic}: a message no publisher can be named for "
+                                            "(two publishers, the twin missed it): refused")
+            return
+        if self.source is not None and gid != self.source:
+            self.foreign += 1
+            if gid not in self._warned:
+                self._warned.add(gid)
+                self.node.get_logger().warn(
+                    f"{self.topic}: ignoring messages of a second publisher "
+                    f"({self.publisher_name(gid)}); the source is {self.publisher_name(self.source)}")
+            return
+        if self.callback(deserialize_message(data, self.msg_type)) and self.source is None:
+            self.source = gid
+
+    def _attribute(self, data: bytes):
+        """The GID of the twin's copy of `data`, or None. Takes from the twin only as far
+        as that copy (it is usually the first there: one take a message); the copies
+        taken before it wait in _senders for their own doorbell."""
+        q = self._senders.get(data)
+        while not q:
+            got = self._take()
+            if got is None:
+                return None
+            if got[0] == data:
+                return got[1]
+            self._senders.setdefault(got[0], deque()).append(got[1])
+            while len(self._senders) > ATTRIBUTION_MEMORY:      # copies no doorbell asked for
+                self._senders.popitem(last=False)
+            q = self._senders.get(data)
+        gid = q.popleft()
+        if not q:
+            del self._senders[data]
+        return gid
+
+    def _sole_publisher(self):
+        infos = self.node.get_publishers_info_by_topic(self.doorbell.topic_name)
+        return bytes(infos[0].endpoint_gid) if len(infos) == 1 else None
+
+    def publisher_name(self, gid: bytes) -> str:
+        for info in self.node.get_publishers_info_by_topic(self.doorbell.topic_name):
+            if bytes(info.endpoint_gid) == gid:
+                return endpoint_name(info)
+        return "a publisher no longer in the graph"
+
+    def publisher_count(self) -> int:
+        """Publishers matched with both subscriptions: a sample sent before the twin
+        matched never reaches it (volatile durability), so a loop must not start before."""
+        return min(self.doorbell.get_publisher_count(), self._twin.get_publisher_count())
+
+    def destroy(self) -> None:
+        if self._twin is not None:
+            self._twin.destroy_when_not_in_use()
+            self._twin = None
+            _libs()[1].rcutils_uint8_array_fini(ctypes.byref(self._buf))
