@@ -1,4 +1,6 @@
-"""The `rmfc` command: run, table (and, with the ROS stack, score/replay/plot/tune).
+"""The `rmfc` command: run, table, tune (headless or through the ROS stack), score,
+replay, plot. A thin layer: argument parsing over rmfc_ros.experiments and rmfc_ros.ros;
+choices come from the registries (controllers, trajectories, vehicles).
 
 User mistakes (unknown scenario, bad parameter, missing file) print one line on stderr
 and exit with status 2; no traceback.
@@ -15,78 +17,65 @@ from pathlib import Path
 
 import numpy as np
 
-from rmfc_ros.experiments.runs import TABLE_SCENARIOS
-from rmfc_ros.ros.node_common import EXECUTORS
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.ros import EXECUTORS
 
 
-def _headless_run(spec) -> dict:
-    """Worker: fly one RunSpec headless and return its table row."""
-    from rmfc_ros.experiments.closed_loop import simulate
+def _check_names(args) -> None:
+    """Load what the names refer to before anything flies: a mistake is one line."""
     from rmfc_ros.core.scenario import load_scenario
-    from rmfc_ros.experiments.table import row
-    scenario = load_scenario(spec.scenario)
-    if spec.seed is not None:
-        scenario = scenario.with_seed(spec.seed)
-    opts = spec.control_options()
-    from rmfc_ros.core.trajectories.square import SquareTrajectory
-    log = simulate(scenario, opts, spec.gains)
-    diverged = len(log.t) < int(round(SquareTrajectory().duration / opts.Ts)) + 1
-    return row(spec.scenario, spec.controller, log.ise(), log.isci(), spec.variant,
-               seed=spec.seed, diverged=diverged, t_end=float(log.t[-1]),
-               delta_f_rms=_estimate_rms_error(log.estimate, log.true_disturbance))
-
-
-def _estimate_rms_error(estimate, true) -> list[float] | None:
-    """RMS of (estimate - true disturbance), (n, 6) each, per generalized coordinate (the
-    estimate lags by the estimator's delay; not compensated). None without an estimate."""
-    if estimate is None or true is None or not np.any(estimate):
-        return None
-    return [float(v) for v in np.sqrt(np.mean((estimate - true) ** 2, axis=0))]
+    from rmfc_ros.core.trajectories import load_trajectory
+    from rmfc_ros.core.vehicles import load_vehicle
+    for sc in getattr(args, "scenarios", None) or [getattr(args, "scenario", "basic")]:
+        load_scenario(sc)
+    load_trajectory(args.trajectory)
+    load_vehicle(args.vehicle)
 
 
 def cmd_run(args) -> int:
-    from rmfc_ros.experiments.runs import RunSpec
+    from rmfc_ros.experiments.runs import RunSpec, fly_headless
     opts = {}
     if args.no_feedforward:
         opts["feedforward"] = False
     if args.estimator:
         opts["estimator_mode"] = args.estimator
-    spec = RunSpec(args.scenario, args.controller, seed=args.seed, options=opts)
+    spec = RunSpec(args.scenario, args.controller, seed=args.seed, options=opts,
+                   vehicle=args.vehicle, trajectory=args.trajectory)
     if args.gains:
         from rmfc_ros.core.control.factory import load_gains
         spec.gains = load_gains(args.controller, args.gains)
     spec.control_options()  # validate before flying
+    _check_names(args)
+    where = f"vehicle={args.vehicle} trajectory={args.trajectory}"
     if not args.headless:
-        return _ros_run(args, opts)
+        return _ros_run(args, opts, where)
     t0 = time.perf_counter()
-    r = _headless_run(spec)
+    r = fly_headless(spec)
     wall = time.perf_counter() - t0
     status = f" DIVERGED at t={r['t_end']:.2f} s" if r["diverged"] else ""
-    print(f"scenario={args.scenario} controller={args.controller} ISE={r['ise']:.6f} m^2 s "
+    print(f"scenario={args.scenario} controller={args.controller} {where} ISE={r['ise']:.6f} m^2 s "
           f"ISCI={r['isci']:.3f} N^2 s (paper: ISE={r['paper_ise']}, ISCI={r['paper_isci']})"
           f"{status} [{wall:.2f} s wall, headless]")
-    return 0
+    return 1 if r["diverged"] else 0
 
 
-def _ros_run(args, opts) -> int:
+def _ros_run(args, opts, where: str) -> int:
     from rmfc_ros.bag.mcap_io import check_new_bag
-    from rmfc_ros.core.scenario import load_scenario
     from rmfc_ros.experiments.score import score_bag
     from rmfc_ros.ros.stack import run_processes, run_stack
-    load_scenario(args.scenario)
     bag = Path(args.bag or f"bags/{args.scenario}-{args.controller}-{time.strftime('%Y%m%d-%H%M%S')}")
     check_new_bag(bag)
     run = run_processes if args.processes else run_stack
     r = run(bag, args.scenario, args.controller, opts, args.gains or "",
-            noise_seed=-1 if args.seed is None else args.seed)
+            noise_seed=-1 if args.seed is None else args.seed, vehicle=args.vehicle,
+            trajectory=args.trajectory)
     if not r["done"]:
         why = f"{r['failed']} failed: {r['error']}" if r.get("failed") else f"stopped at step {r.get('steps')}"
         print(f"rmfc: error: the run did not finish ({why}); {bag} holds what was recorded",
               file=sys.stderr)
         return 1
     s = score_bag(bag)
-    print(f"scenario={args.scenario} controller={args.controller} ISE={s['ise']:.6f} m^2 s "
+    print(f"scenario={args.scenario} controller={args.controller} {where} ISE={s['ise']:.6f} m^2 s "
           f"ISCI={s['isci']:.3f} N^2 s bag={bag} [{r['wall_s']:.1f} s wall, lockstep, "
           f"{'processes' if args.processes else 'one process'}]")
     if not s["complete"]:
@@ -133,41 +122,15 @@ def _init_ros_worker(base_domain: int, counter) -> None:
     os.environ["ROS_DOMAIN_ID"] = str((base_domain + 1 + i) % 101)
 
 
-def _ros_run_job(job) -> dict:
-    """Worker: fly one RunSpec through the ROS stack into DIR/<name>, score it from the bag."""
-    import yaml
-
-    from rmfc_ros.core.control.base import gains_to_dict
-    from rmfc_ros.experiments.score import bag_series, score_series
-    from rmfc_ros.ros.stack import run_stack
-    from rmfc_ros.experiments.table import row
-    spec, out = job
-    bag = out / spec.name()
-    gains_file = ""
-    if spec.gains is not None:
-        gains_file = str(out / "gains" / f"{spec.name()}.yaml")
-        Path(gains_file).parent.mkdir(parents=True, exist_ok=True)
-        Path(gains_file).write_text(yaml.safe_dump({spec.controller: gains_to_dict(spec.gains)}))
-    info = run_stack(bag, spec.scenario, spec.controller, spec.options, gains_file,
-                     noise_seed=-1 if spec.seed is None else spec.seed)
-    series = bag_series(bag)
-    s = score_series(series, bag)   # what `rmfc score` computes, from one read of the bag
-    return row(spec.scenario, spec.controller, s["ise"], s["isci"], spec.variant, seed=spec.seed,
-               bag=str(bag), diverged=not info["done"], t_end=s["t_end"],
-               deadline_misses=info["deadline_misses"],
-               delta_f_rms=_estimate_rms_error(series["estimate"], series["true_disturbance"]))
-
-
 def cmd_table(args) -> int:
     from tqdm import tqdm
 
     from rmfc_ros.experiments import table
-    from rmfc_ros.experiments.runs import aggregate, table_runs
-    from rmfc_ros.core.scenario import load_scenario
-    for sc in args.scenarios:
-        load_scenario(sc)
+    from rmfc_ros.experiments.runs import aggregate, fly_headless, fly_ros, table_runs
+    _check_names(args)
     runs = table_runs(args.scenarios, args.controllers, noise_seeds=args.seeds,
-                      with_variants=not args.no_variants)
+                      with_variants=not args.no_variants, vehicle=args.vehicle,
+                      trajectory=args.trajectory)
     out = Path(args.out)
     if not args.headless and out.exists() and any(p.suffix == ".mcap" for p in out.rglob("*.mcap")):
         raise ConfigError(f"{out} already holds bags: give a new --out directory")
@@ -177,11 +140,11 @@ def cmd_table(args) -> int:
     results = []
     ctx = mp.get_context("spawn")
     if args.headless:
-        pool, fn, jobs = ctx.Pool(workers), _headless_run, runs
+        pool, fn, jobs = ctx.Pool(workers), fly_headless, runs
     else:
         base = int(os.environ.get("ROS_DOMAIN_ID", "0"))
         pool = ctx.Pool(workers, initializer=_init_ros_worker, initargs=(base, ctx.Value("i", 0)))
-        fn, jobs = _ros_run_job, [(r, out) for r in runs]
+        fn, jobs = fly_ros, [(r, out) for r in runs]
     with pool:
         for r in tqdm(pool.imap(fn, jobs), total=len(runs), desc="rmfc table", unit="run", file=sys.stderr):
             results.append(r)
@@ -192,10 +155,11 @@ def cmd_table(args) -> int:
             main_runs = [r for r in results if r["scenario"] == scen and not r["variant"]
                          and r.get("seed") in (None, 1)]
             plot_bags([r["bag"] for r in main_runs], out / "plots" / scen,
-                      labels=[table.LABELS[r["controller"]] for r in main_runs])
+                      labels=[table.label(r["controller"]) for r in main_runs])
     wall = time.perf_counter() - t0
     mode = "headless" if args.headless else "ros-lockstep"
-    meta = {"mode": mode, "runs": len(runs), "noise_seeds": args.seeds,
+    meta = {"mode": mode, "runs": len(runs), "noise_seeds": args.seeds, "vehicle": args.vehicle,
+            "trajectory": args.trajectory,
             "wall_s": round(wall, 2), "workers": workers}
     table.write(out, rows, f"rmfc_ros table ({mode}) beside the paper's Table 3", meta)
     print((out / "table.md").read_text())
@@ -259,17 +223,19 @@ def cmd_tune(args) -> int:
         print(log_lines[-1], file=sys.stderr)
 
     t0 = time.perf_counter()
+    _check_names(args)
     r = tune(args.controller, args.generations, args.population, args.seed, args.workers,
-             duration=args.duration, progress=progress)
+             duration=args.duration, progress=progress, vehicle=args.vehicle, trajectory=args.trajectory)
     bar.close()
     wall = time.perf_counter() - t0
     gains = decode(args.controller, r["best"])
     out = Path(args.out) if args.out else gains_path(args.controller)
     data = gains_to_dict(gains)
-    header = [f"# {args.controller} gains tuned by the paper's protocol (GA on basic, fitness eq. 35)",
+    header = [f"# {args.controller} gains tuned by the paper's protocol (GA on basic, fitness eq. 35, "
+              f"vehicle {args.vehicle}, trajectory {args.trajectory})",
               f"# command: rmfc {' '.join(shlex.quote(a) for a in sys.argv[1:])}",
               f"# seed {args.seed}, {args.generations} generations x {args.population}, "
-              f"{args.duration:g} s horizon, {wall:.0f} s wall on {args.workers} workers",
+              f"{args.duration or 'the trajectory'} s horizon, {wall:.0f} s wall on {args.workers} workers",
               f"# best fitness per generation: {', '.join(f'{h:.6f}' for h in r['history'])}"]
     if args.controller == "rmfc":
         rel = [abs(a / b - 1) for a, b in zip(list(gains.K_ES) + list(gains.K_DI), TABLE2_K_ES + TABLE2_K_DI)]
@@ -285,12 +251,28 @@ EXECUTOR_HELP = ("rclpy executor of the nodes: events (EventsExecutor, the defau
                  "(SingleThreadedExecutor); sets RMFC_EXECUTOR. Results are the same, speed is not")
 
 
+def _flight_args(p, controller_default: str | None = "rmfc") -> None:
+    """--controller, --vehicle, --trajectory, each with the registry's names."""
+    from rmfc_ros.core.control.factory import controllers
+    from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, available_trajectories
+    from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, available_vehicles
+    if controller_default is not None:
+        p.add_argument("--controller", default=controller_default, choices=list(controllers()))
+    p.add_argument("--vehicle", default=DEFAULT_VEHICLE,
+                   help=f"{' | '.join(available_vehicles())} or a vehicle YAML (default {DEFAULT_VEHICLE})")
+    p.add_argument("--trajectory", default=DEFAULT_TRAJECTORY,
+                   help=f"{' | '.join(available_trajectories())} or a .yaml / .csv file "
+                        f"(default {DEFAULT_TRAJECTORY})")
+
+
 def build_parser() -> argparse.ArgumentParser:
+    from rmfc_ros.core.control.factory import controllers
+    from rmfc_ros.experiments.runs import TABLE_SCENARIOS
     p = argparse.ArgumentParser(prog="rmfc", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="fly one scenario with one controller and print ISE/ISCI")
     r.add_argument("--scenario", default="basic")
-    r.add_argument("--controller", default="rmfc", choices=("rmfc", "mfc", "bs"))
+    _flight_args(r)
     r.add_argument("--headless", action="store_true", help="the core loop without ROS (no bag)")
     r.add_argument("--processes", action="store_true", help="each node its own OS process")
     r.add_argument("--bag", default=None, help="output bag directory (default bags/<scenario>-<controller>-<time>)")
@@ -316,12 +298,13 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--out", required=True)
     pl.set_defaults(func=cmd_plot)
     tu = sub.add_parser("tune", help="genetic-algorithm tuning on the basic scenario (eq. 35)")
-    tu.add_argument("--controller", required=True, choices=("rmfc", "mfc", "bs"))
+    tu.add_argument("--controller", required=True, choices=list(controllers()))
+    _flight_args(tu, None)
     tu.add_argument("--generations", type=int, default=12)
     tu.add_argument("--population", type=int, default=24)
     tu.add_argument("--seed", type=int, default=1)
     tu.add_argument("--workers", type=int, default=os.cpu_count() or 1)
-    tu.add_argument("--duration", type=float, default=40.0, help="flight horizon [s]")
+    tu.add_argument("--duration", type=float, default=None, help="flight horizon [s] (default: the trajectory's)")
     tu.add_argument("--out", default=None, help="gains YAML (default config/gains/<controller>.yaml)")
     tu.set_defaults(func=cmd_tune)
     t = sub.add_parser("table", help="every scenario x controller beside the paper's Table 3")
@@ -331,7 +314,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     t.add_argument("--no-variants", action="store_true", help="skip the extra R-MFC rows")
     t.add_argument("--scenarios", nargs="+", default=list(TABLE_SCENARIOS))
-    t.add_argument("--controllers", nargs="+", default=["bs", "mfc", "rmfc"], choices=("bs", "mfc", "rmfc"))
+    t.add_argument("--controllers", nargs="+", default=list(controllers()), choices=list(controllers()))
+    _flight_args(t, None)
     t.add_argument("--executor", choices=EXECUTORS, default=None, help=EXECUTOR_HELP)
     t.set_defaults(func=cmd_table)
     return p

@@ -5,9 +5,10 @@ It is deliberately richer than the controller's nominal model (rmfc_ros.core.mod
   I omega' = tau - omega x I omega - Kfa omega + gyro, and ZYX Euler kinematics
   eta' = W(eta)^-1 omega (the nominal model uses eta'' directly);
 - translational aerodynamic friction m v' = T R e3 - m g e3 - Kft v (+ m a_wind);
-- "+"-configuration rotor mixing (AR.Drone constants), rotor-speed saturation, optional
-  first-order motor lag and rotor gyroscopic torque.
-Friction is linear in the velocity (a choice; README "Choices").
+- rotor mixing from the vehicle's arm geometry (rmfc_ros.core.vehicles), rotor-speed
+  saturation, optional first-order motor lag and rotor gyroscopic torque
+  -omega x h, h = Jr sum_i s_i Omega_i e3 (s_i = +1 for a rotor turning about +z).
+Friction is linear in the air-relative velocity (a choice; README "Choices").
 State x, shape (16,): position [m] (3), world velocity [m/s] (3), Euler angles [rad] (3),
 body rates [rad/s] (3), rotor speeds [rad/s] (4). The command (u1 [N], u2, u3, u4 [N m])
 is held over each control period (ZOH) and integrated with RK4 substeps.
@@ -15,80 +16,39 @@ is held over each control period (ZOH) and integrated with RK4 substeps.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
-from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive, require_vector
-
-
-@dataclass(frozen=True)
-class PlantParams:
-    """Physical parameters of the simulated vehicle, SI units (defaults: Table 1, AR.Drone)."""
-
-    m: float = 0.429
-    Ix: float = 0.0022
-    Iy: float = 0.0029
-    Iz: float = 0.0048
-    g: float = 9.81
-    Kft: tuple = (5.567e-4, 5.567e-4, 6.354e-4)   # translational friction [N s/m]
-    Kfa: tuple = (5.567e-4, 5.567e-4, 6.354e-4)   # rotational friction [N m s/rad]
-    thrust_coeff: float = 8.048e-6                 # b [N s^2]
-    drag_coeff: float = 2.423e-7                   # d [N m s^2]
-    arm: float = 0.1785                            # l [m]
-    rotor_inertia: float = 2.03e-5                 # Jr [kg m^2]
-    gyroscopic: bool = True
-    max_speed_factor: float = 2.0                  # rotor speed limit / hover speed (m g)
-    motor_time_constant: float = 0.0               # [s]; 0 = rotors follow at once
-    substeps: int = 2                              # RK4 steps per control period
-
-    def __post_init__(self):
-        for k in ("m", "Ix", "Iy", "Iz", "g", "thrust_coeff", "drag_coeff", "arm",
-                  "max_speed_factor"):
-            require_positive(f"plant.{k}", getattr(self, k))
-        for k in ("rotor_inertia", "motor_time_constant"):
-            require_nonnegative(f"plant.{k}", getattr(self, k))
-        object.__setattr__(self, "Kft", tuple(require_vector("plant.Kft", self.Kft, 3, require_nonnegative)))
-        object.__setattr__(self, "Kfa", tuple(require_vector("plant.Kfa", self.Kfa, 3, require_nonnegative)))
-        if not isinstance(self.substeps, int) or self.substeps < 1:
-            raise ConfigError(f"plant.substeps must be an integer >= 1, got {self.substeps!r}")
-
-    @property
-    def hover_speed(self) -> float:
-        """Rotor speed [rad/s] that holds the nominal (unloaded) mass m in hover."""
-        return math.sqrt(self.m * self.g / (4.0 * self.thrust_coeff))
-
-    @classmethod
-    def from_dict(cls, d: dict | None) -> "PlantParams":
-        try:
-            return cls(**(d or {}))
-        except TypeError as e:
-            raise ConfigError(f"plant: {e}") from None
+from rmfc_ros.core.validation import require_positive, require_vector
+from rmfc_ros.core.vehicles import Vehicle, load_vehicle
 
 
 class Quadrotor:
     """The simulated rigid body. step(cmd, t, dt) advances the state by one control period.
 
     mass: the flying mass [kg] (payload scenarios carry more than params.m, with the same
-    inertia: a point mass at the centre of mass). wind: callable t -> world acceleration
-    [m/s^2], shape (3,), or None.
+    inertia: a point mass at the centre of mass). accel: callable t -> world acceleration
+    [m/s^2], shape (3,), or None (eq. 38's gust). air: callable t -> air velocity in the
+    world [m/s], shape (3,), or None (still air); the friction acts on the velocity
+    relative to the air, with coefficients `drag` [N s/m] (3,) (default: the vehicle's Kft).
     """
 
-    def __init__(self, params: PlantParams = PlantParams(), mass: float | None = None, wind=None):
+    def __init__(self, params: Vehicle | None = None, mass: float | None = None, accel=None,
+                 air=None, drag=None):
+        params = params or load_vehicle()
         self.p = params
         self.mass = require_positive("plant mass", params.m if mass is None else mass)
-        self.wind = wind
-        b, d, l = params.thrust_coeff, params.drag_coeff, params.arm
-        # wrench = A @ Omega^2 ("+" frame: rotors 1, 3 on the x axis, 2, 4 on the y axis)
-        self._mix = np.array([[b, b, b, b],
-                              [0.0, -l * b, 0.0, l * b],
-                              [-l * b, 0.0, l * b, 0.0],
-                              [-d, d, -d, d]])
+        self.accel = accel
+        self.air = air
+        self.drag = tuple(require_vector("drag", drag, 3)) if drag is not None else params.Kft
+        self._mix = params.mixer()            # wrench = A @ Omega^2
         self._unmix = np.linalg.inv(self._mix)
+        self._cols = [tuple(float(v) for v in row) for row in self._mix[1:]]   # torque rows
+        self._spins = tuple(r[2] for r in params.rotors)
         self.max_speed = params.max_speed_factor * params.hover_speed
         self.state = np.zeros(16)
-        self.state[12:] = math.sqrt(self.mass * params.g / (4.0 * b))
+        self.state[12:] = math.sqrt(self.mass * params.g / (4.0 * params.thrust_coeff))
         self._rates = None   # ((t, cmd, state) bytes, rotor command, dx/dt): see rates_now
 
     def reset(self, position=(0.0, 0.0, 0.0), eta=(0.0, 0.0, 0.0)) -> None:
@@ -127,26 +87,34 @@ class Quadrotor:
         lag = p.motor_time_constant > 0.0
         rot = x[12:16] if lag else rotor_cmd
         w1, w2, w3, w4 = rot.tolist()
-        b, l, d = p.thrust_coeff, p.arm, p.drag_coeff
         s1, s2, s3, s4 = w1 * w1, w2 * w2, w3 * w3, w4 * w4
-        thrust = b * (s1 + s2 + s3 + s4)
-        tx, ty, tz = l * b * (s4 - s2), l * b * (s3 - s1), d * (s2 + s4 - s1 - s3)
+        thrust = p.thrust_coeff * (s1 + s2 + s3 + s4)
+        (a1, a2, a3, a4), (b1, b2, b3, b4), (c1, c2, c3, c4) = self._cols
+        tx = a1 * s1 + a2 * s2 + a3 * s3 + a4 * s4
+        ty = b1 * s1 + b2 * s2 + b3 * s3 + b4 * s4
+        tz = c1 * s1 + c2 * s2 + c3 * s3 + c4 * s4
         cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
         cp, sp = math.cos(psi), math.sin(psi)
         m = self.mass
-        kx, ky, kz = p.Kft
-        ax = thrust / m * (cp * st * cf + sp * sf) - kx / m * vx
-        ay = thrust / m * (sp * st * cf - cp * sf) - ky / m * vy
-        az = thrust / m * (ct * cf) - p.g - kz / m * vz
-        if self.wind is not None:
-            wx, wy, wz = self.wind(t)
-            ax, ay, az = ax + wx, ay + wy, az + wz
+        kx, ky, kz = self.drag
+        rx, ry, rz = vx, vy, vz                 # velocity relative to the air
+        if self.air is not None:
+            wx, wy, wz = self.air(t)
+            rx, ry, rz = vx - wx, vy - wy, vz - wz
+        ax = thrust / m * (cp * st * cf + sp * sf) - kx / m * rx
+        ay = thrust / m * (sp * st * cf - cp * sf) - ky / m * ry
+        az = thrust / m * (ct * cf) - p.g - kz / m * rz
+        if self.accel is not None:
+            gx_, gy_, gz_ = self.accel(t)
+            ax, ay, az = ax + gx_, ay + gy_, az + gz_
         Ix, Iy, Iz = p.Ix, p.Iy, p.Iz
         fx, fy, fz = p.Kfa
         gx = gy = 0.0
         if p.gyroscopic:
-            wrotor = -w1 + w2 - w3 + w4
-            gx, gy = -p.rotor_inertia * wq * wrotor, p.rotor_inertia * wp * wrotor
+            # -omega x h with h = Jr sum_i s_i Omega_i e3: (-q h, p h, 0)
+            s_1, s_2, s_3, s_4 = self._spins
+            h = p.rotor_inertia * (s_1 * w1 + s_2 * w2 + s_3 * w3 + s_4 * w4)
+            gx, gy = -wq * h, wp * h
         dp = (tx - (Iz - Iy) * wq * wr - fx * wp + gx) / Ix
         dq = (ty - (Ix - Iz) * wp * wr - fy * wq + gy) / Iy
         dr = (tz - (Iy - Ix) * wp * wq - fz * wr) / Iz
@@ -168,13 +136,16 @@ class Quadrotor:
         h = dt / n
         x = self.state
         f = self.derivative
+        # stage times from integer nanoseconds (timebase.py): 9.99 + 0.005 + 0.005 in floats
+        # is 10.000000000000002, which started eq. 38's gust (10 < t) one stage early
+        t_ns, half_ns = round(t * 1e9), dt * 1e9 / (2 * n)
+        at = lambda j: round(t_ns + j * half_ns) * 1e-9   # noqa: E731
         for i in range(n):
-            ti = t + i * h
             if i:
-                k1 = f(x, ti, rotor_cmd)
-            k2 = f(x + 0.5 * h * k1, ti + 0.5 * h, rotor_cmd)
-            k3 = f(x + 0.5 * h * k2, ti + 0.5 * h, rotor_cmd)
-            k4 = f(x + h * k3, ti + h, rotor_cmd)
+                k1 = f(x, at(2 * i), rotor_cmd)
+            k2 = f(x + 0.5 * h * k1, at(2 * i + 1), rotor_cmd)
+            k3 = f(x + 0.5 * h * k2, at(2 * i + 1), rotor_cmd)
+            k4 = f(x + h * k3, at(2 * i + 2), rotor_cmd)
             x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         if self.p.motor_time_constant == 0.0:
             x[12:16] = rotor_cmd

@@ -42,7 +42,8 @@ from rmfc_ros.core.safety import FailsafeParams, failsafe_command, saturate_comm
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.ros.source_lock import SingleSource
 from rmfc_ros.core.validation import ConfigError
-from sim_node.dynamics import PlantParams
+from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
 from sim_node.simulator import Simulator
 
 # Samples the plant may run ahead of the recorder (lockstep): below LOOP_QOS's depth of
@@ -58,8 +59,11 @@ class PlantNode(Node):
     def __init__(self, **kw):
         super().__init__("plant_node", **kw)
         scenario = declare(self, "scenario", "basic", "scenario name or YAML path")
+        vehicle = declare(self, "vehicle", DEFAULT_VEHICLE, "vehicle name or YAML path (config/vehicles)")
+        trajectory = declare(self, "trajectory", DEFAULT_TRAJECTORY, "the flight's trajectory (its "
+                             "duration is the flight's unless `duration` is set)")
         self.mode = declare(self, "mode", "lockstep", "time mode", choices=("lockstep", "realtime"))
-        self.duration = declare(self, "duration", 40.0, "flight time [s]", 0.01, 3600.0)
+        self.duration = declare(self, "duration", 0.0, "flight time [s]; 0 = the trajectory's", 0.0, 3600.0)
         Ts = declare(self, "period", 0.01, "control period [s]", 0.001, 0.1)
         self.timeout = declare(self, "step_timeout", 2.0, "lockstep: wall seconds to wait for a "
                                "sample's command before the controller counts as lost", 0.001, 60.0)
@@ -93,11 +97,14 @@ class PlantNode(Node):
         live_parameters(self, setters)
         try:
             sc = load_scenario(scenario)
+            body = load_vehicle(vehicle)
+            if not self.duration:
+                self.duration = load_trajectory(trajectory).duration
         except ConfigError as e:
             raise ValueError(str(e)) from None
         if seed >= 0:
             sc = sc.with_seed(seed)
-        self.sim = Simulator(sc, PlantParams(), Ts)
+        self.sim = Simulator(sc, body, Ts)
         self.failsafe_params = FailsafeParams()
         self.n_steps = int(round(self.duration / Ts))
         self.Ts = Ts
@@ -157,7 +164,7 @@ class PlantNode(Node):
                 "failed": self.failed, "failsafe_t": self.failsafe_at, "overruns": self.overruns,
                 "rejected": dict(self.health.counts), "foreign_commands": self.cmd_source.foreign,
                 "publish_times": self.publish_times, "latencies": self.latencies,
-                "late_commands": self.late_commands}
+                "late_commands": self.late_commands, "duration": self.duration}
 
     def close(self) -> None:
         """Flush the last status and ground truth to their readers (CLOSE_WAIT s in all, so a

@@ -1,48 +1,69 @@
-"""The simulator the plant node wraps: plant + scenario effects + sensors, one period a call.
+"""The simulator the plant node wraps: plant + scenario disturbances + sensors, one period a call.
 
-    sim = Simulator(scenario, plant_params, Ts)
-    odom, truth = sim.measure()        # at sim.t: measured (noisy) and true odometry
+    sim = Simulator(scenario, vehicle, Ts)
+    odom, truth = sim.measure()        # at sim.t: measured and true odometry
     sim.step(cmd)                       # hold cmd over [t, t + Ts], t += Ts
 """
 from __future__ import annotations
 
 import numpy as np
 
-from rmfc_ros.core.model import ModelParams, NominalModel, generalized_input
+from rmfc_ros.core.model import NominalModel, generalized_input
 from rmfc_ros.core.odometry import Odom, odom_from_state
 from rmfc_ros.core.rotations import body_rates_to_euler_rates, thrust_direction
 from rmfc_ros.core.scenario import Scenario
 from rmfc_ros.core.timebase import step_time
 from rmfc_ros.core.validation import require_positive
-from sim_node.dynamics import PlantParams, Quadrotor
-from rmfc_ros.core.disturbances.effects import SensorNoise, WindGust
+from rmfc_ros.core.vehicles import Vehicle, load_vehicle
+from sim_node.dynamics import Quadrotor
+
+
+def _sum(fns):
+    """One callable t -> (3,) summing several, None for none (the plant skips it)."""
+    if not fns:
+        return None
+    if len(fns) == 1:
+        return fns[0]
+
+    def total(t):
+        x = y = z = 0.0
+        for f in fns:
+            a, b, c = f(t)
+            x, y, z = x + a, y + b, z + c
+        return x, y, z
+    return total
 
 
 class Simulator:
-    def __init__(self, scenario: Scenario, params: PlantParams = PlantParams(), Ts: float = 0.01):
+    def __init__(self, scenario: Scenario, vehicle: Vehicle | None = None, Ts: float = 0.01):
+        vehicle = vehicle or load_vehicle()
         self.scenario = scenario
+        self.vehicle = vehicle
         self.Ts = require_positive("Ts", Ts)
-        self.wind = WindGust(**scenario.wind) if scenario.wind else None
-        self.plant = Quadrotor(params, mass=params.m * scenario.payload_mass_factor, wind=self.wind)
-        self.noise = SensorNoise(scenario.noise_amplitude, scenario.noise_seed)
-        vehicle = ModelParams(params.m, params.Ix, params.Iy, params.Iz, params.g)
-        self.nominal = NominalModel(scenario.controller_model(vehicle))
+        effects = scenario.build()
+        self.sensors = [e for e in effects if e.KIND == "sensor"]
+        self.plant = Quadrotor(vehicle, mass=vehicle.m * scenario.payload_mass_factor,
+                               accel=_sum([e.accel for e in effects if e.KIND == "acceleration"]),
+                               air=_sum([e.air for e in effects if e.KIND == "air"]))
+        self.nominal = NominalModel(scenario.controller_model(vehicle.model_params()))
         self.k = 0
-        self.last_cmd = np.array([self.nominal.params.m * params.g, 0.0, 0.0, 0.0])
+        self.last_cmd = np.array([self.nominal.params.m * vehicle.g, 0.0, 0.0, 0.0])
 
     @property
     def t(self) -> float:
         return step_time(self.k, self.Ts)
 
     def measure(self) -> tuple[Odom, Odom]:
-        """(measured, true) odometry at time t; the noise of eq. (37) is on pose only."""
+        """(measured, true) odometry at time t, the measurement through the scenario's
+        sensor effects in YAML order (noise, delay)."""
         x = self.plant.state
         truth = odom_from_state(self.t, x[0:3], x[6:9], x[3:6], x[9:12])
-        n = self.noise.sample()
-        if not n.any():
+        if not self.sensors:
             return truth, truth
-        measured = odom_from_state(self.t, x[0:3] + n[:3], x[6:9] + n[3:], x[3:6], x[9:12])
-        return measured, truth
+        m = (x[0:3], x[6:9], x[3:6], x[9:12])
+        for s in self.sensors:
+            m = s.measure(*m)
+        return odom_from_state(self.t, *m), truth
 
     def true_disturbance(self, cmd) -> np.ndarray:
         """What the controller's nominal model misses now, shape (6,) [m/s^2, rad/s^2]:

@@ -8,17 +8,16 @@ import functools
 import numpy as np
 import pytest
 
-from rmfc_ros.core.control.base import GAINS
-from rmfc_ros.core.control.factory import ControlOptions
+from rmfc_ros.core.control.factory import ControlOptions, controller_spec
 from rmfc_ros.experiments.closed_loop import simulate
-from rmfc_ros.experiments.paper import paper_value
-from rmfc_ros.core.scenario import SCENARIOS, load_scenario
+from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.experiments.paper import PAPER_SCENARIOS as SCENARIOS, paper_value
 
 
 @functools.lru_cache(maxsize=None)
 def flight(scenario, controller, feedforward=True):
     return simulate(load_scenario(scenario), ControlOptions(controller=controller, feedforward=feedforward),
-                    gains=GAINS[controller]())
+                    gains=controller_spec(controller).gains())
 
 
 @pytest.mark.parametrize("controller", ["rmfc", "mfc", "bs"])

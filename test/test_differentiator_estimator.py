@@ -1,12 +1,14 @@
 import numpy as np
 import pytest
 
-from rmfc_ros.core.control.base import MFC, RMFC, MFCGains, RMFCGains
+from rmfc_ros.core.control.laws.mfc import MFC, MFCGains
+from rmfc_ros.core.control.laws.rmfc import RMFC, RMFCGains
+from rmfc_ros.core.vehicles import load_vehicle
 from rmfc_ros.core.estimation.differentiator import Differentiator, known_kernel
 from rmfc_ros.core.estimation.estimator import DisturbanceEstimator
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.rotations import thrust_direction
-from rmfc_ros.core.trajectories.square import Reference
+from rmfc_ros.core.trajectories.base import Reference
 
 Ts = 0.01
 
@@ -48,12 +50,12 @@ def test_known_kernel_reproduces_zoh_acceleration(N):
 
 def test_literal_rmfc_equals_ipd_with_alpha_b_plus_kappa():
     """READING.md: with eq. 8 literal, R-MFC is iPD with alpha = Bc + kappa, step by step."""
-    model = NominalModel()
+    model = NominalModel(load_vehicle().model_params())
     kappa = 3.0 * model.input_gain
     alpha = model.input_gain + kappa
     K = dict(K_ES=(20.0,) * 6, K_DI=(5.0,) * 6)
     rmfc = RMFC(model, RMFCGains(kappa=tuple(kappa), **K), estimator_mode="literal")
-    ipd = MFC(model, MFCGains(K_P=K["K_ES"], K_D=K["K_DI"], alpha=tuple(alpha)), estimator_mode="mfc_literal")
+    ipd = MFC(model, MFCGains(K_P=K["K_ES"], K_D=K["K_DI"], alpha_scale=tuple(alpha / model.input_gain)), estimator_mode="mfc_literal")
     e1 = DisturbanceEstimator(model, Ts, (11, 11), "literal", kappa=kappa)
     e2 = DisturbanceEstimator(model, Ts, (11, 11), "mfc_literal", alpha=alpha)
     rng = np.random.default_rng(1)
@@ -70,7 +72,7 @@ def test_literal_rmfc_equals_ipd_with_alpha_b_plus_kappa():
 
 def test_aligned_estimate_recovers_a_constant_disturbance():
     """A plant q'' = F + Bc u + dF driven by ZOH inputs: the aligned estimate is dF."""
-    model = NominalModel()
+    model = NominalModel(load_vehicle().model_params())
     est = DisturbanceEstimator(model, Ts, (11, 11), "aligned")
     dF = np.array([0.3, -0.2, 0.5, 1.0, -2.0, 0.4])
     q, v = np.zeros(6), np.zeros(6)

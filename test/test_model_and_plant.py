@@ -3,14 +3,19 @@ import math
 import numpy as np
 import pytest
 
-from rmfc_ros.core.control.base import RMFCGains, BSGains, MFCGains
+from rmfc_ros.core.control.laws.bs import BSGains
+from rmfc_ros.core.control.laws.mfc import MFCGains
+from rmfc_ros.core.control.laws.rmfc import RMFCGains
 from rmfc_ros.core.control.factory import ControlOptions, make_controller, make_estimator
 from rmfc_ros.core.model import ModelParams, NominalModel, thrust_vector_to_attitude
 from rmfc_ros.core.odometry import generalized_from_odom, odom_from_state
 from rmfc_ros.core.rotations import thrust_direction
-from rmfc_ros.core.trajectories.square import Reference
+from rmfc_ros.core.trajectories.base import Reference
 from rmfc_ros.core.validation import ConfigError
-from sim_node.dynamics import PlantParams, Quadrotor
+from rmfc_ros.core.vehicles import load_vehicle
+from sim_node.dynamics import Quadrotor
+
+NOMINAL = load_vehicle().model_params()
 
 
 @pytest.mark.parametrize("psi_r", [0.0, 0.4, -1.2])
@@ -28,7 +33,7 @@ def test_tilt_is_clipped_not_nan():
 
 
 def test_plant_hover_is_equilibrium():
-    plant = Quadrotor(PlantParams())
+    plant = Quadrotor(load_vehicle())
     plant.reset(position=(1.0, 2.0, 3.0))
     hover = np.array([0.429 * 9.81, 0.0, 0.0, 0.0])
     for k in range(300):
@@ -39,13 +44,13 @@ def test_plant_hover_is_equilibrium():
 def test_shared_first_stage_follows_the_state_it_was_taken_at():
     """The plant node asks for the true q'' and then steps from the same point, sharing one
     derivative; a state changed in place (or another command) must not reuse it."""
-    plant = Quadrotor(PlantParams())
+    plant = Quadrotor(load_vehicle())
     hover = np.array([0.429 * 9.81, 0.0, 0.0, 0.0])
     before = plant.generalized_acceleration(hover, 0.0)
     plant.state[9] = 0.5                      # in place: same array, new roll rate
     after = plant.generalized_acceleration(hover, 0.0)
     assert not np.allclose(before, after)
-    fresh = Quadrotor(PlantParams())
+    fresh = Quadrotor(load_vehicle())
     fresh.state[:] = plant.state
     np.testing.assert_array_equal(after, fresh.generalized_acceleration(hover, 0.0))
     plant.step(hover, 0.0, 0.01)
@@ -55,7 +60,7 @@ def test_shared_first_stage_follows_the_state_it_was_taken_at():
 
 
 def test_plant_conserves_energy_without_thrust_or_drag():
-    plant = Quadrotor(PlantParams(Kft=0.0, Kfa=0.0, gyroscopic=False))
+    plant = Quadrotor(load_vehicle().replace(Kft=0.0, Kfa=0.0, gyroscopic=False))
     plant.reset(position=(0, 0, 10))
     plant.state[3:6] = (1.0, -0.5, 2.0)
     plant.state[9:12] = (0.3, -0.2, 0.5)     # tumbling: Euler's equations exchange p, q, r
@@ -67,7 +72,7 @@ def test_plant_conserves_energy_without_thrust_or_drag():
 
 
 def test_rotor_saturation_limits_thrust():
-    plant = Quadrotor(PlantParams())
+    plant = Quadrotor(load_vehicle())
     u = plant.applied_wrench(plant.rotor_command([1e3, 0, 0, 0]))
     # 2 x hover speed per rotor: 4 x the hover thrust
     assert abs(u[0] - 4 * 0.429 * 9.81) < 1e-9
@@ -75,7 +80,7 @@ def test_rotor_saturation_limits_thrust():
 
 @pytest.mark.parametrize("controller", ["rmfc", "mfc", "bs"])
 def test_controllers_hold_hover(controller):
-    model = NominalModel()
+    model = NominalModel(NOMINAL)
     opts = ControlOptions(controller=controller)
     ctrl = make_controller(model, opts)
     est = make_estimator(model, opts, ctrl)
@@ -95,10 +100,10 @@ def test_controllers_hold_hover(controller):
     lambda: RMFCGains(K_DI=(5.0, 5.0, float("nan"), 5.0, 5.0, 5.0)),
     lambda: RMFCGains(kappa=(-0.1,) * 6),
     lambda: MFCGains(K_D=(0.0,) * 6),
-    lambda: MFCGains(alpha=(1.0,) * 5),
+    lambda: MFCGains(alpha_scale=(1.0,) * 5),
     lambda: BSGains(a1="fast"),
-    lambda: ModelParams(m=float("nan")),
-    lambda: PlantParams(substeps=0),
+    lambda: ModelParams(m=float("nan"), Ix=1.0, Iy=1.0, Iz=1.0),
+    lambda: load_vehicle().replace(substeps=0),
     lambda: ControlOptions(window_position=10),
     lambda: ControlOptions(controller="pid"),
 ])
@@ -106,12 +111,12 @@ def test_bad_parameters_are_refused(make):
     with pytest.raises(ConfigError) as err:
         opts = make()
         if isinstance(opts, ControlOptions):
-            make_estimator(NominalModel(), opts, make_controller(NominalModel(), opts))
+            make_estimator(NominalModel(NOMINAL), opts, make_controller(NominalModel(NOMINAL), opts))
     assert str(err.value)  # a message naming the parameter
 
 
 def test_nan_measurement_is_refused_not_a_nan_command():
-    ctrl = make_controller(NominalModel(), ControlOptions(controller="bs"))
+    ctrl = make_controller(NominalModel(NOMINAL), ControlOptions(controller="bs"))
     ref = Reference(0.0, np.zeros(3), np.zeros(3), np.zeros(3))
     with pytest.raises(ValueError):
         ctrl.compute(np.array([0, 0, float("nan"), 0, 0, 0]), np.zeros(6), ref)

@@ -8,7 +8,8 @@ from rmfc_ros.core.rotations import body_rates_to_euler_rates
 from rmfc_ros.core.safety import (FailsafeParams, JumpGate, Limits, OdomGate, StampGate, check_command,
                              check_estimate, check_state, failsafe_command, saturate_command)
 from rmfc_ros.core.validation import ConfigError
-from sim_node.dynamics import PlantParams, Quadrotor
+from rmfc_ros.core.vehicles import load_vehicle
+from sim_node.dynamics import Quadrotor
 
 TS = 10_000_000   # 10 ms in ns
 
@@ -63,7 +64,7 @@ def test_command_and_estimate_limits():
 def test_failsafe_brakes_levels_and_descends_the_true_plant(v0, tilt):
     """From a moving, tilted vehicle the failsafe law flown on the simulated plant brings
     the speed down, levels it and settles into the 0.5 m/s descent; nothing non-finite."""
-    p = PlantParams()
+    p = load_vehicle()
     plant = Quadrotor(p)
     plant.reset(position=(1.0, 2.0, 3.0), eta=(tilt, -tilt, 0.7))
     plant.state[3:6] = v0

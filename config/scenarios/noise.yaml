@@ -2,5 +2,6 @@
 # rand uniform on [0, 1). Nc is not given by the paper; 0.02 fits Table 3's ISE increases.
 name: noise
 description: biased uniform noise Nc = 0.02 on position and angles
-noise_amplitude: 0.02
-noise_seed: 1
+seed: 1
+noise:
+  amplitude: 0.02

@@ -21,12 +21,13 @@ GRAVITY = 9.81  # m/s^2
 
 @dataclass(frozen=True)
 class ModelParams:
-    """Mass [kg], principal inertias [kg m^2] and gravity [m/s^2]; Table 1 by default."""
+    """Mass [kg], principal inertias [kg m^2] and gravity [m/s^2] of the nominal model
+    (a vehicle file's, rmfc_ros.core.vehicles, with a scenario's model errors)."""
 
-    m: float = 0.429
-    Ix: float = 0.0022
-    Iy: float = 0.0029
-    Iz: float = 0.0048
+    m: float
+    Ix: float
+    Iy: float
+    Iz: float
     g: float = GRAVITY
 
     def __post_init__(self):
@@ -42,7 +43,7 @@ class ModelParams:
 class NominalModel:
     """M, C q', G, F and Bc of eq. (1), (2), (6) for given ModelParams."""
 
-    def __init__(self, params: ModelParams = ModelParams()):
+    def __init__(self, params: ModelParams):
         self.params = params
         p = params
         self.mass_matrix = np.diag([p.m, p.m, p.m, p.Ix, p.Iy, p.Iz])
@@ -79,8 +80,10 @@ def thrust_vector_to_attitude(U, psi_r: float = 0.0, max_tilt: float = math.radi
     phi_r = asin(ux sin psi_r - uy cos psi_r),
     theta_r = asin((ux cos psi_r + uy sin psi_r) / cos phi_r).
     The asin arguments are clipped to sin(max_tilt) so a large horizontal demand gives
-    the largest allowed tilt instead of a NaN; U with Uz <= 0 is outside eq. (5)'s domain,
-    and u1 is then reported as is with the tilt clipped.
+    the largest allowed tilt instead of a NaN. U with Uz <= 0 asks for a force rotors
+    cannot give (they only push along +z body, and eq. 5 is defined for Uz > 0): u1 is 0
+    there, the tilt still follows U's direction, clipped. |U| with the sign dropped made a
+    vehicle asked to fall faster than g climb, harder the larger the error.
     """
     u1 = math.sqrt(U[0] * U[0] + U[1] * U[1] + U[2] * U[2])
     if u1 < 1e-9:
@@ -90,7 +93,7 @@ def thrust_vector_to_attitude(U, psi_r: float = 0.0, max_tilt: float = math.radi
     s, c = math.sin(psi_r), math.cos(psi_r)
     phi = math.asin(max(-lim, min(lim, ux * s - uy * c)))
     theta = math.asin(max(-lim, min(lim, (ux * c + uy * s) / math.cos(phi))))
-    return u1, phi, theta
+    return (u1 if U[2] > 0.0 else 0.0), phi, theta
 
 
 def generalized_input(cmd, axis) -> np.ndarray:

@@ -1,22 +1,22 @@
 """Scenarios as data (config/scenarios/*.yaml), READING.md "Scenarios".
 
 A scenario says what differs from the ideal flight: the flying mass (payload), the
-controller's model error (uncertainty: the controller's inertia = factor x true), sensor
-noise (eq. 37) and wind (eq. 38). The plant side and the controller side each read the
-part that is theirs.
+controller's model error (the controller's inertia and mass = factor x true), and any
+combination of disturbances (rmfc_ros.core.disturbances: `wind` (eq. 38), `noise`
+(eq. 37 and beyond), `turbulence` (Dryden), `air_wind`, `delay`). Every key is checked:
+an unknown or misspelt one is a one-line error. `seed` seeds every random disturbance.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
 import yaml
 
+from rmfc_ros.core import disturbances
 from rmfc_ros.core.model import ModelParams
 from rmfc_ros.core.paths import config_dir
 from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive
-
-SCENARIOS = ("basic", "uncertainty", "payload", "noise", "wind")
 
 
 @dataclass(frozen=True)
@@ -26,22 +26,54 @@ class Scenario:
     payload_mass_factor: float = 1.0      # flying mass / vehicle mass
     model_inertia_factor: float = 1.0     # controller's inertia / true inertia
     model_mass_factor: float = 1.0        # controller's mass / vehicle mass
-    noise_amplitude: float = 0.0          # Nc of eq. (37) [m and rad]
-    noise_seed: int = 0
-    wind: dict | None = field(default=None)   # WindGust keyword arguments, or None
+    seed: int = 0                         # seed of the random disturbances
+    disturbances: dict = field(default_factory=dict)   # scenario key -> its parameters
 
     def __post_init__(self):
         require_positive("payload_mass_factor", self.payload_mass_factor)
         require_positive("model_inertia_factor", self.model_inertia_factor)
         require_positive("model_mass_factor", self.model_mass_factor)
-        require_nonnegative("noise_amplitude", self.noise_amplitude)
+        if not isinstance(self.seed, int) or isinstance(self.seed, bool):
+            raise ConfigError(f"seed must be an integer, got {self.seed!r}")
+        require_nonnegative("seed", self.seed)
+        self.build()   # validate every disturbance's parameters now
 
-    def controller_model(self, vehicle: ModelParams = ModelParams()) -> ModelParams:
+    def controller_model(self, vehicle: ModelParams) -> ModelParams:
         """The nominal model the controller and estimator use in this scenario."""
         return vehicle.scaled(self.model_mass_factor, self.model_inertia_factor)
 
     def with_seed(self, seed: int) -> "Scenario":
-        return Scenario(**{**self.__dict__, "noise_seed": int(seed)})
+        return replace(self, seed=int(seed))
+
+    def build(self) -> list:
+        """Fresh disturbance objects (random ones seeded by `seed`), in YAML order."""
+        reg = disturbances.registry()
+        return [reg[k].from_dict(v, self.seed) for k, v in self.disturbances.items()]
+
+    @property
+    def noise_amplitude(self) -> float:
+        """Nc of eq. (37) [m, rad], 0 without noise."""
+        return float((self.disturbances.get("noise") or {}).get("amplitude", 0.0))
+
+
+SCALARS = tuple(f.name for f in fields(Scenario) if f.name != "disturbances")
+
+
+def scenario_from_dict(data: dict, where: str = "scenario") -> Scenario:
+    """A Scenario from a YAML mapping: scalar keys and disturbance keys, nothing else."""
+    reg = disturbances.registry()
+    known = list(SCALARS) + sorted(reg)
+    unknown = [k for k in data if k not in known]
+    if unknown:
+        raise ConfigError(f"{where}: unknown key {unknown[0]!r}; expected one of {known}")
+    scalars = {k: v for k, v in data.items() if k in SCALARS}
+    dist = {k: v for k, v in data.items() if k in reg}
+    try:
+        return Scenario(**scalars, disturbances=dist)
+    except ConfigError as e:
+        raise ConfigError(f"{where}: {e}") from None
+    except TypeError as e:
+        raise ConfigError(f"{where}: {e}") from None
 
 
 def scenario_path(name_or_path: str) -> Path:
@@ -68,7 +100,4 @@ def load_scenario(name_or_path: str) -> Scenario:
     if not isinstance(data, dict):
         raise ConfigError(f"scenario file {path} must hold a mapping")
     data.setdefault("name", path.stem)
-    try:
-        return Scenario(**data)
-    except TypeError as e:
-        raise ConfigError(f"scenario file {path}: {e}") from None
+    return scenario_from_dict(data, f"scenario file {path}")

@@ -9,3 +9,9 @@ def step_ns(k: int, Ts: float) -> int:
 
 def step_time(k: int, Ts: float) -> float:
     return step_ns(k, Ts) * 1e-9
+
+
+def n_samples(duration: float, Ts: float) -> int:
+    """Samples of a flight of `duration` [s] at period Ts [s], both ends included: the
+    plant publishes t_0 .. t_n, n = round(duration / Ts)."""
+    return int(round(duration / Ts)) + 1

@@ -13,12 +13,12 @@ import numpy as np
 
 from rmfc_ros.core import metrics
 from rmfc_ros.core.control.factory import ControlOptions, make_controller, make_estimator
-from rmfc_ros.core.model import ModelParams, NominalModel
+from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.odometry import generalized_from_odom
 from rmfc_ros.core.scenario import Scenario
-from rmfc_ros.core.timebase import step_time
-from rmfc_ros.core.trajectories.square import SquareTrajectory
-from sim_node.dynamics import PlantParams
+from rmfc_ros.core.timebase import n_samples, step_time
+from rmfc_ros.core.trajectories import Trajectory, load_trajectory
+from rmfc_ros.core.vehicles import Vehicle, load_vehicle
 from sim_node.simulator import Simulator
 
 
@@ -30,12 +30,18 @@ class RunLog:
     estimate, true_disturbance (n, 6)."""
 
     t: np.ndarray
+    n_planned: int
     q_true: np.ndarray
     q_meas: np.ndarray
     q_ref: np.ndarray
     cmd: np.ndarray
     estimate: np.ndarray
     true_disturbance: np.ndarray
+
+    @property
+    def diverged(self) -> bool:
+        """True if the run stopped before its last planned sample."""
+        return len(self.t) < self.n_planned
 
     def ise(self) -> float:
         return metrics.ise(self.t, self.q_true[:, :3], self.q_ref[:, :3])
@@ -51,8 +57,9 @@ class ControlSide:
     """Estimator + controller, fed as the controller node and estimator node are."""
 
     def __init__(self, scenario: Scenario, opts: ControlOptions, gains=None,
-                 vehicle=None):
-        self.model = NominalModel(scenario.controller_model(vehicle or ModelParams()))
+                 vehicle: Vehicle | None = None):
+        vehicle = vehicle or load_vehicle()
+        self.model = NominalModel(scenario.controller_model(vehicle.model_params()))
         self.controller = make_controller(self.model, opts, gains)
         self.estimator = make_estimator(self.model, opts, self.controller)
         self._u_prev = None
@@ -68,14 +75,21 @@ class ControlSide:
         return cmd, est, q
 
 
+DIVERGED_M = 50.0   # [m] of tracking error that ends a headless run as diverged
+
+
 def simulate(scenario: Scenario, opts: ControlOptions = ControlOptions(), gains=None,
-             plant: PlantParams = PlantParams(), trajectory: SquareTrajectory = SquareTrajectory(),
+             vehicle: Vehicle | None = None, trajectory: Trajectory | None = None,
              duration: float | None = None, stop_on_divergence: bool = True) -> RunLog:
-    """Fly one run headless and log it. duration defaults to the trajectory's (40 s)."""
+    """Fly one run headless and log it: the vehicle (default ardrone) is both the body
+    flown and, with the scenario's model errors, the controller's nominal model.
+    duration defaults to the trajectory's (default: the square, 40 s)."""
+    vehicle = vehicle or load_vehicle()
+    trajectory = trajectory or load_trajectory()
     duration = trajectory.duration if duration is None else duration
-    n = int(round(duration / opts.Ts)) + 1
-    sim = Simulator(scenario, plant, opts.Ts)
-    side = ControlSide(scenario, opts, gains, vehicle=None)
+    n = n_samples(duration, opts.Ts)
+    sim = Simulator(scenario, vehicle, opts.Ts)
+    side = ControlSide(scenario, opts, gains, vehicle)
     log = {k: np.zeros((n, w)) for k, w in
            (("q_true", 6), ("q_meas", 6), ("q_ref", 6), ("cmd", 4), ("estimate", 6), ("dist", 6))}
     t = np.array([step_time(k, opts.Ts) for k in range(n)])
@@ -93,10 +107,10 @@ def simulate(scenario: Scenario, opts: ControlOptions = ControlOptions(), gains=
         log["cmd"][k] = cmd
         log["estimate"][k] = est
         log["dist"][k] = sim.true_disturbance(cmd)
-        if stop_on_divergence and not np.all(np.abs(log["q_true"][k, :3] - ref.position) < 50.0):
+        if stop_on_divergence and not np.all(np.abs(log["q_true"][k, :3] - ref.position) < DIVERGED_M):
             last = k + 1
             break
         if k < n - 1:
             sim.step(cmd)
-    return RunLog(t[:last], log["q_true"][:last], log["q_meas"][:last], log["q_ref"][:last],
+    return RunLog(t[:last], n, log["q_true"][:last], log["q_meas"][:last], log["q_ref"][:last],
                   log["cmd"][:last], log["estimate"][:last], log["dist"][:last])

@@ -7,6 +7,7 @@ TABLE3 = {
     "noise":       {"bs": (0.47, 719.277), "mfc": (0.0950, 729.1249), "rmfc": (0.0575, 719.8055)},
     "wind":        {"bs": (0.28, 675.040), "mfc": (0.0884, 688.0810), "rmfc": (0.0425, 678.4928)},
 }
+PAPER_SCENARIOS = tuple(TABLE3)   # the five scenarios of the paper's text
 # payload100 (mass x 2) is what Table 3's MFC/R-MFC payload ISCI imply (READING.md).
 TABLE3["payload100"] = TABLE3["payload"]
 

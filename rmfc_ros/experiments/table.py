@@ -7,12 +7,22 @@ from pathlib import Path
 from rmfc_ros.experiments.paper import paper_value
 
 COLUMNS = ("scenario", "controller", "variant", "ise", "isci", "paper_ise", "paper_isci")
-LABELS = {"rmfc": "R-MFC", "mfc": "MFC", "bs": "BS"}
+
+
+def label(controller: str) -> str:
+    """A controller's name in tables and plots (its registry spec's label)."""
+    from rmfc_ros.core.control.factory import controllers
+    spec = controllers().get(controller)
+    return spec.label if spec else controller
 
 
 def row(scenario: str, controller: str, ise: float, isci: float, variant: str = "", **extra) -> dict:
     """One run's entry of table.json; ratios to the paper where it has the cell."""
-    p_ise, p_isci = paper_value(scenario, controller) if not variant else (None, None)
+    from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
+    from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
+    papers = (not variant and extra.get("vehicle", DEFAULT_VEHICLE) == DEFAULT_VEHICLE
+              and extra.get("trajectory", DEFAULT_TRAJECTORY) == DEFAULT_TRAJECTORY)
+    p_ise, p_isci = paper_value(scenario, controller) if papers else (None, None)
     r = {"scenario": scenario, "controller": controller, "variant": variant,
          "ise": ise, "isci": isci, "paper_ise": p_ise, "paper_isci": p_isci,
          "ise_ratio": ise / p_ise if p_ise else None,
@@ -30,7 +40,7 @@ def markdown(rows: list[dict], title: str) -> str:
              "| scenario | controller | ISE (ours) | ISE (paper) | ratio | ISCI (ours) | ISCI (paper) | ratio |",
              "|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        name = LABELS.get(r["controller"], r["controller"]) + (f" ({r['variant']})" if r["variant"] else "")
+        name = label(r["controller"]) + (f" ({r['variant']})" if r["variant"] else "")
         ise = _fmt(r["ise"]) + (f" ± {r['ise_std']:.4f}" if r.get("ise_std") is not None else "")
         ise_ratio, isci_ratio = r["ise_ratio"], r["isci_ratio"]
         if r.get("diverged"):   # the numbers of a diverged run compare with nothing

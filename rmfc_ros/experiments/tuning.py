@@ -2,13 +2,14 @@
 headless, fitness eq. (35) -- the time-averaged squared position and attitude error --
 gains then frozen for every scenario. deap supplies the operators.
 
-Genome per controller: R-MFC K_ES, K_DI (12 genes; kappa stays 0); MFC K_P, K_D and
-alpha as multiples of Bc for the position and attitude rows (14); BS a1, a2 per channel
-(12). Bounds: each gain within BOUND_FACTOR of its untuned default (Table 2, or
-sqrt(K_ES - 1) for BS), alpha within [0.5, 2] Bc. Wider bounds let the noise-free basic
-fitness push the gains to bandwidths that diverge under the noise scenario (measured:
-with K in [1, 80] all three controllers diverged under noise) -- a choice (README).
-A run that diverges or leaves the square scores PENALTY.
+Genome: the gains fields a law's spec lists as `tuned` (ControllerSpec.tuned), six genes
+each, in that order; the other fields keep their defaults. Bounds, the same policy for
+every law: each gene within BOUND_FACTOR of the field's default (Table 2 for R-MFC and
+MFC, sqrt(K_ES - 1) for BS, 1 for MFC's alpha_scale). Wider bounds let the noise-free
+basic fitness push the gains to bandwidths that diverge under the noise scenario
+(measured: with K in [1, 80] all three controllers diverged under noise) -- a choice
+(README). A run that diverges, leaves the square or fails numerically scores PENALTY; a
+configuration error is raised.
 """
 from __future__ import annotations
 
@@ -19,63 +20,39 @@ from dataclasses import dataclass
 import numpy as np
 from deap import base, tools
 
-from rmfc_ros.core.control.base import TABLE2_K_DI, TABLE2_K_ES, BSGains, MFCGains, RMFCGains
-from rmfc_ros.core.control.factory import ControlOptions
-from rmfc_ros.core.model import NominalModel
+from rmfc_ros.core.control.factory import ControlOptions, controller_spec
+from rmfc_ros.core.validation import ConfigError
 
 PENALTY = 1e3
-
 BOUND_FACTOR = (0.5, 1.5)
-_BS = [float(np.sqrt(k - 1.0)) for k in TABLE2_K_ES]
-# gene name -> the default each of its genes is bounded around (x, y, z, phi, theta, psi)
-GENOMES = {
-    "rmfc": [("K_ES", list(TABLE2_K_ES)), ("K_DI", list(TABLE2_K_DI))],
-    "mfc": [("K_P", list(TABLE2_K_ES)), ("K_D", list(TABLE2_K_DI)), ("alpha_scale", None)],
-    "bs": [("a1", _BS), ("a2", _BS)],
-}
+GENES_PER_FIELD = 6
 
 
-def _sizes(controller):
-    return [(n, 2 if n == "alpha_scale" else 6) for n, _ in GENOMES[controller]]
+def _defaults(controller: str) -> dict:
+    """tuned field -> its default (6,) of the law's gains class."""
+    spec = controller_spec(controller)
+    g = spec.gains()
+    return {name: np.asarray(getattr(g, name), float) for name in spec.tuned}
 
 
 def bounds(controller) -> tuple[np.ndarray, np.ndarray]:
-    lo, hi = [], []
-    for name, default in GENOMES[controller]:
-        if default is None:          # alpha scale of the position and attitude rows
-            lo += [0.5, 0.5]
-            hi += [2.0, 2.0]
-        else:
-            lo += [BOUND_FACTOR[0] * d for d in default]
-            hi += [BOUND_FACTOR[1] * d for d in default]
-    return np.array(lo), np.array(hi)
+    d = np.concatenate(list(_defaults(controller).values()))
+    return BOUND_FACTOR[0] * d, BOUND_FACTOR[1] * d
 
 
 def decode(controller: str, genes) -> object:
     """Gains object from a genome."""
+    spec = controller_spec(controller)
     parts, i = {}, 0
-    for name, k in _sizes(controller):
-        parts[name] = [float(g) for g in genes[i:i + k]]
-        i += k
-    if controller == "rmfc":
-        return RMFCGains(K_ES=tuple(parts["K_ES"]), K_DI=tuple(parts["K_DI"]))
-    if controller == "mfc":
-        b = NominalModel().input_gain
-        s = parts["alpha_scale"]
-        alpha = tuple(b[j] * (s[0] if j < 3 else s[1]) for j in range(6))
-        return MFCGains(K_P=tuple(parts["K_P"]), K_D=tuple(parts["K_D"]), alpha=alpha)
-    return BSGains(a1=tuple(parts["a1"]), a2=tuple(parts["a2"]))
+    for name in spec.tuned:
+        parts[name] = tuple(float(g) for g in genes[i:i + GENES_PER_FIELD])
+        i += GENES_PER_FIELD
+    return spec.gains(**parts)
 
 
 def encode(controller: str, gains) -> list[float]:
     """Genome of a gains object (the inverse of decode)."""
-    if controller == "rmfc":
-        return list(gains.K_ES) + list(gains.K_DI)
-    if controller == "mfc":
-        b = NominalModel().input_gain
-        alpha = b if gains.alpha is None else np.asarray(gains.alpha)
-        return list(gains.K_P) + list(gains.K_D) + [float(alpha[0] / b[0]), float(alpha[3] / b[3])]
-    return list(gains.a1) + list(gains.a2)
+    return [float(v) for name in controller_spec(controller).tuned for v in getattr(gains, name)]
 
 
 @dataclass
@@ -83,30 +60,38 @@ class Evaluator:
     """Picklable fitness function for worker processes."""
 
     controller: str
-    duration: float = 40.0
+    duration: float | None = None      # [s]; None = the trajectory's
+    vehicle: str = "ardrone"
+    trajectory: str = "square"
+    scenario: str = "basic"
 
     def __call__(self, genes) -> float:
-        from rmfc_ros.experiments.closed_loop import simulate
         from rmfc_ros.core.scenario import load_scenario
+        from rmfc_ros.core.trajectories import load_trajectory
+        from rmfc_ros.core.vehicles import load_vehicle
+        from rmfc_ros.experiments.closed_loop import simulate
         try:
-            log = simulate(load_scenario("basic"), ControlOptions(controller=self.controller),
-                           decode(self.controller, genes), duration=self.duration)
-        except Exception:
-            return PENALTY
-        n = int(round(self.duration / 0.01)) + 1
-        if len(log.t) < n or not np.all(np.isfinite(log.q_true)):
+            log = simulate(load_scenario(self.scenario), ControlOptions(controller=self.controller),
+                           decode(self.controller, genes), vehicle=load_vehicle(self.vehicle),
+                           trajectory=load_trajectory(self.trajectory), duration=self.duration)
+        except ConfigError:
+            raise
+        except (ValueError, FloatingPointError, OverflowError, np.linalg.LinAlgError):
+            return PENALTY          # the law or the plant failed numerically: diverged
+        if log.diverged or not np.all(np.isfinite(log.q_true)):
             return PENALTY
         f = log.fitness()
         return f if np.isfinite(f) else PENALTY
 
 
 def tune(controller: str, generations: int = 12, population: int = 24, seed: int = 1,
-         workers: int = 1, initial=None, duration: float = 40.0, elite: int = 2,
-         spread: float = 0.3, progress=None) -> dict:
+         workers: int = 1, initial=None, duration: float | None = None, elite: int = 2,
+         spread: float = 0.3, progress=None, vehicle: str = "ardrone", trajectory: str = "square") -> dict:
     """Run the GA. initial: a genome the first population spreads around (+-spread,
     relative), default the current gains file; or a list of genomes used as they are.
     Returns {'best': genome, 'fitness': f, 'history': [best fitness per generation]}."""
     rng = random.Random(seed)
+    evaluate = Evaluator(controller, duration, vehicle, trajectory)
     lo, hi = bounds(controller)
     if initial is None:
         from rmfc_ros.core.control.factory import load_gains
@@ -120,7 +105,6 @@ def tune(controller: str, generations: int = 12, population: int = 24, seed: int
     tb = base.Toolbox()
     tb.register("mate", tools.cxBlend, alpha=0.3)
     tb.register("mutate", tools.mutGaussian, mu=0.0, sigma=list(0.1 * (hi - lo)), indpb=0.2)
-    evaluate = Evaluator(controller, duration)
     pool = mp.get_context("spawn").Pool(workers) if workers > 1 else None
     mapper = pool.map if pool else map
     history = []

@@ -19,7 +19,7 @@ from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectory
 
 from rmfc_ros.core.odometry import Odom, generalized_coordinates
 from rmfc_ros.core.timebase import step_ns  # noqa: F401  (re-exported for the nodes)
-from rmfc_ros.core.trajectories.square import Reference
+from rmfc_ros.core.trajectories.base import Reference
 
 ODOM_FRAME, BASE_FRAME = "odom", "base_link"
 

@@ -10,6 +10,8 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
                                 SetParametersResult)
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from rmfc_ros.ros import EXECUTORS
+
 # Reliable, keep-last 100: the lockstep loop must not lose a sample; depth covers bursts
 # when a subscriber lags (the recorder). Names are relative so a namespace per vehicle works.
 LOOP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
@@ -110,35 +112,44 @@ def limits_from_params(node):
     return lim, setters
 
 
+def field_default(cls, name: str):
+    """The default of a dataclass field: the one source a node declares its parameter from."""
+    from dataclasses import MISSING, fields
+    f = next(f for f in fields(cls) if f.name == name)
+    return f.default if f.default is not MISSING else f.default_factory()
+
+
 def control_options_from_params(node) -> tuple:
     """(ControlOptions, gains, NominalModel) from the controller-side parameters shared by
-    the estimator and controller nodes."""
-    c = declare(node, "controller", "rmfc", "control law", choices=("rmfc", "mfc", "bs"))
-    mode = declare(node, "estimator_mode", "default", "estimator mode; default = the controller's")
-    wp = declare(node, "window_position", 31, "differentiator window, position rows (odd)", 5, 401)
-    wa = declare(node, "window_attitude", 11, "differentiator window, attitude rows (odd)", 5, 401)
-    ff = declare(node, "feedforward", True, "add chi_r'' to the position law")
-    wn = declare(node, "command_filter_wn", 60.0, "reference-angle filter [rad/s], 0 = differences", 0.0, 1000.0)
-    tilt = declare(node, "max_tilt", 1.0471975511965976, "tilt limit of eq. 5 [rad]", 0.01, 1.5)
-    Ts = declare(node, "period", 0.01, "control period [s]", 0.001, 0.1)
-    gains_file = declare(node, "gains_file", "", "gains YAML; empty = config/gains/<controller>.yaml")
-    scenario = declare(node, "scenario", "basic", "scenario whose model error the controller has")
-    from rmfc_ros.core.control.factory import ControlOptions, load_gains
+    the estimator and controller nodes, declared with ControlOptions' defaults."""
+    from rmfc_ros.core.control.factory import ControlOptions, controllers, load_gains
     from rmfc_ros.core.model import NominalModel
     from rmfc_ros.core.scenario import load_scenario
     from rmfc_ros.core.validation import ConfigError
+    from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
+    d = lambda name: field_default(ControlOptions, name)   # noqa: E731
+    c = declare(node, "controller", d("controller"), "control law", choices=tuple(controllers()))
+    mode = declare(node, "estimator_mode", "default", "estimator mode; default = the controller's")
+    wp = declare(node, "window_position", d("window_position"), "differentiator window, position rows (odd)", 5, 401)
+    wa = declare(node, "window_attitude", d("window_attitude"), "differentiator window, attitude rows (odd)", 5, 401)
+    ff = declare(node, "feedforward", d("feedforward"), "add chi_r'' to the position law")
+    wn = declare(node, "command_filter_wn", d("command_filter_wn"), "reference-angle filter [rad/s], "
+                 "0 = differences", 0.0, 1000.0)
+    tilt = declare(node, "max_tilt", d("max_tilt"), "tilt limit of eq. 5 [rad]", 0.01, 1.5)
+    Ts = declare(node, "period", d("Ts"), "control period [s]", 0.001, 0.1)
+    gains_file = declare(node, "gains_file", "", "gains YAML; empty = config/gains/<controller>.yaml")
+    scenario = declare(node, "scenario", "basic", "scenario whose model error the controller has")
+    vehicle = declare(node, "vehicle", DEFAULT_VEHICLE, "vehicle name or YAML whose nominal model "
+                      "the controller has")
     try:
         opts = ControlOptions(controller=c, estimator_mode=mode, window_position=wp,
                               window_attitude=wa, feedforward=ff, command_filter_wn=wn,
                               max_tilt=tilt, Ts=Ts)
         gains = load_gains(c, gains_file or None)
-        model = NominalModel(load_scenario(scenario).controller_model())
+        model = NominalModel(load_scenario(scenario).controller_model(load_vehicle(vehicle).model_params()))
     except ConfigError as e:
         raise ValueError(str(e)) from None
     return opts, gains, model
-
-
-EXECUTORS = ("events", "single")
 
 
 def executor_kind(kind: str | None = None) -> str:

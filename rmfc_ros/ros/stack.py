@@ -12,6 +12,9 @@ from pathlib import Path
 import rclpy
 from rclpy.parameter import Parameter
 
+from rmfc_ros.core.control.factory import controller_spec
+from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
 from rmfc_ros.ros.nodes.controller_node import ControllerNode
 from rmfc_ros.ros.nodes.estimator_node import EstimatorNode
 from rmfc_ros.ros.node_common import (close_nodes, default_environment, executor_kind, make_executor,
@@ -26,21 +29,26 @@ def _params(d: dict) -> list[Parameter]:
 
 
 def node_params(bag, scenario: str, controller: str, options: dict | None, gains_file: str,
-                duration: float, noise_seed: int, mode: str = "lockstep") -> list[tuple[str, dict]]:
+                duration: float | None, noise_seed: int, mode: str = "lockstep",
+                vehicle: str = DEFAULT_VEHICLE, trajectory: str = DEFAULT_TRAJECTORY) -> list[tuple[str, dict]]:
     """(node name, parameters) of every node of a run, in start order (the plant last).
-    Both ways to fly a run -- one process, or a process per node -- start exactly these."""
-    ctrl = {"controller": controller, "scenario": scenario, "gains_file": gains_file, **(options or {})}
+    Both ways to fly a run -- one process, or a process per node -- start exactly these.
+    duration None: the trajectory's."""
+    ctrl = {"controller": controller, "scenario": scenario, "gains_file": gains_file,
+            "vehicle": vehicle, **(options or {})}
     sim = {"use_sim_time": True}
     nodes = [("recorder_node", {"bag": str(bag)}),
-             ("trajectory_node", dict(sim)),
+             ("trajectory_node", {"trajectory": trajectory, **sim}),
              ("controller_node", {**ctrl, **sim})]
-    if controller != "bs":
+    estimated = bool(controller_spec(controller).estimator_modes)
+    if estimated:
         nodes.append(("estimator_node", {**ctrl, **sim}))
-    nodes.append(("plant_node", {"scenario": scenario, "duration": duration, "noise_seed": noise_seed,
+    nodes.append(("plant_node", {"scenario": scenario, "vehicle": vehicle, "trajectory": trajectory,
+                                 "duration": float(duration or 0.0), "noise_seed": noise_seed,
                                  "mode": mode, "wait_for_recorder": True,
                                  "wait_for_nodes": ",".join(name for name, _ in nodes),
-                                 # odom subscribers: recorder, controller and (but for BS) estimator
-                                 "wait_for_subscribers": 2 if controller == "bs" else 3}))
+                                 # odom subscribers: recorder, controller and the estimator if any
+                                 "wait_for_subscribers": 3 if estimated else 2}))
     return nodes
 
 
@@ -49,9 +57,10 @@ NODE_CLASSES = {"plant_node": PlantNode, "recorder_node": RecorderNode, "traject
 
 
 def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc",
-              options: dict | None = None, gains_file: str = "", duration: float = 40.0,
+              options: dict | None = None, gains_file: str = "", duration: float | None = None,
               noise_seed: int = -1, wall_timeout: float = 600.0, start_timeout: float = 20.0,
-              mode: str = "lockstep", executor: str | None = None) -> dict:
+              mode: str = "lockstep", executor: str | None = None, vehicle: str = DEFAULT_VEHICLE,
+              trajectory: str = DEFAULT_TRAJECTORY) -> dict:
     """Fly one run through the ROS nodes on one executor (node_common.make_executor),
     recording to `bag`. Returns counters;
     `done` is False if the nodes never connected (start_timeout) or the run outlived
@@ -67,7 +76,7 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
         # so the plant takes cmd_wrench before the estimator and recorder do (measured in
         # 15 s realtime runs: odom->cmd_wrench latency p50 1.80 -> 1.66 ms, p99 2.42 -> 2.29 ms).
         for name, params in reversed(node_params(bag, scenario, controller, options, gains_file,
-                                                 duration, noise_seed, mode)):
+                                                 duration, noise_seed, mode, vehicle, trajectory)):
             nodes.append(NODE_CLASSES[name](context=ctx, parameter_overrides=_params(params)))
         plant, recorder = nodes[0], nodes[-1]
         ex = make_executor(ctx, executor)
@@ -91,7 +100,7 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
         wall = time.monotonic() - t0
         timing = plant.timing()
         return {**timing, "done": plant.done and not plant.failed, "failed": "plant_node" if plant.failed else None,
-                "error": plant.failed, "wall_s": wall, "rtf": duration / wall, "step_wall_s": plant.stepping_time(),
+                "error": plant.failed, "wall_s": wall, "rtf": plant.duration / wall, "step_wall_s": plant.stepping_time(),
                 "counts": dict(recorder.writer.counts), "recorder": recorder.summary(),
                 "publish_times": list(plant.publish_times), "latencies": list(plant.latencies)}
     finally:
@@ -115,10 +124,11 @@ def node_executable(name: str) -> str:
 
 
 def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "rmfc",
-                  options: dict | None = None, gains_file: str = "", duration: float = 40.0,
+                  options: dict | None = None, gains_file: str = "", duration: float | None = None,
                   noise_seed: int = -1, wall_timeout: float = 600.0, mode: str = "lockstep",
                   executor: str | None = None, plant_params: dict | None = None,
-                  procs: dict | None = None) -> dict:
+                  procs: dict | None = None, vehicle: str = DEFAULT_VEHICLE,
+                  trajectory: str = DEFAULT_TRAJECTORY) -> dict:
     """The same run with each node its own OS process, started through its console script
     (what `ros2 run rmfc_ros <node>` starts), each spinning its own executor (`executor`,
     else $RMFC_EXECUTOR). The plant exits at the end of the flight and leaves its wall-clock
@@ -128,7 +138,8 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
     default_environment()
     env = dict(os.environ)
     env["RMFC_EXECUTOR"] = executor_kind(executor)
-    specs = node_params(bag, scenario, controller, options, gains_file, duration, noise_seed, mode)
+    specs = node_params(bag, scenario, controller, options, gains_file, duration, noise_seed, mode,
+                        vehicle, trajectory)
     logs = Path(str(bag) + ".logs")
     logs.mkdir(parents=True, exist_ok=True)
     timing_file = logs / "plant_timing.json"
@@ -164,7 +175,7 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
         time.sleep(0.5)   # the recorder takes the last command and disturbance
         timing = json.loads(timing_file.read_text()) if timing_file.exists() else {}
         return {**timing, "done": rc == 0 and not dead, "plant_rc": rc, "dead": dead, "wall_s": wall,
-                "rtf": duration / wall,
+                "rtf": timing.get("duration", 0.0) / wall,
                 "step_wall_s": timing.get("stepping_s"), "error": timing.get("failed"),
                 "failed": "plant_node" if rc else None,
                 "publish_times": timing.get("publish_times", []), "latencies": timing.get("latencies", []),

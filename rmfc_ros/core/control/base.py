@@ -1,16 +1,22 @@
-"""The three controllers of the paper behind one interface, and the cascade they share.
+"""The controller template, the Euler cascade the paper's three laws share, and the
+pieces a law is built of (gain vectors, the command filter).
+
+Template (Controller): a law is constructed as cls(model, gains, Ts=, feedforward=,
+command_filter_wn=, max_tilt=, estimator_mode=) and answers
+
+    compute(q, q_dot, ref, estimate) -> np.array([u1 [N], u2, u3, u4 [N m]])
+
+q, q_dot: measured generalized coordinates (x, y, z, phi, theta, psi) and their rates
+(world velocity, ZYX Euler rates), shape (6,) each -- R and the body rates follow from
+them (state_on_se3), so a law on SE(3) needs nothing else; ref: trajectories.Reference;
+estimate: the estimator's output, shape (6,) (dF^ for R-MFC, F^ for MFC, zeros without
+an estimator). eta_ref: the attitude reference of the last step, (3,) [rad], for logs.
 
 Cascade (READING.md "Virtual inputs", "The R-MFC law"): a position law gives the thrust
 vector U [N] in the world; eq. (4)-(5) turn it into u1 [N] and the reference roll and
 pitch; a command filter gives their rates and accelerations; an attitude law gives the
-torques (u2, u3, u4) [N m]. All gains act at acceleration level per axis (READING.md
-"Gains"): e'' + K_DI e' + K_ES e = 0 with e = q_r - q.
-
-    controller.compute(q, q_dot, ref, estimate) -> np.array([u1, u2, u3, u4])
-
-q, q_dot: measured generalized coordinates (x, y, z, phi, theta, psi) and their rates,
-shape (6,); ref: trajectory.Reference; estimate: the estimator's output, shape (6,)
-(dF^ for R-MFC, F^ for MFC, unused by BS).
+torques (u2, u3, u4) [N m]. The paper's gains act at acceleration level per axis
+(READING.md "Gains"): e'' + K_DI e' + K_ES e = 0 with e = q_r - q.
 """
 from __future__ import annotations
 
@@ -21,62 +27,37 @@ import numpy as np
 from scipy.linalg import expm
 
 from rmfc_ros.core.model import NominalModel, thrust_vector_to_attitude
-from rmfc_ros.core.trajectories.square import Reference
+from rmfc_ros.core.rotations import euler_rates_to_body_rates, rotation
+from rmfc_ros.core.trajectories.base import Reference
 from rmfc_ros.core.validation import (ConfigError, require_nonnegative, require_positive,
-                                 require_vector)
+                                      require_vector)
 
 # Table 2 of the paper, order (x, y, z, phi, theta, psi).
 TABLE2_K_ES = (23.33, 22.19, 21.77, 18.77, 20.672, 19.16)
 TABLE2_K_DI = (5.05, 4.86, 4.99, 4.51, 5.00, 4.58)
 
 
-def _gain_vector(name, value, check=require_positive) -> np.ndarray:
+@dataclass(frozen=True)
+class ControllerSpec:
+    """A registry entry (rmfc_ros.core.control.laws: one module per law defines SPEC).
+
+    name: registry key, CLI and parameter choice, gains file config/gains/<name>.yaml;
+    label: its name in tables; cls: the law (Controller); gains: its gains dataclass;
+    estimator_modes: the estimator modes it runs with, the default first, () for none;
+    tuned: the gains fields the genetic algorithm tunes (experiments/tuning.py);
+    reference: where the law comes from."""
+
+    name: str
+    label: str
+    cls: type
+    gains: type
+    estimator_modes: tuple = ()
+    tuned: tuple = ()
+    reference: str = ""
+
+
+def gain_vector(name, value, check=require_positive) -> np.ndarray:
     return np.array(require_vector(name, value, 6, check))
-
-
-@dataclass
-class RMFCGains:
-    """R-MFC (eq. 27, 31): K_ES, K_DI [1/s^2, 1/s] per axis and the scale matrix kappa."""
-
-    K_ES: tuple = TABLE2_K_ES
-    K_DI: tuple = TABLE2_K_DI
-    kappa: tuple = (0.0,) * 6
-
-    def __post_init__(self):
-        self.K_ES = _gain_vector("K_ES", self.K_ES)
-        self.K_DI = _gain_vector("K_DI", self.K_DI)
-        self.kappa = _gain_vector("kappa", self.kappa, require_nonnegative)
-
-
-@dataclass
-class MFCGains:
-    """Classic MFC / iPD (eq. 11 without integral): K_P, K_D per axis; alpha (None = Bc)."""
-
-    K_P: tuple = TABLE2_K_ES
-    K_D: tuple = TABLE2_K_DI
-    alpha: tuple | None = None
-
-    def __post_init__(self):
-        self.K_P = _gain_vector("K_P", self.K_P)
-        self.K_D = _gain_vector("K_D", self.K_D)
-        if self.alpha is not None:
-            self.alpha = _gain_vector("alpha", self.alpha)
-
-
-@dataclass
-class BSGains:
-    """Backstepping (Bouabdallah & Siegwart 2005): a1, a2 per channel [1/s].
-
-    Closed loop per channel: s^2 + (a1 + a2) s + (a1 a2 + 1). The default
-    a1 = a2 = sqrt(K_ES - 1) of Table 2 gives R-MFC's natural frequency.
-    """
-
-    a1: tuple = tuple(math.sqrt(k - 1.0) for k in TABLE2_K_ES)
-    a2: tuple = tuple(math.sqrt(k - 1.0) for k in TABLE2_K_ES)
-
-    def __post_init__(self):
-        self.a1 = _gain_vector("a1", self.a1)
-        self.a2 = _gain_vector("a2", self.a2)
 
 
 def gains_from_dict(cls, d: dict | None):
@@ -144,7 +125,49 @@ def wrap_angle(a):
     return (np.asarray(a) + math.pi) % (2 * math.pi) - math.pi
 
 
-class CascadeController:
+def state_on_se3(q, q_dot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(position (3,) [m], world velocity (3,) [m/s], R (3, 3) body -> world, body rates
+    (3,) [rad/s]) of generalized coordinates: what a law on SE(3) works with."""
+    q, q_dot = np.asarray(q, float), np.asarray(q_dot, float)
+    return q[:3], q_dot[:3], rotation(q[3:]), euler_rates_to_body_rates(q[3:], q_dot[3:])
+
+
+class Controller:
+    """Template of a control law (module docstring). Subclasses set `name` (the registry
+    key) and implement compute()."""
+
+    name = ""
+    estimator_mode: str | None = None
+
+    def __init__(self, model: NominalModel, gains=None, *, Ts: float = 0.01, feedforward: bool = True,
+                 command_filter_wn: float = 0.0, max_tilt: float = math.radians(60),
+                 estimator_mode: str | None = None):
+        self.model = model
+        self.gains = gains
+        self.Ts = require_positive("Ts", Ts)
+        self.feedforward = bool(feedforward)
+        self.max_tilt = require_positive("max_tilt", max_tilt)
+        if self.max_tilt >= math.pi / 2:
+            raise ConfigError(f"max_tilt must be below pi/2 rad, got {max_tilt}")
+        self.estimator_mode = estimator_mode
+        self.eta_ref = np.zeros(3)
+
+    def compute(self, q, q_dot, ref: Reference, estimate=None) -> np.ndarray:
+        raise NotImplementedError
+
+
+def checked_inputs(q, q_dot, estimate):
+    """(q, q_dot, estimate) as float arrays, estimate zeros if None; ValueError for a
+    non-finite one (the node then sends no command)."""
+    q = np.asarray(q, float)
+    q_dot = np.asarray(q_dot, float)
+    est = np.zeros(6) if estimate is None else np.asarray(estimate, float)
+    if not (np.isfinite(q).all() and np.isfinite(q_dot).all() and np.isfinite(est).all()):
+        raise ValueError("non-finite measurement or estimate")
+    return q, q_dot, est
+
+
+class CascadeController(Controller):
     """Position law -> eq. (4)-(5) -> command filter -> attitude law, shared by all three.
 
     Subclasses give position_law(e, e_dot, acc_r, est) -> U [N], shape (3,), and
@@ -153,26 +176,12 @@ class CascadeController:
     printed, the paper-literal variant).
     """
 
-    name = ""
-    estimator_mode: str | None = None
-
-    def __init__(self, model: NominalModel, Ts: float = 0.01, feedforward: bool = True,
-                 command_filter_wn: float = 0.0, max_tilt: float = math.radians(60)):
-        self.model = model
-        self.Ts = Ts
-        self.feedforward = bool(feedforward)
-        self.max_tilt = require_positive("max_tilt", max_tilt)
-        if self.max_tilt >= math.pi / 2:
-            raise ConfigError(f"max_tilt must be below pi/2 rad, got {max_tilt}")
-        self.filter = CommandFilter(Ts, command_filter_wn, n=2)
-        self.eta_ref = np.zeros(3)
+    def __init__(self, model: NominalModel, gains=None, **kw):
+        super().__init__(model, gains, **kw)
+        self.filter = CommandFilter(self.Ts, kw.get("command_filter_wn", 0.0), n=2)
 
     def compute(self, q, q_dot, ref: Reference, estimate=None) -> np.ndarray:
-        q = np.asarray(q, float)
-        q_dot = np.asarray(q_dot, float)
-        est = np.zeros(6) if estimate is None else np.asarray(estimate, float)
-        if not (np.isfinite(q).all() and np.isfinite(q_dot).all() and np.isfinite(est).all()):
-            raise ValueError("non-finite measurement or estimate")
+        q, q_dot, est = checked_inputs(q, q_dot, estimate)
         ff = 1.0 if self.feedforward else 0.0
         U = self.position_law(ref.position - q[:3], ref.velocity - q_dot[:3],
                               ff * ref.acceleration, est[:3])
@@ -195,89 +204,3 @@ class CascadeController:
         raise NotImplementedError
 
 
-class RMFC(CascadeController):
-    """Revisited MFC, eq. (9), (27), (31): IDA-PBC auxiliary input plus compensation of dF^.
-
-    Position: v = K_ES e + K_DI e' [+ chi_r''], u_a = v + g e3 (= v - F),
-              U = (1/m + kappa)^-1 (u_a - dF^_chi).
-    Attitude: v likewise, u_a = v + I^-1 𝒞 eta', tau = (I^-1 + kappa)^-1 (u_a - dF^_eta).
-    """
-
-    name = "rmfc"
-
-    def __init__(self, model: NominalModel, gains: RMFCGains = None, estimator_mode="aligned", **kw):
-        super().__init__(model, **kw)
-        self.gains = gains or RMFCGains()
-        if estimator_mode not in ("aligned", "literal"):
-            raise ConfigError(f"R-MFC estimator mode is 'aligned' or 'literal', got {estimator_mode!r}")
-        self.estimator_mode = estimator_mode
-        self._b = model.input_gain + self.gains.kappa
-        self._g = np.array([0.0, 0.0, model.params.g])
-
-    def position_law(self, e, e_dot, acc_r, est):
-        G = self.gains
-        v = G.K_ES[:3] * e + G.K_DI[:3] * e_dot + acc_r
-        return (v + self._g - est) / self._b[:3]
-
-    def attitude_law(self, e, e_dot, acc_r, eta_dot, est):
-        G = self.gains
-        v = G.K_ES[3:] * e + G.K_DI[3:] * e_dot + acc_r
-        u_a = v - self.model.drift(np.concatenate((np.zeros(3), eta_dot)))[3:]
-        return (u_a - est) / self._b[3:]
-
-
-class MFC(CascadeController):
-    """Classic model-free control, iPD (ref. [5], eq. 11 with K_I = 0 and READING.md's sign):
-    u = (-F^ + q_r'' + K_P e + K_D e') / alpha per axis, alpha = Bc by default."""
-
-    name = "mfc"
-
-    def __init__(self, model: NominalModel, gains: MFCGains = None, estimator_mode="mfc", **kw):
-        super().__init__(model, **kw)
-        self.gains = gains or MFCGains()
-        if estimator_mode not in ("mfc", "mfc_literal"):
-            raise ConfigError(f"MFC estimator mode is 'mfc' or 'mfc_literal', got {estimator_mode!r}")
-        self.estimator_mode = estimator_mode
-        self.alpha = model.input_gain if self.gains.alpha is None else self.gains.alpha
-
-    def position_law(self, e, e_dot, acc_r, est):
-        G = self.gains
-        return (-est + acc_r + G.K_P[:3] * e + G.K_D[:3] * e_dot) / self.alpha[:3]
-
-    def attitude_law(self, e, e_dot, acc_r, eta_dot, est):
-        G = self.gains
-        return (-est + acc_r + G.K_P[3:] * e + G.K_D[3:] * e_dot) / self.alpha[3:]
-
-
-class Backstepping(CascadeController):
-    """Backstepping on the nominal model, no estimator (READING.md "Baselines").
-
-    Per channel: z1 = q_d - q, z2 = q' - q_d' - a1 z1,
-    a = z1 + q_d'' - a1 (z2 + a1 z1) - a2 z2; position U = m (a + g e3), attitude
-    tau = I a + 𝒞 eta'. Its closed loop is z1' = -a1 z1 - z2, z2' = z1 - a2 z2.
-    """
-
-    name = "bs"
-
-    def __init__(self, model: NominalModel, gains: BSGains = None, **kw):
-        super().__init__(model, **kw)
-        self.gains = gains or BSGains()
-        self._mass = np.diag(model.mass_matrix)
-        self._g = np.array([0.0, 0.0, model.params.g])
-
-    def _accel(self, sl, e, e_dot, acc_r):
-        a1, a2 = self.gains.a1[sl], self.gains.a2[sl]
-        z1 = e
-        z2 = -e_dot - a1 * z1
-        return z1 + acc_r - a1 * (z2 + a1 * z1) - a2 * z2
-
-    def position_law(self, e, e_dot, acc_r, est):
-        return self._mass[:3] * (self._accel(slice(0, 3), e, e_dot, acc_r) + self._g)
-
-    def attitude_law(self, e, e_dot, acc_r, eta_dot, est):
-        a = self._accel(slice(3, 6), e, e_dot, acc_r)
-        return self._mass[3:] * a + self.model.coriolis(eta_dot)
-
-
-CONTROLLERS = {"rmfc": RMFC, "mfc": MFC, "bs": Backstepping}
-GAINS = {"rmfc": RMFCGains, "mfc": MFCGains, "bs": BSGains}

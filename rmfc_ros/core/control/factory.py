@@ -1,33 +1,57 @@
-"""Builds the controller side of a run (estimator + controller) from names and data.
+"""The controller registry, and the controller side of a run (estimator + controller)
+built from names and data.
 
-ControlOptions holds every controller-side choice; its defaults are the project's
-(README "Choices"), and config/controller.yaml / the ROS parameters override them.
+controllers(): name -> ControllerSpec, from the modules of rmfc_ros.core.control.laws.
+ControlOptions holds every controller-side choice; its defaults are the project's one
+source of them (README "Choices"): the nodes declare their parameters from it.
 """
 from __future__ import annotations
 
+import importlib
 import math
+import pkgutil
 from dataclasses import dataclass, fields
+from functools import lru_cache
 from pathlib import Path
 
 import yaml
 
-from rmfc_ros.core.control.base import CONTROLLERS, GAINS, gains_from_dict
+from rmfc_ros.core.control.base import ControllerSpec, gains_from_dict
 from rmfc_ros.core.estimation.estimator import DisturbanceEstimator
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.paths import config_dir
 from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive
 
-DEFAULT_ESTIMATOR = {"rmfc": "aligned", "mfc": "mfc", "bs": None}
+DEFAULT_CONTROLLER = "rmfc"
+
+
+@lru_cache(maxsize=1)
+def controllers() -> dict[str, ControllerSpec]:
+    """name -> ControllerSpec of every law module in rmfc_ros.core.control.laws."""
+    from rmfc_ros.core.control import laws
+    found = {}
+    for m in sorted(pkgutil.iter_modules(laws.__path__), key=lambda m: m.name):
+        spec = getattr(importlib.import_module(f"{laws.__name__}.{m.name}"), "SPEC", None)
+        if isinstance(spec, ControllerSpec):
+            found[spec.name] = spec
+    return found
+
+
+def controller_spec(name: str) -> ControllerSpec:
+    reg = controllers()
+    if name not in reg:
+        raise ConfigError(f"unknown controller {name!r} (available: {', '.join(reg)})")
+    return reg[name]
 
 
 @dataclass
 class ControlOptions:
-    """controller: rmfc | mfc | bs. estimator_mode: None = the controller's default
-    (rmfc: aligned, mfc: mfc). window_position, window_attitude: differentiator
+    """controller: a registered name (controllers()). estimator_mode: None = the
+    controller's default (its spec's first mode), none for a law without one. window_position, window_attitude: differentiator
     samples (odd) for the two row groups of the estimator. command_filter_wn:
     [rad/s] of the reference-angle filter, 0 = finite differences. max_tilt [rad]."""
 
-    controller: str = "rmfc"
+    controller: str = DEFAULT_CONTROLLER
     estimator_mode: str | None = None
     window_position: int = 31
     window_attitude: int = 11
@@ -37,14 +61,15 @@ class ControlOptions:
     Ts: float = 0.01
 
     def __post_init__(self):
-        if self.controller not in CONTROLLERS:
-            raise ConfigError(f"controller must be one of {sorted(CONTROLLERS)}, got {self.controller!r}")
+        modes = controller_spec(self.controller).estimator_modes
         if self.estimator_mode in ("", "default"):
             self.estimator_mode = None
         if self.estimator_mode is None:
-            self.estimator_mode = DEFAULT_ESTIMATOR[self.controller]
-        elif self.controller == "bs":
-            raise ConfigError("backstepping uses no estimator; leave estimator_mode unset")
+            self.estimator_mode = modes[0] if modes else None
+        elif not modes:
+            raise ConfigError(f"{self.controller} uses no estimator; leave estimator_mode unset")
+        elif self.estimator_mode not in modes:
+            raise ConfigError(f"{self.controller}'s estimator mode is one of {modes}, got {self.estimator_mode!r}")
         require_positive("Ts", self.Ts)
         require_nonnegative("command_filter_wn", self.command_filter_wn)
 
@@ -64,7 +89,7 @@ def gains_path(controller: str) -> Path:
 def load_gains(controller: str, path: str | Path | None = None):
     """The gains of a controller from a YAML mapping (default config/gains/<controller>.yaml;
     a missing default file gives the built-in defaults)."""
-    cls = GAINS[controller]
+    cls = controller_spec(controller).gains
     p = Path(path) if path else gains_path(controller)
     if not p.is_file():
         if path:
@@ -80,17 +105,15 @@ def load_gains(controller: str, path: str | Path | None = None):
 
 
 def make_controller(model: NominalModel, opts: ControlOptions, gains=None):
-    cls = CONTROLLERS[opts.controller]
+    cls = controller_spec(opts.controller).cls
     gains = gains if gains is not None else load_gains(opts.controller)
-    kw = dict(Ts=opts.Ts, feedforward=opts.feedforward,
-              command_filter_wn=opts.command_filter_wn, max_tilt=opts.max_tilt)
-    if opts.estimator_mode is not None:
-        kw["estimator_mode"] = opts.estimator_mode
-    return cls(model, gains, **kw)
+    return cls(model, gains, Ts=opts.Ts, feedforward=opts.feedforward,
+               command_filter_wn=opts.command_filter_wn, max_tilt=opts.max_tilt,
+               estimator_mode=opts.estimator_mode)
 
 
 def make_estimator(model: NominalModel, opts: ControlOptions, controller):
-    """The estimator that goes with the controller (None for BS)."""
+    """The estimator that goes with the controller (None for a law without one)."""
     if opts.estimator_mode is None:
         return None
     kappa = getattr(controller.gains, "kappa", 0.0)

@@ -1,0 +1,54 @@
+"""Disturbances a scenario YAML combines, one module each, found by their `KEY`.
+
+Template (every module defines one class with):
+    KEY  = "<scenario YAML key>"
+    KIND = "acceleration" | "air" | "sensor"
+    from_dict(params, seed) -> instance    (validated key by key: an unknown key is an error)
+and, by KIND: accel(t) -> (ax, ay, az) [m/s^2] in the world; air(t) -> air velocity (3,)
+[m/s] in the world (the vehicle's friction acts on the velocity relative to it);
+sensor: reset(), measure(position, eta, v_world, omega) -> the same four, what the
+odometry reports (noise, delay). Times t [s].
+"""
+from __future__ import annotations
+
+import importlib
+import pkgutil
+from dataclasses import fields
+
+from rmfc_ros.core.validation import ConfigError
+
+
+def _discover() -> dict:
+    found = {}
+    for m in pkgutil.iter_modules(__path__):
+        if m.name.startswith("_"):
+            continue
+        mod = importlib.import_module(f"{__name__}.{m.name}")
+        for obj in vars(mod).values():
+            if isinstance(obj, type) and getattr(obj, "KEY", None) and obj.__module__ == mod.__name__:
+                found[obj.KEY] = obj
+    return found
+
+
+_REGISTRY: dict | None = None
+
+
+def registry() -> dict:
+    """scenario key -> disturbance class."""
+    global _REGISTRY
+    if _REGISTRY is None:
+        _REGISTRY = _discover()
+    return _REGISTRY
+
+
+def params_from_dict(cls, d, where: str) -> dict:
+    """The keyword arguments of dataclass `cls` from a mapping, every key checked."""
+    if d is None:
+        d = {}
+    if not isinstance(d, dict):
+        raise ConfigError(f"{where} must be a mapping of parameters, got {d!r}")
+    names = [f.name for f in fields(cls) if f.init and not f.name.startswith("_")]
+    unknown = sorted(set(d) - set(names))
+    if unknown:
+        raise ConfigError(f"{where}: unknown key {unknown[0]!r}; expected one of {names}")
+    return dict(d)

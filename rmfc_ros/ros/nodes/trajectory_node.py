@@ -1,5 +1,6 @@
-"""trajectory_node: publishes the eq. (36) reference for every /clock tick it hears that
-is newer than the last (a replayed or second clock running behind is refused)."""
+"""trajectory_node: publishes the reference of `trajectory` (a registered kind, a preset,
+or a YAML / CSV file; default the paper's eq. 36 square) for every /clock tick it hears
+that is newer than the last (a replayed or second clock running behind is refused)."""
 from __future__ import annotations
 
 from rclpy.node import Node
@@ -10,17 +11,20 @@ from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.health import Health
 from rmfc_ros.ros.node_common import LOOP_QOS, declare, limits_from_params, live_parameters, run_node
 from rmfc_ros.core.safety import check_reference
-from rmfc_ros.core.trajectories.square import SquareTrajectory
+from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
+from rmfc_ros.core.validation import ConfigError
 
 
 class TrajectoryNode(Node):
     def __init__(self, **kw):
         super().__init__("trajectory_node", **kw)
-        T = declare(self, "step_duration", 5.0, "T of eq. 36 [s]", 0.1, 100.0)
-        Lr = declare(self, "side", 2.0, "Lr of eq. 36 [m]", -100.0, 100.0)
+        name = declare(self, "trajectory", DEFAULT_TRAJECTORY, "trajectory kind, preset, or YAML/CSV file")
         self.limits, setters = limits_from_params(self)
         live_parameters(self, setters)
-        self.traj = SquareTrajectory(T=T, Lr=Lr)
+        try:
+            self.traj = load_trajectory(name)
+        except ConfigError as e:
+            raise ValueError(str(e)) from None
         self.last_ns = None
         self.health = Health(self, required={"/clock": 1})
         self.pub = self.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS)

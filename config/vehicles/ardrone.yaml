@@ -1,0 +1,16 @@
+# Parrot AR.Drone: the paper's vehicle (Bouzid et al., CCTA 2017, Table 1 and its
+# constants: m, I, b, d, l, Jr, friction), "+" frame as the paper's eq. (1)-(3).
+source: "Bouzid, Siguerdidjane & Bestaoui, CCTA 2017, Table 1"
+m: 0.429
+Ix: 0.0022
+Iy: 0.0029
+Iz: 0.0048
+thrust_coeff: 8.048e-6
+drag_coeff: 2.423e-7
+arm: 0.1785
+layout: plus
+spins: [1, -1, 1, -1]
+Kft: [5.567e-4, 5.567e-4, 6.354e-4]
+Kfa: [5.567e-4, 5.567e-4, 6.354e-4]
+rotor_inertia: 2.03e-5
+max_speed_factor: 2.0

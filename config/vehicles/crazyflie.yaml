@@ -1,0 +1,22 @@
+# Bitcraze Crazyflie 2.x, X frame.
+# Mass, inertia, arm and drag: J. Förster, "System Identification of the Crazyflie 2.0
+# Nano Quadrocopter", BSc thesis, ETH Zurich 2015 (m = 27 g; I = 1.395e-5, 1.436e-5,
+# 2.173e-5 kg m^2; aerodynamic drag -9.1785e-7 / -10.311e-7 kg/rad x the sum of rotor
+# speeds, evaluated here at hover: 4 x 1697 rad/s; torque/thrust ratio 0.005964 m).
+# Thrust coefficient and rotor speed limit: RotorPy / UPenn MEAM 620 crazyflie_params
+# (k_eta = 2.3e-8 N/(rad/s)^2, from 14.5 g of thrust at 2500 rad/s; limit 2500 rad/s).
+# Rotor inertia and rotational friction are not identified there: 0.
+source: "Förster 2015 (ETH Zurich); RotorPy crazyflie_params"
+m: 0.027
+Ix: 1.395e-5
+Iy: 1.436e-5
+Iz: 2.173e-5
+thrust_coeff: 2.3e-8
+drag_coeff: 1.372e-10        # 0.005964 m x thrust_coeff
+arm: 0.046
+layout: x
+spins: [1, -1, 1, -1]
+Kft: [6.23e-3, 6.23e-3, 7.00e-3]
+Kfa: [0.0, 0.0, 0.0]
+rotor_inertia: 0.0
+max_speed_factor: 1.473      # 2500 rad/s / 1697 rad/s hover

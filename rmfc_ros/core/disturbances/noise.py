@@ -1,0 +1,65 @@
+"""Sensor noise (scenario key `noise`): eq. (37) on the pose, and optionally on the
+velocity and the body rates."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from rmfc_ros.core.disturbances import params_from_dict
+from rmfc_ros.core.validation import ConfigError, require_nonnegative
+
+DISTRIBUTIONS = ("uniform", "normal")
+
+
+@dataclass
+class SensorNoise:
+    """measured = true + n. amplitude: Nc of eq. (37) [m and rad] on position and Euler
+    angles; velocity [m/s] (world) and rates [rad/s] (body) likewise. distribution
+    `uniform`: n = a rand(.) with rand on [0, 1) as Matlab's (biased, mean a/2, the paper's
+    reading, READING.md); `normal`: n ~ N(0, a^2). Seeded by the scenario's seed (plus
+    `seed`); the pose draws come first, so a pose-only noise is the stream it always was."""
+
+    KEY = "noise"
+    KIND = "sensor"
+    amplitude: float = 0.0
+    velocity: float = 0.0
+    rates: float = 0.0
+    distribution: str = "uniform"
+    seed: int = 0
+    _scenario_seed: int = 0
+
+    def __post_init__(self):
+        for k in ("amplitude", "velocity", "rates"):
+            require_nonnegative(f"noise.{k}", getattr(self, k))
+        if self.distribution not in DISTRIBUTIONS:
+            raise ConfigError(f"noise.distribution must be one of {DISTRIBUTIONS}, got {self.distribution!r}")
+        self.reset()
+
+    @classmethod
+    def from_dict(cls, d, seed: int = 0) -> "SensorNoise":
+        return cls(**params_from_dict(cls, d, "noise"), _scenario_seed=seed)
+
+    def reset(self) -> None:
+        self.rng = np.random.default_rng(int(self._scenario_seed) + int(self.seed))
+
+    def _draw(self, a: float, n: int) -> np.ndarray:
+        if self.distribution == "uniform":
+            return a * self.rng.random(n)
+        return a * self.rng.standard_normal(n)
+
+    def sample(self) -> np.ndarray:
+        """Noise to add to (x, y, z, phi, theta, psi), shape (6,)."""
+        if self.amplitude == 0.0:
+            return np.zeros(6)
+        return self._draw(self.amplitude, 6)
+
+    def measure(self, position, eta, v_world, omega):
+        n = self.sample()
+        if n.any():
+            position, eta = position + n[:3], eta + n[3:]
+        if self.velocity > 0.0:
+            v_world = v_world + self._draw(self.velocity, 3)
+        if self.rates > 0.0:
+            omega = omega + self._draw(self.rates, 3)
+        return position, eta, v_world, omega

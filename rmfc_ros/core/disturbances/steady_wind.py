@@ -1,0 +1,38 @@
+"""A steady wind as air velocity (scenario key `air_wind`): the vehicle's friction acts on
+its velocity relative to the air (sim_node.dynamics), so the force grows with the drag
+coefficients of the vehicle file, not a prescribed acceleration as eq. (38)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from rmfc_ros.core.disturbances import params_from_dict
+from rmfc_ros.core.validation import require_finite, require_vector
+
+
+@dataclass
+class SteadyWind:
+    """Air velocity `velocity` [m/s] (world, ENU) for t_start < t <= t_end [s], still air
+    outside; a ramp of `ramp` [s] at each end keeps the force continuous."""
+
+    KEY = "air_wind"
+    KIND = "air"
+    velocity: tuple = (3.0, 0.0, 0.0)
+    t_start: float = 0.0
+    t_end: float = 1e9
+    ramp: float = 1.0
+
+    def __post_init__(self):
+        self.v = require_vector("air_wind.velocity", self.velocity, 3)
+        self.t_start = require_finite("air_wind.t_start", self.t_start)
+        self.t_end = require_finite("air_wind.t_end", self.t_end)
+        self.ramp = max(require_finite("air_wind.ramp", self.ramp), 1e-9)
+
+    @classmethod
+    def from_dict(cls, d, seed: int = 0) -> "SteadyWind":
+        return cls(**params_from_dict(cls, d, "air_wind"))
+
+    def air(self, t: float):
+        if not (self.t_start < t <= self.t_end):
+            return 0.0, 0.0, 0.0
+        f = min(1.0, (t - self.t_start) / self.ramp, (self.t_end - t) / self.ramp)
+        return self.v[0] * f, self.v[1] * f, self.v[2] * f

@@ -1,0 +1,153 @@
+"""Vehicles as data (config/vehicles/<name>.yaml): the body the simulator flies and the
+nominal model the controller is given (rmfc_ros.core.model), from one file.
+
+Rotor geometry: `layout` plus (rotor 1 on +x, then clockwise seen from above: 2 on -y,
+3 on -x, 4 on +y) or x (rotor 1 at +45 deg, front-left, then clockwise), `arm` [m] from the
+centre to each rotor, `spins` +1 for a rotor turning about +z (counter-clockwise seen
+from above), -1 otherwise. A rotor turning about +z pushes the body about -z, so the
+wrench of rotor speeds Omega [rad/s] is (u1, u2, u3, u4) = A Omega^2 with the columns
+A_i = (b, b y_i, -b x_i, -d s_i) (mixer()). An explicit `rotors: [[x, y, spin], ...]`
+replaces layout and arm.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from rmfc_ros.core.model import GRAVITY, ModelParams
+from rmfc_ros.core.paths import config_dir
+from rmfc_ros.core.validation import (ConfigError, require_nonnegative, require_positive,
+                                      require_vector)
+
+DEFAULT_VEHICLE = "ardrone"
+# rotor angles [deg] about +z from +x, in rotor order, and the spins of a 4-rotor layout
+LAYOUTS = {"plus": (0.0, -90.0, 180.0, 90.0), "x": (45.0, -45.0, -135.0, 135.0)}
+DEFAULT_SPINS = (1, -1, 1, -1)
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A multirotor's physical data, SI units. `source` says where the numbers come from."""
+
+    name: str
+    m: float                      # [kg]
+    Ix: float                     # principal inertias [kg m^2]
+    Iy: float
+    Iz: float
+    thrust_coeff: float           # b: rotor thrust = b Omega^2 [N s^2]
+    drag_coeff: float             # d: rotor reaction torque = d Omega^2 [N m s^2]
+    arm: float = 0.0              # [m], with layout
+    layout: str = "plus"
+    spins: tuple = DEFAULT_SPINS
+    rotors: tuple = ()            # ((x [m], y [m], spin), ...): overrides layout/arm
+    Kft: tuple = (0.0, 0.0, 0.0)  # translational friction [N s/m], also the air-relative drag
+    Kfa: tuple = (0.0, 0.0, 0.0)  # rotational friction [N m s/rad]
+    rotor_inertia: float = 0.0    # Jr [kg m^2]
+    gyroscopic: bool = True
+    max_speed_factor: float = 2.0  # rotor speed limit / hover speed
+    motor_time_constant: float = 0.0   # [s]; 0 = the rotors follow at once
+    substeps: int = 2             # RK4 steps per control period (a simulator setting)
+    g: float = GRAVITY
+    source: str = ""
+
+    def __post_init__(self):
+        for k in ("m", "Ix", "Iy", "Iz", "g", "thrust_coeff", "drag_coeff", "max_speed_factor"):
+            require_positive(f"vehicle.{k}", getattr(self, k))
+        for k in ("rotor_inertia", "motor_time_constant", "arm"):
+            require_nonnegative(f"vehicle.{k}", getattr(self, k))
+        for k in ("Kft", "Kfa"):
+            object.__setattr__(self, k, tuple(require_vector(f"vehicle.{k}", getattr(self, k), 3,
+                                                             require_nonnegative)))
+        if not isinstance(self.substeps, int) or self.substeps < 1:
+            raise ConfigError(f"vehicle.substeps must be an integer >= 1, got {self.substeps!r}")
+        object.__setattr__(self, "rotors", self._geometry())
+        A = self.mixer()
+        A = A / np.abs(A).max(axis=1, keepdims=True)    # rows in their own units
+        if np.linalg.cond(A) > 1e8:
+            raise ConfigError(f"vehicle {self.name}: the rotor geometry cannot produce every "
+                              "wrench (singular mixer)")
+
+    def _geometry(self) -> tuple:
+        if self.rotors:
+            rotors = tuple(tuple(require_vector("vehicle.rotors[]", r, 3)) for r in self.rotors)
+        else:
+            if self.layout not in LAYOUTS:
+                raise ConfigError(f"vehicle.layout must be one of {sorted(LAYOUTS)}, got {self.layout!r}")
+            require_positive("vehicle.arm", self.arm)
+            spins = require_vector("vehicle.spins", self.spins, 4)
+            rotors = []
+            for a, s in zip(LAYOUTS[self.layout], spins):
+                c, sn = math.cos(math.radians(a)), math.sin(math.radians(a))
+                # exact zeros on the axes of a plus frame (cos 90 deg is 6e-17)
+                rotors.append((0.0 if abs(c) < 1e-12 else self.arm * c,
+                               0.0 if abs(sn) < 1e-12 else self.arm * sn, float(s)))
+            rotors = tuple(rotors)
+        if len(rotors) != 4 or any(abs(r[2]) != 1.0 for r in rotors):
+            raise ConfigError(f"vehicle {self.name}: 4 rotors with spin +1 or -1 expected")
+        return rotors
+
+    def mixer(self) -> np.ndarray:
+        """A, (4, 4): (u1 [N], u2, u3, u4 [N m]) = A Omega^2 (module docstring)."""
+        b, d = self.thrust_coeff, self.drag_coeff
+        return np.array([[b] * 4, [b * r[1] for r in self.rotors], [-b * r[0] for r in self.rotors],
+                         [-d * r[2] for r in self.rotors]])
+
+    @property
+    def hover_speed(self) -> float:
+        """Rotor speed [rad/s] that holds the mass m in hover."""
+        return math.sqrt(self.m * self.g / (4.0 * self.thrust_coeff))
+
+    def model_params(self) -> ModelParams:
+        """The nominal model of eq. (1)-(6) for this vehicle (before a scenario's errors)."""
+        return ModelParams(self.m, self.Ix, self.Iy, self.Iz, self.g)
+
+    def replace(self, **changes) -> "Vehicle":
+        d = {f.name: getattr(self, f.name) for f in fields(self)}
+        d.update(changes)
+        return vehicle_from_dict(d)
+
+
+def vehicle_from_dict(d: dict, where: str = "vehicle") -> Vehicle:
+    names = {f.name for f in fields(Vehicle)}
+    unknown = set(d) - names
+    if unknown:
+        raise ConfigError(f"{where}: unknown keys {sorted(unknown)}; expected {sorted(names)}")
+    missing = {"name", "m", "Ix", "Iy", "Iz", "thrust_coeff", "drag_coeff"} - set(d)
+    if missing:
+        raise ConfigError(f"{where}: missing keys {sorted(missing)}")
+    d = dict(d)
+    for k in ("spins", "rotors"):
+        if k in d:
+            d[k] = tuple(tuple(x) if isinstance(x, list) else x for x in d[k])
+    return Vehicle(**d)
+
+
+def vehicles_dir() -> Path:
+    return config_dir() / "vehicles"
+
+
+def available_vehicles() -> list[str]:
+    return sorted(p.stem for p in vehicles_dir().glob("*.yaml"))
+
+
+@lru_cache(maxsize=64)
+def load_vehicle(name_or_path: str = DEFAULT_VEHICLE) -> Vehicle:
+    """A vehicle by name (config/vehicles/<name>.yaml) or by the path of a YAML file."""
+    p = Path(name_or_path)
+    path = p if p.suffix in (".yaml", ".yml") else vehicles_dir() / f"{name_or_path}.yaml"
+    if not path.is_file():
+        raise ConfigError(f"unknown vehicle {name_or_path!r}: no file {path} "
+                          f"(available: {', '.join(available_vehicles())})")
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as e:
+        raise ConfigError(f"vehicle file {path} is not valid YAML: {e}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"vehicle file {path} must hold a mapping")
+    data.setdefault("name", path.stem)
+    return vehicle_from_dict(data, f"vehicle file {path}")
