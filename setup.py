@@ -16,6 +16,8 @@ setup(
         ("share/" + package_name + "/config", glob("config/*.yaml")),
         ("share/" + package_name + "/config/scenarios", glob("config/scenarios/*.yaml")),
         ("share/" + package_name + "/config/gains", glob("config/gains/*.yaml")),
+        ("share/" + package_name + "/config/vehicles", glob("config/vehicles/*.yaml")),
+        ("share/" + package_name + "/config/trajectories", glob("config/trajectories/*")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,

@@ -1,10 +1,12 @@
 # controller_node and estimator_node share these (the estimator runs the mode that goes
-# with the controller): `controller_node --ros-args --params-file config/controller.yaml`
+# with the controller): `controller_node --ros-args --params-file config/controller.yaml`.
+# Every value is the declared default (ControlOptions, test_params_files_hold_the_declared_defaults).
 /**:
   ros__parameters:
-    controller: rmfc           # rmfc | mfc | bs
+    controller: rmfc           # a registered law: rmfc | mfc | bs | pd (`rmfc list`)
     estimator_mode: default    # default | aligned | literal (rmfc) | mfc | mfc_literal (mfc)
     scenario: basic            # whose model error the controller's nominal model has
+    vehicle: ardrone           # whose nominal model (config/vehicles/<name>.yaml or a path)
     gains_file: ""             # empty = config/gains/<controller>.yaml
     window_position: 31        # differentiator samples, position rows (odd)
     window_attitude: 11        # differentiator samples, attitude rows (odd)

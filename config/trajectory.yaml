@@ -1,4 +1,5 @@
-trajectory_node:
+# trajectory_node parameters (keyed /** for namespaced vehicles; the declared defaults).
+/**:
   ros__parameters:
-    step_duration: 5.0         # T of eq. 36 [s]
-    side: 2.0                  # Lr of eq. 36 [m]
+    trajectory: square         # a kind (square, circle, figure8, helix, waypoints, samples),
+                               # a preset (config/trajectories/*.yaml) or a .yaml / .csv file

@@ -247,6 +247,26 @@ def cmd_tune(args) -> int:
     return 0
 
 
+def cmd_list(args) -> int:
+    """Print every registered name, by kind: what --controller, --trajectory, --vehicle
+    and a scenario's disturbance keys accept."""
+    from rmfc_ros.core import disturbances
+    from rmfc_ros.core.control.factory import controllers
+    from rmfc_ros.core.scenario import available_scenarios
+    from rmfc_ros.core.trajectories import available_trajectories
+    from rmfc_ros.core.vehicles import available_vehicles, load_vehicle
+    kinds = {"controllers": lambda: [f"{n:10s} {s.label:8s} {s.reference}" for n, s in controllers().items()],
+             "trajectories": available_trajectories,
+             "vehicles": lambda: [f"{n:10s} {load_vehicle(n).source}" for n in available_vehicles()],
+             "disturbances": lambda: sorted(disturbances.registry()),
+             "scenarios": available_scenarios}
+    for kind in ([args.kind] if args.kind else kinds):
+        print(f"{kind}:")
+        for line in kinds[kind]():
+            print(f"  {line}")
+    return 0
+
+
 EXECUTOR_HELP = ("rclpy executor of the nodes: events (EventsExecutor, the default) or single "
                  "(SingleThreadedExecutor); sets RMFC_EXECUTOR. Results are the same, speed is not")
 
@@ -282,6 +302,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--no-feedforward", action="store_true", help="eq. 31 as printed (no chi_r'')")
     r.add_argument("--executor", choices=EXECUTORS, default=None, help=EXECUTOR_HELP)
     r.set_defaults(func=cmd_run)
+    ls = sub.add_parser("list", help="the registered controllers, trajectories, vehicles, disturbances, scenarios")
+    ls.add_argument("kind", nargs="?", choices=("controllers", "trajectories", "vehicles", "disturbances",
+                                                "scenarios"))
+    ls.set_defaults(func=cmd_list)
     sc = sub.add_parser("score", help="ISE/ISCI from bags alone")
     sc.add_argument("bags", nargs="+")
     sc.add_argument("--json", action="store_true")

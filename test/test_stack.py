@@ -349,11 +349,12 @@ def test_nodes_load_their_params_files():
 
 
 def test_a_diverging_run_ends_quickly_and_says_so(tmp_path):
-    from rmfc_ros.core.control.base import RMFCGains
+    from rmfc_ros.core.control.laws.rmfc import RMFCGains
     import yaml
     # the literal estimator with kappa = 0 is unstable (READING.md): the run must end, not
-    # hang. The nodes refuse the odometry once the vehicle is faster than limits.max_speed,
-    # no command comes, and the plant's failsafe ends the run.
+    # hang. A gate refuses what the divergence produces (the estimator its own estimate
+    # beyond limits.max_disturbance, or the controller odometry faster than
+    # limits.max_speed), no command comes, and the plant's failsafe ends the run.
     gains = tmp_path / "g.yaml"
     gains.write_text(yaml.safe_dump({"rmfc": {"kappa": [0.0] * 6}}))
     t0 = time.monotonic()
@@ -362,7 +363,9 @@ def test_a_diverging_run_ends_quickly_and_says_so(tmp_path):
     assert not info["done"] and "failsafe" in info["error"]
     assert time.monotonic() - t0 < 60
     refused = score_bag(tmp_path / "div")["rejected"]
-    assert refused["/controller_node"]["odom: speed out of bounds"] >= 1
+    reasons = {f"{node}: {why}" for node, counts in refused.items() for why in counts}
+    assert reasons & {"/estimator_node: disturbance (own output): estimate out of bounds",
+                      "/controller_node: odom: speed out of bounds"}, reasons
     assert score_bag(tmp_path / "div")["t_end"] < 40.0     # the bag holds the run up to the end
 
 

@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from rmfc_ros.core.trajectories.square import SquareTrajectory, smooth_step
+from rmfc_ros.core.trajectories.base import smooth_step
+from rmfc_ros.core.trajectories.square import SquareTrajectory
 from rmfc_ros.core.validation import ConfigError
 
 

@@ -1,0 +1,175 @@
+"""Registries and their contracts: every controller x vehicle x trajectory flies headless,
+one case of each new kind flies through ROS as it does headless, the layers import as
+documented, and the params files hold the declared defaults."""
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+import yaml
+
+from rmfc_ros.core.control.factory import ControlOptions, controllers
+from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.core.trajectories import available_trajectories, kinds, load_trajectory
+from rmfc_ros.core.trajectories.square import SquareTrajectory
+from rmfc_ros.core.vehicles import available_vehicles, load_vehicle
+from rmfc_ros.experiments.closed_loop import simulate
+
+CONTROLLERS = list(controllers())
+VEHICLES = available_vehicles()
+HOVER = SquareTrajectory(Lr=0.0, duration=3.0)
+STEP = SquareTrajectory(T=2.0, Lr=1.0, t1=(0.5, 0.5, 0.5), t3=(50.0, 50.0, 50.0), duration=5.0)
+
+
+def test_the_registries_hold_what_the_issue_names():
+    assert {"rmfc", "mfc", "bs", "pd"} <= set(CONTROLLERS)
+    assert {"square", "circle", "figure8", "helix", "waypoints", "samples"} <= set(kinds())
+    assert {"ardrone", "crazyflie", "f450"} <= set(VEHICLES)
+    for v in VEHICLES:
+        assert load_vehicle(v).source, f"{v}.yaml must say where its numbers come from"
+
+
+@pytest.mark.parametrize("vehicle", VEHICLES)
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_every_controller_flies_every_vehicle_in_hover_and_a_step(controller, vehicle):
+    for traj, bound in ((HOVER, 1e-3), (STEP, 0.5)):
+        log = simulate(load_scenario("basic"), ControlOptions(controller=controller), vehicle=load_vehicle(vehicle),
+                       trajectory=traj)
+        assert not log.diverged
+        assert np.isfinite(log.cmd).all() and np.isfinite(log.q_true).all()
+        assert np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max() < bound, (controller, vehicle, traj)
+
+
+@pytest.mark.parametrize("trajectory", [t for t in available_trajectories()])
+@pytest.mark.parametrize("vehicle", VEHICLES)
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_every_controller_tracks_every_trajectory_on_every_vehicle(controller, vehicle, trajectory):
+    log = simulate(load_scenario("basic"), ControlOptions(controller=controller), vehicle=load_vehicle(vehicle),
+                   trajectory=load_trajectory(trajectory), duration=8.0)
+    assert not log.diverged
+    assert np.isfinite(log.cmd).all()
+    assert np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max() < 0.5
+
+
+def test_a_vehicle_file_is_the_controller_model_too():
+    """The bug: a heavier plant was controlled with the AR.Drone's model and reproduced the
+    payload row. A heavier *vehicle* is known to its controller and flies like basic."""
+    ardrone = load_vehicle("ardrone")
+    heavy = ardrone.replace(m=ardrone.m * 1.5, name="heavy")
+    opts = ControlOptions(controller="bs")
+    basic = simulate(load_scenario("basic"), opts).ise()
+    payload = simulate(load_scenario("payload"), opts).ise()
+    known = simulate(load_scenario("basic"), opts, vehicle=heavy).ise()
+    assert known < 0.1 * payload and known < 10 * basic
+
+
+def test_the_core_and_the_headless_route_import_without_rclpy(tmp_path):
+    csv = tmp_path / "short.csv"
+    csv.write_text("t,x,y,z\n0,0,0,0\n2,0,0,0.5\n")
+    code = textwrap.dedent(f"""
+        import importlib, pkgutil, sys
+        class Block:
+            def find_spec(self, name, path=None, target=None):
+                if name.split('.')[0] in ('rclpy', 'rcl_interfaces', 'nav_msgs', 'geometry_msgs'):
+                    raise ImportError('rclpy is blocked in this test')
+        sys.meta_path.insert(0, Block())
+        import rmfc_ros.core
+        for m in pkgutil.walk_packages(rmfc_ros.core.__path__, 'rmfc_ros.core.'):
+            importlib.import_module(m.name)
+        import sim_node.dynamics, sim_node.simulator
+        import rmfc_ros.experiments.closed_loop, rmfc_ros.experiments.runs, rmfc_ros.experiments.tuning
+        from rmfc_ros.cli import main
+        sys.exit(main(['run', '--headless', '--trajectory', {str(csv)!r}]))
+    """)
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert "ISE=" in p.stdout
+
+
+def test_cli_choices_and_table_labels_come_from_the_registry():
+    from rmfc_ros.cli import build_parser
+    from rmfc_ros.experiments.table import label
+    from rmfc_ros.experiments.runs import table_runs
+    run = next(a for a in build_parser()._subparsers._group_actions[0].choices["run"]._actions
+               if a.dest == "controller")
+    assert list(run.choices) == CONTROLLERS
+    assert {r.controller for r in table_runs(["basic"], with_variants=False)} == set(CONTROLLERS)
+    for c in CONTROLLERS:
+        assert label(c) == controllers()[c].label
+
+
+def test_the_readme_lists_every_registered_name():
+    from pathlib import Path
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    for name in CONTROLLERS + VEHICLES + available_trajectories():
+        assert f"`{name}`" in readme, name
+
+
+NODE_FILES = {"plant.yaml": ["sim_node.plant_node:PlantNode"],
+              "controller.yaml": ["rmfc_ros.ros.nodes.controller_node:ControllerNode",
+                                  "rmfc_ros.ros.nodes.estimator_node:EstimatorNode"],
+              "trajectory.yaml": ["rmfc_ros.ros.nodes.trajectory_node:TrajectoryNode"]}
+
+
+@pytest.mark.parametrize("name", sorted(NODE_FILES))
+def test_params_files_hold_the_declared_defaults(name):
+    """One source of defaults: a params file only restates what the node declares, and is
+    keyed /** so a namespaced node takes it."""
+    import importlib
+
+    import rclpy
+
+    from rmfc_ros.core.paths import config_dir
+    data = yaml.safe_load((config_dir() / name).read_text())
+    assert list(data) == ["/**"]
+    values = data["/**"]["ros__parameters"]
+    for target in NODE_FILES[name]:
+        mod, cls = target.split(":")
+        ctx = rclpy.Context()
+        rclpy.init(context=ctx)
+        try:
+            node = getattr(importlib.import_module(mod), cls)(context=ctx, namespace="/uav7")
+            declared = {k: node.get_parameter(k).value for k in values if node.has_parameter(k)}
+            assert declared == {k: values[k] for k in declared}, target
+            if cls != "EstimatorNode":
+                assert set(declared) == set(values), f"{name} holds parameters {cls} does not declare"
+            node.destroy_node()
+        finally:
+            rclpy.shutdown(context=ctx)
+
+
+def test_a_namespaced_node_takes_a_params_file():
+    import rclpy
+
+    from rmfc_ros.core.paths import config_dir
+    from rmfc_ros.ros.nodes.trajectory_node import TrajectoryNode
+    f = config_dir() / "trajectory.yaml"
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, args=["--ros-args", "--params-file", str(f), "-r", "__ns:=/uav3",
+                                  "-p", "trajectory:=figure8"])
+    try:
+        node = TrajectoryNode(context=ctx)
+        assert node.get_namespace() == "/uav3"
+        assert type(node.traj).__name__ == "Figure8Trajectory"
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)
+
+
+@pytest.mark.parametrize("controller, trajectory, vehicle, scenario, duration", [
+    ("rmfc", "figure8", "crazyflie", "basic", None),      # the README's example, whole flight
+    ("pd", "waypoints", "f450", "gusty", 8.0),            # a new law, kind, vehicle and disturbances
+])
+def test_a_new_kind_through_ros_equals_headless(tmp_path, controller, trajectory, vehicle, scenario, duration):
+    from rmfc_ros.experiments.score import bag_series
+    from rmfc_ros.ros.stack import run_stack
+    bag = tmp_path / "run"
+    info = run_stack(bag, scenario, controller, duration=duration, vehicle=vehicle, trajectory=trajectory)
+    assert info["done"], info.get("error")
+    s = bag_series(bag)
+    log = simulate(load_scenario(scenario), ControlOptions(controller=controller), vehicle=load_vehicle(vehicle),
+                   trajectory=load_trajectory(trajectory), duration=duration)
+    assert len(s["t"]) == len(log.t)
+    np.testing.assert_allclose(s["q_true"], log.q_true, atol=1e-9, rtol=0)
+    np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)
