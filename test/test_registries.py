@@ -19,7 +19,7 @@ from rmfc_ros.experiments.closed_loop import simulate
 CONTROLLERS = list(controllers())
 VEHICLES = available_vehicles()
 HOVER = SquareTrajectory(Lr=0.0, duration=3.0)
-STEP = SquareTrajectory(T=2.0, Lr=1.0, t1=(0.5, 0.5, 0.5), t3=(50.0, 50.0, 50.0), duration=5.0)
+STEP = SquareTrajectory(T=4.0, Lr=1.0, t1=(0.5, 0.5, 0.5), t3=(50.0, 50.0, 50.0), duration=5.0)
 
 
 def test_the_registries_hold_what_the_issue_names():
@@ -33,7 +33,7 @@ def test_the_registries_hold_what_the_issue_names():
 @pytest.mark.parametrize("vehicle", VEHICLES)
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_every_controller_flies_every_vehicle_in_hover_and_a_step(controller, vehicle):
-    for traj, bound in ((HOVER, 1e-3), (STEP, 0.5)):
+    for traj, bound in ((HOVER, 1e-3), (STEP, 0.3)):
         log = simulate(load_scenario("basic"), ControlOptions(controller=controller), vehicle=load_vehicle(vehicle),
                        trajectory=traj)
         assert not log.diverged
@@ -49,7 +49,7 @@ def test_every_controller_tracks_every_trajectory_on_every_vehicle(controller, v
                    trajectory=load_trajectory(trajectory), duration=8.0)
     assert not log.diverged
     assert np.isfinite(log.cmd).all()
-    assert np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max() < 0.5
+    assert np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max() < 0.3
 
 
 def test_a_vehicle_file_is_the_controller_model_too():

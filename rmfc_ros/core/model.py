@@ -41,14 +41,20 @@ class ModelParams:
 
 
 class NominalModel:
-    """M, C q', G, F and Bc of eq. (1), (2), (6) for given ModelParams."""
+    """M, C q', G, F and Bc of eq. (1), (2), (6) for given ModelParams.
 
-    def __init__(self, params: ModelParams):
+    design: the vehicle's own nominal parameters, before a scenario's model errors
+    (default: params). design_gain = its diag(Bc), (6,): what a model-free law's design
+    constants are scaled by (MFC's alpha), which a wrong model must not move."""
+
+    def __init__(self, params: ModelParams, design: ModelParams | None = None):
         self.params = params
         p = params
         self.mass_matrix = np.diag([p.m, p.m, p.m, p.Ix, p.Iy, p.Iz])
         self.input_gain = 1.0 / np.diag(self.mass_matrix)  # diag of Bc = M^-1, shape (6,)
         self.gravity = np.array([0.0, 0.0, p.m * p.g, 0.0, 0.0, 0.0])
+        d = design or params
+        self.design_gain = 1.0 / np.array([d.m, d.m, d.m, d.Ix, d.Iy, d.Iz])
 
     def coriolis(self, eta_dot) -> np.ndarray:
         """The attitude Coriolis/gyroscopic term 𝒞(eta') eta' of eq. (2) [N m], shape (3,).

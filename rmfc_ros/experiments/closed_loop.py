@@ -59,7 +59,8 @@ class ControlSide:
     def __init__(self, scenario: Scenario, opts: ControlOptions, gains=None,
                  vehicle: Vehicle | None = None):
         vehicle = vehicle or load_vehicle()
-        self.model = NominalModel(scenario.controller_model(vehicle.model_params()))
+        design = vehicle.model_params()
+        self.model = NominalModel(scenario.controller_model(design), design)
         self.controller = make_controller(self.model, opts, gains)
         self.estimator = make_estimator(self.model, opts, self.controller)
         self._u_prev = None

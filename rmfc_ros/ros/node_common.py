@@ -146,7 +146,8 @@ def control_options_from_params(node) -> tuple:
                               window_attitude=wa, feedforward=ff, command_filter_wn=wn,
                               max_tilt=tilt, Ts=Ts)
         gains = load_gains(c, gains_file or None)
-        model = NominalModel(load_scenario(scenario).controller_model(load_vehicle(vehicle).model_params()))
+        design = load_vehicle(vehicle).model_params()
+        model = NominalModel(load_scenario(scenario).controller_model(design), design)
     except ConfigError as e:
         raise ValueError(str(e)) from None
     return opts, gains, model

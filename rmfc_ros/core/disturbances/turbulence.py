@@ -48,7 +48,7 @@ def _filter(order: int, tau: float, sigma: float, step: float):
         B = np.array([[0.0], [1.0]])
         C = np.array([[1.0 / tau ** 2, math.sqrt(3.0) / tau]])
     P = solve_continuous_lyapunov(A, -B @ B.T)
-    C = C * (sigma / math.sqrt(float(C @ P @ C.T))) if sigma > 0 else C * 0.0
+    C = C * (sigma / math.sqrt((C @ P @ C.T).item())) if sigma > 0 else C * 0.0
     n = A.shape[0]
     M = np.zeros((2 * n, 2 * n))
     M[:n, :n], M[:n, n:], M[n:, n:] = -A, B @ B.T, A.T

@@ -83,6 +83,7 @@ class DisturbanceEstimator:
         self._drift_prev = None   # F(q_{k-1}, q'_{k-1})
         self._input_prev = None   # gain * u_{k-1}
         self._axis_prev = None    # R(eta_{k-1}) e3
+        self._eta_prev = None     # the last unwrapped Euler angles [rad]
 
     def _drift(self, q_dot) -> np.ndarray:
         return self.model.drift(q_dot) if self.uses_model else np.zeros(6)
@@ -95,7 +96,12 @@ class DisturbanceEstimator:
     def update(self, q, q_dot, wrench_prev=None) -> np.ndarray:
         """Estimate at step k. wrench_prev: (u1, u2, u3, u4) held over [t_{k-1}, t_k); None
         holds the previous input (at the first step: the hover input). Returns (6,)."""
-        q = np.asarray(q, float)
+        q = np.array(q, float)
+        if self._eta_prev is not None:
+            # odometry wraps the angles to [-pi, pi); a yaw that winds past pi would be a
+            # 2 pi step to the differentiator, a spike of q''^ and of the estimate
+            q[3:] = self._eta_prev + (q[3:] - self._eta_prev + np.pi) % (2 * np.pi) - np.pi
+        self._eta_prev = q[3:].copy()
         axis = thrust_direction(q[3:6])
         drift = self._drift(q_dot)
         known_prev = None

@@ -11,8 +11,8 @@ from rmfc_ros.core.control.base import (TABLE2_K_DI, TABLE2_K_ES, CascadeControl
 @dataclass
 class MFCGains:
     """K_P, K_D per axis [1/s^2, 1/s]; alpha_scale: alpha per axis as a multiple of the
-    vehicle's Bc = M^-1 (1 = the model's own input gain), so one gains file fits any
-    vehicle."""
+    vehicle's Bc = M^-1 (its vehicle file's, NominalModel.design_gain: a scenario's model
+    error does not move a model-free design constant), so one gains file fits any vehicle."""
 
     K_P: tuple = TABLE2_K_ES
     K_D: tuple = TABLE2_K_DI
@@ -25,13 +25,13 @@ class MFCGains:
 
 
 class MFC(CascadeController):
-    """u = (-F^ + q_r'' + K_P e + K_D e') / alpha per axis, alpha = alpha_scale Bc."""
+    """u = (-F^ + q_r'' + K_P e + K_D e') / alpha per axis, alpha = alpha_scale Bc(vehicle)."""
 
     name = "mfc"
 
     def __init__(self, model, gains: MFCGains = None, **kw):
         super().__init__(model, gains or MFCGains(), **kw)
-        self.alpha = model.input_gain * self.gains.alpha_scale
+        self.alpha = model.design_gain * self.gains.alpha_scale
 
     def position_law(self, e, e_dot, acc_r, est):
         G = self.gains

@@ -1,0 +1,81 @@
+"""Disturbances beyond the paper and vehicles as data."""
+import numpy as np
+import pytest
+
+from rmfc_ros.core.disturbances.delay import MeasurementDelay
+from rmfc_ros.core.disturbances.noise import SensorNoise
+from rmfc_ros.core.disturbances.turbulence import DrydenTurbulence, dryden_scales
+from rmfc_ros.core.scenario import scenario_from_dict
+from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.core.vehicles import load_vehicle, vehicle_from_dict
+from sim_node.simulator import Simulator
+
+
+def test_dryden_field_has_its_standard_deviations_and_is_seeded():
+    d = DrydenTurbulence(w20=7.7, altitude=2.0, mean_wind=(3.0, 0.0, 0.0), _scenario_seed=4)
+    v = np.array([d.gust(t) for t in np.arange(0.0, 600.0, 0.05)])
+    sigma, _ = dryden_scales(7.7, 2.0)
+    np.testing.assert_allclose(v.std(axis=0), sigma, rtol=0.15)
+    again = DrydenTurbulence(w20=7.7, altitude=2.0, mean_wind=(3.0, 0.0, 0.0), _scenario_seed=4)
+    assert np.array_equal(again.gust(12.345), d.gust(12.345))
+    other = DrydenTurbulence(w20=7.7, altitude=2.0, mean_wind=(3.0, 0.0, 0.0), _scenario_seed=5)
+    assert not np.array_equal(other.gust(12.345), d.gust(12.345))
+
+
+def test_a_steady_wind_pushes_through_the_vehicles_drag():
+    sc = scenario_from_dict({"name": "w", "air_wind": {"velocity": [5.0, 0.0, 0.0], "ramp": 0.01}})
+    sim = Simulator(sc, load_vehicle("f450"))
+    hover = np.array([1.5 * 9.81, 0.0, 0.0, 0.0])
+    for _ in range(100):
+        sim.step(hover)
+    # F = Kft (w - v) along x, so a vehicle at rest accelerates downwind
+    assert sim.plant.state[3] > 0.2 and abs(sim.plant.state[4]) < 1e-9
+
+
+def test_noise_reaches_velocity_and_rates_and_the_pose_stream_is_the_papers():
+    a = SensorNoise(amplitude=0.02, _scenario_seed=1)
+    b = SensorNoise(amplitude=0.02, velocity=0.1, rates=0.05, _scenario_seed=1)
+    p, e, v, w = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
+    pa, ea, va, wa = a.measure(p, e, v, w)
+    pb, eb, vb, wb = b.measure(p, e, v, w)
+    assert np.array_equal(pa, pb) and np.array_equal(ea, eb)        # same eq. 37 draws
+    np.testing.assert_array_equal(pa, 0.02 * np.random.default_rng(1).random(6)[:3])
+    assert not va.any() and vb.any() and wb.any()
+
+
+def test_a_delay_reports_the_state_n_samples_old():
+    d = MeasurementDelay(samples=2)
+    out = [d.measure(np.full(3, k), np.zeros(3), np.zeros(3), np.zeros(3))[0][0] for k in range(6)]
+    assert out == [0, 0, 0, 1, 2, 3]
+
+
+@pytest.mark.parametrize("data, word", [
+    ({"name": "x", "noise": {"amplitud": 0.1}}, "amplitud"),
+    ({"name": "x", "turbulence": {"w20": -1}}, "w20"),
+    ({"name": "x", "delay": {"samples": 1.5}}, "samples"),
+    ({"name": "x", "gust": {}}, "gust"),
+])
+def test_every_scenario_key_is_checked(data, word):
+    with pytest.raises(ConfigError, match=word):
+        scenario_from_dict(data)
+
+
+def test_the_ardrone_mixer_is_the_papers_plus_frame():
+    v = load_vehicle("ardrone")
+    b, d, l = v.thrust_coeff, v.drag_coeff, v.arm
+    np.testing.assert_allclose(v.mixer(), [[b, b, b, b], [0, -l * b, 0, l * b], [-l * b, 0, l * b, 0],
+                                           [-d, d, -d, d]], rtol=1e-15, atol=0)
+
+
+def test_an_x_frame_rolls_with_the_rotors_on_its_left():
+    v = load_vehicle("crazyflie")
+    A = v.mixer()
+    # rotors 1 (front-left) and 4 (back-left) lift the left side: +roll about x (FLU)
+    assert A[1, 0] > 0 and A[1, 3] > 0 and A[1, 1] < 0 and A[1, 2] < 0
+    assert abs(np.linalg.det(A)) > 0
+
+
+def test_a_vehicle_file_with_an_unknown_key_is_refused():
+    with pytest.raises(ConfigError, match="mass"):
+        vehicle_from_dict({"name": "v", "mass": 1.0, "m": 1.0, "Ix": 1, "Iy": 1, "Iz": 1,
+                           "thrust_coeff": 1e-6, "drag_coeff": 1e-8, "arm": 0.2})
