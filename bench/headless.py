@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from rmfc_ros.core.control.factory import ControlOptions
+from rmfc_ros.core.control.factory import ControlOptions, controllers
 from rmfc_ros.experiments.closed_loop import simulate
 from rmfc_ros.core.scenario import load_scenario
 from sim_node.simulator import Simulator
@@ -44,7 +44,7 @@ def main() -> None:
     print(f"# headless benchmark, {DURATION:.0f} s flights, best of {args.repeat}, {os.cpu_count()} cores")
     floor = min(plant_only() for _ in range(args.repeat))
     print(f"plant only (floor)  wall {floor:.3f} s  RTF {DURATION / floor:7.1f}x")
-    for c in ("rmfc", "mfc", "bs"):
+    for c in controllers():
         w = min(one_run(c) for _ in range(args.repeat))
         print(f"{c:18s}  wall {w:.3f} s  RTF {DURATION / w:7.1f}x  ({w / floor:.2f}x the floor)")
     print("# scaling: n runs of rmfc on a pool of min(n, cores) workers")
