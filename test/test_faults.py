@@ -22,7 +22,7 @@ from rmfc_ros.core.control.factory import ControlOptions
 from rmfc_ros.experiments.closed_loop import simulate
 from rmfc_ros.ros.node_common import LOOP_QOS, close_nodes
 from rmfc_ros.core.scenario import load_scenario
-from rmfc_ros.experiments.score import score_bag
+from rmfc_ros.experiments.score import bag_series, score_bag
 from rmfc_ros.ros.stack import run_processes
 
 DURATION = 6.0
@@ -381,6 +381,7 @@ def test_parameters_act_from_the_next_sample_or_are_refused(tmp_path):
         atk.wait_for_time(0.5)
         answers["filter"] = set_parameter(atk, "controller_node", "command_filter_wn", 30.0)
         answers["ff"] = set_parameter(atk, "controller_node", "feedforward", False)      # acts: tracks worse
+        answers["ff_t"] = atk.sim_time()      # the newest sample when the answer came back
         atk.wait_for_time(3.0)
         answers["abort"] = set_parameter(atk, "plant_node", "abort_distance", 1.0)     # acts: the square is past 1 m
 
@@ -390,8 +391,14 @@ def test_parameters_act_from_the_next_sample_or_are_refused(tmp_path):
     s = score_bag(bag)
     assert s["outcome"] == "failed" and "diverged" in s["reason"] and 3.0 <= s["t_end"] < 4.0
     assert info["plant_rc"] == 1
-    # without chi_r'' from 0.5 s on the vehicle lags the square: README's 0.0006 -> 0.08 over 40 s
-    assert s["ise"] > 5 * clean_ise(duration=s["t_end"])
+    # the switch acts from the next sample: the commands leave the clean run's once the
+    # answer is back (how far into the flight that is depends on the service call's wall
+    # time against the lockstep's pace), and the vehicle then lags the square
+    cmd = bag_series(bag)["cmd"]
+    clean = simulate(load_scenario("basic"), ControlOptions(controller="rmfc"), duration=s["t_end"]).cmd
+    differs = np.flatnonzero(np.abs(cmd[:len(clean)] - clean[:len(cmd)]).max(axis=1) > 1e-9)
+    assert differs.size and differs[0] * 0.01 <= answers["ff_t"] + 0.02
+    assert s["ise"] > clean_ise(duration=s["t_end"])
 
 
 def test_a_huge_string_parameter_is_refused_and_never_gives_a_false_success(tmp_path):

@@ -173,3 +173,44 @@ def test_a_new_kind_through_ros_equals_headless(tmp_path, controller, trajectory
     assert len(s["t"]) == len(log.t)
     np.testing.assert_allclose(s["q_true"], log.q_true, atol=1e-9, rtol=0)
     np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)
+
+
+DISTURBANCE_CASES = {"wind": {}, "turbulence": {"w20": 15.4, "mean_wind": [2.0, 1.0, 0.0]},
+                     "air_wind": {"velocity": [4.0, 0.0, 0.0]}, "noise": {"amplitude": 0.005, "velocity": 0.02,
+                                                                        "rates": 0.01},
+                     "delay": {"samples": 2}}
+
+
+def test_every_registered_disturbance_has_a_contract_case():
+    from rmfc_ros.core import disturbances
+    assert set(disturbances.registry()) == set(DISTURBANCE_CASES)
+
+
+@pytest.mark.parametrize("key", sorted(DISTURBANCE_CASES))
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_every_controller_flies_through_every_disturbance(controller, key):
+    from rmfc_ros.core.scenario import scenario_from_dict
+    sc = scenario_from_dict({"name": key, "seed": 3, key: DISTURBANCE_CASES[key]})
+    for vehicle in ("ardrone", "f450"):
+        log = simulate(sc, ControlOptions(controller=controller), vehicle=load_vehicle(vehicle), trajectory=STEP)
+        assert not log.diverged and np.isfinite(log.cmd).all()
+        assert np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max() < 0.5, (controller, key, vehicle)
+
+
+def test_rmfc_run_reads_a_params_file(tmp_path):
+    """A params file changes what the nodes do (here the controller's tilt limit), under
+    the run's own flags; a missing one is one line and exit 2."""
+    from rmfc_ros.cli import main
+    missing = main(["run", "--params-file", str(tmp_path / "none.yaml"), "--bag", str(tmp_path / "b0")])
+    assert missing == 2 and not (tmp_path / "b0").exists()
+    f = tmp_path / "p.yaml"
+    f.write_text("/**:\n  ros__parameters:\n    max_tilt: 0.05\n    controller: mfc\n")
+    from rmfc_ros.ros.stack import run_stack
+    from rmfc_ros.experiments.score import bag_series
+    info = run_stack(tmp_path / "b1", "basic", "rmfc", duration=8.0, params_files=(str(f),))
+    assert info["done"]
+    s = bag_series(tmp_path / "b1")
+    # the controller stayed R-MFC (the run's own parameter wins) but tilts at most 0.05 rad
+    assert np.abs(s["q_true"][:, 3:5]).max() < 0.08
+    log = simulate(load_scenario("basic"), ControlOptions(controller="rmfc", max_tilt=0.05), duration=8.0)
+    np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)

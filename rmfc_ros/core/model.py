@@ -44,43 +44,84 @@ class NominalModel:
     """M, C q', G, F and Bc of eq. (1), (2), (6) for given ModelParams.
 
     design: the vehicle's own nominal parameters, before a scenario's model errors
-    (default: params). design_gain = its diag(Bc), (6,): what a model-free law's design
-    constants are scaled by (MFC's alpha), which a wrong model must not move."""
+    (default: params). design_gain = its diag(Bc): what a model-free law's design
+    constants are scaled by (MFC's alpha), which a wrong model must not move.
+    stack(models) makes one model of N vehicles: every array then has a leading axis of
+    N ((N, 6) instead of (6,)) and every method takes and returns arrays with it.
+    """
 
     def __init__(self, params: ModelParams, design: ModelParams | None = None):
         self.params = params
-        p = params
-        self.mass_matrix = np.diag([p.m, p.m, p.m, p.Ix, p.Iy, p.Iz])
-        self.input_gain = 1.0 / np.diag(self.mass_matrix)  # diag of Bc = M^-1, shape (6,)
-        self.gravity = np.array([0.0, 0.0, p.m * p.g, 0.0, 0.0, 0.0])
-        d = design or params
-        self.design_gain = 1.0 / np.array([d.m, d.m, d.m, d.Ix, d.Iy, d.Iz])
+        self._set(*(np.array([[getattr(p, k) for k in ("m", "Ix", "Iy", "Iz")]], float)[0]
+                    for p in (params, design or params)), params.g)
+
+    def _set(self, nominal: np.ndarray, design: np.ndarray, g: float) -> None:
+        """nominal, design: (..., 4) of (m, Ix, Iy, Iz)."""
+        m, I = nominal[..., :1], nominal[..., 1:]
+        self.g = float(g)
+        self.inertia = I                                              # (..., 3) [kg m^2]
+        self.mass_diag = np.concatenate((np.repeat(m, 3, -1), I), -1)   # diag(M), (..., 6)
+        self.input_gain = 1.0 / self.mass_diag                        # diag of Bc = M^-1
+        dm, dI = design[..., :1], design[..., 1:]
+        self.design_gain = 1.0 / np.concatenate((np.repeat(dm, 3, -1), dI), -1)
+        self.gravity = np.zeros_like(self.mass_diag)
+        self.gravity[..., 2] = m[..., 0] * g
+        # one vehicle: its inertias as floats (coriolis and drift in float math, measured
+        # 3x faster than the array path on (3,) arrays; the ROS nodes call them every step)
+        self._I = tuple(float(v) for v in I) if I.ndim == 1 else None
+
+    @classmethod
+    def stack(cls, models: list["NominalModel"]) -> "NominalModel":
+        """One model of len(models) vehicles (leading axis N), same gravity."""
+        out = cls.__new__(cls)
+        out.params = [m.params for m in models]
+        out._set(np.array([np.concatenate((m.mass_diag[2:3], m.inertia)) for m in models]),
+                 np.array([np.concatenate((1 / m.design_gain[2:3], 1 / m.design_gain[3:])) for m in models]),
+                 models[0].g)
+        return out
+
+    @property
+    def mass_matrix(self) -> np.ndarray:
+        """M of eq. (1), (6, 6) (one vehicle)."""
+        return np.diag(self.mass_diag)
 
     def coriolis(self, eta_dot) -> np.ndarray:
-        """The attitude Coriolis/gyroscopic term 𝒞(eta') eta' of eq. (2) [N m], shape (3,).
+        """The attitude Coriolis/gyroscopic term 𝒞(eta') eta' of eq. (2) [N m], (..., 3).
 
         (Iz-Iy) theta' psi', (Ix-Iz) phi' psi', (Iy-Ix) phi' theta' -- the 1/2 of eq. (2)
         is right: each product appears twice in the matrix-vector product.
         """
-        p = self.params
-        dphi, dtheta, dpsi = eta_dot
-        return np.array([(p.Iz - p.Iy) * dtheta * dpsi,
-                         (p.Ix - p.Iz) * dphi * dpsi,
-                         (p.Iy - p.Ix) * dphi * dtheta])
+        eta_dot = np.asarray(eta_dot, float)
+        if self._I is not None and eta_dot.ndim == 1:
+            Ix, Iy, Iz = self._I
+            dphi, dtheta, dpsi = eta_dot.tolist()
+            return np.array([(Iz - Iy) * dtheta * dpsi, (Ix - Iz) * dphi * dpsi, (Iy - Ix) * dphi * dtheta])
+        dphi, dtheta, dpsi = eta_dot[..., 0], eta_dot[..., 1], eta_dot[..., 2]
+        I = self.inertia
+        return np.stack(((I[..., 2] - I[..., 1]) * dtheta * dpsi,
+                         (I[..., 0] - I[..., 2]) * dphi * dpsi,
+                         (I[..., 1] - I[..., 0]) * dphi * dtheta), -1)
 
     def drift(self, q_dot) -> np.ndarray:
-        """F(q, q') = -M^-1 (C q' + G) of eq. (6) [m/s^2, rad/s^2], shape (6,)."""
-        c = self.coriolis(q_dot[3:6])
-        p = self.params
-        return np.array([0.0, 0.0, -p.g, -c[0] / p.Ix, -c[1] / p.Iy, -c[2] / p.Iz])
+        """F(q, q') = -M^-1 (C q' + G) of eq. (6) [m/s^2, rad/s^2], (..., 6)."""
+        q_dot = np.asarray(q_dot, float)
+        c = self.coriolis(q_dot[..., 3:6])
+        if self._I is not None and q_dot.ndim == 1:
+            Ix, Iy, Iz = self._I
+            return np.array([0.0, 0.0, -self.g, -c[0] / Ix, -c[1] / Iy, -c[2] / Iz])
+        out = np.zeros(np.broadcast_shapes(q_dot.shape, self.mass_diag.shape))
+        out[..., 2] = -self.g
+        out[..., 3:] = -c / self.inertia
+        return out
 
     def hover_input(self) -> np.ndarray:
-        """The input u of eq. (6) that holds the vehicle still: (0, 0, m g, 0, 0, 0)."""
+        """The input u of eq. (6) that holds the vehicle still: (0, 0, m g, 0, 0, 0), (..., 6)."""
         return self.gravity.copy()
 
 
-def thrust_vector_to_attitude(U, psi_r: float = 0.0, max_tilt: float = math.radians(60)):
-    """Eq. (4)-(5): thrust vector U [N] in the world -> (u1 [N], phi_r, theta_r [rad]).
+def thrust_vector_to_attitude(U, psi_r=0.0, max_tilt: float = math.radians(60)):
+    """Eq. (4)-(5): thrust vector U [N] in the world, (..., 3) -> (u1 [N], phi_r, theta_r
+    [rad]), each (...):
 
     u1 = |U|, ux = Ux/u1, uy = Uy/u1,
     phi_r = asin(ux sin psi_r - uy cos psi_r),
@@ -89,21 +130,37 @@ def thrust_vector_to_attitude(U, psi_r: float = 0.0, max_tilt: float = math.radi
     the largest allowed tilt instead of a NaN. U with Uz <= 0 asks for a force rotors
     cannot give (they only push along +z body, and eq. 5 is defined for Uz > 0): u1 is 0
     there, the tilt still follows U's direction, clipped. |U| with the sign dropped made a
-    vehicle asked to fall faster than g climb, harder the larger the error.
+    vehicle asked to fall faster than g climb, harder the larger the error. |U| < 1e-9:
+    (0, 0, 0).
     """
-    u1 = math.sqrt(U[0] * U[0] + U[1] * U[1] + U[2] * U[2])
-    if u1 < 1e-9:
-        return 0.0, 0.0, 0.0
-    ux, uy = U[0] / u1, U[1] / u1
+    U = np.asarray(U, float)
+    if U.ndim == 1:            # one vehicle: float math (the nodes' every step)
+        Ux, Uy, Uz = U.tolist()
+        u1 = math.sqrt(Ux * Ux + Uy * Uy + Uz * Uz)
+        if u1 < 1e-9:
+            return 0.0, 0.0, 0.0
+        ux, uy = Ux / u1, Uy / u1
+        lim = math.sin(max_tilt)
+        s, c = math.sin(psi_r), math.cos(psi_r)
+        phi = math.asin(max(-lim, min(lim, ux * s - uy * c)))
+        theta = math.asin(max(-lim, min(lim, (ux * c + uy * s) / math.cos(phi))))
+        return (u1 if Uz > 0.0 else 0.0), phi, theta
+    Ux, Uy, Uz = U[..., 0], U[..., 1], U[..., 2]
+    n = np.sqrt(Ux * Ux + Uy * Uy + Uz * Uz)
+    tiny = n < 1e-9
+    safe = np.where(tiny, 1.0, n)
+    ux, uy = Ux / safe, Uy / safe
     lim = math.sin(max_tilt)
-    s, c = math.sin(psi_r), math.cos(psi_r)
-    phi = math.asin(max(-lim, min(lim, ux * s - uy * c)))
-    theta = math.asin(max(-lim, min(lim, (ux * c + uy * s) / math.cos(phi))))
-    return (u1 if U[2] > 0.0 else 0.0), phi, theta
+    s, c = np.sin(psi_r), np.cos(psi_r)
+    phi = np.arcsin(np.clip(ux * s - uy * c, -lim, lim))
+    theta = np.arcsin(np.clip((ux * c + uy * s) / np.cos(phi), -lim, lim))
+    u1 = np.where((Uz > 0.0) & ~tiny, n, 0.0)
+    return u1, np.where(tiny, 0.0, phi), np.where(tiny, 0.0, theta)
 
 
 def generalized_input(cmd, axis) -> np.ndarray:
-    """The input u of eq. (6), shape (6,), for a wrench cmd = (u1, u2, u3, u4) whose thrust
-    acts along the world unit vector `axis` (R(eta) e3): (u1 axis, u2, u3, u4)."""
-    u1 = cmd[0]
-    return np.array([u1 * axis[0], u1 * axis[1], u1 * axis[2], cmd[1], cmd[2], cmd[3]])
+    """The input u of eq. (6), (..., 6), for a wrench cmd = (u1, u2, u3, u4), (..., 4),
+    whose thrust acts along the world unit vector `axis` (R(eta) e3), (..., 3):
+    (u1 axis, u2, u3, u4)."""
+    cmd, axis = np.asarray(cmd, float), np.asarray(axis, float)
+    return np.concatenate((cmd[..., :1] * axis, cmd[..., 1:4]), -1)

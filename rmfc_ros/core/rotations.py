@@ -27,24 +27,38 @@ def rotation(eta) -> np.ndarray:
 
 
 def thrust_direction(eta) -> np.ndarray:
-    """R(eta) e3, shape (3,): the world direction of the thrust (eq. 3's u column / u1)."""
-    phi, theta, psi = eta
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(theta), math.sin(theta)
-    cp, sp = math.cos(psi), math.sin(psi)
-    return np.array([cp * st * cf + sp * sf, sp * st * cf - cp * sf, ct * cf])
+    """R(eta) e3, (..., 3) for eta (..., 3): the world direction of the thrust (eq. 3's u
+    column / u1)."""
+    eta = np.asarray(eta, float)
+    if eta.ndim == 1:          # one vehicle: float math
+        phi, theta, psi = eta.tolist()
+        cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+        cp, sp = math.cos(psi), math.sin(psi)
+        return np.array([cp * st * cf + sp * sf, sp * st * cf - cp * sf, ct * cf])
+    phi, theta, psi = eta[..., 0], eta[..., 1], eta[..., 2]
+    cf, sf = np.cos(phi), np.sin(phi)
+    ct, st = np.cos(theta), np.sin(theta)
+    cp, sp = np.cos(psi), np.sin(psi)
+    return np.stack((cp * st * cf + sp * sf, sp * st * cf - cp * sf, ct * cf), -1)
 
 
 def body_rates_to_euler_rates(eta, omega) -> np.ndarray:
-    """Euler-angle rates deta/dt [rad/s] from body rates omega = (p, q, r) [rad/s], ZYX.
+    """Euler-angle rates deta/dt [rad/s] from body rates omega = (p, q, r) [rad/s], ZYX;
+    (3,) or (..., 3) for a batch.
 
     Singular at theta = +-pi/2 (the paper excludes it, eq. 5).
     """
-    phi, theta, _ = eta
-    p, q, r = omega
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, tt = math.cos(theta), math.tan(theta)
-    return np.array([p + sf * tt * q + cf * tt * r, cf * q - sf * r, (sf * q + cf * r) / ct])
+    eta, omega = np.asarray(eta, float), np.asarray(omega, float)
+    if eta.ndim == 1:          # one vehicle: float math, 10x faster than numpy on scalars
+        phi, theta, _ = eta.tolist()
+        p, q, r = omega.tolist()
+        cf, sf = math.cos(phi), math.sin(phi)
+        ct, tt = math.cos(theta), math.tan(theta)
+        return np.array([p + sf * tt * q + cf * tt * r, cf * q - sf * r, (sf * q + cf * r) / ct])
+    phi, theta = eta[..., 0], eta[..., 1]
+    p, q, r = omega[..., 0], omega[..., 1], omega[..., 2]
+    cf, sf, ct, tt = np.cos(phi), np.sin(phi), np.cos(theta), np.tan(theta)
+    return np.stack((p + sf * tt * q + cf * tt * r, cf * q - sf * r, (sf * q + cf * r) / ct), -1)
 
 
 def euler_rates_to_body_rates(eta, eta_dot) -> np.ndarray:

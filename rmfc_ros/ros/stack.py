@@ -60,15 +60,16 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
               options: dict | None = None, gains_file: str = "", duration: float | None = None,
               noise_seed: int = -1, wall_timeout: float = 600.0, start_timeout: float = 20.0,
               mode: str = "lockstep", executor: str | None = None, vehicle: str = DEFAULT_VEHICLE,
-              trajectory: str = DEFAULT_TRAJECTORY) -> dict:
+              trajectory: str = DEFAULT_TRAJECTORY, params_files: tuple = ()) -> dict:
     """Fly one run through the ROS nodes on one executor (node_common.make_executor),
-    recording to `bag`. Returns counters;
-    `done` is False if the nodes never connected (start_timeout) or the run outlived
+    recording to `bag`. params_files: ROS params files every node reads (keyed /**),
+    under the run's own parameters. Returns counters; `done` is False if the nodes never connected (start_timeout) or the run outlived
     wall_timeout -- never a hang."""
     default_environment()
     executor = executor_kind(executor)   # a bad choice fails before any node or bag exists
+    file_args = _params_file_args(params_files)
     ctx = rclpy.Context()
-    rclpy.init(context=ctx)
+    rclpy.init(context=ctx, args=file_args)
     nodes, ex = [], None
     try:
         # Created plant first, recorder last: DDS hands a message to its readers in the
@@ -107,8 +108,19 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
         close_nodes(ex, nodes, ctx)
 
 
-def _ros_args(params: dict) -> list[str]:
+def _params_file_args(files) -> list[str]:
+    """--ros-args --params-file F ... for existing files; a missing one is a ConfigError."""
+    from rmfc_ros.core.validation import ConfigError
     out = ["--ros-args"]
+    for f in files:
+        if not Path(f).is_file():
+            raise ConfigError(f"params file {f} does not exist")
+        out += ["--params-file", str(f)]
+    return out
+
+
+def _ros_args(params: dict, files=()) -> list[str]:
+    out = _params_file_args(files)
     for k, v in params.items():
         if v == "":
             continue   # an empty string is the node's default anyway
@@ -128,7 +140,7 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
                   noise_seed: int = -1, wall_timeout: float = 600.0, mode: str = "lockstep",
                   executor: str | None = None, plant_params: dict | None = None,
                   procs: dict | None = None, vehicle: str = DEFAULT_VEHICLE,
-                  trajectory: str = DEFAULT_TRAJECTORY) -> dict:
+                  trajectory: str = DEFAULT_TRAJECTORY, params_files: tuple = ()) -> dict:
     """The same run with each node its own OS process, started through its console script
     (what `ros2 run rmfc_ros <node>` starts), each spinning its own executor (`executor`,
     else $RMFC_EXECUTOR). The plant exits at the end of the flight and leaves its wall-clock
@@ -151,7 +163,7 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
     try:
         for name, params in specs:
             with open(logs / f"{name}.log", "wb") as log:
-                procs[name] = subprocess.Popen([node_executable(name), *_ros_args(params)], env=env,
+                procs[name] = subprocess.Popen([node_executable(name), *_ros_args(params, params_files)], env=env,
                                                stdout=log, stderr=subprocess.STDOUT)
         plant = procs["plant_node"]
         rc = None

@@ -141,8 +141,9 @@ class Controller:
 
     def __init__(self, model: NominalModel, gains=None, *, Ts: float = 0.01, feedforward: bool = True,
                  command_filter_wn: float = 0.0, max_tilt: float = math.radians(60),
-                 estimator_mode: str | None = None):
+                 estimator_mode: str | None = None, batch: int | None = None):
         self.model = model
+        self.batch = batch            # None: one vehicle, (6,) arrays; N: (N, 6) arrays
         self.gains = gains
         self.Ts = require_positive("Ts", Ts)
         self.feedforward = bool(feedforward)
@@ -150,7 +151,7 @@ class Controller:
         if self.max_tilt >= math.pi / 2:
             raise ConfigError(f"max_tilt must be below pi/2 rad, got {max_tilt}")
         self.estimator_mode = estimator_mode
-        self.eta_ref = np.zeros(3)
+        self.eta_ref = np.zeros(3 if batch is None else (batch, 3))
 
     def compute(self, q, q_dot, ref: Reference, estimate=None) -> np.ndarray:
         raise NotImplementedError
@@ -161,7 +162,7 @@ def checked_inputs(q, q_dot, estimate):
     non-finite one (the node then sends no command)."""
     q = np.asarray(q, float)
     q_dot = np.asarray(q_dot, float)
-    est = np.zeros(6) if estimate is None else np.asarray(estimate, float)
+    est = np.zeros(q.shape) if estimate is None else np.asarray(estimate, float)
     if not (np.isfinite(q).all() and np.isfinite(q_dot).all() and np.isfinite(est).all()):
         raise ValueError("non-finite measurement or estimate")
     return q, q_dot, est
@@ -170,32 +171,45 @@ def checked_inputs(q, q_dot, estimate):
 class CascadeController(Controller):
     """Position law -> eq. (4)-(5) -> command filter -> attitude law, shared by all three.
 
-    Subclasses give position_law(e, e_dot, acc_r, est) -> U [N], shape (3,), and
-    attitude_law(e, e_dot, acc_r, eta_dot, est) -> tau [N m], shape (3,). e = ref - meas.
+    Subclasses give position_law(e, e_dot, acc_r, est) -> U [N], shape (..., 3), and
+    attitude_law(e, e_dot, acc_r, eta_dot, est) -> tau [N m], shape (..., 3). e = ref - meas.
+    Both are elementwise over a leading vehicle axis (gains (..., 6), model arrays
+    (..., 6)), so the same law flies one vehicle or a batch (rmfc_ros.core.batch).
     feedforward: add chi_r'' to the position law (on: the working default; off: eq. 31 as
     printed, the paper-literal variant).
     """
 
     def __init__(self, model: NominalModel, gains=None, **kw):
         super().__init__(model, gains, **kw)
-        self.filter = CommandFilter(self.Ts, kw.get("command_filter_wn", 0.0), n=2)
+        n = 2 if self.batch is None else 2 * self.batch
+        self.filter = CommandFilter(self.Ts, kw.get("command_filter_wn", 0.0), n=n)
 
     def compute(self, q, q_dot, ref: Reference, estimate=None) -> np.ndarray:
+        """(4,) for q, q_dot, estimate (6,); (N, 4) for (N, 6) (a batch of N)."""
         q, q_dot, est = checked_inputs(q, q_dot, estimate)
         ff = 1.0 if self.feedforward else 0.0
-        U = self.position_law(ref.position - q[:3], ref.velocity - q_dot[:3],
-                              ff * ref.acceleration, est[:3])
+        U = self.position_law(ref.position - q[..., :3], ref.velocity - q_dot[..., :3],
+                              ff * ref.acceleration, est[..., :3])
         u1, phi_r, theta_r = thrust_vector_to_attitude(U, ref.yaw, self.max_tilt)
-        ang, ang_d, ang_dd = self.filter.update((phi_r, theta_r))
-        eta_r = np.array([ang[0], ang[1], ref.yaw])
+        if self.batch is None:     # one vehicle: no reshaping (the nodes' every step)
+            ang, ang_d, ang_dd = self.filter.update((phi_r, theta_r))
+            self.eta_ref = eta_r = np.array([ang[0], ang[1], ref.yaw])
+            tau = self.attitude_law(wrap_angle(eta_r - q[3:]), np.array([ang_d[0], ang_d[1], ref.yaw_rate]) - q_dot[3:],
+                                    np.array([ang_dd[0], ang_dd[1], ref.yaw_acceleration]), q_dot[3:], est[3:])
+            return np.array([u1, tau[0], tau[1], tau[2]])
+        # the filter's channels: (phi_1, theta_1, phi_2, theta_2, ...)
+        ang, ang_d, ang_dd = (a.reshape(u1.shape + (2,)) for a in
+                              self.filter.update(np.stack((phi_r, theta_r), -1).reshape(-1)))
+        yaw = np.broadcast_to([ref.yaw, ref.yaw_rate, ref.yaw_acceleration], u1.shape + (3,))
+        eta_r = np.concatenate((ang, yaw[..., :1]), -1)
         self.eta_ref = eta_r          # the attitude reference of this step (eq. 35's eta_r)
-        eta_r_dot = np.array([ang_d[0], ang_d[1], ref.yaw_rate])
-        eta_r_ddot = np.array([ang_dd[0], ang_dd[1], ref.yaw_acceleration])
+        eta_r_dot = np.concatenate((ang_d, yaw[..., 1:2]), -1)
+        eta_r_ddot = np.concatenate((ang_dd, yaw[..., 2:]), -1)
         # The attitude loop always gets eta_r' and eta_r'': without them the cascade with
         # Table 2 gains diverges (READING.md "Cascade"); the switch is eq. 31's chi_r''.
-        tau = self.attitude_law(wrap_angle(eta_r - q[3:]), eta_r_dot - q_dot[3:],
-                                eta_r_ddot, q_dot[3:], est[3:])
-        return np.array([u1, tau[0], tau[1], tau[2]])
+        tau = self.attitude_law(wrap_angle(eta_r - q[..., 3:]), eta_r_dot - q_dot[..., 3:],
+                                eta_r_ddot, q_dot[..., 3:], est[..., 3:])
+        return np.concatenate((u1[..., None], tau), -1)
 
     def position_law(self, e, e_dot, acc_r, est):
         raise NotImplementedError

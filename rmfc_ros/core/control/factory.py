@@ -104,15 +104,15 @@ def load_gains(controller: str, path: str | Path | None = None):
     return gains_from_dict(cls, data.get(controller, data))
 
 
-def make_controller(model: NominalModel, opts: ControlOptions, gains=None):
+def make_controller(model: NominalModel, opts: ControlOptions, gains=None, batch: int | None = None):
     cls = controller_spec(opts.controller).cls
     gains = gains if gains is not None else load_gains(opts.controller)
     return cls(model, gains, Ts=opts.Ts, feedforward=opts.feedforward,
                command_filter_wn=opts.command_filter_wn, max_tilt=opts.max_tilt,
-               estimator_mode=opts.estimator_mode)
+               estimator_mode=opts.estimator_mode, batch=batch)
 
 
-def make_estimator(model: NominalModel, opts: ControlOptions, controller):
+def make_estimator(model: NominalModel, opts: ControlOptions, controller, batch: int | None = None):
     """The estimator that goes with the controller (None for a law without one)."""
     if opts.estimator_mode is None:
         return None
@@ -120,4 +120,4 @@ def make_estimator(model: NominalModel, opts: ControlOptions, controller):
     alpha = getattr(controller, "alpha", None)
     return DisturbanceEstimator(model, opts.Ts, (opts.window_position, opts.window_attitude),
                                 opts.estimator_mode,
-                                kappa=kappa, alpha=alpha)
+                                kappa=kappa, alpha=alpha, batch=batch)

@@ -35,3 +35,13 @@ class MeasurementDelay:
     def measure(self, position, eta, v_world, omega):
         self.queue.append((position, eta, v_world, omega))
         return self.queue[0]
+
+
+def _delay_batch(items: list[MeasurementDelay]) -> MeasurementDelay:
+    """N delays of the same length: one queue of (N, 3) arrays does it."""
+    if len({d.samples for d in items}) != 1:
+        raise ConfigError("a batch of delays must have the same number of samples")
+    return MeasurementDelay(samples=items[0].samples)
+
+
+MeasurementDelay.batch = staticmethod(_delay_batch)

@@ -4,6 +4,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from rmfc_ros.core.disturbances import params_from_dict
 from rmfc_ros.core.validation import ConfigError, require_finite, require_vector
 
@@ -49,3 +51,23 @@ class WindGust:
     def accel(self, t: float):
         a = self.magnitude(t)
         return a * self.sign[0], a * self.sign[1], a * self.sign[2]
+
+
+class GustBatch:
+    """N gusts at once (one per vehicle, each its own terms): accel(t) -> (N, 3)."""
+
+    def __init__(self, items: list[WindGust]):
+        if len({len(g.terms) for g in items}) != 1:
+            raise ConfigError("a batch of wind gusts must have the same number of terms")
+        self.A = np.array([[a for a, _ in g.terms] for g in items])
+        self.P = np.array([[p for _, p in g.terms] for g in items])
+        self.t0, self.t1, self.tref = (np.array([getattr(g, k) for g in items]) for k in ("t_start", "t_end", "t_ref"))
+        self.sign = np.array([g.sign for g in items])
+
+    def accel(self, t: float) -> np.ndarray:
+        on = (self.t0 < t) & (t <= self.t1)
+        a = np.sum(self.A * np.sin(np.pi * (t - self.tref)[:, None] / self.P), axis=1) * on
+        return a[:, None] * self.sign
+
+
+WindGust.batch = staticmethod(GustBatch)

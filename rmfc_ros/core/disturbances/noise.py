@@ -63,3 +63,42 @@ class SensorNoise:
         if self.rates > 0.0:
             omega = omega + self._draw(self.rates, 3)
         return position, eta, v_world, omega
+
+
+class NoiseBatch:
+    """N sensor noises, each drawing from its own generator in the order the scalar one
+    does (pose 6, velocity 3, rates 3 per sample, the zero amplitudes skipped), K samples
+    at a time: a generator's block of K draws is its K successive draws."""
+
+    K = 256
+
+    def __init__(self, items: list[SensorNoise]):
+        self.items = items
+        self.amp = np.array([[s.amplitude, s.velocity, s.rates] for s in items])
+        self.width = [6 * (a > 0) + 3 * (v > 0) + 3 * (r > 0) for a, v, r in self.amp]
+        self.buf, self.i = None, self.K
+
+    def _refill(self) -> None:
+        n = len(self.items)
+        buf = np.zeros((n, self.K, 12))
+        for j, s in enumerate(self.items):
+            w = self.width[j]
+            if not w:
+                continue
+            d = s.rng.random((self.K, w)) if s.distribution == "uniform" else s.rng.standard_normal((self.K, w))
+            col = 0
+            for part, (lo, hi), amp in ((0, (0, 6), s.amplitude), (1, (6, 9), s.velocity), (2, (9, 12), s.rates)):
+                if amp > 0:
+                    buf[j, :, lo:hi] = amp * d[:, col:col + hi - lo]
+                    col += hi - lo
+        self.buf, self.i = buf, 0
+
+    def measure(self, position, eta, v_world, omega):
+        if self.i >= self.K:
+            self._refill()
+        n = self.buf[:, self.i]
+        self.i += 1
+        return position + n[:, :3], eta + n[:, 3:6], v_world + n[:, 6:9], omega + n[:, 9:12]
+
+
+SensorNoise.batch = staticmethod(NoiseBatch)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from rmfc_ros.core.disturbances import params_from_dict
 from rmfc_ros.core.validation import require_finite, require_vector
 
@@ -36,3 +38,19 @@ class SteadyWind:
             return 0.0, 0.0, 0.0
         f = min(1.0, (t - self.t_start) / self.ramp, (self.t_end - t) / self.ramp)
         return self.v[0] * f, self.v[1] * f, self.v[2] * f
+
+
+class SteadyWindBatch:
+    """N steady winds: air(t) -> (N, 3)."""
+
+    def __init__(self, items: list[SteadyWind]):
+        self.v = np.array([w.v for w in items])
+        self.t0, self.t1, self.ramp = (np.array([getattr(w, k) for w in items]) for k in ("t_start", "t_end", "ramp"))
+
+    def air(self, t: float) -> np.ndarray:
+        on = (self.t0 < t) & (t <= self.t1)
+        f = np.minimum(np.minimum(1.0, (t - self.t0) / self.ramp), (self.t1 - t) / self.ramp) * on
+        return self.v * f[:, None]
+
+
+SteadyWind.batch = staticmethod(SteadyWindBatch)

@@ -23,7 +23,7 @@ import numpy as np
 from scipy.linalg import cholesky, expm, solve_continuous_lyapunov
 
 from rmfc_ros.core.disturbances import params_from_dict
-from rmfc_ros.core.validation import require_nonnegative, require_positive, require_vector
+from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive, require_vector
 
 FT = 0.3048   # m
 CHUNK = 4096  # grid points generated at a time
@@ -118,3 +118,51 @@ class DrydenTurbulence:
     def air(self, t: float):
         g = self.gust(t)
         return (self.mean[0] + g[0], self.mean[1] + g[1], self.mean[2] + g[2])
+
+
+class TurbulenceBatch:
+    """N Dryden fields (one per vehicle, each its own filters and generator, drawn in the
+    scalar order), the recursion vectorised over the vehicles; only the current and the
+    next chunk of the grid are kept (N x 2 CHUNK x 3 floats). air(t) -> (N, 3)."""
+
+    def __init__(self, items: list[DrydenTurbulence]):
+        if len({d.step for d in items}) != 1:
+            raise ConfigError("a batch of turbulence fields must share `step`")
+        self.items, self.step = items, items[0].step
+        self.mean = np.array([d.mean for d in items])
+        self.axes = np.array([d.axes for d in items])                       # (N, 3, 3)
+        self.Ad = [np.array([d.filters[i][0] for d in items]) for i in range(3)]
+        self.Lq = [np.array([d.filters[i][1] for d in items]) for i in range(3)]
+        self.C = [np.array([d.filters[i][2][0] for d in items]) for i in range(3)]
+        self.x = [np.array([d.states[i] for d in items]) for i in range(3)]
+        self.base, self.grid = 0, np.zeros((len(items), 0, 3))
+
+    def _chunk(self) -> np.ndarray:
+        n = len(self.items)
+        out = np.zeros((n, CHUNK, 3))
+        for i in range(3):
+            noise = np.array([d.rng.standard_normal((CHUNK, self.Ad[i].shape[1])) for d in self.items])
+            noise = np.einsum("nkj,nij->nki", noise, self.Lq[i])
+            x, Ad, C = self.x[i], self.Ad[i], self.C[i]
+            for k in range(CHUNK):
+                out[:, k, i] = np.einsum("nj,nj->n", C, x)
+                x = np.einsum("nij,nj->ni", Ad, x) + noise[:, k]
+            self.x[i] = x
+        return np.einsum("nki,nji->nkj", out, self.axes)
+
+    def gust(self, t: float) -> np.ndarray:
+        f = max(t, 0.0) / self.step
+        i = int(f)
+        while self.base + self.grid.shape[1] <= i + 1:
+            if self.grid.shape[1] >= 2 * CHUNK:
+                self.grid, self.base = self.grid[:, CHUNK:], self.base + CHUNK
+            self.grid = np.concatenate((self.grid, self._chunk()), 1)
+        a = f - i
+        j = i - self.base
+        return (1.0 - a) * self.grid[:, j] + a * self.grid[:, j + 1]
+
+    def air(self, t: float) -> np.ndarray:
+        return self.mean + self.gust(t)
+
+
+DrydenTurbulence.batch = staticmethod(TurbulenceBatch)

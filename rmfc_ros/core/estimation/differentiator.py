@@ -57,27 +57,28 @@ def _check_window(window: int) -> None:
 class Differentiator:
     """Sliding-window estimate of q' and q'' (both at the window centre, delay h Ts).
 
-    update(q) takes one sample, shape (n,), and returns (q_dot_hat, q_ddot_hat), each (n,).
-    `prime(q)` fills the window with one sample (the vehicle was at rest before it).
+    update(q) takes one sample, shape (n,) (or (N, n) for a batch: n = (N, rows)), and
+    returns (q_dot_hat, q_ddot_hat) of the same shape. `prime(q)` fills the window with one
+    sample (the vehicle was at rest before it). The window is the last axis of the buffer.
     """
 
-    def __init__(self, window: int, Ts: float, n: int = 6):
+    def __init__(self, window: int, Ts: float, n=6):
         require_positive("Ts", Ts)
         self.window = int(window)
         self.w2 = second_derivative_weights(window, Ts)
         self.w1 = first_derivative_weights(window, Ts)
         self.delay = (window // 2) * Ts
-        self._buf = np.zeros((window, n))
+        self._buf = np.zeros(tuple(np.atleast_1d(n)) + (window,))
         self._primed = False
 
     def prime(self, q) -> None:
-        self._buf[:] = q
+        self._buf[:] = np.asarray(q, float)[..., None]
         self._primed = True
 
     def update(self, q) -> tuple[np.ndarray, np.ndarray]:
         if not self._primed:
             self.prime(q)
         buf = self._buf
-        buf[:-1] = buf[1:]
-        buf[-1] = q
-        return self.w1 @ buf, self.w2 @ buf
+        buf[..., :-1] = buf[..., 1:]
+        buf[..., -1] = q
+        return buf @ self.w1, buf @ self.w2

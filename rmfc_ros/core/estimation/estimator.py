@@ -30,28 +30,39 @@ from rmfc_ros.core.validation import ConfigError, require_vector, require_nonneg
 MODES = ("aligned", "literal", "mfc", "mfc_literal")
 
 
+def _gains(name, value, check) -> np.ndarray:
+    """A (6,) gain vector (a scalar broadcast), or an (N, 6) array of a batch as it is."""
+    a = np.asarray(value, float)
+    if a.ndim == 2:
+        if a.shape[1] != 6 or not np.isfinite(a).all():
+            raise ConfigError(f"{name} must be (N, 6) finite numbers")
+        return a
+    return np.array(require_vector(name, value, 6, check))
+
+
 class _Rows:
     """The estimate for one group of rows (position or attitude) with its own window."""
 
-    def __init__(self, rows: slice, window: int, Ts: float):
+    def __init__(self, rows: slice, window: int, Ts: float, batch: int | None = None):
         self.rows = rows
-        self.diff = Differentiator(window, Ts, rows.stop - rows.start)
+        shape = (rows.stop - rows.start,) if batch is None else (batch, rows.stop - rows.start)
+        self.diff = Differentiator(window, Ts, shape)
         self.kernel = known_kernel(window, Ts)     # (N-1,), oldest interval first
-        # drift + gain*u of each of the last N-1 intervals, oldest first, (N-1, rows)
-        self.known = np.zeros((window - 1, rows.stop - rows.start))
+        # drift + gain*u of each of the last N-1 intervals, oldest last on the last axis
+        self.known = np.zeros(shape + (window - 1,))
 
     def prime(self, q, known) -> None:
-        self.diff.prime(q[self.rows])
-        self.known[:] = known[self.rows]
+        self.diff.prime(q[..., self.rows])
+        self.known[:] = known[..., self.rows, None]
 
     def update(self, q, known_prev, latest_known, aligned: bool) -> np.ndarray:
         if known_prev is not None:
-            self.known[:-1] = self.known[1:]
-            self.known[-1] = known_prev[self.rows]
-        _, q_ddot = self.diff.update(q[self.rows])
+            self.known[..., :-1] = self.known[..., 1:]
+            self.known[..., -1] = known_prev[..., self.rows]
+        _, q_ddot = self.diff.update(q[..., self.rows])
         if aligned:
-            return q_ddot - self.kernel @ self.known
-        return q_ddot - latest_known[self.rows]
+            return q_ddot - self.known @ self.kernel
+        return q_ddot - latest_known[..., self.rows]
 
 
 class DisturbanceEstimator:
@@ -63,7 +74,7 @@ class DisturbanceEstimator:
     """
 
     def __init__(self, model: NominalModel, Ts: float = 0.01, windows=(11, 11),
-                 mode: str = "aligned", kappa=0.0, alpha=None):
+                 mode: str = "aligned", kappa=0.0, alpha=None, batch: int | None = None):
         if mode not in MODES:
             raise ConfigError(f"estimator mode must be one of {MODES}, got {mode!r}")
         require_positive("Ts", Ts)
@@ -72,21 +83,21 @@ class DisturbanceEstimator:
         self.uses_model = mode in ("aligned", "literal")
         self.aligned = mode in ("aligned", "mfc")
         if self.uses_model:
-            kappa = np.array(require_vector("kappa", kappa, 6, require_nonnegative))
-            self.gain = model.input_gain + kappa          # Bc + kappa, diag, (6,)
+            kappa = _gains("kappa", kappa, require_nonnegative)
+            self.gain = model.input_gain + kappa          # Bc + kappa, diag, (..., 6)
         else:
-            alpha = model.input_gain if alpha is None else alpha
-            self.gain = np.array(require_vector("alpha", alpha, 6, require_positive))
+            self.gain = _gains("alpha", model.input_gain if alpha is None else alpha, require_positive)
         if isinstance(windows, (int, np.integer)):
             windows = (windows, windows)
-        self.groups = (_Rows(slice(0, 3), int(windows[0]), Ts), _Rows(slice(3, 6), int(windows[1]), Ts))
+        self.groups = (_Rows(slice(0, 3), int(windows[0]), Ts, batch),
+                       _Rows(slice(3, 6), int(windows[1]), Ts, batch))
         self._drift_prev = None   # F(q_{k-1}, q'_{k-1})
         self._input_prev = None   # gain * u_{k-1}
         self._axis_prev = None    # R(eta_{k-1}) e3
         self._eta_prev = None     # the last unwrapped Euler angles [rad]
 
     def _drift(self, q_dot) -> np.ndarray:
-        return self.model.drift(q_dot) if self.uses_model else np.zeros(6)
+        return self.model.drift(q_dot) if self.uses_model else np.zeros(np.shape(q_dot))
 
     def applied_input(self, wrench, axis_prev, axis_now) -> np.ndarray:
         """u of eq. (6), shape (6,), for a wrench held while the thrust axis R(eta) e3 went
@@ -95,14 +106,15 @@ class DisturbanceEstimator:
 
     def update(self, q, q_dot, wrench_prev=None) -> np.ndarray:
         """Estimate at step k. wrench_prev: (u1, u2, u3, u4) held over [t_{k-1}, t_k); None
-        holds the previous input (at the first step: the hover input). Returns (6,)."""
+        holds the previous input (at the first step: the hover input). Returns (6,), or
+        (N, 6) for a batch ((N, 6) q, q_dot, (N, 4) wrench)."""
         q = np.array(q, float)
         if self._eta_prev is not None:
             # odometry wraps the angles to [-pi, pi); a yaw that winds past pi would be a
             # 2 pi step to the differentiator, a spike of q''^ and of the estimate
-            q[3:] = self._eta_prev + (q[3:] - self._eta_prev + np.pi) % (2 * np.pi) - np.pi
-        self._eta_prev = q[3:].copy()
-        axis = thrust_direction(q[3:6])
+            q[..., 3:] = self._eta_prev + (q[..., 3:] - self._eta_prev + np.pi) % (2 * np.pi) - np.pi
+        self._eta_prev = q[..., 3:].copy()
+        axis = thrust_direction(q[..., 3:6])
         drift = self._drift(q_dot)
         known_prev = None
         if self._drift_prev is None:
@@ -117,4 +129,4 @@ class DisturbanceEstimator:
             known_prev = self._drift_prev + self._input_prev
         latest = drift + self._input_prev     # eq. 8 as printed: F now, input of last period
         self._drift_prev, self._axis_prev = drift, axis
-        return np.concatenate([g.update(q, known_prev, latest, self.aligned) for g in self.groups])
+        return np.concatenate([g.update(q, known_prev, latest, self.aligned) for g in self.groups], -1)

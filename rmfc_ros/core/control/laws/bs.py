@@ -32,21 +32,21 @@ class Backstepping(CascadeController):
 
     def __init__(self, model, gains: BSGains = None, **kw):
         super().__init__(model, gains or BSGains(), **kw)
-        self._mass = np.diag(model.mass_matrix)
-        self._g = np.array([0.0, 0.0, model.params.g])
+        self._mass = model.mass_diag
+        self._g = np.array([0.0, 0.0, model.g])
 
     def _accel(self, sl, e, e_dot, acc_r):
-        a1, a2 = self.gains.a1[sl], self.gains.a2[sl]
+        a1, a2 = self.gains.a1[..., sl], self.gains.a2[..., sl]
         z1 = e
         z2 = -e_dot - a1 * z1
         return z1 + acc_r - a1 * (z2 + a1 * z1) - a2 * z2
 
     def position_law(self, e, e_dot, acc_r, est):
-        return self._mass[:3] * (self._accel(slice(0, 3), e, e_dot, acc_r) + self._g)
+        return self._mass[..., :3] * (self._accel(slice(0, 3), e, e_dot, acc_r) + self._g)
 
     def attitude_law(self, e, e_dot, acc_r, eta_dot, est):
         a = self._accel(slice(3, 6), e, e_dot, acc_r)
-        return self._mass[3:] * a + self.model.coriolis(eta_dot)
+        return self._mass[..., 3:] * a + self.model.coriolis(eta_dot)
 
 
 SPEC = ControllerSpec("bs", "BS", Backstepping, BSGains, tuned=("a1", "a2"),

@@ -35,11 +35,11 @@ class MFC(CascadeController):
 
     def position_law(self, e, e_dot, acc_r, est):
         G = self.gains
-        return (-est + acc_r + G.K_P[:3] * e + G.K_D[:3] * e_dot) / self.alpha[:3]
+        return (-est + acc_r + G.K_P[..., :3] * e + G.K_D[..., :3] * e_dot) / self.alpha[..., :3]
 
     def attitude_law(self, e, e_dot, acc_r, eta_dot, est):
         G = self.gains
-        return (-est + acc_r + G.K_P[3:] * e + G.K_D[3:] * e_dot) / self.alpha[3:]
+        return (-est + acc_r + G.K_P[..., 3:] * e + G.K_D[..., 3:] * e_dot) / self.alpha[..., 3:]
 
 
 SPEC = ControllerSpec("mfc", "MFC", MFC, MFCGains, estimator_modes=("mfc", "mfc_literal"),

@@ -29,14 +29,14 @@ class PD(CascadeController):
 
     def __init__(self, model, gains: PDGains = None, **kw):
         super().__init__(model, gains or PDGains(), **kw)
-        self._m = np.diag(model.mass_matrix)
-        self._g = np.array([0.0, 0.0, model.params.g])
+        self._m = model.mass_diag
+        self._g = np.array([0.0, 0.0, model.g])
 
     def position_law(self, e, e_dot, acc_r, est):
-        return self._m[:3] * (self.gains.kp[:3] * e + self.gains.kd[:3] * e_dot + acc_r + self._g)
+        return self._m[..., :3] * (self.gains.kp[..., :3] * e + self.gains.kd[..., :3] * e_dot + acc_r + self._g)
 
     def attitude_law(self, e, e_dot, acc_r, eta_dot, est):
-        return self._m[3:] * (self.gains.kp[3:] * e + self.gains.kd[3:] * e_dot + acc_r)
+        return self._m[..., 3:] * (self.gains.kp[..., 3:] * e + self.gains.kd[..., 3:] * e_dot + acc_r)
 
 
 SPEC = ControllerSpec("pd", "PD+FF", PD, PDGains, tuned=("kp", "kd"), reference="README, Extending")

@@ -37,18 +37,18 @@ class RMFC(CascadeController):
     def __init__(self, model, gains: RMFCGains = None, **kw):
         super().__init__(model, gains or RMFCGains(), **kw)
         self._b = model.input_gain + self.gains.kappa
-        self._g = np.array([0.0, 0.0, model.params.g])
+        self._g = np.array([0.0, 0.0, model.g])
 
     def position_law(self, e, e_dot, acc_r, est):
         G = self.gains
-        v = G.K_ES[:3] * e + G.K_DI[:3] * e_dot + acc_r
-        return (v + self._g - est) / self._b[:3]
+        v = G.K_ES[..., :3] * e + G.K_DI[..., :3] * e_dot + acc_r
+        return (v + self._g - est) / self._b[..., :3]
 
     def attitude_law(self, e, e_dot, acc_r, eta_dot, est):
         G = self.gains
-        v = G.K_ES[3:] * e + G.K_DI[3:] * e_dot + acc_r
-        u_a = v - self.model.drift(np.concatenate((np.zeros(3), eta_dot)))[3:]
-        return (u_a - est) / self._b[3:]
+        v = G.K_ES[..., 3:] * e + G.K_DI[..., 3:] * e_dot + acc_r
+        u_a = v + self.model.coriolis(eta_dot) / self.model.inertia     # v - F_eta
+        return (u_a - est) / self._b[..., 3:]
 
 
 SPEC = ControllerSpec("rmfc", "R-MFC", RMFC, RMFCGains, estimator_modes=("aligned", "literal"),

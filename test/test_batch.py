@@ -1,0 +1,67 @@
+"""The batched core: vehicle i of a batch equals the scalar run of the same case."""
+import numpy as np
+import pytest
+
+from rmfc_ros.core.control.factory import ControlOptions, controller_spec, controllers, load_gains
+from rmfc_ros.core.scenario import scenario_from_dict
+from rmfc_ros.core.trajectories import load_trajectory
+from rmfc_ros.core.vehicles import load_vehicle
+from rmfc_ros.experiments.batch import Case, simulate_batch
+from rmfc_ros.experiments.closed_loop import simulate
+
+DISTURBANCES = {"none": {}, "wind": {"wind": {}}, "turbulence": {"turbulence": {"w20": 15.4, "mean_wind": [2.0, 0, 0]}},
+                "air_wind": {"air_wind": {"velocity": [4.0, 1.0, 0.0]}},
+                "noise": {"noise": {"amplitude": 0.001, "velocity": 0.005, "rates": 0.002, "distribution": "normal"}},
+                "delay": {"delay": {"samples": 2}, "noise": {"amplitude": 0.002}}}
+
+
+def cases(controller, kind):
+    """Three different flights: vehicles, masses, model errors, gains, seeds."""
+    out = []
+    base = load_gains(controller)
+    for i, (vehicle, payload, inertia) in enumerate((("ardrone", 1.0, 1.0), ("ardrone", 1.3, 0.7), ("f450", 1.1, 1.2))):
+        sc = scenario_from_dict({"name": kind, "seed": 10 + i, "payload_mass_factor": payload,
+                                 "model_inertia_factor": inertia, **DISTURBANCES[kind]})
+        g = type(base)(**{k: tuple(np.asarray(getattr(base, k)) * (1 + 0.05 * i)) for k in vars(base)})
+        out.append(Case(sc, load_vehicle(vehicle), g))
+    return out
+
+
+@pytest.mark.parametrize("kind", sorted(DISTURBANCES))
+@pytest.mark.parametrize("controller", list(controllers()))
+def test_vehicle_i_of_a_batch_is_the_scalar_run(controller, kind):
+    opts = ControlOptions(controller=controller)
+    traj = load_trajectory("square")
+    cs = cases(controller, kind)
+    out = simulate_batch(cs, opts, traj, duration=12.0, log=True)
+    for i, c in enumerate(cs):
+        log = simulate(c.scenario, opts, c.gains, vehicle=c.vehicle, trajectory=traj, duration=12.0)
+        assert log.diverged == out.diverged[i]
+        n = len(log.t)
+        np.testing.assert_allclose(out.log["q_true"][i, :n], log.q_true, atol=1e-9, rtol=0)
+        np.testing.assert_allclose(out.log["cmd"][i, :n], log.cmd, atol=1e-8, rtol=0)
+        assert out.ise[i] == pytest.approx(log.ise(), rel=1e-9, abs=1e-15)
+        assert out.isci[i] == pytest.approx(log.isci(), rel=1e-9)
+        assert out.fitness[i] == pytest.approx(log.fitness(), rel=1e-9, abs=1e-15)
+
+
+def test_a_diverging_vehicle_stops_counting_where_the_scalar_run_stops():
+    from rmfc_ros.core.scenario import load_scenario
+    opts = ControlOptions(controller="rmfc", estimator_mode="literal")   # kappa = 0: unstable
+    cs = [Case(load_scenario("basic")), Case(load_scenario("basic"))]
+    out = simulate_batch(cs, opts, duration=40.0)
+    log = simulate(load_scenario("basic"), opts)
+    assert log.diverged and out.diverged.all()
+    assert out.t_end[0] == pytest.approx(log.t[-1])
+    assert out.ise[0] == pytest.approx(log.ise(), rel=1e-9)
+    assert out.isci[0] == pytest.approx(log.isci(), rel=1e-9)
+
+
+def test_a_batch_refuses_what_it_cannot_share():
+    from rmfc_ros.core.scenario import load_scenario
+    from rmfc_ros.core.validation import ConfigError
+    with pytest.raises(ConfigError):
+        simulate_batch([Case(load_scenario("basic")), Case(load_scenario("wind"))])
+    with pytest.raises(ConfigError):
+        simulate_batch([])
+    assert controller_spec("rmfc")
