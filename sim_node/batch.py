@@ -18,7 +18,13 @@ from rmfc_ros.core.vehicles import Vehicle
 
 class BatchPlant:
     """vehicles: N Vehicle; masses (N,) flying masses [kg]; accel(t) -> (N, 3) [m/s^2]
-    and air(t) -> (N, 3) [m/s] or None (BatchDisturbances)."""
+    and air(t) -> (N, 3) [m/s] or None (the disturbances' batch forms).
+
+    Stored as (16, N) (one contiguous row per state variable: measured 3x faster than
+    (N, 16) columns); `state` is its (N, 16) view. The rotor speeds are constant over a
+    step (no motor lag), so thrust, torques and the rotors' momentum are computed once a
+    step, not once an RK4 stage.
+    """
 
     def __init__(self, vehicles: list[Vehicle], masses, accel=None, air=None):
         if any(v.motor_time_constant > 0 for v in vehicles):
@@ -29,68 +35,84 @@ class BatchPlant:
         self.substeps = vehicles[0].substeps
         f = lambda k: np.array([getattr(v, k) for v in vehicles], float)   # noqa: E731
         self.mass = np.asarray(masses, float)
-        self.I = np.stack((f("Ix"), f("Iy"), f("Iz")), -1)             # (N, 3)
+        self.I = np.stack((f("Ix"), f("Iy"), f("Iz")))                  # (3, N)
         self.g = vehicles[0].g
-        self.Kft, self.Kfa = f("Kft"), f("Kfa")                         # (N, 3)
+        self.Kft_m = f("Kft").T / self.mass                             # (3, N)
+        self.Kfa = f("Kfa").T
         self.b = f("thrust_coeff")
-        self.mix = np.array([v.mixer() for v in vehicles])              # (N, 4, 4)
-        self.unmix = np.linalg.inv(self.mix)
-        self.spins = np.array([[r[2] for r in v.rotors] for v in vehicles])   # (N, 4)
+        self.mix = np.array([v.mixer() for v in vehicles]).transpose(1, 2, 0)    # (4, 4, N)
+        self.unmix = np.linalg.inv(np.array([v.mixer() for v in vehicles]))      # (N, 4, 4)
+        self.spins = np.array([[r[2] for r in v.rotors] for v in vehicles]).T    # (4, N)
         self.Jr = f("rotor_inertia") * np.array([v.gyroscopic for v in vehicles], float)
         self.max_speed2 = (f("max_speed_factor") * np.array([v.hover_speed for v in vehicles])) ** 2
         self.accel, self.air = accel, air
-        self.state = np.zeros((self.n, 16))
-        self.state[:, 12:] = np.sqrt(self.mass * self.g / (4.0 * self.b))[:, None]
+        self.x = np.zeros((16, self.n))
+        self.x[12:] = np.sqrt(self.mass * self.g / (4.0 * self.b))
+
+    @property
+    def state(self) -> np.ndarray:
+        """(N, 16), as Quadrotor.state per vehicle (a view)."""
+        return self.x.T
 
     def rotor_command(self, cmd: np.ndarray) -> np.ndarray:
-        """(N, 4) rotor speeds [rad/s] for wrenches (N, 4), saturated."""
-        sq = np.einsum("nij,nj->ni", self.unmix, cmd)
-        return np.sqrt(np.clip(sq, 0.0, self.max_speed2[:, None]))
+        """(4, N) rotor speeds [rad/s] for wrenches (N, 4), saturated."""
+        sq = np.einsum("nij,nj->in", self.unmix, cmd)
+        return np.sqrt(np.clip(sq, 0.0, self.max_speed2))
 
-    def derivative(self, x: np.ndarray, t: float, rot: np.ndarray) -> np.ndarray:
-        """dx/dt (N, 16) at time t [s] with rotor speeds rot (N, 4) [rad/s]."""
-        v, eta, w = x[:, 3:6], x[:, 6:9], x[:, 9:12]
-        sq = rot * rot
-        thrust = self.b * sq.sum(1)
-        tau = np.einsum("nij,nj->ni", self.mix[:, 1:], sq)
-        phi, theta, psi = eta[:, 0], eta[:, 1], eta[:, 2]
+    def _rotor_terms(self, rot: np.ndarray) -> tuple:
+        """(thrust / m (N,), torques (3, N), rotor momentum h (N,)) of rotor speeds (4, N),
+        summed in Quadrotor.derivative's order."""
+        s1, s2, s3, s4 = rot * rot
+        thrust = self.b * (s1 + s2 + s3 + s4)
+        A = self.mix
+        tau = [A[i, 0] * s1 + A[i, 1] * s2 + A[i, 2] * s3 + A[i, 3] * s4 for i in (1, 2, 3)]
+        sp = self.spins
+        h = self.Jr * (sp[0] * rot[0] + sp[1] * rot[1] + sp[2] * rot[2] + sp[3] * rot[3])
+        return thrust / self.mass, tau, h
+
+    def derivative(self, x: np.ndarray, t: float, terms: tuple) -> np.ndarray:
+        """dx/dt (16, N) at time t [s] for state x (16, N) and _rotor_terms."""
+        tm, (tx, ty, tz), h = terms
+        vx, vy, vz, phi, theta, psi, p, q, r = x[3:12]
         cf, sf, ct, st, cp, sp = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi)
-        rel = v if self.air is None else v - self.air(t)
-        tm = thrust / self.mass
+        if self.air is None:
+            rx, ry, rz = vx, vy, vz
+        else:
+            w = self.air(t)
+            rx, ry, rz = vx - w[:, 0], vy - w[:, 1], vz - w[:, 2]
+        k = self.Kft_m
         out = np.empty_like(x)
-        out[:, 0:3] = v
-        out[:, 3] = tm * (cp * st * cf + sp * sf)
-        out[:, 4] = tm * (sp * st * cf - cp * sf)
-        out[:, 5] = tm * (ct * cf) - self.g
-        out[:, 3:6] -= self.Kft / self.mass[:, None] * rel
+        out[0:3] = x[3:6]
+        out[3] = tm * (cp * st * cf + sp * sf) - k[0] * rx
+        out[4] = tm * (sp * st * cf - cp * sf) - k[1] * ry
+        out[5] = tm * (ct * cf) - self.g - k[2] * rz
         if self.accel is not None:
-            out[:, 3:6] += self.accel(t)
-        p, q, r = w[:, 0], w[:, 1], w[:, 2]
-        h = self.Jr * (self.spins * rot).sum(1)
-        I = self.I
-        out[:, 9] = (tau[:, 0] - (I[:, 2] - I[:, 1]) * q * r - self.Kfa[:, 0] * p - q * h) / I[:, 0]
-        out[:, 10] = (tau[:, 1] - (I[:, 0] - I[:, 2]) * p * r - self.Kfa[:, 1] * q + p * h) / I[:, 1]
-        out[:, 11] = (tau[:, 2] - (I[:, 1] - I[:, 0]) * p * q - self.Kfa[:, 2] * r) / I[:, 2]
+            out[3:6] += self.accel(t).T
+        I, f = self.I, self.Kfa
         tt = st / ct
-        out[:, 6] = p + sf * tt * q + cf * tt * r
-        out[:, 7] = cf * q - sf * r
-        out[:, 8] = (sf * q + cf * r) / ct
-        out[:, 12:] = 0.0
+        out[6] = p + sf * tt * q + cf * tt * r
+        out[7] = cf * q - sf * r
+        out[8] = (sf * q + cf * r) / ct
+        out[9] = (tx - (I[2] - I[1]) * q * r - f[0] * p - q * h) / I[0]
+        out[10] = (ty - (I[0] - I[2]) * p * r - f[1] * q + p * h) / I[1]
+        out[11] = (tz - (I[1] - I[0]) * p * q - f[2] * r) / I[2]
+        out[12:] = 0.0
         return out
 
     def step(self, cmd: np.ndarray, t: float, dt: float) -> None:
         """Hold cmd (N, 4) over [t, t + dt]; RK4 substeps at Quadrotor's stage times."""
         rot = self.rotor_command(cmd)
+        terms = self._rotor_terms(rot)
         n = self.substeps
         h = dt / n
         t_ns, half_ns = round(t * 1e9), dt * 1e9 / (2 * n)
         at = lambda j: round(t_ns + j * half_ns) * 1e-9   # noqa: E731
-        x, f = self.state, self.derivative
+        x, f = self.x, self.derivative
         for i in range(n):
-            k1 = f(x, at(2 * i), rot)
-            k2 = f(x + 0.5 * h * k1, at(2 * i + 1), rot)
-            k3 = f(x + 0.5 * h * k2, at(2 * i + 1), rot)
-            k4 = f(x + h * k3, at(2 * i + 2), rot)
+            k1 = f(x, at(2 * i), terms)
+            k2 = f(x + 0.5 * h * k1, at(2 * i + 1), terms)
+            k3 = f(x + 0.5 * h * k2, at(2 * i + 1), terms)
+            k4 = f(x + h * k3, at(2 * i + 2), terms)
             x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        x[:, 12:16] = rot
-        self.state = x
+        x[12:16] = rot
+        self.x = x

@@ -113,7 +113,8 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
     models = [NominalModel(c.scenario.controller_model(c.vehicle.model_params()), c.vehicle.model_params())
               for c in cases]
     model = NominalModel.stack(models)
-    gains = _stack_gains([c.gains if c.gains is not None else load_gains(opts.controller) for c in cases])
+    default = load_gains(opts.controller) if any(c.gains is None for c in cases) else None
+    gains = _stack_gains([c.gains if c.gains is not None else default for c in cases])
     ctrl = make_controller(model, opts, gains, batch=N)
     est = make_estimator(model, opts, ctrl, batch=N)
     t = np.array([step_time(k, Ts) for k in range(n)])
