@@ -247,6 +247,24 @@ def cmd_tune(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    """A Monte Carlo sweep on the batched core, chunks as Dask tasks; resumes from DIR."""
+    from tqdm import tqdm
+
+    from rmfc_ros.experiments.sweep import load_spec, plan, run_sweep
+    spec = load_spec(args.spec)
+    if args.workers < 1:
+        raise ConfigError("--workers must be >= 1")
+    out = Path(args.out)
+    total = len(plan(spec))
+    done = len(list((out / "chunks").glob("*.parquet"))) if (out / "chunks").is_dir() else 0
+    with tqdm(total=total, initial=min(done, total), desc="rmfc sweep", unit="chunk", file=sys.stderr) as bar:
+        r = run_sweep(spec, out, args.workers, args.scheduler, progress=bar.update)
+    print(f"{r['flights']} flights in {r['chunks']} chunks ({r['run']} flown now, {r['skipped']} already on disk) "
+          f"in {r['wall_s']:.1f} s -> {out}/flights.parquet, {out}/summary.csv")
+    return 0
+
+
 def cmd_list(args) -> int:
     """Print every registered name, by kind: what --controller, --trajectory, --vehicle
     and a scenario's disturbance keys accept."""
@@ -304,6 +322,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--params-file", action="append", help="a ROS params file (keyed /**) every node "
                    "reads, under the run's own flags; repeatable")
     r.set_defaults(func=cmd_run)
+    sw = sub.add_parser("sweep", help="Monte Carlo flights on the batched core (Dask), resumable")
+    sw.add_argument("spec", help="sweep spec YAML (rmfc_ros/experiments/sweep.py)")
+    sw.add_argument("--out", required=True, help="output directory (a killed sweep resumes from it)")
+    sw.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="local Dask worker processes")
+    sw.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of a running Dask scheduler")
+    sw.set_defaults(func=cmd_sweep)
     ls = sub.add_parser("list", help="the registered controllers, trajectories, vehicles, disturbances, scenarios")
     ls.add_argument("kind", nargs="?", choices=("controllers", "trajectories", "vehicles", "disturbances",
                                                 "scenarios"))

@@ -1,0 +1,336 @@
+"""Monte Carlo sweeps on the batched core, chunks as Dask tasks (`rmfc sweep`).
+
+A spec (YAML) names the cells -- controllers x scenarios x trajectories x vehicles --,
+`runs` flights per cell, a `seed`, and distributions of the flights' parameters:
+
+    controllers: [rmfc, bs]
+    scenarios: [payload]
+    runs: 40
+    seed: 7
+    distributions:
+      mass_factor: {uniform: [1.2, 1.8]}     # or {normal: [mean, std]}
+
+Parameters (each optional): mass_factor (x the scenario's flying mass), inertia_factor
+(x the vehicle's true inertia; the controller keeps the vehicle file's: a model error),
+noise_amplitude (eq. 37's Nc [m, rad]; adds noise if the scenario has none),
+wind_amplitude (x the eq. 38 gust's amplitudes; needs `wind`), wind_phase (+ the gust's
+t_ref [s]; needs `wind`), turbulence_intensity (Dryden W20 [m/s]; adds turbulence).
+Every flight has its own noise seed. Draws are made per cell up front from
+default_rng([seed, cell]), so a flight's parameters do not depend on the chunking.
+
+Output in DIR: chunks/<cell>-<k>.parquet (written once, atomically: a killed sweep
+resumes from them), flights.parquet (one row per flight: the cell, the run, every drawn
+parameter, ise, isci, fitness, diverged, t_divergence), summary.csv (median, IQR and
+failure rate per cell), ecdf_ise.png, box_ise.png.
+"""
+from __future__ import annotations
+
+import itertools
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from rmfc_ros.core.validation import ConfigError
+
+PARAMETERS = ("mass_factor", "inertia_factor", "noise_amplitude", "wind_amplitude", "wind_phase",
+              "turbulence_intensity")
+KEYS = ("controllers", "scenarios", "trajectories", "vehicles", "runs", "seed", "duration", "chunk",
+        "distributions")
+DEFAULT_CHUNK = 250
+
+
+@dataclass
+class SweepSpec:
+    controllers: list
+    scenarios: list
+    trajectories: list = field(default_factory=lambda: ["square"])
+    vehicles: list = field(default_factory=lambda: ["ardrone"])
+    runs: int = 10
+    seed: int = 0
+    duration: float | None = None
+    chunk: int = DEFAULT_CHUNK
+    distributions: dict = field(default_factory=dict)
+
+    def cells(self) -> list[tuple]:
+        """(controller, scenario, trajectory, vehicle) of every cell, in spec order."""
+        return list(itertools.product(self.controllers, self.scenarios, self.trajectories, self.vehicles))
+
+
+def _names(spec: dict, key: str, check) -> list:
+    v = spec.get(key)
+    if v is None:
+        return None
+    v = [v] if isinstance(v, str) else v
+    if not isinstance(v, list) or not v or not all(isinstance(x, str) for x in v):
+        raise ConfigError(f"sweep spec: `{key}` must be a name or a list of names")
+    for x in v:
+        check(x)
+    return v
+
+
+def load_spec(path: str | Path) -> SweepSpec:
+    """A validated SweepSpec from a YAML file; every mistake is one ConfigError line."""
+    from rmfc_ros.core.control.factory import controller_spec
+    from rmfc_ros.core.scenario import load_scenario
+    from rmfc_ros.core.trajectories import load_trajectory
+    from rmfc_ros.core.vehicles import load_vehicle
+    p = Path(path)
+    try:
+        data = yaml.safe_load(p.read_text())
+    except OSError as e:
+        raise ConfigError(f"sweep spec {p}: {e.strerror}") from None
+    except yaml.YAMLError as e:
+        raise ConfigError(f"sweep spec {p} is not valid YAML: {str(e).splitlines()[0]}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"sweep spec {p} must hold a mapping")
+    unknown = [k for k in data if k not in KEYS]
+    if unknown:
+        raise ConfigError(f"sweep spec: unknown key {unknown[0]!r}; expected one of {list(KEYS)}")
+    for k in ("controllers", "scenarios"):
+        if k not in data:
+            raise ConfigError(f"sweep spec: `{k}` is required")
+    kw = {"controllers": _names(data, "controllers", controller_spec),
+          "scenarios": _names(data, "scenarios", load_scenario)}
+    for k, check in (("trajectories", load_trajectory), ("vehicles", load_vehicle)):
+        if k in data:
+            kw[k] = _names(data, k, check)
+    for k in ("runs", "seed", "chunk"):
+        if k in data:
+            v = data[k]
+            if not isinstance(v, int) or isinstance(v, bool) or v < (0 if k == "seed" else 1):
+                raise ConfigError(f"sweep spec: `{k}` must be an integer >= {0 if k == 'seed' else 1}, got {v!r}")
+            kw[k] = v
+    if "duration" in data:
+        d = data["duration"]
+        if not isinstance(d, (int, float)) or isinstance(d, bool) or not d > 0:
+            raise ConfigError(f"sweep spec: `duration` must be a positive number of seconds, got {d!r}")
+        kw["duration"] = float(d)
+    dist = data.get("distributions") or {}
+    if not isinstance(dist, dict):
+        raise ConfigError("sweep spec: `distributions` must be a mapping")
+    for name, d in dist.items():
+        if name not in PARAMETERS:
+            raise ConfigError(f"sweep spec: unknown parameter {name!r}; expected one of {list(PARAMETERS)}")
+        if not (isinstance(d, dict) and len(d) == 1 and next(iter(d)) in ("uniform", "normal")):
+            raise ConfigError(f"sweep spec: {name} must be {{uniform: [low, high]}} or {{normal: [mean, std]}}")
+        kind, args = next(iter(d.items()))
+        if not (isinstance(args, list) and len(args) == 2 and all(isinstance(a, (int, float)) for a in args)
+                and all(np.isfinite(args))):
+            raise ConfigError(f"sweep spec: {name}.{kind} must be two finite numbers")
+        if kind == "uniform" and not args[0] <= args[1] or kind == "normal" and args[1] < 0:
+            raise ConfigError(f"sweep spec: {name}.{kind} {args} is empty or has a negative spread")
+    kw["distributions"] = dist
+    spec = SweepSpec(**kw)
+    for c in spec.cells():      # what a flight would refuse, refused now
+        _check_cell(spec, c)
+    return spec
+
+
+def _check_cell(spec: SweepSpec, cell) -> None:
+    from rmfc_ros.core.scenario import load_scenario
+    sc = load_scenario(cell[1])
+    for name in ("wind_amplitude", "wind_phase"):
+        if name in spec.distributions and "wind" not in sc.disturbances:
+            raise ConfigError(f"sweep spec: {name} needs a scenario with `wind`; {cell[1]} has none")
+
+
+def draws(spec: SweepSpec, cell_index: int) -> dict:
+    """name -> (runs,) values of a cell's flights, and `noise_seed`, from the cell's own stream."""
+    rng = np.random.default_rng([spec.seed, cell_index])
+    out = {}
+    for name in PARAMETERS:
+        if name in spec.distributions:
+            kind, (a, b) = next(iter(spec.distributions[name].items()))
+            out[name] = rng.uniform(a, b, spec.runs) if kind == "uniform" else rng.normal(a, b, spec.runs)
+    out["noise_seed"] = rng.integers(0, 2 ** 31 - 1, spec.runs)
+    return out
+
+
+def plan(spec: SweepSpec) -> list[dict]:
+    """Every chunk of the sweep: cell, its index, first run, and its flights' draws."""
+    chunks = []
+    for ci, cell in enumerate(spec.cells()):
+        d = draws(spec, ci)
+        for k, start in enumerate(range(0, spec.runs, spec.chunk)):
+            stop = min(start + spec.chunk, spec.runs)
+            chunks.append({"name": f"{ci:04d}-{k:05d}", "cell": cell, "cell_index": ci, "start": start,
+                           "draws": {n: v[start:stop].tolist() for n, v in d.items()},
+                           "duration": spec.duration})
+    return chunks
+
+
+def _case(scenario, vehicle, p: dict):
+    """The Case of one flight with its drawn parameters applied."""
+    from rmfc_ros.core.scenario import Scenario
+    from rmfc_ros.experiments.batch import Case
+    dist = {k: dict(v or {}) for k, v in scenario.disturbances.items()}
+    if "noise_amplitude" in p:
+        dist.setdefault("noise", {})["amplitude"] = max(0.0, p["noise_amplitude"])
+    if "turbulence_intensity" in p:
+        dist.setdefault("turbulence", {})["w20"] = max(0.0, p["turbulence_intensity"])
+    if "wind_amplitude" in p:
+        base = dist["wind"].get("amplitudes", (0.8, 0.4, 0.08, 0.056))
+        dist["wind"]["amplitudes"] = [a * p["wind_amplitude"] for a in base]
+    if "wind_phase" in p:
+        dist["wind"]["t_ref"] = dist["wind"].get("t_ref", 30.0) + p["wind_phase"]
+    mass = scenario.payload_mass_factor * p.get("mass_factor", 1.0)
+    inertia = p.get("inertia_factor", 1.0)
+    body = vehicle if inertia == 1.0 else vehicle.replace(Ix=vehicle.Ix * inertia, Iy=vehicle.Iy * inertia,
+                                                          Iz=vehicle.Iz * inertia)
+    sc = Scenario(**{**scenario.__dict__, "disturbances": dist, "payload_mass_factor": mass,
+                     "model_inertia_factor": scenario.model_inertia_factor / inertia,
+                     "seed": int(p["noise_seed"])})
+    return Case(sc, body)
+
+
+def run_chunk(chunk: dict) -> list[dict]:
+    """The rows of one chunk: its flights in one batch (a Dask task; pure)."""
+    from rmfc_ros.core.control.factory import ControlOptions
+    from rmfc_ros.core.scenario import load_scenario
+    from rmfc_ros.core.trajectories import load_trajectory
+    from rmfc_ros.core.vehicles import load_vehicle
+    from rmfc_ros.experiments.batch import simulate_batch
+    controller, scenario, trajectory, vehicle = chunk["cell"]
+    sc, v, traj = load_scenario(scenario), load_vehicle(vehicle), load_trajectory(trajectory)
+    d = chunk["draws"]
+    n = len(d["noise_seed"])
+    params = [{k: d[k][i] for k in d} for i in range(n)]
+    out = simulate_batch([_case(sc, v, p) for p in params], ControlOptions(controller=controller), traj,
+                         chunk["duration"])
+    rows = []
+    for i, p in enumerate(params):
+        rows.append({"cell": chunk["cell_index"], "run": chunk["start"] + i, "controller": controller,
+                     "scenario": scenario, "trajectory": trajectory, "vehicle": vehicle,
+                     **{k: (int(p[k]) if k == "noise_seed" else float(p[k])) for k in p},
+                     "ise": float(out.ise[i]), "isci": float(out.isci[i]), "fitness": float(out.fitness[i]),
+                     "diverged": bool(out.diverged[i]),
+                     "t_divergence": float(out.t_end[i]) if out.diverged[i] else float("nan")})
+    return rows
+
+
+def _write_chunk(path: Path, rows: list[dict]) -> None:
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    tmp = path.with_suffix(".tmp")
+    pq.write_table(pa.Table.from_pylist(rows), tmp)
+    os.replace(tmp, path)       # a chunk is on disk whole or not at all
+
+
+def _client(workers: int, scheduler: str | None):
+    """(client, cluster or None): the given scheduler, else a LocalCluster on 127.0.0.1."""
+    from distributed import Client, LocalCluster
+    if scheduler:
+        try:
+            return Client(scheduler, timeout=20), None
+        except (OSError, TimeoutError) as e:
+            raise ConfigError(f"cannot reach the Dask scheduler {scheduler}: {e}") from None
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address="127.0.0.1:0", silence_logs=40)
+    return Client(cluster), cluster
+
+
+def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | None = None,
+              progress=None) -> dict:
+    """Run every chunk not yet on disk under out/chunks, then write the table, summary and
+    plots. Returns {"flights", "chunks", "redone", "skipped", "wall_s"}."""
+    import time
+    from distributed import as_completed
+    out = Path(out)
+    (out / "chunks").mkdir(parents=True, exist_ok=True)
+    (out / "spec.json").write_text(json.dumps(spec.__dict__, indent=1, default=str))
+    chunks = plan(spec)
+    todo = [c for c in chunks if not (out / "chunks" / f"{c['name']}.parquet").exists()]
+    t0 = time.perf_counter()
+    if todo:
+        client, cluster = _client(workers, scheduler)
+        try:
+            futures = [client.submit(run_chunk, c, key=f"rmfc-chunk-{c['name']}-{spec.seed}", pure=False, retries=2)
+                       for c in todo]
+            names = {f.key: c["name"] for f, c in zip(futures, todo)}
+            for fut in as_completed(futures):
+                _write_chunk(out / "chunks" / f"{names[fut.key]}.parquet", fut.result())
+                if progress:
+                    progress(1)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    table = assemble(out, chunks)
+    summary(table, out)
+    plots(table, out)
+    return {"flights": len(table), "chunks": len(chunks), "run": len(todo), "skipped": len(chunks) - len(todo),
+            "wall_s": time.perf_counter() - t0}
+
+
+def assemble(out: Path, chunks: list[dict]):
+    """flights.parquet from the chunk files, in plan order; a missing chunk is an error."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    tables = []
+    for c in chunks:
+        p = out / "chunks" / f"{c['name']}.parquet"
+        if not p.exists():
+            raise ConfigError(f"chunk {p} is missing: run the sweep again to finish it")
+        tables.append(pq.read_table(p))
+    table = pa.concat_tables(tables, promote_options="default")
+    pq.write_table(table, out / "flights.parquet")
+    return table.to_pylist()
+
+
+def summary(rows: list[dict], out: Path) -> list[dict]:
+    """Median, IQR (25-75 %) of ISE and ISCI and the failure rate per cell -> summary.csv."""
+    import csv
+    cells = {}
+    for r in rows:
+        cells.setdefault((r["controller"], r["scenario"], r["trajectory"], r["vehicle"]), []).append(r)
+    res = []
+    for (c, s, t, v), rs in cells.items():
+        ok = [r for r in rs if not r["diverged"]]
+        line = {"controller": c, "scenario": s, "trajectory": t, "vehicle": v, "flights": len(rs),
+                "failure_rate": 1 - len(ok) / len(rs)}
+        for m in ("ise", "isci"):
+            vals = np.array([r[m] for r in ok]) if ok else np.array([np.nan])
+            q1, med, q3 = np.percentile(vals, [25, 50, 75])
+            line.update({f"{m}_median": med, f"{m}_q1": q1, f"{m}_q3": q3})
+        res.append(line)
+    with open(out / "summary.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(res[0]))
+        w.writeheader()
+        w.writerows(res)
+    return res
+
+
+def plots(rows: list[dict], out: Path) -> None:
+    """ECDF and box plots of ISE per cell (diverged flights left out, counted in the legend)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cells = {}
+    for r in rows:
+        cells.setdefault(f"{r['controller']} {r['scenario']} {r['trajectory']} {r['vehicle']}", []).append(r)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for name, rs in cells.items():
+        v = np.sort([r["ise"] for r in rs if not r["diverged"]])
+        if len(v):
+            ax.step(v, np.arange(1, len(v) + 1) / len(rs), where="post",
+                    label=f"{name} ({sum(r['diverged'] for r in rs)} diverged)")
+    ax.set_xscale("log")
+    ax.set_xlabel("ISE [m² s]")
+    ax.set_ylabel("fraction of flights")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "ecdf_ise.png", dpi=120)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    names = list(cells)
+    ax.boxplot([[r["ise"] for r in cells[n] if not r["diverged"]] or [np.nan] for n in names])
+    ax.set_xticks(range(1, len(names) + 1), names, rotation=20, fontsize=7)
+    ax.set_yscale("log")
+    ax.set_ylabel("ISE [m² s]")
+    fig.tight_layout()
+    fig.savefig(out / "box_ise.png", dpi=120)
+    plt.close(fig)
