@@ -225,14 +225,15 @@ def cmd_tune(args) -> int:
     t0 = time.perf_counter()
     _check_names(args)
     r = tune(args.controller, args.generations, args.population, args.seed, args.workers,
-             duration=args.duration, progress=progress, vehicle=args.vehicle, trajectory=args.trajectory)
+             duration=args.duration, progress=progress, vehicle=args.vehicle, trajectory=args.trajectory,
+             scenarios=tuple(args.scenarios), seeds=tuple(range(1, args.seeds + 1)))
     bar.close()
     wall = time.perf_counter() - t0
     gains = decode(args.controller, r["best"])
     out = Path(args.out) if args.out else gains_path(args.controller)
     data = gains_to_dict(gains)
-    header = [f"# {args.controller} gains tuned by the paper's protocol (GA on basic, fitness eq. 35, "
-              f"vehicle {args.vehicle}, trajectory {args.trajectory})",
+    header = [f"# {args.controller} gains tuned by the paper's protocol (GA, fitness eq. 35 on "
+              f"{', '.join(args.scenarios)}, vehicle {args.vehicle}, trajectory {args.trajectory})",
               f"# command: rmfc {' '.join(shlex.quote(a) for a in sys.argv[1:])}",
               f"# seed {args.seed}, {args.generations} generations x {args.population}, "
               f"{args.duration or 'the trajectory'} s horizon, {wall:.0f} s wall on {args.workers} workers",
@@ -355,6 +356,9 @@ def build_parser() -> argparse.ArgumentParser:
     tu.add_argument("--seed", type=int, default=1)
     tu.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     tu.add_argument("--duration", type=float, default=None, help="flight horizon [s] (default: the trajectory's)")
+    tu.add_argument("--scenarios", nargs="+", default=["basic"], help="the fitness is the mean over these "
+                    "(default basic, the paper's protocol)")
+    tu.add_argument("--seeds", type=int, default=1, help="noise seeds 1..N of each random scenario")
     tu.add_argument("--out", default=None, help="gains YAML (default config/gains/<controller>.yaml)")
     tu.set_defaults(func=cmd_tune)
     t = sub.add_parser("table", help="every scenario x controller beside the paper's Table 3")

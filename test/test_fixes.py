@@ -76,19 +76,19 @@ def test_tuning_refuses_an_unknown_controller_and_penalises_only_divergence(monk
     with pytest.raises(ConfigError):
         decode("pid", [1.0] * 12)
     with pytest.raises(ConfigError):
-        Evaluator("pid", duration=1.0)([1.0] * 12)
+        Evaluator("pid", duration=1.0)([[1.0] * 12])
     with pytest.raises(ConfigError):     # a configuration error is not a bad genome
-        Evaluator("rmfc", duration=1.0, vehicle="no_such_vehicle")(list(bounds("rmfc")[0]))
+        Evaluator("rmfc", duration=1.0, vehicle="no_such_vehicle")([list(bounds("rmfc")[0])])
     lo, _ = bounds("rmfc")
-    assert Evaluator("rmfc", duration=2.0)(list(lo)) < PENALTY
-    import rmfc_ros.experiments.closed_loop as loop
+    assert Evaluator("rmfc", duration=2.0)([list(lo)])[0] < PENALTY
+    import rmfc_ros.experiments.batch as batch
 
     def fails(exc):
-        def simulate(*a, **k):
+        def simulate_batch(*a, **k):
             raise exc
-        return simulate
-    monkeypatch.setattr(loop, "simulate", fails(ValueError("non-finite measurement or estimate")))
-    assert Evaluator("rmfc", duration=2.0)(list(lo)) == PENALTY       # a numerical failure: diverged
-    monkeypatch.setattr(loop, "simulate", fails(TypeError("a bug")))
-    with pytest.raises(TypeError):                                   # a bug is not a bad genome
-        Evaluator("rmfc", duration=2.0)(list(lo))
+        return simulate_batch
+    monkeypatch.setattr(batch, "simulate_batch", fails(ValueError("non-finite measurement or estimate")))
+    assert Evaluator("rmfc", duration=2.0)([list(lo)]) == [PENALTY]     # a numerical failure: diverged
+    monkeypatch.setattr(batch, "simulate_batch", fails(TypeError("a bug")))
+    with pytest.raises(TypeError):                                     # a bug is not a bad genome
+        Evaluator("rmfc", duration=2.0)([list(lo)])

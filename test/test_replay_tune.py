@@ -91,7 +91,7 @@ def test_ga_improves_a_bad_population_and_is_reproducible():
     lo, hi = bounds("rmfc")
     # stiff and barely damped: K_ES near its upper bound, K_DI at its lower bound
     bad = [list(np.concatenate((hi[:6] * rng.uniform(0.9, 1.0, 6), lo[6:]))) for _ in range(6)]
-    f0 = min(Evaluator("rmfc", 10.0)(g) for g in bad)
+    f0 = min(Evaluator("rmfc", 10.0)(bad))
     r1 = tune("rmfc", generations=3, population=6, seed=7, initial=bad, duration=10.0)
     r2 = tune("rmfc", generations=3, population=6, seed=7, initial=bad, duration=10.0)
     assert r1["fitness"] < 0.8 * f0

@@ -133,6 +133,12 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
             q_dot = np.concatenate((vel, body_rates_to_euler_rates(eta_m, omega)), 1)
             ref = trajectory.sample(t[k])
             e_hat = est.update(q, q_dot, u_prev) if est is not None else np.zeros((N, 6))
+            # a vehicle whose numbers blew up has diverged (the scalar run raises there);
+            # the others fly on: its rows are zeroed so the laws see finite numbers
+            bad = ~(np.isfinite(q).all(1) & np.isfinite(q_dot).all(1) & np.isfinite(e_hat).all(1))
+            if bad.any():
+                q[bad], q_dot[bad], e_hat[bad] = 0.0, 0.0, 0.0
+                last[bad & alive], alive[bad] = k, False
             cmd = ctrl.compute(q, q_dot, ref, e_hat)
             u_prev = cmd
             err = ref.position - x[:, 0:3]

@@ -57,41 +57,53 @@ def encode(controller: str, gains) -> list[float]:
 
 @dataclass
 class Evaluator:
-    """Picklable fitness function for worker processes."""
+    """Fitness of a population, flown on the batched core (experiments/batch.py): every
+    genome of the list is a vehicle of one batch per scenario and seed; a genome's
+    fitness is the mean over them of eq. (35), PENALTY if it diverged in any. Picklable,
+    so a pool can evaluate parts of a population. evaluator(genomes) -> list of floats."""
 
     controller: str
     duration: float | None = None      # [s]; None = the trajectory's
     vehicle: str = "ardrone"
     trajectory: str = "square"
-    scenario: str = "basic"
+    scenarios: tuple = ("basic",)
+    seeds: tuple = (None,)              # noise seeds (scenarios with random disturbances)
 
-    def __call__(self, genes) -> float:
+    def __call__(self, genomes) -> list[float]:
         from rmfc_ros.core.scenario import load_scenario
         from rmfc_ros.core.trajectories import load_trajectory
         from rmfc_ros.core.vehicles import load_vehicle
-        from rmfc_ros.experiments.closed_loop import simulate
-        try:
-            log = simulate(load_scenario(self.scenario), ControlOptions(controller=self.controller),
-                           decode(self.controller, genes), vehicle=load_vehicle(self.vehicle),
-                           trajectory=load_trajectory(self.trajectory), duration=self.duration)
-        except ConfigError:
-            raise
-        except (ValueError, FloatingPointError, OverflowError, np.linalg.LinAlgError):
-            return PENALTY          # the law or the plant failed numerically: diverged
-        if log.diverged or not np.all(np.isfinite(log.q_true)):
-            return PENALTY
-        f = log.fitness()
-        return f if np.isfinite(f) else PENALTY
+        from rmfc_ros.experiments import batch
+        gains = [decode(self.controller, g) for g in genomes]
+        vehicle, traj = load_vehicle(self.vehicle), load_trajectory(self.trajectory)
+        total = np.zeros(len(genomes))
+        runs = 0
+        for name in self.scenarios:
+            sc = load_scenario(name)
+            random = any(k in sc.disturbances for k in ("noise", "turbulence"))
+            for seed in (self.seeds if random else (None,)):
+                cases = [batch.Case(sc if seed is None else sc.with_seed(seed), vehicle, g) for g in gains]
+                try:
+                    out = batch.simulate_batch(cases, ControlOptions(controller=self.controller), traj, self.duration)
+                except ConfigError:
+                    raise
+                except (ValueError, FloatingPointError, OverflowError, np.linalg.LinAlgError):
+                    return [PENALTY] * len(genomes)   # the law or the plant failed numerically
+                total += np.where(out.diverged | ~np.isfinite(out.fitness), PENALTY, out.fitness)
+                runs += 1
+        return [float(f) for f in np.minimum(total / runs, PENALTY)]
 
 
 def tune(controller: str, generations: int = 12, population: int = 24, seed: int = 1,
          workers: int = 1, initial=None, duration: float | None = None, elite: int = 2,
-         spread: float = 0.3, progress=None, vehicle: str = "ardrone", trajectory: str = "square") -> dict:
+         spread: float = 0.3, progress=None, vehicle: str = "ardrone", trajectory: str = "square",
+         scenarios: tuple = ("basic",), seeds: tuple = (None,)) -> dict:
     """Run the GA. initial: a genome the first population spreads around (+-spread,
     relative), default the current gains file; or a list of genomes used as they are.
-    Returns {'best': genome, 'fitness': f, 'history': [best fitness per generation]}."""
+    Each generation is one batch per scenario and seed (Evaluator), split over `workers`
+    processes. Returns {'best': genome, 'fitness': f, 'history': [best per generation]}."""
     rng = random.Random(seed)
-    evaluate = Evaluator(controller, duration, vehicle, trajectory)
+    evaluate = Evaluator(controller, duration, vehicle, trajectory, tuple(scenarios), tuple(seeds))
     lo, hi = bounds(controller)
     if initial is None:
         from rmfc_ros.core.control.factory import load_gains
@@ -106,7 +118,17 @@ def tune(controller: str, generations: int = 12, population: int = 24, seed: int
     tb.register("mate", tools.cxBlend, alpha=0.3)
     tb.register("mutate", tools.mutGaussian, mu=0.0, sigma=list(0.1 * (hi - lo)), indpb=0.2)
     pool = mp.get_context("spawn").Pool(workers) if workers > 1 else None
-    mapper = pool.map if pool else map
+
+    def mapper(fn, genomes):
+        """fn over the population: one batch, or one batch per worker."""
+        if not pool:
+            return fn(genomes)
+        parts = [genomes[i::workers] for i in range(workers)]
+        out = [None] * len(genomes)
+        for i, fits in enumerate(pool.map(fn, parts)):
+            out[i::workers] = fits
+        return out
+
     history = []
     try:
         fits = list(mapper(evaluate, pop))
