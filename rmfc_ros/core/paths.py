@@ -14,3 +14,20 @@ def config_dir() -> Path:
         return Path(get_package_share_directory("rmfc_ros")) / "config"
     except Exception:  # not on an ament index either: report the expected place
         return here
+
+
+def read_mapping(path: Path, what: str) -> dict:
+    """The mapping a YAML file holds (empty file: {}); ConfigError naming `what` (e.g.
+    "scenario file") for unreadable, invalid or non-mapping content."""
+    import yaml
+
+    from rmfc_ros.core.validation import ConfigError
+    try:
+        data = yaml.safe_load(Path(path).read_text()) or {}
+    except OSError as e:
+        raise ConfigError(f"{what} {path}: {e.strerror}") from None
+    except yaml.YAMLError as e:
+        raise ConfigError(f"{what} {path} is not valid YAML: {str(e).splitlines()[0]}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"{what} {path} must hold a mapping")
+    return data

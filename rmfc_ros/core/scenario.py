@@ -11,11 +11,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
-import yaml
 
 from rmfc_ros.core import disturbances
 from rmfc_ros.core.model import ModelParams
-from rmfc_ros.core.paths import config_dir
+from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive
 
 
@@ -93,11 +92,6 @@ def load_scenario(name_or_path: str) -> Scenario:
     if not path.is_file():
         raise ConfigError(f"unknown scenario {name_or_path!r}: no file {path} "
                           f"(available: {', '.join(available_scenarios())})")
-    try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except yaml.YAMLError as e:
-        raise ConfigError(f"scenario file {path} is not valid YAML: {e}") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"scenario file {path} must hold a mapping")
+    data = read_mapping(path, "scenario file")
     data.setdefault("name", path.stem)
     return scenario_from_dict(data, f"scenario file {path}")

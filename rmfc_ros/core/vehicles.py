@@ -17,10 +17,9 @@ from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from rmfc_ros.core.model import GRAVITY, ModelParams
-from rmfc_ros.core.paths import config_dir
+from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.validation import (ConfigError, require_nonnegative, require_positive,
                                       require_vector)
 
@@ -143,11 +142,6 @@ def load_vehicle(name_or_path: str = DEFAULT_VEHICLE) -> Vehicle:
     if not path.is_file():
         raise ConfigError(f"unknown vehicle {name_or_path!r}: no file {path} "
                           f"(available: {', '.join(available_vehicles())})")
-    try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except yaml.YAMLError as e:
-        raise ConfigError(f"vehicle file {path} is not valid YAML: {e}") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"vehicle file {path} must hold a mapping")
+    data = read_mapping(path, "vehicle file")
     data.setdefault("name", path.stem)
     return vehicle_from_dict(data, f"vehicle file {path}")

@@ -32,7 +32,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from rmfc_ros.core.validation import ConfigError
 
@@ -78,15 +77,8 @@ def load_spec(path: str | Path) -> SweepSpec:
     from rmfc_ros.core.scenario import load_scenario
     from rmfc_ros.core.trajectories import load_trajectory
     from rmfc_ros.core.vehicles import load_vehicle
-    p = Path(path)
-    try:
-        data = yaml.safe_load(p.read_text())
-    except OSError as e:
-        raise ConfigError(f"sweep spec {p}: {e.strerror}") from None
-    except yaml.YAMLError as e:
-        raise ConfigError(f"sweep spec {p} is not valid YAML: {str(e).splitlines()[0]}") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"sweep spec {p} must hold a mapping")
+    from rmfc_ros.core.paths import read_mapping
+    data = read_mapping(Path(path), "sweep spec")
     unknown = [k for k in data if k not in KEYS]
     if unknown:
         raise ConfigError(f"sweep spec: unknown key {unknown[0]!r}; expected one of {list(KEYS)}")

@@ -14,12 +14,11 @@ from dataclasses import dataclass, fields
 from functools import lru_cache
 from pathlib import Path
 
-import yaml
 
 from rmfc_ros.core.control.base import ControllerSpec, gains_from_dict
 from rmfc_ros.core.estimation.estimator import DisturbanceEstimator
 from rmfc_ros.core.model import NominalModel
-from rmfc_ros.core.paths import config_dir
+from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive
 
 DEFAULT_CONTROLLER = "rmfc"
@@ -95,12 +94,7 @@ def load_gains(controller: str, path: str | Path | None = None):
         if path:
             raise ConfigError(f"gains file {p} does not exist")
         return cls()
-    try:
-        data = yaml.safe_load(p.read_text()) or {}
-    except yaml.YAMLError as e:
-        raise ConfigError(f"gains file {p} is not valid YAML: {e}") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"gains file {p} must hold a mapping")
+    data = read_mapping(p, "gains file")
     return gains_from_dict(cls, data.get(controller, data))
 
 

@@ -11,9 +11,7 @@ import importlib
 import pkgutil
 from pathlib import Path
 
-import yaml
-
-from rmfc_ros.core.paths import config_dir
+from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.trajectories.base import Reference, Trajectory  # noqa: F401 (the interface)
 from rmfc_ros.core.validation import ConfigError
 
@@ -55,13 +53,7 @@ def trajectory_from_dict(d: dict, where: str) -> Trajectory:
 
 
 def _yaml(path: Path) -> Trajectory:
-    try:
-        data = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as e:
-        raise ConfigError(f"trajectory file {path} cannot be read: {e}") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"trajectory file {path} must hold a mapping with a `kind`")
-    return trajectory_from_dict(data, f"trajectory file {path}")
+    return trajectory_from_dict(read_mapping(path, "trajectory file"), f"trajectory file {path}")
 
 
 def load_trajectory(name_or_path: str = DEFAULT_TRAJECTORY) -> Trajectory:
