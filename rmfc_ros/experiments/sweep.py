@@ -304,11 +304,16 @@ def plots(rows: list[dict], out: Path) -> None:
     cells = {}
     for r in rows:
         cells.setdefault(f"{r['controller']} {r['scenario']} {r['trajectory']} {r['vehicle']}", []).append(r)
-    fig, ax = plt.subplots(figsize=(7, 4))
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    laws = list(dict.fromkeys(r["controller"] for r in rows))
+    others = list(dict.fromkeys(n.split(" ", 1)[1] for n in cells))
+    styles = ("-", "--", ":", "-.")
     for name, rs in cells.items():
         v = np.sort([r["ise"] for r in rs if not r["diverged"]])
-        if len(v):
-            ax.step(v, np.arange(1, len(v) + 1) / len(rs), where="post",
+        law, rest = name.split(" ", 1)
+        if len(v):   # colour: the law; line style: the rest of the cell
+            ax.step(v, np.arange(1, len(v) + 1) / len(rs), where="post", color=f"C{laws.index(law) % 10}",
+                    linestyle=styles[others.index(rest) % len(styles)],
                     label=f"{name} ({sum(r['diverged'] for r in rs)} diverged)")
     ax.set_xscale("log")
     ax.set_xlabel("ISE [m² s]")
