@@ -22,7 +22,8 @@ def cases(controller, kind):
     for i, (vehicle, payload, inertia) in enumerate((("ardrone", 1.0, 1.0), ("ardrone", 1.3, 0.7), ("f450", 1.1, 1.2))):
         sc = scenario_from_dict({"name": kind, "seed": 10 + i, "payload_mass_factor": payload,
                                  "model_inertia_factor": inertia, **DISTURBANCES[kind]})
-        g = type(base)(**{k: tuple(np.asarray(getattr(base, k)) * (1 + 0.05 * i)) for k in vars(base)})
+        g = type(base)(**{k: tuple(np.asarray(getattr(base, k)) * (1 + 0.05 * i if k in controller_spec(controller).tuned
+                                                                  else 1.0)) for k in vars(base)})
         out.append(Case(sc, load_vehicle(vehicle), g))
     return out
 

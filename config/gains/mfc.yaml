@@ -8,3 +8,7 @@ mfc:
   # alpha as multiples of Bc (1/m, 1/I of the vehicle): the tuned 1.953652097 kg^-1 and
   # (379.27, 287.72, 173.83) kg^-1 m^-2 of the AR.Drone, divided by its Bc
   alpha_scale: [0.838116749613, 0.838116749613, 0.838116749613, 0.834400251194, 0.834400251195, 0.834400251197]
+options:
+  command_filter_wn: 60.0
+  window_position: 31
+  window_attitude: 11

@@ -50,8 +50,11 @@ class NominalModel:
     N ((N, 6) instead of (6,)) and every method takes and returns arrays with it.
     """
 
-    def __init__(self, params: ModelParams, design: ModelParams | None = None):
+    def __init__(self, params: ModelParams, design: ModelParams | None = None, actuators=None):
         self.params = params
+        # (mixer (4, 4), its inverse, rotor speed limit^2 [rad^2/s^2]) of the vehicle file,
+        # or None: what the rotors can give, for a law that must know (INDI)
+        self.actuators = actuators
         self._set(*(np.array([[getattr(p, k) for k in ("m", "Ix", "Iy", "Iz")]], float)[0]
                     for p in (params, design or params)), params.g)
 
@@ -75,10 +78,21 @@ class NominalModel:
         """One model of len(models) vehicles (leading axis N), same gravity."""
         out = cls.__new__(cls)
         out.params = [m.params for m in models]
+        out.actuators = None if any(m.actuators is None for m in models) else tuple(
+            np.array([m.actuators[i] for m in models]) for i in range(3))
         out._set(np.array([np.concatenate((m.mass_diag[2:3], m.inertia)) for m in models]),
                  np.array([np.concatenate((1 / m.design_gain[2:3], 1 / m.design_gain[3:])) for m in models]),
                  models[0].g)
         return out
+
+    def achievable(self, cmd) -> np.ndarray:
+        """The wrench (..., 4) the rotors give for a command (..., 4): rotor speeds
+        saturated in [0, limit] as the plant does; the command itself without actuators."""
+        if self.actuators is None:
+            return np.asarray(cmd, float)
+        mix, unmix, max2 = self.actuators
+        sq = np.clip(np.einsum("...ij,...j->...i", unmix, cmd), 0.0, np.asarray(max2)[..., None])
+        return np.einsum("...ij,...j->...i", mix, sq)
 
     @property
     def mass_matrix(self) -> np.ndarray:

@@ -14,16 +14,31 @@ import numpy as np
 
 
 def rotation(eta) -> np.ndarray:
-    """R(eta), 3x3, body -> world, for ZYX Euler angles eta = (phi, theta, psi) [rad]."""
-    phi, theta, psi = eta
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(theta), math.sin(theta)
-    cp, sp = math.cos(psi), math.sin(psi)
-    return np.array([
-        [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
-        [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
-        [-st, ct * sf, ct * cf],
-    ])
+    """R(eta), (3, 3) body -> world, for ZYX Euler angles eta = (phi, theta, psi) [rad];
+    (..., 3, 3) for eta (..., 3)."""
+    eta = np.asarray(eta, float)
+    if eta.ndim == 1:          # one vehicle: float math
+        phi, theta, psi = eta.tolist()
+        cf, sf = math.cos(phi), math.sin(phi)
+        ct, st = math.cos(theta), math.sin(theta)
+        cp, sp = math.cos(psi), math.sin(psi)
+        return np.array([
+            [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
+            [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
+            [-st, ct * sf, ct * cf],
+        ])
+    cf, sf, ct, st, cp, sp = (f(eta[..., i]) for i, f in ((0, np.cos), (0, np.sin), (1, np.cos), (1, np.sin),
+                                                          (2, np.cos), (2, np.sin)))
+    return np.stack((np.stack((cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf), -1),
+                     np.stack((sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf), -1),
+                     np.stack((-st, ct * sf, ct * cf), -1)), -2)
+
+
+def euler_of_rotation(R) -> np.ndarray:
+    """ZYX Euler angles (..., 3) [rad] of rotation matrices (..., 3, 3); psi in [-pi, pi]."""
+    R = np.asarray(R, float)
+    return np.stack((np.arctan2(R[..., 2, 1], R[..., 2, 2]), -np.arcsin(np.clip(R[..., 2, 0], -1.0, 1.0)),
+                     np.arctan2(R[..., 1, 0], R[..., 0, 0])), -1)
 
 
 def thrust_direction(eta) -> np.ndarray:
@@ -62,12 +77,13 @@ def body_rates_to_euler_rates(eta, omega) -> np.ndarray:
 
 
 def euler_rates_to_body_rates(eta, eta_dot) -> np.ndarray:
-    """Body rates (p, q, r) [rad/s] from ZYX Euler rates, the inverse of the map above."""
-    phi, theta, _ = eta
-    dphi, dtheta, dpsi = eta_dot
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(theta), math.sin(theta)
-    return np.array([dphi - st * dpsi, cf * dtheta + sf * ct * dpsi, -sf * dtheta + cf * ct * dpsi])
+    """Body rates (p, q, r) [rad/s] from ZYX Euler rates, the inverse of the map above;
+    (..., 3) for a batch."""
+    eta, eta_dot = np.asarray(eta, float), np.asarray(eta_dot, float)
+    phi, theta = eta[..., 0], eta[..., 1]
+    dphi, dtheta, dpsi = eta_dot[..., 0], eta_dot[..., 1], eta_dot[..., 2]
+    cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta)
+    return np.stack((dphi - st * dpsi, cf * dtheta + sf * ct * dpsi, -sf * dtheta + cf * ct * dpsi), -1)
 
 
 def euler_to_quaternion(eta) -> tuple[float, float, float, float]:

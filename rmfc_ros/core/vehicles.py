@@ -101,6 +101,11 @@ class Vehicle:
         """Rotor speed [rad/s] that holds the mass m in hover."""
         return math.sqrt(self.m * self.g / (4.0 * self.thrust_coeff))
 
+    def actuators(self) -> tuple:
+        """(mixer, its inverse, rotor speed limit^2) for NominalModel(actuators=...)."""
+        A = self.mixer()
+        return A, np.linalg.inv(A), (self.max_speed_factor * self.hover_speed) ** 2
+
     def model_params(self) -> ModelParams:
         """The nominal model of eq. (1)-(6) for this vehicle (before a scenario's errors)."""
         return ModelParams(self.m, self.Ix, self.Iy, self.Iz, self.g)

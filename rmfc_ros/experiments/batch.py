@@ -110,8 +110,8 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
     sensors = _Sensors(effects)
     plant = BatchPlant([c.vehicle for c in cases], [c.vehicle.m * c.scenario.payload_mass_factor for c in cases],
                        accel=_sum(acc, "accel"), air=_sum(air, "air"))
-    models = [NominalModel(c.scenario.controller_model(c.vehicle.model_params()), c.vehicle.model_params())
-              for c in cases]
+    models = [NominalModel(c.scenario.controller_model(c.vehicle.model_params()), c.vehicle.model_params(),
+                           c.vehicle.actuators()) for c in cases]
     model = NominalModel.stack(models)
     default = load_gains(opts.controller) if any(c.gains is None for c in cases) else None
     gains = _stack_gains([c.gains if c.gains is not None else default for c in cases])

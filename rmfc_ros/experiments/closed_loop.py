@@ -60,7 +60,7 @@ class ControlSide:
                  vehicle: Vehicle | None = None):
         vehicle = vehicle or load_vehicle()
         design = vehicle.model_params()
-        self.model = NominalModel(scenario.controller_model(design), design)
+        self.model = NominalModel(scenario.controller_model(design), design, vehicle.actuators())
         self.controller = make_controller(self.model, opts, gains)
         self.estimator = make_estimator(self.model, opts, self.controller)
         self._u_prev = None

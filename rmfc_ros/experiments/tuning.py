@@ -2,8 +2,8 @@
 headless, fitness eq. (35) -- the time-averaged squared position and attitude error --
 gains then frozen for every scenario. deap supplies the operators.
 
-Genome: the gains fields a law's spec lists as `tuned` (ControllerSpec.tuned), six genes
-each, in that order; the other fields keep their defaults. Bounds, the same policy for
+Genome: the gains fields a law's spec lists as `tuned` (ControllerSpec.tuned), one gene per
+entry (6 or 3), in that order; the other fields keep their defaults. Bounds, the same policy for
 every law: each gene within BOUND_FACTOR of the field's default (Table 2 for R-MFC and
 MFC, sqrt(K_ES - 1) for BS, 1 for MFC's alpha_scale). Wider bounds let the noise-free
 basic fitness push the gains to bandwidths that diverge under the noise scenario
@@ -25,11 +25,11 @@ from rmfc_ros.core.validation import ConfigError
 
 PENALTY = 1e3
 BOUND_FACTOR = (0.5, 1.5)
-GENES_PER_FIELD = 6
+
 
 
 def _defaults(controller: str) -> dict:
-    """tuned field -> its default (6,) of the law's gains class."""
+    """tuned field -> its default of the law's gains class, (6,) or (3,)."""
     spec = controller_spec(controller)
     g = spec.gains()
     return {name: np.asarray(getattr(g, name), float) for name in spec.tuned}
@@ -44,9 +44,11 @@ def decode(controller: str, genes) -> object:
     """Gains object from a genome."""
     spec = controller_spec(controller)
     parts, i = {}, 0
-    for name in spec.tuned:
-        parts[name] = tuple(float(g) for g in genes[i:i + GENES_PER_FIELD])
-        i += GENES_PER_FIELD
+    for name, d in _defaults(controller).items():
+        parts[name] = tuple(float(g) for g in genes[i:i + len(d)])
+        i += len(d)
+    if i != len(genes):
+        raise ConfigError(f"a {controller} genome has {i} genes, got {len(genes)}")
     return spec.gains(**parts)
 
 

@@ -127,8 +127,13 @@ def control_options_from_params(node) -> tuple:
     from rmfc_ros.core.scenario import load_scenario
     from rmfc_ros.core.validation import ConfigError
     from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
-    d = lambda name: field_default(ControlOptions, name)   # noqa: E731
-    c = declare(node, "controller", d("controller"), "control law", choices=tuple(controllers()))
+    c = declare(node, "controller", field_default(ControlOptions, "controller"), "control law",
+                choices=tuple(controllers()))
+    try:
+        chosen = ControlOptions(controller=c)    # its defaults: the gains file's options, else built in
+    except ConfigError as e:
+        raise ValueError(str(e)) from None
+    d = lambda name: getattr(chosen, name)   # noqa: E731
     mode = declare(node, "estimator_mode", "default", "estimator mode; default = the controller's")
     wp = declare(node, "window_position", d("window_position"), "differentiator window, position rows (odd)", 5, 401)
     wa = declare(node, "window_attitude", d("window_attitude"), "differentiator window, attitude rows (odd)", 5, 401)
@@ -146,8 +151,9 @@ def control_options_from_params(node) -> tuple:
                               window_attitude=wa, feedforward=ff, command_filter_wn=wn,
                               max_tilt=tilt, Ts=Ts)
         gains = load_gains(c, gains_file or None)
-        design = load_vehicle(vehicle).model_params()
-        model = NominalModel(load_scenario(scenario).controller_model(design), design)
+        body = load_vehicle(vehicle)
+        design = body.model_params()
+        model = NominalModel(load_scenario(scenario).controller_model(design), design, body.actuators())
     except ConfigError as e:
         raise ValueError(str(e)) from None
     return opts, gains, model

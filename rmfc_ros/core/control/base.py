@@ -56,8 +56,13 @@ class ControllerSpec:
     reference: str = ""
 
 
-def gain_vector(name, value, check=require_positive) -> np.ndarray:
-    return np.array(require_vector(name, value, 6, check))
+def gain_vector(name, value, check=require_positive, n: int = 6) -> np.ndarray:
+    """n gains (default one per generalized coordinate), each passing `check`; a batch's
+    (N, n) array (rmfc_ros.experiments.batch) is taken as it is."""
+    a = np.asarray(value, dtype=object if isinstance(value, str) else None)
+    if a.ndim == 2 and a.dtype != object:
+        return a.astype(float)
+    return np.array(require_vector(name, value, n, check))
 
 
 def gains_from_dict(cls, d: dict | None):
@@ -126,10 +131,11 @@ def wrap_angle(a):
 
 
 def state_on_se3(q, q_dot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(position (3,) [m], world velocity (3,) [m/s], R (3, 3) body -> world, body rates
-    (3,) [rad/s]) of generalized coordinates: what a law on SE(3) works with."""
+    """(position (..., 3) [m], world velocity (..., 3) [m/s], R (..., 3, 3) body -> world,
+    body rates (..., 3) [rad/s]) of generalized coordinates: what a law on SE(3) works with."""
     q, q_dot = np.asarray(q, float), np.asarray(q_dot, float)
-    return q[:3], q_dot[:3], rotation(q[3:]), euler_rates_to_body_rates(q[3:], q_dot[3:])
+    return (q[..., :3], q_dot[..., :3], rotation(q[..., 3:]),
+            euler_rates_to_body_rates(q[..., 3:], q_dot[..., 3:]))
 
 
 class Controller:

@@ -43,24 +43,52 @@ def controller_spec(name: str) -> ControllerSpec:
     return reg[name]
 
 
+# Every controller-side setting and its built-in value; a controller's gains file may set
+# its own under `options:` (the command filter, the estimator windows ... belong to the
+# law they were chosen for), and an explicit value overrides both.
+BUILTIN_OPTIONS = {"window_position": 31, "window_attitude": 11, "feedforward": True,
+                   "command_filter_wn": 60.0, "max_tilt": math.radians(60.0), "Ts": 0.01}
+
+
+@lru_cache(maxsize=32)
+def file_options(controller: str) -> tuple:
+    """(key, value) pairs of config/gains/<controller>.yaml's `options` mapping, checked."""
+    p = gains_path(controller)
+    if not p.is_file():
+        return ()
+    opts = read_mapping(p, "gains file").get("options") or {}
+    if not isinstance(opts, dict):
+        raise ConfigError(f"gains file {p}: `options` must be a mapping")
+    unknown = sorted(set(opts) - set(BUILTIN_OPTIONS))
+    if unknown:
+        raise ConfigError(f"gains file {p}: unknown option {unknown[0]!r}; expected one of {list(BUILTIN_OPTIONS)}")
+    return tuple(opts.items())
+
+
 @dataclass
 class ControlOptions:
     """controller: a registered name (controllers()). estimator_mode: None = the
-    controller's default (its spec's first mode), none for a law without one. window_position, window_attitude: differentiator
-    samples (odd) for the two row groups of the estimator. command_filter_wn:
-    [rad/s] of the reference-angle filter, 0 = finite differences. max_tilt [rad]."""
+    controller's default (its spec's first mode), none for a law without one.
+    window_position, window_attitude: differentiator samples (odd) for the two row
+    groups of the estimator. command_filter_wn: [rad/s] of the reference-angle filter,
+    0 = finite differences. max_tilt [rad]. Ts [s]. A None: the controller's gains file
+    `options`, else BUILTIN_OPTIONS."""
 
     controller: str = DEFAULT_CONTROLLER
     estimator_mode: str | None = None
-    window_position: int = 31
-    window_attitude: int = 11
-    feedforward: bool = True
-    command_filter_wn: float = 60.0
-    max_tilt: float = math.radians(60.0)
-    Ts: float = 0.01
+    window_position: int | None = None
+    window_attitude: int | None = None
+    feedforward: bool | None = None
+    command_filter_wn: float | None = None
+    max_tilt: float | None = None
+    Ts: float | None = None
 
     def __post_init__(self):
         modes = controller_spec(self.controller).estimator_modes
+        chosen = dict(file_options(self.controller))
+        for k, v in BUILTIN_OPTIONS.items():
+            if getattr(self, k) is None:
+                setattr(self, k, type(v)(chosen.get(k, v)))
         if self.estimator_mode in ("", "default"):
             self.estimator_mode = None
         if self.estimator_mode is None:

@@ -1,0 +1,87 @@
+"""Incremental nonlinear dynamic inversion (INDI: Smeur, Chu & de Croon, JGCD 2016;
+Tal & Karaman, TCST 2021): the outer loop on the (filtered) measured linear
+acceleration, the inner loop on the (filtered) measured angular acceleration, each
+adding to the input already applied what the acceleration error asks for, so unknown
+forces and torques are compensated from measurements, not from a model."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from rmfc_ros.core.control.base import (TABLE2_K_DI, TABLE2_K_ES, CascadeController, CommandFilter,
+                                        ControllerSpec, gain_vector)
+from rmfc_ros.core.rotations import thrust_direction
+from rmfc_ros.core.validation import ConfigError, require_positive
+
+
+@dataclass
+class INDIGains:
+    """k_p [1/s^2], k_d [1/s] per axis; filter_wn [rad/s], filter_zeta: the second-order
+    low-pass that both the measured accelerations and the applied inputs pass (Smeur et
+    al. synchronise them so; they use 50 rad/s on a 1 kHz IMU, here 30 rad/s on 100 Hz
+    odometry, where the velocity's derivative is the acceleration measurement)."""
+
+    k_p: tuple = TABLE2_K_ES
+    k_d: tuple = TABLE2_K_DI
+    filter_wn: tuple = (30.0,)
+    filter_zeta: tuple = (0.55,)
+
+    def __post_init__(self):
+        self.k_p = gain_vector("k_p", self.k_p)
+        self.k_d = gain_vector("k_d", self.k_d)
+        self.filter_wn = gain_vector("filter_wn", self.filter_wn, n=1)
+        self.filter_zeta = gain_vector("filter_zeta", self.filter_zeta, n=1)
+
+
+class INDI(CascadeController):
+    """Outer: U = U_f + m (x_r'' + k_p e + k_d e' - a_f), a_f the filtered derivative of the
+    measured world velocity, U_f the filtered applied thrust vector u1 R(eta) e3.
+    Inner (on the cascade's eta_r, eta_r', eta_r''): tau = tau_f + I (eta_r'' + k_p e +
+    k_d e' - eta''_f), eta''_f the filtered derivative of the measured Euler rates,
+    tau_f the filtered applied torques. The applied input is the law's own last command
+    through the vehicle's rotor limits (NominalModel.achievable: no actuator feedback on
+    this wire). No estimator node."""
+
+    name = "indi"
+
+    def __init__(self, model, gains: INDIGains = None, **kw):
+        super().__init__(model, gains or INDIGains(), **kw)
+        wn, zeta = (np.unique(np.ravel(getattr(self.gains, k))) for k in ("filter_wn", "filter_zeta"))
+        if len(wn) != 1 or len(zeta) != 1:
+            raise ConfigError("the vehicles of a batch share INDI's filter_wn and filter_zeta")
+        wn, zeta = require_positive("filter_wn", wn[0]), require_positive("filter_zeta", zeta[0])
+        n = 12 if self.batch is None else 12 * self.batch
+        self._filter = CommandFilter(self.Ts, wn, zeta, n=n)   # v, eta', U applied, tau applied
+        self._u = None
+        self._m = model.mass_diag
+
+    def compute(self, q, q_dot, ref, estimate=None) -> np.ndarray:
+        q, q_dot = np.asarray(q, float), np.asarray(q_dot, float)
+        if self._u is None:
+            self._u = np.concatenate((self.model.gravity[..., 2:3] * np.ones(q.shape[:-1] + (1,)),
+                                      np.zeros(q.shape[:-1] + (3,))), -1)
+        U_applied = self._u[..., :1] * thrust_direction(q[..., 3:])
+        signal = np.concatenate((q_dot, U_applied, self._u[..., 1:]), -1)
+        y, y_dot, _ = (a.reshape(signal.shape) for a in self._filter.update(signal.reshape(-1)))
+        self._acc_f, self._U_f = y_dot[..., :6], y[..., 6:9]
+        self._tau_f = y[..., 9:12]
+        cmd = super().compute(q, q_dot, ref, estimate)
+        # what the rotors give for it (the vehicle file's limits): an increment on a
+        # command the rotors cannot follow winds up (measured: the f450 fell in a 1 m step)
+        self._u = self.model.achievable(cmd)
+        return cmd
+
+    def position_law(self, e, e_dot, acc_r, est):
+        G = self.gains
+        return self._U_f + self._m[..., :3] * (acc_r + G.k_p[..., :3] * e + G.k_d[..., :3] * e_dot
+                                              - self._acc_f[..., :3])
+
+    def attitude_law(self, e, e_dot, acc_r, eta_dot, est):
+        G = self.gains
+        return self._tau_f + self._m[..., 3:] * (acc_r + G.k_p[..., 3:] * e + G.k_d[..., 3:] * e_dot
+                                                - self._acc_f[..., 3:])
+
+
+SPEC = ControllerSpec("indi", "INDI", INDI, INDIGains, tuned=("k_p", "k_d"),
+                      reference="Smeur, Chu & de Croon, JGCD 2016")

@@ -1,0 +1,44 @@
+"""The baselines a reviewer expects (SE(3), integral backstepping, INDI) beside the
+paper's three: each tracks the square, and the ones whose structure promises it reject a
+constant unknown force with no steady-state error."""
+import numpy as np
+import pytest
+
+from rmfc_ros.core.control.factory import ControlOptions
+from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.core.trajectories import load_trajectory
+from rmfc_ros.core.trajectories.square import SquareTrajectory
+from rmfc_ros.experiments.closed_loop import simulate
+
+HOVER = SquareTrajectory(Lr=0.0, duration=20.0)
+
+
+@pytest.mark.parametrize("controller", ["se3", "ibs", "indi"])
+def test_each_baseline_tracks_the_square(controller):
+    log = simulate(load_scenario("basic"), ControlOptions(controller=controller))
+    assert not log.diverged
+    assert np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max() < 0.1
+    assert log.ise() < 0.01
+
+
+@pytest.mark.parametrize("controller", ["ibs", "indi", "rmfc", "mfc"])
+def test_a_constant_force_leaves_no_steady_state_error(controller):
+    """Payload x 1.5 the controller does not know of: 2 m/s^2 of unknown force."""
+    log = simulate(load_scenario("payload"), ControlOptions(controller=controller), trajectory=HOVER)
+    assert np.abs(log.q_true[-1, :3]).max() < 1e-3
+
+
+@pytest.mark.parametrize("controller", ["bs", "se3"])
+def test_without_integral_action_the_same_force_leaves_a_sag(controller):
+    log = simulate(load_scenario("payload"), ControlOptions(controller=controller), trajectory=HOVER)
+    assert log.q_true[-1, 2] < -0.05
+
+
+def test_se3_flies_a_yaw_that_winds_past_pi_without_a_jump():
+    traj = load_trajectory("circle")               # yaw = the lap's phase: 0 -> 17 rad
+    log = simulate(load_scenario("basic"), ControlOptions(controller="se3"), trajectory=traj)
+    assert not log.diverged and traj.sample(traj.duration).yaw > 2 * np.pi
+    yaw_err = np.angle(np.exp(1j * (log.q_ref[:, 5] - log.q_true[:, 5])))
+    assert np.abs(yaw_err).max() < 0.05
+    jumps = np.abs(np.diff(log.cmd[:, 1:], axis=0)).max(axis=0)
+    assert jumps.max() < 0.01            # [N m] a step: no wrap of pi anywhere in the law
