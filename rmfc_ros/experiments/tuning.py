@@ -78,21 +78,28 @@ class Evaluator:
         from rmfc_ros.experiments import batch
         gains = [decode(self.controller, g) for g in genomes]
         vehicle, traj = load_vehicle(self.vehicle), load_trajectory(self.trajectory)
-        total = np.zeros(len(genomes))
-        runs = 0
+        # every (scenario, seed) of the fitness x every genome; the ones that share their
+        # disturbance keys fly in one batch (fewer, larger batches: the core is faster per
+        # vehicle at larger N)
+        groups: dict[tuple, list] = {}
         for name in self.scenarios:
             sc = load_scenario(name)
             random = any(k in sc.disturbances for k in ("noise", "turbulence"))
             for seed in (self.seeds if random else (None,)):
-                cases = [batch.Case(sc if seed is None else sc.with_seed(seed), vehicle, g) for g in gains]
-                try:
-                    out = batch.simulate_batch(cases, ControlOptions(controller=self.controller), traj, self.duration)
-                except ConfigError:
-                    raise
-                except (ValueError, FloatingPointError, OverflowError, np.linalg.LinAlgError):
-                    return [PENALTY] * len(genomes)   # the law or the plant failed numerically
-                total += np.where(out.diverged | ~np.isfinite(out.fitness), PENALTY, out.fitness)
-                runs += 1
+                run = sc if seed is None else sc.with_seed(seed)
+                groups.setdefault(tuple(run.disturbances), []).extend(batch.Case(run, vehicle, g) for g in gains)
+        total = np.zeros(len(genomes))
+        runs = 0
+        for cases in groups.values():
+            try:
+                out = batch.simulate_batch(cases, ControlOptions(controller=self.controller), traj, self.duration)
+            except ConfigError:
+                raise
+            except (ValueError, FloatingPointError, OverflowError, np.linalg.LinAlgError):
+                return [PENALTY] * len(genomes)   # the law or the plant failed numerically
+            f = np.where(out.diverged | ~np.isfinite(out.fitness), PENALTY, out.fitness)
+            total += f.reshape(-1, len(genomes)).sum(0)
+            runs += len(cases) // len(genomes)
         return [float(f) for f in np.minimum(total / runs, PENALTY)]
 
 
