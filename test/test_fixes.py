@@ -1,5 +1,4 @@
 """Bugs found in review, each with a test that fails on the code before its fix."""
-import math
 import subprocess
 import sys
 

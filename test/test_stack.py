@@ -349,7 +349,6 @@ def test_nodes_load_their_params_files():
 
 
 def test_a_diverging_run_ends_quickly_and_says_so(tmp_path):
-    from rmfc_ros.core.control.laws.rmfc import RMFCGains
     import yaml
     # the literal estimator with kappa = 0 is unstable (READING.md): the run must end, not
     # hang. A gate refuses what the divergence produces (the estimator its own estimate

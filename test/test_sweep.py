@@ -150,3 +150,19 @@ def test_a_bad_spec_is_one_line_and_exit_2(tmp_path, text, word):
                        text=True, timeout=60)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_every_law_flies_the_same_draws_and_is_tested_against_rmfc_paired(tmp_path):
+    import csv
+    f = tmp_path / "paired.yaml"
+    f.write_text("controllers: [rmfc, bs]\nscenarios: [payload]\nruns: 8\nseed: 5\nduration: 8.0\n"
+                 "distributions:\n  mass_factor: {uniform: [1.0, 1.4]}\n")
+    run_sweep(load_spec(f), tmp_path / "out", workers=1)
+    r = rows(tmp_path / "out")
+    by = {(x["controller"], x["run"]): x for x in r}
+    for k in range(8):
+        assert by[("rmfc", k)]["mass_factor"] == by[("bs", k)]["mass_factor"]
+        assert by[("rmfc", k)]["noise_seed"] == by[("bs", k)]["noise_seed"]
+    summary = {x["controller"]: x for x in csv.DictReader(open(tmp_path / "out" / "summary.csv"))}
+    assert summary["rmfc"]["wilcoxon_p_vs_rmfc"] == ""
+    assert float(summary["bs"]["wilcoxon_p_vs_rmfc"]) < 0.01      # BS sags under every payload

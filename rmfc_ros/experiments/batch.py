@@ -14,12 +14,11 @@ Metrics are accumulated on line (no (N, samples) log unless log=True).
 """
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from rmfc_ros.core.control.factory import ControlOptions, controller_spec, load_gains, make_controller, make_estimator
+from rmfc_ros.core.control.factory import ControlOptions, load_gains, make_controller, make_estimator
 from rmfc_ros.core.disturbances import registry
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.scenario import Scenario
@@ -168,13 +167,3 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
     # the scalar ISCI is over the samples flown: the last flown sample's interval is not
     # counted (it is "never applied"), which the subtraction above did for diverged ones
     return BatchResult(ise, isci, fit / span, ~alive, t_end, logs)
-
-
-def cases_for(scenario: Scenario, vehicle: str | Vehicle = "ardrone", seeds=(None,), gains=None) -> list[Case]:
-    """Cases of one scenario over seeds (None: the scenario's own)."""
-    v = load_vehicle(vehicle) if isinstance(vehicle, str) else vehicle
-    return [Case(scenario if s is None else scenario.with_seed(s), v, gains) for s in seeds]
-
-
-def controller_of(opts: ControlOptions) -> str:
-    return controller_spec(opts.controller).name

@@ -15,8 +15,12 @@ Parameters (each optional): mass_factor (x the scenario's flying mass), inertia_
 noise_amplitude (eq. 37's Nc [m, rad]; adds noise if the scenario has none),
 wind_amplitude (x the eq. 38 gust's amplitudes; needs `wind`), wind_phase (+ the gust's
 t_ref [s]; needs `wind`), turbulence_intensity (Dryden W20 [m/s]; adds turbulence).
-Every flight has its own noise seed. Draws are made per cell up front from
-default_rng([seed, cell]), so a flight's parameters do not depend on the chunking.
+Every flight has its own noise seed. Draws are made up front from
+default_rng([seed, k]), k the index of the cell's (scenario, trajectory, vehicle), so a
+flight's parameters do not depend on the chunking, and run i of every controller of a
+scenario flies the same draws: summary.csv's `wilcoxon_p_vs_rmfc` is the two-sided
+Wilcoxon signed-rank test of the ISEs of each law against R-MFC's, paired by run (a
+diverged flight counts as worse than every flight that did not).
 
 Output in DIR: chunks/<cell>-<k>.parquet (written once, atomically: a killed sweep
 resumes from them), flights.parquet (one row per flight: the cell, the run, every drawn
@@ -130,9 +134,17 @@ def _check_cell(spec: SweepSpec, cell) -> None:
             raise ConfigError(f"sweep spec: {name} needs a scenario with `wind`; {cell[1]} has none")
 
 
-def draws(spec: SweepSpec, cell_index: int) -> dict:
-    """name -> (runs,) values of a cell's flights, and `noise_seed`, from the cell's own stream."""
-    rng = np.random.default_rng([spec.seed, cell_index])
+def flights_index(spec: SweepSpec, cell) -> int:
+    """The index of a cell's flights: the same for every controller of a (scenario,
+    trajectory, vehicle), so that the controllers fly the same draws (a paired design)."""
+    others = list(itertools.product(spec.scenarios, spec.trajectories, spec.vehicles))
+    return others.index(tuple(cell[1:]))
+
+
+def draws(spec: SweepSpec, flights: int) -> dict:
+    """name -> (runs,) values of the flights `flights` (flights_index), and `noise_seed`,
+    from their own stream."""
+    rng = np.random.default_rng([spec.seed, flights])
     out = {}
     for name in PARAMETERS:
         if name in spec.distributions:
@@ -146,7 +158,7 @@ def plan(spec: SweepSpec) -> list[dict]:
     """Every chunk of the sweep: cell, its index, first run, and its flights' draws."""
     chunks = []
     for ci, cell in enumerate(spec.cells()):
-        d = draws(spec, ci)
+        d = draws(spec, flights_index(spec, cell))
         for k, start in enumerate(range(0, spec.runs, spec.chunk)):
             stop = min(start + spec.chunk, spec.runs)
             chunks.append({"name": f"{ci:04d}-{k:05d}", "cell": cell, "cell_index": ci, "start": start,
@@ -289,11 +301,33 @@ def summary(rows: list[dict], out: Path) -> list[dict]:
             q1, med, q3 = np.percentile(vals, [25, 50, 75])
             line.update({f"{m}_median": med, f"{m}_q1": q1, f"{m}_q3": q3})
         res.append(line)
+    _paired_tests(cells, res)
     with open(out / "summary.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(res[0]))
         w.writeheader()
         w.writerows(res)
     return res
+
+
+def _paired_tests(cells: dict, res: list[dict]) -> None:
+    """wilcoxon_p_vs_rmfc of every line whose scenario, trajectory and vehicle R-MFC flew
+    too (None for R-MFC itself, or when every pair is tied)."""
+    from scipy.stats import wilcoxon
+
+    def ise(rs):
+        # a diverged flight ranks above any flown one (its ISE stops at 50 m of error,
+        # <= 1e5 m^2 s over 40 s); two diverged flights tie
+        rs = sorted(rs, key=lambda r: r["run"])
+        return np.array([1e9 if r["diverged"] or not np.isfinite(r["ise"]) else r["ise"] for r in rs])
+
+    for line in res:
+        key = ("rmfc",) + tuple(line[k] for k in ("scenario", "trajectory", "vehicle"))
+        p = None
+        if line["controller"] != "rmfc" and key in cells:
+            a, b = ise(cells[key]), ise(cells[(line["controller"],) + key[1:]])
+            if len(a) == len(b) and np.any(a != b):
+                p = float(wilcoxon(a, b).pvalue)
+        line["wilcoxon_p_vs_rmfc"] = p
 
 
 def plots(rows: list[dict], out: Path) -> None:
