@@ -18,6 +18,7 @@ setup(
         ("share/" + package_name + "/config/gains", glob("config/gains/*.yaml")),
         ("share/" + package_name + "/config/vehicles", glob("config/vehicles/*.yaml")),
         ("share/" + package_name + "/config/trajectories", glob("config/trajectories/*")),
+        ("share/" + package_name + "/config/sweeps", glob("config/sweeps/*.yaml")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
