@@ -3,7 +3,7 @@
 # Every value is the declared default (ControlOptions, test_params_files_hold_the_declared_defaults).
 /**:
   ros__parameters:
-    controller: rmfc           # a registered law: rmfc | mfc | bs | pd (`rmfc list`)
+    controller: rmfc           # a registered law (`rmfc list controllers`)
     estimator_mode: default    # default | aligned | literal (rmfc) | mfc | mfc_literal (mfc)
     scenario: basic            # whose model error the controller's nominal model has
     vehicle: ardrone           # whose nominal model (config/vehicles/<name>.yaml or a path)
