@@ -166,3 +166,18 @@ def test_every_law_flies_the_same_draws_and_is_tested_against_rmfc_paired(tmp_pa
     summary = {x["controller"]: x for x in csv.DictReader(open(tmp_path / "out" / "summary.csv"))}
     assert summary["rmfc"]["wilcoxon_p_vs_rmfc"] == ""
     assert float(summary["bs"]["wilcoxon_p_vs_rmfc"]) < 0.01      # BS sags under every payload
+
+
+def test_a_gains_directory_flies_its_own_gains_and_a_missing_file_is_one_line(tmp_path):
+    import yaml
+    (tmp_path / "g").mkdir()
+    (tmp_path / "g" / "bs.yaml").write_text(yaml.safe_dump({"bs": {"a1": [1.0] * 6, "a2": [1.0] * 6}}))
+    base = "controllers: [bs]\nscenarios: [basic]\nruns: 2\nseed: 1\nduration: 4.0\n"
+    (tmp_path / "own.yaml").write_text(base + "gains: g\n")
+    (tmp_path / "none.yaml").write_text(base)
+    own = run_chunk(plan(load_spec(tmp_path / "own.yaml"))[0])
+    default = run_chunk(plan(load_spec(tmp_path / "none.yaml"))[0])
+    assert own[0]["ise"] > 2 * default[0]["ise"]            # a1 = a2 = 1: a slow loop
+    (tmp_path / "bad.yaml").write_text(base.replace("[bs]", "[bs, rmfc]") + "gains: g\n")
+    with pytest.raises(ConfigError, match="rmfc.yaml"):
+        load_spec(tmp_path / "bad.yaml")

@@ -25,7 +25,9 @@ diverged flight counts as worse than every flight that did not).
 Output in DIR: chunks/<cell>-<k>.parquet (written once, atomically: a killed sweep
 resumes from them), flights.parquet (one row per flight: the cell, the run, every drawn
 parameter, ise, isci, fitness, diverged, t_divergence), summary.csv (median, IQR and
-failure rate per cell), ecdf_ise.png, box_ise.png.
+failure rate per cell), ecdf_ise.png, box_ise.png, and ise_vs_<parameter>.png for every
+drawn parameter (binned medians: with noise_amplitude drawn, the noise-robustness
+curve). `gains: DIR` flies every law with DIR/<controller>.yaml.
 """
 from __future__ import annotations
 
@@ -42,7 +44,7 @@ from rmfc_ros.core.validation import ConfigError
 PARAMETERS = ("mass_factor", "inertia_factor", "noise_amplitude", "wind_amplitude", "wind_phase",
               "turbulence_intensity")
 KEYS = ("controllers", "scenarios", "trajectories", "vehicles", "runs", "seed", "duration", "chunk",
-        "distributions")
+        "distributions", "gains")
 DEFAULT_CHUNK = 250
 
 
@@ -57,6 +59,7 @@ class SweepSpec:
     duration: float | None = None
     chunk: int = DEFAULT_CHUNK
     distributions: dict = field(default_factory=dict)
+    gains: str | None = None      # a directory of <controller>.yaml gains files; None: config/gains
 
     def cells(self) -> list[tuple]:
         """(controller, scenario, trajectory, vehicle) of every cell, in spec order."""
@@ -120,6 +123,13 @@ def load_spec(path: str | Path) -> SweepSpec:
         if kind == "uniform" and not args[0] <= args[1] or kind == "normal" and args[1] < 0:
             raise ConfigError(f"sweep spec: {name}.{kind} {args} is empty or has a negative spread")
     kw["distributions"] = dist
+    if data.get("gains") is not None:
+        from rmfc_ros.core.control.factory import load_gains
+        g = Path(str(data["gains"]))
+        g = g if g.is_absolute() or g.is_dir() else Path(path).parent / g
+        for c in kw["controllers"]:
+            load_gains(c, g / f"{c}.yaml")      # every file there and valid, or one line now
+        kw["gains"] = str(g)
     spec = SweepSpec(**kw)
     for c in spec.cells():      # what a flight would refuse, refused now
         _check_cell(spec, c)
@@ -163,11 +173,11 @@ def plan(spec: SweepSpec) -> list[dict]:
             stop = min(start + spec.chunk, spec.runs)
             chunks.append({"name": f"{ci:04d}-{k:05d}", "cell": cell, "cell_index": ci, "start": start,
                            "draws": {n: v[start:stop].tolist() for n, v in d.items()},
-                           "duration": spec.duration})
+                           "duration": spec.duration, "gains": spec.gains})
     return chunks
 
 
-def _case(scenario, vehicle, p: dict):
+def _case(scenario, vehicle, p: dict, gains=None):
     """The Case of one flight with its drawn parameters applied."""
     from rmfc_ros.core.scenario import Scenario
     from rmfc_ros.experiments.batch import Case
@@ -188,7 +198,7 @@ def _case(scenario, vehicle, p: dict):
     sc = Scenario(**{**scenario.__dict__, "disturbances": dist, "payload_mass_factor": mass,
                      "model_inertia_factor": scenario.model_inertia_factor / inertia,
                      "seed": int(p["noise_seed"])})
-    return Case(sc, body)
+    return Case(sc, body, gains)
 
 
 def run_chunk(chunk: dict) -> list[dict]:
@@ -198,12 +208,14 @@ def run_chunk(chunk: dict) -> list[dict]:
     from rmfc_ros.core.trajectories import load_trajectory
     from rmfc_ros.core.vehicles import load_vehicle
     from rmfc_ros.experiments.batch import simulate_batch
+    from rmfc_ros.core.control.factory import load_gains
     controller, scenario, trajectory, vehicle = chunk["cell"]
     sc, v, traj = load_scenario(scenario), load_vehicle(vehicle), load_trajectory(trajectory)
+    gains = load_gains(controller, Path(chunk["gains"]) / f"{controller}.yaml") if chunk.get("gains") else None
     d = chunk["draws"]
     n = len(d["noise_seed"])
     params = [{k: d[k][i] for k in d} for i in range(n)]
-    out = simulate_batch([_case(sc, v, p) for p in params], ControlOptions(controller=controller), traj,
+    out = simulate_batch([_case(sc, v, p, gains) for p in params], ControlOptions(controller=controller), traj,
                          chunk["duration"])
     rows = []
     for i, p in enumerate(params):
@@ -365,3 +377,32 @@ def plots(rows: list[dict], out: Path) -> None:
     fig.tight_layout()
     fig.savefig(out / "box_ise.png", dpi=120)
     plt.close(fig)
+    for name in PARAMETERS:                  # ISE against each drawn parameter (a curve)
+        if not rows or name not in rows[0]:
+            continue
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for cell, rs in cells.items():
+            x = np.array([r[name] for r in rs])
+            y = np.array([np.nan if r["diverged"] else r["ise"] for r in rs])
+            edges = np.quantile(x, np.linspace(0, 1, 9))
+            mids, med, gone = [], [], []
+            for lo, hi in zip(edges[:-1], edges[1:]):
+                m = (x >= lo) & (x <= hi)
+                if m.any():
+                    mids.append(0.5 * (lo + hi))
+                    med.append(np.nanmedian(y[m]) if np.isfinite(y[m]).any() else np.nan)
+                    gone.append(np.isnan(y[m]).mean())
+            law = cell.split(" ", 1)[0]
+            line, = ax.plot(mids, med, marker="o", ms=3, label=cell, color=f"C{laws.index(law) % 10}",
+                            linestyle=styles[others.index(cell.split(" ", 1)[1]) % len(styles)])
+            for xm, g in zip(mids, gone):
+                if g > 0.5:       # most of the bin diverged: the curve ends there
+                    ax.axvline(xm, color=line.get_color(), alpha=0.3)
+                    break
+        ax.set_yscale("log")
+        ax.set_xlabel(name)
+        ax.set_ylabel("median ISE [m² s] (a line: most diverged from here)")
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(out / f"ise_vs_{name}.png", dpi=120)
+        plt.close(fig)
