@@ -232,11 +232,14 @@ def cmd_tune(args) -> int:
     gains = decode(args.controller, r["best"])
     out = Path(args.out) if args.out else gains_path(args.controller)
     data = gains_to_dict(gains)
-    header = [f"# {args.controller} gains tuned by the paper's protocol (GA, fitness eq. 35 on "
-              f"{', '.join(args.scenarios)}, vehicle {args.vehicle}, trajectory {args.trajectory})",
+    protocol = "the paper's protocol" if list(args.scenarios) == ["basic"] else "the robust protocol"
+    header = [f"# {args.controller} gains tuned by {protocol} (GA, fitness eq. 35 over "
+              f"{', '.join(args.scenarios)}; noise seeds 1-{args.seeds}; vehicle {args.vehicle}, "
+              f"trajectory {args.trajectory})",
               f"# command: rmfc {' '.join(shlex.quote(a) for a in sys.argv[1:])}",
               f"# seed {args.seed}, {args.generations} generations x {args.population}, "
-              f"{args.duration or 'the trajectory'} s horizon, {wall:.0f} s wall on {args.workers} workers",
+              f"{f'{args.duration:g} s' if args.duration else 'the trajectory'}'s horizon, {wall:.0f} s wall on "
+              f"{args.workers} workers",
               f"# best fitness per generation: {', '.join(f'{h:.6f}' for h in r['history'])}"]
     if args.controller == "rmfc":
         rel = [abs(a / b - 1) for a, b in zip(list(gains.K_ES) + list(gains.K_DI), TABLE2_K_ES + TABLE2_K_DI)]
