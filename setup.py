@@ -16,6 +16,7 @@ setup(
         ("share/" + package_name + "/config", glob("config/*.yaml")),
         ("share/" + package_name + "/config/scenarios", glob("config/scenarios/*.yaml")),
         ("share/" + package_name + "/config/gains", glob("config/gains/*.yaml")),
+        ("share/" + package_name + "/config/gains/robust", glob("config/gains/robust/*.yaml")),
         ("share/" + package_name + "/config/vehicles", glob("config/vehicles/*.yaml")),
         ("share/" + package_name + "/config/trajectories", glob("config/trajectories/*")),
         ("share/" + package_name + "/config/sweeps", glob("config/sweeps/*.yaml")),

@@ -206,7 +206,7 @@ def cmd_tune(args) -> int:
     from tqdm import tqdm
 
     from rmfc_ros.core.control.base import TABLE2_K_DI, TABLE2_K_ES, gains_to_dict
-    from rmfc_ros.core.control.factory import gains_path
+    from rmfc_ros.core.control.factory import file_options, gains_path
     from rmfc_ros.experiments.tuning import decode, tune
     for name in ("generations", "population", "workers"):
         if getattr(args, name) < 1:
@@ -245,8 +245,11 @@ def cmd_tune(args) -> int:
         rel = [abs(a / b - 1) for a, b in zip(list(gains.K_ES) + list(gains.K_DI), TABLE2_K_ES + TABLE2_K_DI)]
         header.append(f"# distance from Table 2: mean |relative difference| {np.mean(rel):.1%}, max {max(rel):.1%}")
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(header) + "\n" + yaml.safe_dump({args.controller: data}, default_flow_style=None,
-                                                            sort_keys=False))
+    doc = {args.controller: data}
+    options = dict(file_options(args.controller))      # the law's own settings stay with its gains
+    if options:
+        doc["options"] = options
+    out.write_text("\n".join(header) + "\n" + yaml.safe_dump(doc, default_flow_style=None, sort_keys=False))
     print(f"best fitness {r['fitness']:.6f} after {args.generations} generations ({wall:.0f} s) -> {out}")
     return 0
 

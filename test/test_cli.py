@@ -61,3 +61,18 @@ def test_ros_table_values_equal_rmfc_score_on_its_bags(tmp_path):
     assert "| payload | R-MFC |" in (out / "table.md").read_text()
     again = rmfc("table", "--out", str(out), "--scenarios", "payload")
     assert again.returncode == 2 and "already holds bags" in again.stderr
+
+
+def test_tune_writes_a_gains_file_that_loads_with_its_command_and_options(tmp_path):
+    import yaml
+
+    from rmfc_ros.core.control.factory import file_options, load_gains
+    out = tmp_path / "indi.yaml"
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "tune", "--controller", "indi", "--generations", "1",
+                        "--population", "4", "--workers", "1", "--duration", "2", "--scenarios", "basic", "payload",
+                        "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    text = out.read_text()
+    assert "# command: rmfc tune --controller indi" in text and "robust protocol" in text
+    assert yaml.safe_load(text)["options"] == dict(file_options("indi"))
+    assert load_gains("indi", out).k_p.shape == (6,)
