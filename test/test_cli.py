@@ -76,3 +76,28 @@ def test_tune_writes_a_gains_file_that_loads_with_its_command_and_options(tmp_pa
     assert "# command: rmfc tune --controller indi" in text and "robust protocol" in text
     assert yaml.safe_load(text)["options"] == dict(file_options("indi"))
     assert load_gains("indi", out).k_p.shape == (6,)
+
+
+def test_a_terminated_tune_takes_its_workers_with_it(tmp_path):
+    import signal
+    import time
+
+    import psutil
+    # a generation takes seconds a worker (five scenarios, three seeds): a worker left behind
+    # would still be busy when the wait below gives up
+    p = subprocess.Popen([sys.executable, "-m", "rmfc_ros.cli", "tune", "--controller", "bs", "--generations", "50",
+                          "--population", "8", "--workers", "2", "--scenarios", "basic", "uncertainty", "payload",
+                          "noise", "wind", "--seeds", "3", "--out", str(tmp_path / "g.yaml")],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = psutil.Process(p.pid)
+    end = time.monotonic() + 60
+    while len([c for c in proc.children() if "spawn_main" in " ".join(c.cmdline())]) < 2:
+        assert time.monotonic() < end and p.poll() is None
+        time.sleep(0.1)
+    workers = [c for c in proc.children() if "spawn_main" in " ".join(c.cmdline())]
+    time.sleep(1.0)      # let the workers take their first batches
+    p.send_signal(signal.SIGTERM)
+    assert p.wait(timeout=30) != 0
+    gone, alive = psutil.wait_procs(workers, timeout=2)
+    assert not alive, [w.pid for w in alive]
+    assert not (tmp_path / "g.yaml").exists()

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import random
+import signal
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -103,6 +105,10 @@ class Evaluator:
         return [float(f) for f in np.minimum(total / runs, PENALTY)]
 
 
+def _exit_on_term(signum, frame):
+    raise SystemExit(128 + signum)
+
+
 def tune(controller: str, generations: int = 12, population: int = 24, seed: int = 1,
          workers: int = 1, initial=None, duration: float | None = None, elite: int = 2,
          spread: float = 0.3, progress=None, vehicle: str = "ardrone", trajectory: str = "square",
@@ -127,6 +133,11 @@ def tune(controller: str, generations: int = 12, population: int = 24, seed: int
     tb.register("mate", tools.cxBlend, alpha=0.3)
     tb.register("mutate", tools.mutGaussian, mu=0.0, sigma=list(0.1 * (hi - lo)), indpb=0.2)
     pool = mp.get_context("spawn").Pool(workers) if workers > 1 else None
+    # a SIGTERM ends the run through the `except` below, so the pool's workers end with it
+    # (with the default handler they were left running as orphans)
+    old_term = None
+    if pool and threading.current_thread() is threading.main_thread():
+        old_term = signal.signal(signal.SIGTERM, _exit_on_term)
 
     def mapper(fn, genomes):
         """fn over the population: one batch, or one batch per worker."""
@@ -162,10 +173,18 @@ def tune(controller: str, generations: int = 12, population: int = 24, seed: int
             history.append(float(fits[best]))
             if progress:
                 progress(gen + 1, fits[best])
+    except BaseException:
+        if pool:
+            pool.terminate()
+            pool.join()
+            pool = None
+        raise
     finally:
         if pool:
             pool.close()
             pool.join()
+        if old_term is not None:
+            signal.signal(signal.SIGTERM, old_term)
     best = int(np.argmin(fits))
     if not history:
         history.append(float(fits[best]))
