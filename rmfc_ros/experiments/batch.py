@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rmfc_ros.core.control.factory import ControlOptions, load_gains, make_controller, make_estimator
-from rmfc_ros.core.disturbances import registry
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.scenario import Scenario
 from rmfc_ros.core.timebase import n_samples, step_time
@@ -102,9 +101,8 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
         raise ConfigError(f"a batch shares its disturbance keys; got {sorted(keys)}")
     N, n, Ts = len(cases), n_samples(duration, opts.Ts), opts.Ts
     effects = [c.scenario.build() for c in cases]
-    reg = registry()
-    cols = [list(col) for col in zip(*effects)]
-    acc = [reg[k].batch(col) for k, col in zip(keys.pop(), cols) if col[0].KIND == "acceleration"]
+    cols = [list(col) for col in zip(*effects)]      # one disturbance of every vehicle each
+    acc = [type(col[0]).batch(col) for col in cols if col[0].KIND == "acceleration"]
     air = [type(col[0]).batch(col) for col in cols if col[0].KIND == "air"]
     sensors = _Sensors(effects)
     plant = BatchPlant([c.vehicle for c in cases], [c.vehicle.m * c.scenario.payload_mass_factor for c in cases],
