@@ -5,6 +5,8 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.rmfc-installed
 OUT    ?= bags/table
+# every law with the gains of one robust tuning protocol (README "Tuning")
+GAINS  ?= config/gains/robust
 # DDS stays on this machine unless the caller says otherwise.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
@@ -19,13 +21,14 @@ $(STAMP): requirements.txt setup.py package.xml
 	$(PY) -m pip install -q --disable-pip-version-check --no-deps -e .
 	touch $(STAMP)
 
-# the full table through the ROS 2 nodes (lockstep, recorded), one bag per run under $(OUT)
+# the full table through the ROS 2 nodes (lockstep, recorded), one bag per flight under $(OUT):
+# 20 paired flights per cell, both profiles, the noise curve; statistics and plots from the bags
 run: setup
 	rm -rf $(OUT)
-	$(VENV)/bin/rmfc table --out $(OUT)
+	$(VENV)/bin/rmfc table --gains $(GAINS) --out $(OUT)
 
 table-headless: setup
-	$(VENV)/bin/rmfc table --headless --out $(OUT)-headless
+	$(VENV)/bin/rmfc table --headless --gains $(GAINS) --out $(OUT)-headless
 
 test: setup
 	$(PY) -m pytest -q test

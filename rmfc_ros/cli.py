@@ -33,14 +33,17 @@ def _check_names(args) -> None:
 
 
 def cmd_run(args) -> int:
+    from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
+    from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
+    from rmfc_ros.experiments.paper import paper_value
     from rmfc_ros.experiments.runs import RunSpec, fly_headless
     opts = {}
     if args.no_feedforward:
         opts["feedforward"] = False
     if args.estimator:
         opts["estimator_mode"] = args.estimator
-    spec = RunSpec(args.scenario, args.controller, seed=args.seed, options=opts,
-                   vehicle=args.vehicle, trajectory=args.trajectory)
+    spec = RunSpec(args.scenario, args.controller, draws={} if args.seed is None else {"noise_seed": args.seed},
+                   options=opts, vehicle=args.vehicle, trajectory=args.trajectory)
     if args.gains:
         from rmfc_ros.core.control.factory import load_gains
         spec.gains = load_gains(args.controller, args.gains)
@@ -53,8 +56,10 @@ def cmd_run(args) -> int:
     r = fly_headless(spec)
     wall = time.perf_counter() - t0
     status = f" DIVERGED at t={r['t_end']:.2f} s" if r["diverged"] else ""
+    p_ise, p_isci = paper_value(args.scenario, args.controller) \
+        if (args.vehicle, args.trajectory) == (DEFAULT_VEHICLE, DEFAULT_TRAJECTORY) else (None, None)
     print(f"scenario={args.scenario} controller={args.controller} {where} ISE={r['ise']:.6f} m^2 s "
-          f"ISCI={r['isci']:.3f} N^2 s (paper: ISE={r['paper_ise']}, ISCI={r['paper_isci']})"
+          f"ISCI={r['isci']:.3f} N^2 s (paper: ISE={p_ise}, ISCI={p_isci})"
           f"{status} [{wall:.2f} s wall, headless]")
     return 1 if r["diverged"] else 0
 
@@ -126,11 +131,16 @@ def cmd_table(args) -> int:
     from tqdm import tqdm
 
     from rmfc_ros.experiments import table
-    from rmfc_ros.experiments.runs import aggregate, fly_headless, fly_ros, table_runs
+    from rmfc_ros.experiments.runs import fly_headless, fly_ros, table_runs
     _check_names(args)
-    runs = table_runs(args.scenarios, args.controllers, noise_seeds=args.seeds,
-                      with_variants=not args.no_variants, vehicle=args.vehicle,
-                      trajectory=args.trajectory)
+    for k in ("runs", "noise_runs"):
+        if getattr(args, k) < 1:
+            raise ConfigError(f"--{k.replace('_', '-')} must be at least 1, got {getattr(args, k)}")
+    if any(not (0.0 <= x < 1.0) for x in args.noise_levels):
+        raise ConfigError(f"--noise-levels must be in [0, 1) m/rad, got {args.noise_levels}")
+    runs = table_runs(args.scenarios, args.controllers, runs=args.runs, profiles=args.profiles,
+                      noise_levels=args.noise_levels, noise_runs=args.noise_runs, seed=args.seed,
+                      vehicle=args.vehicle, trajectory=args.trajectory, gains=args.gains)
     out = Path(args.out)
     if not args.headless and out.exists() and any(p.suffix == ".mcap" for p in out.rglob("*.mcap")):
         raise ConfigError(f"{out} already holds bags: give a new --out directory")
@@ -148,22 +158,23 @@ def cmd_table(args) -> int:
     with pool:
         for r in tqdm(pool.imap(fn, jobs), total=len(runs), desc="rmfc table", unit="run", file=sys.stderr):
             results.append(r)
-    rows = aggregate(results)
     if not args.headless:
         from rmfc_ros.experiments.plots import plot_bags
-        for scen in dict.fromkeys(r["scenario"] for r in results):
-            main_runs = [r for r in results if r["scenario"] == scen and not r["variant"]
-                         and r.get("seed") in (None, 1)]
-            plot_bags([r["bag"] for r in main_runs], out / "plots" / scen,
-                      labels=[table.label(r["controller"]) for r in main_runs])
+        for scen in dict.fromkeys(r["scenario"] for r in results if r["profile"] == "full"):
+            first = [r for r in results if r["scenario"] == scen and r["profile"] == "full" and r["run"] == 1]
+            plot_bags([r["bag"] for r in first], out / "plots" / scen,
+                      labels=[table.label(r["controller"]) for r in first])
     wall = time.perf_counter() - t0
     mode = "headless" if args.headless else "ros-lockstep"
-    meta = {"mode": mode, "runs": len(runs), "noise_seeds": args.seeds, "vehicle": args.vehicle,
-            "trajectory": args.trajectory,
-            "wall_s": round(wall, 2), "workers": workers}
-    table.write(out, rows, f"rmfc_ros table ({mode}) beside the paper's Table 3", meta)
+    meta = {"mode": mode, "flights": len(runs), "runs_per_cell": args.runs, "profiles": list(args.profiles),
+            "noise_levels": list(args.noise_levels), "noise_runs": args.noise_runs, "seed": args.seed,
+            "vehicle": args.vehicle, "trajectory": args.trajectory, "gains": args.gains or "config/gains",
+            "wall_s": round(wall, 2), "workers": workers,
+            "command": "rmfc " + " ".join(sys.argv[1:])}
+    table.write(out, results, f"rmfc_ros table ({mode}) beside the paper's Table 3", meta)
     print((out / "table.md").read_text())
-    print(f"{len(runs)} runs in {wall:.1f} s with {workers} workers -> {out}/table.json, {out}/table.md")
+    print(f"{len(runs)} flights in {wall:.1f} s with {workers} workers -> {out}/table.json, {out}/table.md, "
+          f"{out}/plots")
     return 0
 
 
@@ -312,7 +323,8 @@ def _flight_args(p, controller_default: str | None = "rmfc") -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     from rmfc_ros.core.control.factory import controllers
-    from rmfc_ros.experiments.runs import TABLE_SCENARIOS
+    from rmfc_ros.experiments.runs import (DEFAULT_RUNS, DEFAULT_SEED, NOISE_LEVELS, NOISE_RUNS, PROFILES,
+                                           TABLE_SCENARIOS)
     p = argparse.ArgumentParser(prog="rmfc", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="fly one scenario with one controller and print ISE/ISCI")
@@ -370,9 +382,17 @@ def build_parser() -> argparse.ArgumentParser:
     t = sub.add_parser("table", help="every scenario x controller beside the paper's Table 3")
     t.add_argument("--out", required=True)
     t.add_argument("--headless", action="store_true")
-    t.add_argument("--seeds", type=int, default=5, help="noise scenario seeds (default 5)")
+    t.add_argument("--runs", type=int, default=DEFAULT_RUNS,
+                   help=f"paired flights per cell (noise seed, mass and inertia drawn; default {DEFAULT_RUNS})")
+    t.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the drawn mass and inertia")
     t.add_argument("--workers", type=int, default=os.cpu_count() or 1)
-    t.add_argument("--no-variants", action="store_true", help="skip the extra R-MFC rows")
+    t.add_argument("--profiles", nargs="+", default=list(PROFILES), choices=PROFILES,
+                   help="full: chi_r'' feed-forward; as printed: eq. 31 without it, R-MFC with literal eq. 8")
+    t.add_argument("--noise-levels", nargs="*", type=float, default=list(NOISE_LEVELS),
+                   help="Nc of the noise curve (basic scenario); none: no curve")
+    t.add_argument("--noise-runs", type=int, default=NOISE_RUNS, help="flights per controller and Nc")
+    t.add_argument("--gains", default=None, help="a directory of <controller>.yaml gains files, e.g. "
+                   "config/gains/robust (default: config/gains, the paper's protocol)")
     t.add_argument("--scenarios", nargs="+", default=list(TABLE_SCENARIOS))
     t.add_argument("--controllers", nargs="+", default=list(controllers()), choices=list(controllers()))
     _flight_args(t, None)

@@ -3,6 +3,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 
 def rmfc(*args, **kw):
     return subprocess.run([sys.executable, "-m", "rmfc_ros.cli", *args], capture_output=True,
@@ -28,36 +30,84 @@ def test_bad_gains_file_is_a_clear_error(tmp_path):
     assert p.returncode == 2 and "K_ES must have 6 entries" in p.stderr
 
 
-def test_table_writes_json_and_markdown(tmp_path):
-    p = rmfc("table", "--headless", "--out", str(tmp_path), "--seeds", "2", "--no-variants")
+def test_table_cells_are_medians_of_paired_flights_beside_the_paper(tmp_path):
+    import numpy as np
+    p = rmfc("table", "--headless", "--out", str(tmp_path), "--runs", "3", "--scenarios", "basic", "payload",
+             "--controllers", "rmfc", "bs", "ibs", "--noise-levels", "0.01", "0.05", "--noise-runs", "2")
     assert p.returncode == 0, p.stderr
-    runs = json.loads((tmp_path / "table.json").read_text())["runs"]
-    keys = {(r["scenario"], r["controller"]) for r in runs}
-    assert {(s, c) for s in ("basic", "uncertainty", "payload", "noise", "wind")
-            for c in ("bs", "mfc", "rmfc")} <= keys
-    for r in runs:
-        assert {"scenario", "controller", "ise", "isci", "paper_ise", "paper_isci"} <= set(r)
-    noise = [r for r in runs if r["scenario"] == "noise" and r["controller"] == "rmfc"][0]
-    assert len(noise["runs"]) == 2 and noise["ise_std"] >= 0
+    t = json.loads((tmp_path / "table.json").read_text())
+    runs, cells = t["runs"], {(c["scenario"], c["controller"], c["profile"]): c for c in t["cells"]}
+    assert len(runs) == 2 * 3 * 2 * 3 + 2 * 2 * 3 and len(cells) == 2 * 3 * 2
+    for (s, c, prof), cell in cells.items():
+        mine = [r for r in runs if (r["scenario"], r["controller"], r["profile"]) == (s, c, prof)]
+        ok = [r["ise"] for r in mine if not r["diverged"]]
+        assert cell["flights"] == 3 and cell["diverged"] == 3 - len(ok)
+        assert cell["ise_median"] == pytest.approx(np.median(ok))
+        assert cell["ise_q1"] <= cell["ise_median"] <= cell["ise_q3"]
+        assert (cell["p_vs_rmfc"] is None) == (c == "rmfc")
+    # paired: run i is the same draw for every controller and profile
+    for i in (1, 2, 3):
+        draws = {(r["mass_factor"], r["inertia_factor"], r["noise_seed"]) for r in runs
+                 if r["scenario"] == "payload" and r["run"] == i}
+        assert len(draws) == 1
+    assert len({r["mass_factor"] for r in runs if r["scenario"] == "payload" and r["profile"] == "full"}) == 3
+    # BS sags under payload in every flight: its median is far above R-MFC's, as printed or not
+    for prof in ("full", "as printed"):
+        assert cells[("payload", "bs", prof)]["ise_median"] > 10 * cells[("payload", "rmfc", prof)]["ise_median"]
+    assert cells[("basic", "rmfc", "full")]["paper_ise"] == 0.0425
+    assert cells[("basic", "rmfc", "as printed")]["ise_ratio"] == pytest.approx(
+        cells[("basic", "rmfc", "as printed")]["ise_median"] / 0.0425)
+    curve = {(c["controller"], c["noise_amplitude"]): c for c in t["noise_curve"]}
+    assert len(curve) == 6 and all(c["flights"] == 2 for c in curve.values())
     md = (tmp_path / "table.md").read_text()
-    assert "| basic | R-MFC |" in md and "0.0425" in md
+    assert "## Profiles side by side" in md and "| basic | R-MFC |" in md and "Nc = 0.05" in md
+    for png in ("box_full.png", "box_as_printed.png", "noise_curve.png"):
+        assert (tmp_path / "plots" / png).stat().st_size > 10_000
 
 
-def test_ros_table_values_equal_rmfc_score_on_its_bags(tmp_path):
+def test_table_gains_directory_is_what_flies(tmp_path):
+    import yaml
+    gdir = tmp_path / "g"
+    gdir.mkdir()
+    (gdir / "bs.yaml").write_text(yaml.safe_dump({"bs": {"a1": [0.5] * 6, "a2": [0.5] * 6}}))
+    args = ("table", "--headless", "--runs", "1", "--scenarios", "basic", "--controllers", "bs",
+            "--profiles", "full", "--noise-levels")
+    mine = rmfc(*args, "--out", str(tmp_path / "a"), "--gains", str(gdir))
+    default = rmfc(*args, "--out", str(tmp_path / "b"))
+    assert mine.returncode == 0 and default.returncode == 0, mine.stderr + default.stderr
+    ise = [json.loads((tmp_path / d / "table.json").read_text())["runs"][0]["ise"] for d in "ab"]
+    assert ise[0] > 10 * ise[1]      # the slow gains track worse
+    missing = rmfc(*args, "--out", str(tmp_path / "c"), "--gains", str(tmp_path / "nowhere"))
+    assert missing.returncode == 2 and "does not exist" in missing.stderr and "Traceback" not in missing.stderr
+    bad = rmfc(*args[:-1], "--runs", "0", "--out", str(tmp_path / "d"))
+    assert bad.returncode == 2 and "--runs must be at least 1" in bad.stderr
+
+
+def test_ros_table_values_equal_rmfc_score_on_its_bags_and_the_headless_flight(tmp_path):
     out = tmp_path / "t"
-    p = rmfc("table", "--out", str(out), "--scenarios", "payload", "--controllers", "bs", "rmfc",
-             "--no-variants", "--workers", "2")
+    args = ("--scenarios", "payload", "--controllers", "bs", "rmfc", "--runs", "2", "--profiles", "full",
+            "--noise-levels")
+    p = rmfc("table", "--out", str(out), *args, "--workers", "2")
     assert p.returncode == 0, p.stderr
-    runs = json.loads((out / "table.json").read_text())["runs"]
-    assert len(runs) == 2
+    t = json.loads((out / "table.json").read_text())
+    runs = t["runs"]
+    assert len(runs) == 4
     for r in runs:
         s = rmfc("score", "--json", r["bag"])
         assert s.returncode == 0, s.stderr
         scored = json.loads(s.stdout)[0]
         assert scored["ise"] == r["ise"] and scored["isci"] == r["isci"]
-        assert r["paper_ise"] is not None and r["ise_ratio"] == r["ise"] / r["paper_ise"]
+    # the drawn mass and inertia reached the plant: the ROS flights are the headless ones
+    h = rmfc("table", "--headless", "--out", str(tmp_path / "h"), *args)
+    assert h.returncode == 0, h.stderr
+    headless = {(r["controller"], r["run"]): r for r in json.loads((tmp_path / "h" / "table.json").read_text())["runs"]}
+    for r in runs:
+        assert r["ise"] == pytest.approx(headless[(r["controller"], r["run"])]["ise"], rel=1e-9)
+    cell = next(c for c in t["cells"] if c["controller"] == "rmfc")
+    assert cell["flights"] == 2 and cell["paper_ise"] == 0.0451
     for png in ("figure3_errors.png", "figure4_inputs.png", "path_xy.png", "disturbance_R-MFC.png"):
         assert (out / "plots" / "payload" / png).exists()
+    assert (out / "plots" / "box_full.png").exists()
     assert "| payload | R-MFC |" in (out / "table.md").read_text()
     again = rmfc("table", "--out", str(out), "--scenarios", "payload")
     assert again.returncode == 2 and "already holds bags" in again.stderr

@@ -94,7 +94,7 @@ def test_cli_choices_and_table_labels_come_from_the_registry():
     run = next(a for a in build_parser()._subparsers._group_actions[0].choices["run"]._actions
                if a.dest == "controller")
     assert list(run.choices) == CONTROLLERS
-    assert {r.controller for r in table_runs(["basic"], with_variants=False)} == set(CONTROLLERS)
+    assert {r.controller for r in table_runs(["basic"], runs=1, noise_levels=())} == set(CONTROLLERS)
     for c in CONTROLLERS:
         assert label(c) == controllers()[c].label
 

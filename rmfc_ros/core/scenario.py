@@ -95,3 +95,48 @@ def load_scenario(name_or_path: str) -> Scenario:
     data = read_mapping(path, "scenario file")
     data.setdefault("name", path.stem)
     return scenario_from_dict(data, f"scenario file {path}")
+
+
+DRAWN = ("mass_factor", "inertia_factor", "noise_amplitude", "wind_amplitude", "wind_phase",
+         "turbulence_intensity")
+
+
+def with_draws(scenario: Scenario, vehicle, p: dict) -> tuple:
+    """(Scenario, Vehicle) of one Monte Carlo flight: p maps names of DRAWN to values and
+    may hold `noise_seed`. mass_factor scales the scenario's flying mass; inertia_factor
+    the vehicle's true inertia, while the controller keeps the nominal one (its model
+    error grows accordingly); noise_amplitude sets eq. 37's Nc [m, rad] (adding noise to
+    a scenario without); wind_amplitude scales the eq. 38 gust's amplitudes and
+    wind_phase [s] shifts its t_ref (both need `wind`); turbulence_intensity sets the
+    Dryden W20 [m/s] (adding turbulence)."""
+    unknown = sorted(set(p) - set(DRAWN) - {"noise_seed"})
+    if unknown:
+        raise ConfigError(f"unknown drawn parameter {unknown[0]!r}; expected one of {list(DRAWN)}")
+    dist = {k: dict(v or {}) for k, v in scenario.disturbances.items()}
+    if "noise_amplitude" in p:
+        dist.setdefault("noise", {})["amplitude"] = max(0.0, float(p["noise_amplitude"]))
+    if "turbulence_intensity" in p:
+        dist.setdefault("turbulence", {})["w20"] = max(0.0, float(p["turbulence_intensity"]))
+    for k in ("wind_amplitude", "wind_phase"):
+        if k in p and "wind" not in dist:
+            raise ConfigError(f"{k} needs a scenario with `wind`; {scenario.name} has none")
+    if "wind_amplitude" in p:
+        base = dist["wind"].get("amplitudes", disturbances.registry()["wind"].amplitudes)
+        dist["wind"]["amplitudes"] = [a * float(p["wind_amplitude"]) for a in base]
+    if "wind_phase" in p:
+        dist["wind"]["t_ref"] = dist["wind"].get("t_ref", disturbances.registry()["wind"].t_ref) + float(p["wind_phase"])
+    inertia = float(p.get("inertia_factor", 1.0))
+    body = vehicle if inertia == 1.0 else vehicle.replace(Ix=vehicle.Ix * inertia, Iy=vehicle.Iy * inertia,
+                                                          Iz=vehicle.Iz * inertia)
+    sc = replace(scenario, disturbances=dist,
+                 payload_mass_factor=scenario.payload_mass_factor * float(p.get("mass_factor", 1.0)),
+                 model_inertia_factor=scenario.model_inertia_factor / inertia,
+                 seed=int(p.get("noise_seed", scenario.seed)))
+    return sc, body
+
+
+def scenario_to_dict(scenario: Scenario) -> dict:
+    """The YAML mapping that scenario_from_dict reads back to the same Scenario."""
+    d = {k: getattr(scenario, k) for k in SCALARS}
+    d.update({k: dict(v or {}) for k, v in scenario.disturbances.items()})
+    return d

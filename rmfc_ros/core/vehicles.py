@@ -111,9 +111,14 @@ class Vehicle:
         return ModelParams(self.m, self.Ix, self.Iy, self.Iz, self.g)
 
     def replace(self, **changes) -> "Vehicle":
-        d = {f.name: getattr(self, f.name) for f in fields(self)}
-        d.update(changes)
-        return vehicle_from_dict(d)
+        return vehicle_from_dict({**vehicle_to_dict(self), **changes})
+
+
+def vehicle_to_dict(v: Vehicle) -> dict:
+    """The YAML mapping (lists, not tuples) that vehicle_from_dict reads back to v."""
+    def plain(x):
+        return [plain(y) for y in x] if isinstance(x, tuple) else x
+    return {f.name: plain(getattr(v, f.name)) for f in fields(v)}
 
 
 def vehicle_from_dict(d: dict, where: str = "vehicle") -> Vehicle:

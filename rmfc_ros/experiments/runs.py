@@ -1,14 +1,23 @@
-"""The paper's experiment as a list of runs: every scenario x controller, the noise
-scenario over several seeds, and the labelled extra variants of R-MFC (READING.md):
-"feedforward off" (eq. 31 as printed) and the "literal" eq. 8 estimator."""
+"""The paper's experiment as a list of paired runs (`rmfc table`).
+
+Every scenario x controller x profile is a cell of `runs` flights. Run i of a scenario is
+the same flight for every controller and profile (a paired design): noise seed i, and
+the flying mass and the true inertia each drawn uniformly within +-MODEL_SPREAD of the
+scenario's (the controller keeps its nominal model, so its model error is the scenario's
+plus the draw). Profiles: "full" (chi_r'' feed-forward, each law's own estimator) and
+"as printed" (eq. 31 without chi_r'' for every law, and R-MFC with the literal eq. 8
+estimator, READING.md). The noise curve adds `noise_runs` flights of the basic scenario
+at each Nc of `noise_levels`, full profile.
+"""
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from rmfc_ros.core.control.factory import ControlOptions, load_gains
+from rmfc_ros.core.control.factory import load_gains
 from rmfc_ros.core.control.factory import controllers as controllers_registered
 from rmfc_ros.core.control.laws.rmfc import RMFCGains
 from rmfc_ros.core.model import NominalModel
@@ -17,81 +26,93 @@ from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
 from rmfc_ros.experiments.paper import PAPER_SCENARIOS
 
 TABLE_SCENARIOS = PAPER_SCENARIOS + ("payload100",)
+PROFILES = ("full", "as printed")
 LITERAL_KAPPA_FACTOR = 3.0   # kappa = 3 Bc: the literal mode's stable range for N = 11
+MODEL_SPREAD = 0.1           # mass and inertia drawn within +-10 % of the scenario's
+DEFAULT_RUNS = 20
+DEFAULT_SEED = 2017
+NOISE_LEVELS = (0.01, 0.02, 0.03, 0.04, 0.05, 0.06)   # eq. 37's Nc [m, rad]; the paper's is 0.02
+NOISE_RUNS = 3
+CURVE = "noise curve"        # the `profile` of the noise-curve flights
 
 
 @dataclass
 class RunSpec:
-    """One run: a scenario, a controller's options and gains, a noise seed and a label."""
+    """One flight: scenario, controller, profile, run index, drawn parameters
+    (rmfc_ros.core.scenario.with_draws) and the options and gains of the profile."""
 
     scenario: str
     controller: str
-    variant: str = ""
-    seed: int | None = None
+    profile: str = "full"
+    run: int = 1
+    draws: dict = field(default_factory=dict)
     options: dict = field(default_factory=dict)
     gains: object = None
     vehicle: str = DEFAULT_VEHICLE
     trajectory: str = DEFAULT_TRAJECTORY
 
-    def control_options(self) -> ControlOptions:
+    def control_options(self):
+        from rmfc_ros.core.control.factory import ControlOptions
         return ControlOptions(controller=self.controller, **self.options)
 
+    def flight(self) -> tuple:
+        """(Scenario, Vehicle) this run flies."""
+        from rmfc_ros.core.scenario import load_scenario, with_draws
+        return with_draws(load_scenario(self.scenario), load_vehicle(self.vehicle), self.draws)
+
     def name(self) -> str:
-        v = f"-{self.variant.replace(' ', '_')}" if self.variant else ""
-        s = f"-seed{self.seed}" if self.seed is not None else ""
+        p = "" if self.profile == "full" else "-" + self.profile.replace(" ", "_")
+        nc = f"-Nc{self.draws['noise_amplitude']:g}" if self.profile == CURVE else ""
         where = "".join(f"-{Path(x).stem}" for x, d in ((self.vehicle, DEFAULT_VEHICLE),
                                                        (self.trajectory, DEFAULT_TRAJECTORY)) if x != d)
-        return f"{self.scenario}-{self.controller}{v}{s}{where}"
+        return f"{self.scenario}-{self.controller}{p}{nc}-run{self.run:02d}{where}"
 
 
-def variants() -> list[tuple[str, dict, object]]:
-    """(label, control options, gains) of the extra R-MFC rows."""
+def as_printed(controller: str, gains=None) -> tuple[dict, object]:
+    """(options, gains) of a law's "as printed" profile: no chi_r'' (eq. 31); for R-MFC
+    also the literal eq. 8 estimator with kappa = 3 Bc and 11-sample windows (its stable
+    range). MFC keeps its aligned estimator: its literal one diverges with every gains
+    file here (README, Choices)."""
+    if controller != "rmfc":
+        return {"feedforward": False}, gains
     kappa = tuple(LITERAL_KAPPA_FACTOR * NominalModel(load_vehicle().model_params()).input_gain)
-    base = load_gains("rmfc")
-    literal_gains = RMFCGains(K_ES=tuple(base.K_ES), K_DI=tuple(base.K_DI), kappa=kappa)
-    return [("feedforward off", {"feedforward": False}, None),
-            ("literal eq8 k=3B", {"estimator_mode": "literal", "window_position": 11,
-                                  "window_attitude": 11}, literal_gains)]
+    base = gains or load_gains("rmfc")
+    return ({"feedforward": False, "estimator_mode": "literal", "window_position": 11, "window_attitude": 11},
+            RMFCGains(K_ES=tuple(base.K_ES), K_DI=tuple(base.K_DI), kappa=kappa))
 
 
-def table_runs(scenarios=TABLE_SCENARIOS, controllers=None, noise_seeds: int = 5,
-               with_variants: bool = True, vehicle: str = DEFAULT_VEHICLE,
-               trajectory: str = DEFAULT_TRAJECTORY) -> list[RunSpec]:
-    """Every scenario x controller (default: every registered one), the noise scenario
-    over seeds 1..noise_seeds, and R-MFC's labelled variants."""
+def model_draws(scenario: str, runs: int, seed: int = DEFAULT_SEED) -> list[dict]:
+    """The drawn parameters of runs 1..runs of a scenario: its own stream, so a cell's
+    flights do not depend on which other scenarios the table has."""
+    rng = np.random.default_rng([seed, zlib.crc32(scenario.encode())])
+    lo, hi = 1 - MODEL_SPREAD, 1 + MODEL_SPREAD
+    m, j = rng.uniform(lo, hi, runs), rng.uniform(lo, hi, runs)
+    return [{"mass_factor": float(m[i]), "inertia_factor": float(j[i]), "noise_seed": i + 1} for i in range(runs)]
+
+
+def table_runs(scenarios=TABLE_SCENARIOS, controllers=None, runs: int = DEFAULT_RUNS,
+               profiles=PROFILES, noise_levels=NOISE_LEVELS, noise_runs: int = NOISE_RUNS,
+               seed: int = DEFAULT_SEED, vehicle: str = DEFAULT_VEHICLE,
+               trajectory: str = DEFAULT_TRAJECTORY, gains: str | Path | None = None) -> list[RunSpec]:
+    """Every scenario x controller (default: every registered one) x profile, `runs`
+    paired flights each, then the noise curve (module docstring). gains: a directory of
+    <controller>.yaml files (None: config/gains)."""
     controllers = list(controllers or controllers_registered())
-    runs = []
+    given = {c: load_gains(c, Path(gains) / f"{c}.yaml") if gains else None for c in controllers}
+    out = []
+    where = {"vehicle": vehicle, "trajectory": trajectory}
     for s in scenarios:
-        seeds = list(range(1, noise_seeds + 1)) if s == "noise" else [None]
-        for seed in seeds:
+        for i, d in enumerate(model_draws(s, runs, seed), start=1):
+            for profile in profiles:
+                for c in controllers:
+                    opts, g = as_printed(c, given[c]) if profile == "as printed" else ({}, given[c])
+                    out.append(RunSpec(s, c, profile, i, d, opts, g, **where))
+    for nc in noise_levels:
+        for i, d in enumerate(model_draws(f"noise {nc:g}", noise_runs, seed), start=1):
             for c in controllers:
-                runs.append(RunSpec(s, c, seed=seed, vehicle=vehicle, trajectory=trajectory))
-            if with_variants and "rmfc" in controllers:
-                for label, opts, gains in variants():
-                    runs.append(RunSpec(s, "rmfc", label, seed, opts, gains, vehicle, trajectory))
-    return runs
-
-
-def aggregate(results: list[dict]) -> list[dict]:
-    """Merge runs that differ only by seed into mean +- std rows (ise_std, isci_std)."""
-    groups: dict[tuple, list[dict]] = {}
-    for r in results:
-        groups.setdefault((r["scenario"], r["controller"], r["variant"]), []).append(r)
-    rows = []
-    for members in groups.values():
-        r = dict(members[0])
-        if len(members) > 1:
-            for k in ("ise", "isci"):
-                vals = np.array([m[k] for m in members])
-                r[k], r[f"{k}_std"] = float(vals.mean()), float(vals.std(ddof=1))
-            r["seeds"] = [m.get("seed") for m in members]
-            r["runs"] = members
-            r["diverged"] = any(m.get("diverged") for m in members)
-            for k in ("ise", "isci"):
-                p = r.get(f"paper_{k}")
-                r[f"{k}_ratio"] = r[k] / p if p else None
-        rows.append(r)
-    return rows
+                out.append(RunSpec("basic", c, CURVE, i, {**d, "noise_amplitude": float(nc)}, gains=given[c],
+                                   **where))
+    return out
 
 
 def estimate_rms_error(estimate, true) -> list[float] | None:
@@ -102,44 +123,50 @@ def estimate_rms_error(estimate, true) -> list[float] | None:
     return [float(v) for v in np.sqrt(np.mean((estimate - true) ** 2, axis=0))]
 
 
+def _row(spec: RunSpec, ise: float, isci: float, **extra) -> dict:
+    from rmfc_ros.experiments.table import row
+    return row(spec.scenario, spec.controller, ise, isci, spec.profile, run=spec.run,
+               vehicle=spec.vehicle, trajectory=spec.trajectory, **spec.draws, **extra)
+
+
 def fly_headless(spec: RunSpec) -> dict:
     """Fly one RunSpec headless and return its table row."""
-    from rmfc_ros.core.scenario import load_scenario
     from rmfc_ros.core.trajectories import load_trajectory
     from rmfc_ros.experiments.closed_loop import simulate
-    from rmfc_ros.experiments.table import row
-    scenario = load_scenario(spec.scenario)
-    if spec.seed is not None:
-        scenario = scenario.with_seed(spec.seed)
-    log = simulate(scenario, spec.control_options(), spec.gains, vehicle=load_vehicle(spec.vehicle),
+    scenario, vehicle = spec.flight()
+    log = simulate(scenario, spec.control_options(), spec.gains, vehicle=vehicle,
                    trajectory=load_trajectory(spec.trajectory))
-    return row(spec.scenario, spec.controller, log.ise(), log.isci(), spec.variant,
-               seed=spec.seed, diverged=log.diverged, t_end=float(log.t[-1]),
-               vehicle=spec.vehicle, trajectory=spec.trajectory,
-               delta_f_rms=estimate_rms_error(log.estimate, log.true_disturbance))
+    return _row(spec, log.ise(), log.isci(), diverged=log.diverged, t_end=float(log.t[-1]),
+                delta_f_rms=estimate_rms_error(log.estimate, log.true_disturbance))
 
 
 def fly_ros(job) -> dict:
-    """Fly (RunSpec, out dir) through the ROS stack into DIR/<name>, score it from the bag."""
+    """Fly (RunSpec, out dir) through the ROS stack into DIR/<name>, score it from the bag.
+    The drawn scenario and vehicle are files in DIR/inputs, beside the gains of a profile
+    that changes them: what the nodes read is on disk with the bags."""
     import yaml
 
     from rmfc_ros.core.control.base import gains_to_dict
+    from rmfc_ros.core.scenario import scenario_to_dict
+    from rmfc_ros.core.vehicles import vehicle_to_dict
     from rmfc_ros.experiments.score import bag_series, score_series
-    from rmfc_ros.experiments.table import row
     from rmfc_ros.ros.stack import run_stack
     spec, out = job
     bag = out / spec.name()
-    gains_file = ""
+    inputs = out / "inputs"
+    inputs.mkdir(parents=True, exist_ok=True)
+    scenario, vehicle = spec.flight()
+    files = {"scenario": scenario_to_dict(scenario), "vehicle": vehicle_to_dict(vehicle)}
     if spec.gains is not None:
-        gains_file = str(out / "gains" / f"{spec.name()}.yaml")
-        Path(gains_file).parent.mkdir(parents=True, exist_ok=True)
-        Path(gains_file).write_text(yaml.safe_dump({spec.controller: gains_to_dict(spec.gains)}))
-    info = run_stack(bag, spec.scenario, spec.controller, spec.options, gains_file,
-                     noise_seed=-1 if spec.seed is None else spec.seed,
-                     vehicle=spec.vehicle, trajectory=spec.trajectory)
+        files["gains"] = {spec.controller: gains_to_dict(spec.gains)}
+    paths = {}
+    for k, data in files.items():
+        paths[k] = inputs / f"{spec.name()}-{k}.yaml"
+        paths[k].write_text(yaml.safe_dump(data, sort_keys=False))
+    info = run_stack(bag, str(paths["scenario"]), spec.controller, spec.options, str(paths.get("gains", "")),
+                     noise_seed=-1, vehicle=str(paths["vehicle"]), trajectory=spec.trajectory)
     series = bag_series(bag)
     s = score_series(series, bag)   # what `rmfc score` computes, from one read of the bag
-    return row(spec.scenario, spec.controller, s["ise"], s["isci"], spec.variant, seed=spec.seed,
-               bag=str(bag), diverged=not info["done"], t_end=s["t_end"],
-               deadline_misses=info["deadline_misses"], vehicle=spec.vehicle, trajectory=spec.trajectory,
-               delta_f_rms=estimate_rms_error(series["estimate"], series["true_disturbance"]))
+    return _row(spec, s["ise"], s["isci"], bag=str(bag), diverged=not info["done"], t_end=s["t_end"],
+                deadline_misses=info["deadline_misses"],
+                delta_f_rms=estimate_rms_error(series["estimate"], series["true_disturbance"]))

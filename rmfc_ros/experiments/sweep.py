@@ -39,10 +39,9 @@ from pathlib import Path
 
 import numpy as np
 
+from rmfc_ros.core.scenario import DRAWN as PARAMETERS
 from rmfc_ros.core.validation import ConfigError
 
-PARAMETERS = ("mass_factor", "inertia_factor", "noise_amplitude", "wind_amplitude", "wind_phase",
-              "turbulence_intensity")
 KEYS = ("controllers", "scenarios", "trajectories", "vehicles", "runs", "seed", "duration", "chunk",
         "distributions", "gains")
 DEFAULT_CHUNK = 250
@@ -179,26 +178,9 @@ def plan(spec: SweepSpec) -> list[dict]:
 
 def _case(scenario, vehicle, p: dict, gains=None):
     """The Case of one flight with its drawn parameters applied."""
-    from rmfc_ros.core.scenario import Scenario
+    from rmfc_ros.core.scenario import with_draws
     from rmfc_ros.experiments.batch import Case
-    dist = {k: dict(v or {}) for k, v in scenario.disturbances.items()}
-    if "noise_amplitude" in p:
-        dist.setdefault("noise", {})["amplitude"] = max(0.0, p["noise_amplitude"])
-    if "turbulence_intensity" in p:
-        dist.setdefault("turbulence", {})["w20"] = max(0.0, p["turbulence_intensity"])
-    if "wind_amplitude" in p:
-        base = dist["wind"].get("amplitudes", (0.8, 0.4, 0.08, 0.056))
-        dist["wind"]["amplitudes"] = [a * p["wind_amplitude"] for a in base]
-    if "wind_phase" in p:
-        dist["wind"]["t_ref"] = dist["wind"].get("t_ref", 30.0) + p["wind_phase"]
-    mass = scenario.payload_mass_factor * p.get("mass_factor", 1.0)
-    inertia = p.get("inertia_factor", 1.0)
-    body = vehicle if inertia == 1.0 else vehicle.replace(Ix=vehicle.Ix * inertia, Iy=vehicle.Iy * inertia,
-                                                          Iz=vehicle.Iz * inertia)
-    sc = Scenario(**{**scenario.__dict__, "disturbances": dist, "payload_mass_factor": mass,
-                     "model_inertia_factor": scenario.model_inertia_factor / inertia,
-                     "seed": int(p["noise_seed"])})
-    return Case(sc, body, gains)
+    return Case(*with_draws(scenario, vehicle, p), gains)
 
 
 def run_chunk(chunk: dict) -> list[dict]:
@@ -298,48 +280,19 @@ def assemble(out: Path, chunks: list[dict]):
 
 
 def summary(rows: list[dict], out: Path) -> list[dict]:
-    """Median, IQR (25-75 %) of ISE and ISCI and the failure rate per cell -> summary.csv."""
+    """Median, IQR (25-75 %) of ISE and ISCI, the failure rate and the paired test against
+    R-MFC per cell (rmfc_ros.experiments.stats) -> summary.csv."""
     import csv
-    cells = {}
-    for r in rows:
-        cells.setdefault((r["controller"], r["scenario"], r["trajectory"], r["vehicle"]), []).append(r)
-    res = []
-    for (c, s, t, v), rs in cells.items():
-        ok = [r for r in rs if not r["diverged"]]
-        line = {"controller": c, "scenario": s, "trajectory": t, "vehicle": v, "flights": len(rs),
-                "failure_rate": 1 - len(ok) / len(rs)}
-        for m in ("ise", "isci"):
-            vals = np.array([r[m] for r in ok]) if ok else np.array([np.nan])
-            q1, med, q3 = np.percentile(vals, [25, 50, 75])
-            line.update({f"{m}_median": med, f"{m}_q1": q1, f"{m}_q3": q3})
-        res.append(line)
-    _paired_tests(cells, res)
+
+    from rmfc_ros.experiments.stats import summarize
+    res = summarize(rows, ("controller", "scenario", "trajectory", "vehicle"))
+    for line in res:
+        line["wilcoxon_p_vs_rmfc"] = line.pop("p_vs_rmfc")
     with open(out / "summary.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(res[0]))
         w.writeheader()
         w.writerows(res)
     return res
-
-
-def _paired_tests(cells: dict, res: list[dict]) -> None:
-    """wilcoxon_p_vs_rmfc of every line whose scenario, trajectory and vehicle R-MFC flew
-    too (None for R-MFC itself, or when every pair is tied)."""
-    from scipy.stats import wilcoxon
-
-    def ise(rs):
-        # a diverged flight ranks above any flown one (its ISE stops at 50 m of error,
-        # <= 1e5 m^2 s over 40 s); two diverged flights tie
-        rs = sorted(rs, key=lambda r: r["run"])
-        return np.array([1e9 if r["diverged"] or not np.isfinite(r["ise"]) else r["ise"] for r in rs])
-
-    for line in res:
-        key = ("rmfc",) + tuple(line[k] for k in ("scenario", "trajectory", "vehicle"))
-        p = None
-        if line["controller"] != "rmfc" and key in cells:
-            a, b = ise(cells[key]), ise(cells[(line["controller"],) + key[1:]])
-            if len(a) == len(b) and np.any(a != b):
-                p = float(wilcoxon(a, b).pvalue)
-        line["wilcoxon_p_vs_rmfc"] = p
 
 
 def plots(rows: list[dict], out: Path) -> None:

@@ -1,12 +1,23 @@
-"""Every scenario x controller, written beside the paper's Table 3 (table.json, table.md)."""
+"""`rmfc table`'s output: every flight, every cell's statistics beside the paper's Table 3
+(table.json, table.md), box plots per scenario and the noise curve (plots/).
+
+table.json: {"meta", "cells", "runs"}. A cell (scenario, controller, profile) carries
+flights, diverged, ise_/isci_ median, q1, q3, p_vs_rmfc (rmfc_ros.experiments.stats), the
+paper's values where Table 3 has them and ise_ratio = median / paper. A run is one
+flight's row (row()): its draws, ise, isci, diverged and, through ROS, its bag.
+"""
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
-from rmfc_ros.experiments.paper import paper_value
+import numpy as np
 
-COLUMNS = ("scenario", "controller", "variant", "ise", "isci", "paper_ise", "paper_isci")
+from rmfc_ros.experiments.paper import paper_value
+from rmfc_ros.experiments.runs import CURVE
+from rmfc_ros.experiments.stats import cells, summarize
+
+KEYS = ("scenario", "controller", "profile")
 
 
 def label(controller: str) -> str:
@@ -16,50 +27,183 @@ def label(controller: str) -> str:
     return spec.label if spec else controller
 
 
-def row(scenario: str, controller: str, ise: float, isci: float, variant: str = "", **extra) -> dict:
-    """One run's entry of table.json; ratios to the paper where it has the cell."""
+def row(scenario: str, controller: str, ise: float, isci: float, profile: str = "full", **extra) -> dict:
+    """One flight's entry of table.json."""
+    return {"scenario": scenario, "controller": controller, "profile": profile, "ise": ise, "isci": isci, **extra}
+
+
+def _papers(r: dict) -> bool:
+    """Does Table 3 have this flight's cell? (the square, the AR.Drone, no noise curve)"""
     from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
     from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
-    papers = (not variant and extra.get("vehicle", DEFAULT_VEHICLE) == DEFAULT_VEHICLE
-              and extra.get("trajectory", DEFAULT_TRAJECTORY) == DEFAULT_TRAJECTORY)
-    p_ise, p_isci = paper_value(scenario, controller) if papers else (None, None)
-    r = {"scenario": scenario, "controller": controller, "variant": variant,
-         "ise": ise, "isci": isci, "paper_ise": p_ise, "paper_isci": p_isci,
-         "ise_ratio": ise / p_ise if p_ise else None,
-         "isci_ratio": isci / p_isci if p_isci else None}
-    r.update(extra)
-    return r
+    return (r["profile"] != CURVE and r.get("vehicle", DEFAULT_VEHICLE) == DEFAULT_VEHICLE
+            and r.get("trajectory", DEFAULT_TRAJECTORY) == DEFAULT_TRAJECTORY)
 
 
-def _fmt(v, nd=4):
-    return "—" if v is None else f"{v:.{nd}f}"
+def table_cells(runs: list[dict]) -> list[dict]:
+    """The statistics of every (scenario, controller, profile) but the noise curve's,
+    with the paper's values and the ratio of the median ISE to them."""
+    lines = summarize([r for r in runs if r["profile"] != CURVE], KEYS)
+    first = {k: rs[0] for k, rs in cells(runs, KEYS).items()}
+    for c in lines:
+        p_ise, p_isci = paper_value(c["scenario"], c["controller"]) if _papers(first[tuple(c[k] for k in KEYS)]) \
+            else (None, None)
+        c.update(paper_ise=p_ise, paper_isci=p_isci,
+                 ise_ratio=c["ise_median"] / p_ise if p_ise and np.isfinite(c["ise_median"]) else None)
+    return lines
 
 
-def markdown(rows: list[dict], title: str) -> str:
-    lines = [f"# {title}", "",
-             "| scenario | controller | ISE (ours) | ISE (paper) | ratio | ISCI (ours) | ISCI (paper) | ratio |",
-             "|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        name = label(r["controller"]) + (f" ({r['variant']})" if r["variant"] else "")
-        ise = _fmt(r["ise"]) + (f" ± {r['ise_std']:.4f}" if r.get("ise_std") is not None else "")
-        ise_ratio, isci_ratio = r["ise_ratio"], r["isci_ratio"]
-        if r.get("diverged"):   # the numbers of a diverged run compare with nothing
-            ise, ise_ratio, isci_ratio = f"diverged (t={r.get('t_end', 0):.1f} s)", None, None
-        lines.append(f"| {r['scenario']} | {name} | {ise} | {_fmt(r['paper_ise'])} | "
-                     f"{_fmt(ise_ratio, 2)} | {_fmt(r['isci'], 2)} | {_fmt(r['paper_isci'], 2)} | "
-                     f"{_fmt(isci_ratio, 3)} |")
-    est = [r for r in rows if r.get("delta_f_rms") and r["controller"] == "rmfc" and not r["variant"]]
+def curve_cells(runs: list[dict]) -> list[dict]:
+    """The noise curve's statistics per (controller, Nc)."""
+    return summarize([r for r in runs if r["profile"] == CURVE], ("controller", "noise_amplitude"))
+
+
+def _g(v, nd=3) -> str:
+    if v is None or not np.isfinite(v):
+        return "—"
+    return f"{v:.{nd}g}" if abs(v) < 1e3 else f"{v:.0f}"
+
+
+def _cell(c: dict) -> str:
+    """'median (q1-q3)', with 'k/N diverged' when any did."""
+    s = "all diverged" if c["diverged"] == c["flights"] else \
+        f"{_g(c['ise_median'])} ({_g(c['ise_q1'])}-{_g(c['ise_q3'])})"
+    return s + (f", {c['diverged']}/{c['flights']} diverged" if 0 < c["diverged"] < c["flights"] else "")
+
+
+def markdown(lines: list[dict], curve: list[dict], runs: list[dict], title: str) -> str:
+    n = max((c["flights"] for c in lines), default=0)
+    out = [f"# {title}", "",
+           f"Each cell: median ISE [m² s] (interquartile range) of {n} paired flights, the flights that diverged "
+           "left out and counted; p: two-sided Wilcoxon signed-rank test against R-MFC on the same flights "
+           "(a diverged flight ranks worst); ratio: median / paper.", ""]
+    for profile in dict.fromkeys(c["profile"] for c in lines):
+        out += [f"## Profile: {profile}", "",
+                "| scenario | controller | ISE median (IQR) | p vs R-MFC | ISE (paper) | ratio "
+                "| ISCI median | ISCI (paper) |", "|---|---|---|---|---|---|---|---|"]
+        for c in (c for c in lines if c["profile"] == profile):
+            p = "—" if c["p_vs_rmfc"] is None else f"{c['p_vs_rmfc']:.2g}"
+            out.append(f"| {c['scenario']} | {label(c['controller'])} | {_cell(c)} | {p} | {_g(c['paper_ise'])} | "
+                       f"{_g(c['ise_ratio'])} | {_g(c['isci_median'], 5)} | {_g(c['paper_isci'], 5)} |")
+        out.append("")
+    profiles = list(dict.fromkeys(c["profile"] for c in lines))
+    if len(profiles) > 1:
+        by = {(c["scenario"], c["controller"], c["profile"]): c for c in lines}
+        out += ["## Profiles side by side (median ISE [m² s]; which one has the paper's magnitude?)", "",
+                "| scenario | controller | " + " | ".join(profiles) + " | paper |",
+                "|---|---|" + "---|" * (len(profiles) + 1)]
+        for s, c in dict.fromkeys((c["scenario"], c["controller"]) for c in lines):
+            cs = [by.get((s, c, p)) for p in profiles]
+            out.append(f"| {s} | {label(c)} | " + " | ".join(_cell(x) if x else "—" for x in cs)
+                       + f" | {_g(cs[0]['paper_ise'])} |")
+        out.append("")
+    if curve:
+        levels = sorted({c["noise_amplitude"] for c in curve})
+        by = {(c["controller"], c["noise_amplitude"]): c for c in curve}
+        out += ["## Noise curve (basic scenario, median ISE [m² s] against eq. 37's Nc)", "",
+                "| controller | " + " | ".join(f"Nc = {x:g}" for x in levels) + " |",
+                "|---|" + "---|" * len(levels)]
+        for law in dict.fromkeys(c["controller"] for c in curve):
+            out.append(f"| {label(law)} | " + " | ".join(_cell(by[(law, x)]) if (law, x) in by else "—"
+                                                         for x in levels) + " |")
+        out.append("")
+    est = cells([r for r in runs if r["controller"] == "rmfc" and r["profile"] == "full"
+                 and r.get("delta_f_rms")], ("scenario",))
     if est:
-        lines += ["", "R-MFC estimate dF^ against the disturbance the plant applied (RMS error, "
-                  "position rows [m/s^2], attitude rows [rad/s^2]; the estimate lags by the "
-                  "differentiator's delay, not compensated):", "",
-                  "| scenario | x | y | z | phi | theta | psi |", "|---|---|---|---|---|---|---|"]
-        for r in est:
-            lines.append(f"| {r['scenario']} | " + " | ".join(f"{v:.4f}" for v in r["delta_f_rms"]) + " |")
-    return "\n".join(lines) + "\n"
+        out += ["R-MFC's estimate dF^ against the disturbance the plant applied (median over the flights of "
+                "the RMS error; position rows [m/s²], attitude rows [rad/s²]; the estimate lags by the "
+                "differentiator's delay, not compensated):", "",
+                "| scenario | x | y | z | phi | theta | psi |", "|---|---|---|---|---|---|---|"]
+        for (s,), rs in est.items():
+            med = np.median([r["delta_f_rms"] for r in rs], axis=0)
+            out.append(f"| {s} | " + " | ".join(f"{v:.4f}" for v in med) + " |")
+    return "\n".join(out) + "\n"
 
 
-def write(out: Path, rows: list[dict], title: str, meta: dict) -> None:
+def box_plots(runs: list[dict], out: Path) -> list[Path]:
+    """plots/box_<profile>.png: per scenario a panel, per controller a box of the ISEs
+    of its flights that did not diverge (their count in the tick label)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    written = []
+    for profile in dict.fromkeys(r["profile"] for r in runs if r["profile"] != CURVE):
+        rows = [r for r in runs if r["profile"] == profile]
+        scen = list(dict.fromkeys(r["scenario"] for r in rows))
+        laws = list(dict.fromkeys(r["controller"] for r in rows))
+        fig, axes = plt.subplots(1, len(scen), figsize=(2.6 * len(scen) + 1, 4), squeeze=False)
+        for ax, s in zip(axes[0], scen):
+            data, ticks = [], []
+            for c in laws:
+                rs = [r for r in rows if r["scenario"] == s and r["controller"] == c]
+                ok = [r["ise"] for r in rs if not r["diverged"]]
+                data.append(ok or [np.nan])
+                ticks.append(label(c) + (f"\n{len(rs) - len(ok)} div." if len(ok) < len(rs) else ""))
+            ax.boxplot(data)
+            ax.set_xticks(range(1, len(laws) + 1), ticks, rotation=60, fontsize=7)
+            ax.set_yscale("log")
+            ax.set_title(s, fontsize=9)
+            ax.grid(alpha=0.3, axis="y")
+        axes[0][0].set_ylabel("ISE [m² s]")
+        fig.suptitle(f"ISE per flight, profile {profile!r}")
+        fig.tight_layout()
+        path = out / f"box_{profile.replace(' ', '_')}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def noise_curve_plot(curve: list[dict], path: Path) -> Path | None:
+    """ISE median and IQR against Nc per controller; the curve ends where most flights
+    of a level diverged (a cross there)."""
+    if not curve:
+        return None
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for i, law in enumerate(dict.fromkeys(c["controller"] for c in curve)):
+        cs = sorted((c for c in curve if c["controller"] == law), key=lambda c: c["noise_amplitude"])
+        flown = [c for c in cs if c["failure_rate"] <= 0.5]
+        x = [c["noise_amplitude"] for c in flown]
+        line, = ax.plot(x, [c["ise_median"] for c in flown], marker="o", ms=3, color=f"C{i % 10}", label=label(law))
+        ax.fill_between(x, [c["ise_q1"] for c in flown], [c["ise_q3"] for c in flown], color=line.get_color(),
+                        alpha=0.15)
+        gone = [c for c in cs if c["failure_rate"] > 0.5]
+        if gone:
+            ax.plot([gone[0]["noise_amplitude"]], [flown[-1]["ise_median"] if flown else 1.0], "x",
+                    color=line.get_color(), ms=8)
+    ax.set_yscale("log")
+    ax.set_xlabel("noise amplitude Nc [m, rad] (eq. 37; the paper's is 0.02)")
+    ax.set_ylabel("ISE [m² s], median and IQR")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _finite(x):
+    """x with every NaN or infinity as None: table.json is strict JSON."""
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    if isinstance(x, float) and not np.isfinite(x):
+        return None
+    return x
+
+
+def write(out: Path, runs: list[dict], title: str, meta: dict) -> dict:
+    """table.json, table.md and the box and noise-curve plots in out; returns the cells."""
     out.mkdir(parents=True, exist_ok=True)
-    (out / "table.json").write_text(json.dumps({"meta": meta, "runs": rows}, indent=2))
-    (out / "table.md").write_text(markdown(rows, title))
+    lines, curve = table_cells(runs), curve_cells(runs)
+    (out / "table.json").write_text(json.dumps(_finite({"meta": meta, "cells": lines, "noise_curve": curve,
+                                                        "runs": runs}), indent=1, allow_nan=False))
+    (out / "table.md").write_text(markdown(lines, curve, runs, title))
+    (out / "plots").mkdir(exist_ok=True)
+    box_plots(runs, out / "plots")
+    noise_curve_plot(curve, out / "plots" / "noise_curve.png")
+    return {"cells": lines, "noise_curve": curve}
