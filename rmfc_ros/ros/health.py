@@ -52,6 +52,7 @@ class Health:
         self.counts = Counter()
         self.facts = {}
         self.ready = False
+        self.hold = None      # a reason the node is not ready whatever its links (lifecycle.py)
         self.level = DiagnosticStatus.OK
         self.message = "waiting for links"
         self.min_interval = min_interval
@@ -135,8 +136,8 @@ class Health:
             return
         if self.level != DiagnosticStatus.ERROR:
             waiting = self.waiting_for()
-            self.ready = not waiting
-            self.message = READY if self.ready else "waiting for links: " + ", ".join(sorted(set(waiting)))
+            self.ready = not waiting and self.hold is None
+            self.message = self.hold or (READY if self.ready else "waiting for links: " + ", ".join(sorted(set(waiting))))
         self.publish()
 
     def status(self) -> tuple:

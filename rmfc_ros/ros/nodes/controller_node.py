@@ -1,4 +1,5 @@
-"""controller_node: R-MFC, MFC or BS (parameter `controller`) on ROS.
+"""controller_node: any registered law (parameter `controller`) on ROS, a managed node
+(rmfc_ros.ros.lifecycle: configure loads the gains, activate publishes).
 
 sub: odom, reference, disturbance (not for BS); pub: cmd_wrench stamped as the odom it
 answers, diagnostics. It computes once it holds
@@ -11,31 +12,39 @@ from __future__ import annotations
 import numpy as np
 from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from rmfc_ros.ros import messages as M
 from rmfc_ros.core.control.factory import make_controller
 from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.lifecycle import ManagedNode
 from rmfc_ros.ros.inputs import estimate_input, odom_input, reference_input
-from rmfc_ros.ros.node_common import (LOOP_QOS, control_options_from_params, limits_from_params,
-                                  live_parameters, run_node)
+from rmfc_ros.ros.node_common import (LOOP_QOS, control_options_from_params, declare_control_params,
+                                      frames_from_params, limits_from_params, live_parameters, run_node)
 from rmfc_ros.core.safety import OdomGate, StampGate, check_command, saturate_command
 from rmfc_ros.core.validation import ConfigError
 
 
-class ControllerNode(Node):
+class ControllerNode(ManagedNode):
     def __init__(self, **kw):
         super().__init__("controller_node", **kw)
-        opts, gains, model = control_options_from_params(self)
+        self.ctrl = None
+        self.health = Health(self)
         self.limits, setters = limits_from_params(self)
+        self.frames = frames_from_params(self)
+        setters["feedforward"] = lambda v: self.ctrl is not None and setattr(self.ctrl, "feedforward", bool(v))
+        setters["max_tilt"] = lambda v: self.ctrl is not None and setattr(self.ctrl, "max_tilt", float(v))
+        declare_control_params(self)
+        live_parameters(self, setters, unlocked=lambda: not self.configured)
+        self.start()
+
+    def configure_core(self) -> None:
+        """Gains, model and law from the parameters (lifecycle.py); then the endpoints."""
+        opts, gains, model = control_options_from_params(self)
         try:
             self.ctrl = make_controller(model, opts, gains)
         except ConfigError as e:
             raise ValueError(str(e)) from None
-        setters["feedforward"] = lambda v: setattr(self.ctrl, "feedforward", bool(v))
-        setters["max_tilt"] = lambda v: setattr(self.ctrl, "max_tilt", float(v))
-        live_parameters(self, setters)
         self.needs_estimate = opts.estimator_mode is not None
         Ts_ns = M.step_ns(1, opts.Ts)
         self.gates = {"odom": OdomGate(Ts_ns, self.limits), "reference": StampGate(Ts_ns),
@@ -43,18 +52,23 @@ class ControllerNode(Node):
         self.inputs = {"odom": {}, "reference": {}, "disturbance": {}}
         self.needed = ("odom", "reference", "disturbance") if self.needs_estimate else ("odom", "reference")
         self.last_ns = None
-        required = {self.resolve_topic_name(k): 1 for k in self.needed}
-        self.health = Health(self, required=required)
-        self.pub = self.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
+        self.health.required = {self.resolve_topic_name(k): 1 for k in self.needed}
+        self.pub = self.create_lifecycle_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
         self.msg = WrenchStamped()   # refilled every period (messages.py)
         # plain subscriptions: the gates refuse what a second publisher can send that would
         # hurt (a stamp out of the window, an implausible value, a jump), and the first valid
         # message of a stamp wins. Only cmd_wrench, the actuator command, has one source
         # (source_lock.py): its twin subscription doubles the topic's DDS delivery.
-        self.create_subscription(Odometry, "odom", self.on_odom, LOOP_QOS)
-        self.create_subscription(MultiDOFJointTrajectory, "reference", self.on_reference, LOOP_QOS)
+        self.subs = [self.create_subscription(Odometry, "odom", self.on_odom, LOOP_QOS),
+                     self.create_subscription(MultiDOFJointTrajectory, "reference", self.on_reference, LOOP_QOS)]
         if self.needs_estimate:
-            self.create_subscription(AccelStamped, "disturbance", self.on_disturbance, LOOP_QOS)
+            self.subs.append(self.create_subscription(AccelStamped, "disturbance", self.on_disturbance, LOOP_QOS))
+
+    def release_core(self) -> None:
+        for sub in self.subs:
+            self.destroy_subscription(sub)
+        self.destroy_lifecycle_publisher(self.pub)
+        self.ctrl = None
 
     @property
     def rejected(self) -> int:
@@ -64,14 +78,15 @@ class ControllerNode(Node):
         return self.get_clock().now().nanoseconds
 
     def on_odom(self, msg) -> bool:
-        got = odom_input(msg, self.gates["odom"], self.now())
+        got = odom_input(msg, self.gates["odom"], self.now(), self.frames)
         return self.take("odom", got if isinstance(got, str) else (got[0], got[1:]))
 
     def on_reference(self, msg) -> bool:
-        return self.take("reference", reference_input(msg, self.gates["reference"], self.limits, self.now()))
+        return self.take("reference", reference_input(msg, self.gates["reference"], self.limits, self.now(), self.frames))
 
     def on_disturbance(self, msg) -> bool:
-        return self.take("disturbance", estimate_input(msg, self.gates["disturbance"], self.limits, self.now()))
+        return self.take("disturbance", estimate_input(msg, self.gates["disturbance"], self.limits, self.now(),
+                                                         self.frames))
 
     def take(self, kind: str, got) -> bool:
         if isinstance(got, str):
@@ -103,7 +118,8 @@ class ControllerNode(Node):
                 return
             self.health.count(f"cmd_wrench saturated: {why}")
             cmd = saturate_command(cmd, self.limits)
-        self.pub.publish(M.wrench_msg(cmd, ns, out=self.msg))
+        self.pub.publish(M.wrench_msg(cmd, ns, out=self.msg, frame=self.frames.base))
+
 
 def main(args=None):
     return run_node(ControllerNode, args)

@@ -1,4 +1,5 @@
-"""estimator_node: dF^ (R-MFC) or F^ (MFC) from odom and the last cmd_wrench.
+"""estimator_node: dF^ (R-MFC) or F^ (MFC) from odom and the last cmd_wrench, a managed
+node (rmfc_ros.ros.lifecycle: configure builds the estimator, activate publishes).
 
 sub: odom, cmd_wrench (from one publisher, source_lock.py); pub: disturbance
 (AccelStamped, 6 generalized accelerations in linear/angular, stamped as the odom it
@@ -11,46 +12,61 @@ from __future__ import annotations
 
 from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
 
 from rmfc_ros.ros import messages as M
 from rmfc_ros.core.control.factory import make_controller, make_estimator
 from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.lifecycle import ManagedNode
 from rmfc_ros.ros.inputs import odom_input, wrench_input
-from rmfc_ros.ros.node_common import (LOOP_QOS, control_options_from_params, limits_from_params,
-                                  live_parameters, run_node)
+from rmfc_ros.ros.node_common import (LOOP_QOS, control_options_from_params, declare_control_params,
+                                      frames_from_params, limits_from_params, live_parameters, run_node)
 from rmfc_ros.core.safety import OdomGate, check_estimate
 from rmfc_ros.ros.source_lock import SingleSource
 from rmfc_ros.core.validation import ConfigError
 
 
-class EstimatorNode(Node):
+class EstimatorNode(ManagedNode):
     def __init__(self, **kw):
         super().__init__("estimator_node", **kw)
-        opts, gains, model = control_options_from_params(self)
+        self.est = None
+        self.health = Health(self)
         self.limits, setters = limits_from_params(self)
-        live_parameters(self, setters)
+        self.frames = frames_from_params(self)
+        declare_control_params(self)
+        live_parameters(self, setters, unlocked=lambda: not self.configured)
+        self.start()
+
+    def configure_core(self) -> None:
+        """The estimator from the parameters (lifecycle.py); then the endpoints."""
+        opts, gains, model = control_options_from_params(self)
         try:
             self.est = make_estimator(model, opts, make_controller(model, opts, gains))
         except ConfigError as e:
             raise ValueError(str(e)) from None
         if self.est is None:
-            self.get_logger().info("backstepping needs no estimate: publishing nothing")
+            self.get_logger().info(f"{opts.controller} needs no estimate: publishing nothing")
         self.Ts_ns = M.step_ns(1, opts.Ts)
         self.gate = OdomGate(self.Ts_ns, self.limits)
         self.cmds = {}          # stamp ns -> wrench
         self.pending = None     # (ns, q, q_dot) of an odom waiting for its previous command
         self.last_ns = None     # newest odom estimated
-        self.health = Health(self, required={self.resolve_topic_name("odom"): 1,
-                                             self.resolve_topic_name("cmd_wrench"): 1})
-        self.pub = self.create_publisher(AccelStamped, "disturbance", LOOP_QOS)
+        self.health.required = {self.resolve_topic_name("odom"): 1, self.resolve_topic_name("cmd_wrench"): 1}
+        self.pub = self.create_lifecycle_publisher(AccelStamped, "disturbance", LOOP_QOS)
         self.msg = AccelStamped()   # refilled every period (messages.py)
-        self.create_subscription(Odometry, "odom", self.on_odom, LOOP_QOS)   # gated (controller_node)
+        self.odom_sub = self.create_subscription(Odometry, "odom", self.on_odom, LOOP_QOS)   # gated (controller_node)
         self.cmd_source = SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)
         self.health.watch(self.cmd_source)
 
+    def release_core(self) -> None:
+        self.destroy_subscription(self.odom_sub)
+        self.destroy_subscription(self.cmd_source.doorbell)
+        self.cmd_source.destroy()
+        self.health.sources.clear()
+        self.destroy_lifecycle_publisher(self.pub)
+        self.est = None
+
     def on_cmd(self, msg: WrenchStamped) -> bool:
-        got = wrench_input(msg, self.limits)
+        got = wrench_input(msg, self.limits, self.frames)
         if isinstance(got, str):
             return self.health.refuse("cmd_wrench", got)
         ns, cmd = got
@@ -64,7 +80,7 @@ class EstimatorNode(Node):
     def on_odom(self, msg: Odometry) -> bool:
         if self.est is None:
             return True
-        got = odom_input(msg, self.gate, self.get_clock().now().nanoseconds)
+        got = odom_input(msg, self.gate, self.get_clock().now().nanoseconds, self.frames)
         if isinstance(got, str):
             return self.health.refuse("odom", got)
         if self.pending is not None:      # a newer sample: estimate the old one, command held
@@ -90,10 +106,11 @@ class EstimatorNode(Node):
         if why:
             self.health.refuse("disturbance (own output)", why)
             return
-        self.pub.publish(M.accel_msg(d, ns, out=self.msg))
+        self.pub.publish(M.accel_msg(d, ns, frame=self.frames.odom, out=self.msg))
 
     def close(self) -> None:
-        self.cmd_source.destroy()
+        if self.configured:
+            self.cmd_source.destroy()
 
 
 def main(args=None):
