@@ -12,7 +12,8 @@ setup(
     packages=find_packages(include=["rmfc_ros", "rmfc_ros.*", "sim_node"]),
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
-        ("share/" + package_name, ["package.xml"]),
+        ("share/" + package_name, ["package.xml", "LICENSE"]),
+        ("share/" + package_name + "/launch", glob("launch/*.launch.py")),
         ("share/" + package_name + "/config", glob("config/*.yaml")),
         ("share/" + package_name + "/config/scenarios", glob("config/scenarios/*.yaml")),
         ("share/" + package_name + "/config/gains", glob("config/gains/*.yaml")),
@@ -35,6 +36,7 @@ setup(
             "estimator_node = rmfc_ros.ros.nodes.estimator_node:main",
             "controller_node = rmfc_ros.ros.nodes.controller_node:main",
             "recorder_node = rmfc_ros.ros.nodes.recorder_node:main",
+            "viz_node = rmfc_ros.ros.nodes.viz_node:main",
         ],
     },
 )

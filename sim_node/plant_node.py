@@ -34,8 +34,8 @@ from rosgraph_msgs.msg import Clock
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.health import (READY, Health, endpoint_name, full_name, reported_endpoints, statuses,
                              topology_waiting)
-from rmfc_ros.ros.node_common import (HEALTH_QOS, LOOP_QOS, PROGRESS_TOPIC, declare, limits_from_params,
-                                  live_parameters, run_node)
+from rmfc_ros.ros.node_common import (CLOCK_QOS, HEALTH_QOS, LOOP_QOS, PROGRESS_TOPIC, declare, frames_from_params,
+                                      limits_from_params, live_parameters, run_node)
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
 from rmfc_ros.ros.inputs import wrench_input
 from rmfc_ros.core.safety import FailsafeParams, failsafe_command, saturate_command
@@ -89,6 +89,7 @@ class PlantNode(Node):
         self.timing_file = declare(self, "timing_file", "", "JSON file to write the wall times of "
                                    "samples and command latencies to at exit; empty = none")
         self.limits, setters = limits_from_params(self)
+        self.frames = frames_from_params(self)
         setters.update({
             "step_timeout": lambda v: setattr(self, "timeout", v),
             "command_timeout": lambda v: setattr(self, "command_timeout", v),
@@ -123,7 +124,9 @@ class PlantNode(Node):
         self._last_tick = None
         self._last_overrun_log = 0.0
         self.health = Health(self, stamp=lambda: self.ns())
-        self.clock_pub = self.create_publisher(Clock, "/clock", LOOP_QOS)
+        # realtime: best effort, as rclcpp's ClockQoS and `ros2 bag play --clock` publish it
+        # (a late tick is superseded by the next); lockstep: every tick is a sample
+        self.clock_pub = self.create_publisher(Clock, "/clock", CLOCK_QOS if self.mode == "realtime" else LOOP_QOS)
         self.odom_pub = self.create_publisher(Odometry, "odom", LOOP_QOS)
         self.truth_pub = self.create_publisher(Odometry, "ground_truth/odom", LOOP_QOS)
         self.dist_pub = self.create_publisher(AccelStamped, "ground_truth/disturbance", LOOP_QOS)
@@ -195,9 +198,10 @@ class PlantNode(Node):
         odom, truth = self.sim.measure()
         ns = self.ns()
         self.clock_pub.publish(M.clock_msg(ns, out=self._msgs["clock"]))
-        truth_msg = M.odom_msg(truth, ns, out=self._msgs["truth"])
+        truth_msg = M.odom_msg(truth, ns, out=self._msgs["truth"], frames=self.frames)
         # without sensor noise the measured odometry is the true one: one message for both
-        self.odom_pub.publish(truth_msg if odom is truth else M.odom_msg(odom, ns, out=self._msgs["odom"]))
+        self.odom_pub.publish(truth_msg if odom is truth else M.odom_msg(odom, ns, out=self._msgs["odom"],
+                                                                                 frames=self.frames))
         self.publish_times.append(time.monotonic())
         self._held.append((self.truth_pub, truth_msg))
 
@@ -217,9 +221,9 @@ class PlantNode(Node):
         """Apply cmd to sample k: record it, integrate to k+1, publish sample k+1."""
         self.release()
         ns = self.ns()
-        dist = M.accel_msg(self.sim.true_disturbance(cmd), ns, out=self._msgs["dist"])
+        dist = M.accel_msg(self.sim.true_disturbance(cmd), ns, frame=self.frames.odom, out=self._msgs["dist"])
         self._held.append((self.dist_pub, dist))
-        self.applied_pub.publish(M.wrench_msg(cmd, ns, out=self._msgs["applied"]))
+        self.applied_pub.publish(M.wrench_msg(cmd, ns, out=self._msgs["applied"], frame=self.frames.base))
         if self.sim.k >= self.n_steps:
             self.finish()
             return
@@ -287,7 +291,7 @@ class PlantNode(Node):
         """A cmd_wrench from the source (SingleSource); True if it was taken."""
         if self.done:
             return False
-        got = wrench_input(msg, self.limits)
+        got = wrench_input(msg, self.limits, self.frames)
         if isinstance(got, str):
             return self.health.refuse("cmd_wrench", got)
         ns, cmd = got

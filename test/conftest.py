@@ -1,6 +1,65 @@
+import itertools
 import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
 
 # DDS stays on this machine in every test run, and each test session gets its own domain
 # so that concurrent runs (a developer's and CI's) cannot hear each other.
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", str(60 + os.getpid() % 40))
+
+REPO = Path(__file__).resolve().parent.parent
+ROS2_TOOLS_SETUP = Path(sys.prefix) / "ros2-tools" / "setup.sh"    # ../shared/ros2-tools/install.sh .venv
+_domains = itertools.count(1)
+
+
+def _sourced(script: Path, env: dict | None = None) -> dict:
+    """The environment after `. script` (what a user's shell has)."""
+    out = subprocess.run(["bash", "-c", f'. "{script}" >/dev/null && env -0'], capture_output=True, check=True,
+                         env=dict(env or os.environ)).stdout
+    return dict(kv.split("=", 1) for kv in out.decode().split("\0") if "=" in kv)
+
+
+@pytest.fixture(scope="session")
+def ros2_env():
+    """The environment with the ROS 2 command line: a system install's (`ros2` on PATH)
+    or the one ../shared/ros2-tools/install.sh built into this venv; else the test is
+    skipped saying which tool is missing."""
+    if ROS2_TOOLS_SETUP.exists():
+        env = _sourced(ROS2_TOOLS_SETUP)
+    elif shutil.which("ros2"):
+        env = dict(os.environ)
+    else:
+        pytest.skip("ros2cli and launch_ros are missing: run ../shared/ros2-tools/install.sh .venv "
+                    "(or source a ROS 2 Jazzy install)")
+    return env
+
+
+@pytest.fixture(scope="session")
+def colcon_install(tmp_path_factory, ros2_env):
+    """`colcon build` of this package into a temporary workspace; returns (install dir,
+    the environment after sourcing its setup.sh)."""
+    colcon = shutil.which("colcon", path=ros2_env.get("PATH")) or str(Path(sys.executable).parent / "colcon")
+    base = tmp_path_factory.mktemp("colcon")
+    p = subprocess.run([colcon, "--log-base", str(base / "log"), "build", "--base-paths", str(REPO),
+                        "--packages-select", "rmfc_ros", "--build-base", str(base / "build"),
+                        "--install-base", str(base / "install")],
+                       cwd=base, capture_output=True, text=True, timeout=600, env=ros2_env)
+    assert p.returncode == 0, p.stdout + p.stderr
+    env = _sourced(base / "install" / "setup.sh", ros2_env)
+    return base / "install", env
+
+
+@pytest.fixture
+def domain():
+    """A ROS_DOMAIN_ID of this test's own (set in os.environ for the processes it starts)."""
+    base = int(os.environ["ROS_DOMAIN_ID"])
+    d = (base + next(_domains)) % 101    # Fast DDS's ports are valid for domains 0-101
+    old = os.environ["ROS_DOMAIN_ID"]
+    os.environ["ROS_DOMAIN_ID"] = str(d)
+    yield d
+    os.environ["ROS_DOMAIN_ID"] = old

@@ -7,29 +7,13 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
-EXECUTABLES = ["plant_node", "trajectory_node", "estimator_node", "controller_node", "recorder_node", "rmfc"]
+EXECUTABLES = ["plant_node", "trajectory_node", "estimator_node", "controller_node", "recorder_node", "viz_node",
+               "rmfc"]
 
 
 @pytest.fixture(scope="module")
-def install(tmp_path_factory):
-    colcon = Path(sys.executable).parent / "colcon"
-    if not colcon.exists():
-        pytest.fail("colcon is not installed in this environment (requirements.txt pins it)")
-    base = tmp_path_factory.mktemp("colcon")
-    p = subprocess.run([str(colcon), "--log-base", str(base / "log"), "build", "--base-paths", str(REPO),
-                        "--packages-select", "rmfc_ros", "--build-base", str(base / "build"),
-                        "--install-base", str(base / "install")],
-                       cwd=base, capture_output=True, text=True, timeout=600)
-    assert p.returncode == 0, p.stdout + p.stderr
-    return base / "install"
-
-
-def _env(install):
-    env = dict(os.environ)
-    env["AMENT_PREFIX_PATH"] = str(install / "rmfc_ros")
-    site = next((install / "rmfc_ros" / "lib").glob("python3*/site-packages"))
-    env["PYTHONPATH"] = str(site)
-    return env
+def install(colcon_install):
+    return colcon_install[0]
 
 
 def test_ros2_run_lookup_finds_every_executable(install):

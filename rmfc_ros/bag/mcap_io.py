@@ -277,14 +277,24 @@ def bag_messages(path, topics=None, truncated: list | None = None):
 
 
 def read_bag(path: str | Path, topics=None, truncated: list | None = None) -> dict[str, list]:
-    """{topic: [(log_time_ns, message), ...]} of a rosbag2 MCAP directory or .mcap file."""
+    """{topic: [(log_time_ns, message), ...]} of a rosbag2 MCAP directory or .mcap file.
+    A topic whose message package this installation lacks (tf2_msgs without it) is left
+    out when every topic is read, and is a ConfigError when it is asked for."""
     from rclpy.serialization import deserialize_message
     out: dict[str, list] = {}
     types = {}
     for t, topic, tname, data in bag_messages(path, topics, truncated):
-        try:
-            if topic not in types:
+        if topic not in types:
+            try:
                 types[topic] = message_class(tname)
+            except (ImportError, AttributeError, ValueError):
+                if topics is not None:
+                    raise ConfigError(f"{path}: {topic} holds {tname or 'an unnamed type'}, which this "
+                                      "installation has no Python messages for") from None
+                types[topic] = None
+        if types[topic] is None:
+            continue
+        try:
             msg = deserialize_message(data, types[topic])
         except Exception:
             raise ConfigError(f"{path}: corrupt: a {tname or 'message'} on {topic} does not deserialize") from None

@@ -164,7 +164,8 @@ def fly_ros(job) -> dict:
         paths[k] = inputs / f"{spec.name()}-{k}.yaml"
         paths[k].write_text(yaml.safe_dump(data, sort_keys=False))
     info = run_stack(bag, str(paths["scenario"]), spec.controller, spec.options, str(paths.get("gains", "")),
-                     noise_seed=-1, vehicle=str(paths["vehicle"]), trajectory=spec.trajectory)
+                     noise_seed=-1, vehicle=str(paths["vehicle"]), trajectory=spec.trajectory,
+                     viz=False)   # the table scores its bags; what a viewer draws is not needed
     series = bag_series(bag)
     s = score_series(series, bag)   # what `rmfc score` computes, from one read of the bag
     return _row(spec, s["ise"], s["isci"], bag=str(bag), diverged=not info["done"], t_end=s["t_end"],

@@ -1,8 +1,8 @@
 """Messages through the gates (safety.py): each function returns the decoded values, or
 a str naming why the message is refused. The nodes count refusals by that reason.
 
-Frames are the stack's (messages.py): odometry in ODOM_FRAME with child BASE_FRAME,
-references and estimates in ODOM_FRAME, wrenches in BASE_FRAME.
+Frames are the vehicle's (messages.Frames, a fleet's prefixed): odometry in odom with
+child base_link, references and estimates in odom, wrenches in base_link.
 """
 from __future__ import annotations
 
@@ -16,11 +16,11 @@ def _frame(msg, frame: str) -> str | None:
     return None
 
 
-def odom_input(msg, gate: OdomGate, now_ns: int):
+def odom_input(msg, gate: OdomGate, now_ns: int, frames: M.Frames = M.FRAMES):
     """(ns, q, q_dot) of an Odometry that passes `gate` (accepted into it), else a reason."""
-    why = _frame(msg, M.ODOM_FRAME)
-    if why is None and msg.child_frame_id != M.BASE_FRAME:
-        why = f"child frame {msg.child_frame_id!r} is not {M.BASE_FRAME!r}"
+    why = _frame(msg, frames.odom)
+    if why is None and msg.child_frame_id != frames.base:
+        why = f"child frame {msg.child_frame_id!r} is not {frames.base!r}"
     if why:
         return why
     try:
@@ -35,10 +35,10 @@ def odom_input(msg, gate: OdomGate, now_ns: int):
     return ns, q, q_dot
 
 
-def _stamped_input(msg, decode, check, gate: StampGate, now_ns: int):
-    """(ns, value) of a message in ODOM_FRAME whose decode(msg) passes check(value) and
-    the stamp gate (accepted into it), else a reason; decode raises ValueError(reason)."""
-    why = _frame(msg, M.ODOM_FRAME)
+def _stamped_input(msg, decode, check, gate: StampGate, now_ns: int, frames: M.Frames):
+    """(ns, value) of a message in the odom frame whose decode(msg) passes check(value)
+    and the stamp gate (accepted into it), else a reason; decode raises ValueError(reason)."""
+    why = _frame(msg, frames.odom)
     if why:
         return why
     try:
@@ -53,21 +53,22 @@ def _stamped_input(msg, decode, check, gate: StampGate, now_ns: int):
     return ns, value
 
 
-def reference_input(msg, gate: StampGate, lim, now_ns: int):
+def reference_input(msg, gate: StampGate, lim, now_ns: int, frames: M.Frames = M.FRAMES):
     """(ns, Reference) of a MultiDOFJointTrajectory that passes, else a reason."""
-    return _stamped_input(msg, M.reference_from_msg, lambda r: check_reference(r.position, lim), gate, now_ns)
+    return _stamped_input(msg, M.reference_from_msg, lambda r: check_reference(r.position, lim), gate, now_ns,
+                          frames)
 
 
-def estimate_input(msg, gate: StampGate, lim, now_ns: int):
+def estimate_input(msg, gate: StampGate, lim, now_ns: int, frames: M.Frames = M.FRAMES):
     """(ns, estimate (6,)) of an AccelStamped that passes, else a reason."""
-    return _stamped_input(msg, M.accel_from_msg, lambda a: check_estimate(a, lim), gate, now_ns)
+    return _stamped_input(msg, M.accel_from_msg, lambda a: check_estimate(a, lim), gate, now_ns, frames)
 
 
-def wrench_input(msg, lim):
+def wrench_input(msg, lim, frames: M.Frames = M.FRAMES):
     """(ns, cmd (4,)) of a WrenchStamped in BASE_FRAME within the limits, else a reason
     (stamps are the receiver's to judge: what is current differs by node)."""
     from rmfc_ros.core.safety import check_command
-    why = _frame(msg, M.BASE_FRAME)
+    why = _frame(msg, frames.base)
     if why:
         return why
     try:

@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import AccelStamped, Transform, Twist, WrenchStamped
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import AccelStamped, PoseStamped, Transform, Twist, WrenchStamped
+from nav_msgs.msg import Odometry, Path
 from rosgraph_msgs.msg import Clock
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
@@ -22,6 +22,18 @@ from rmfc_ros.core.timebase import step_ns  # noqa: F401  (re-exported for the n
 from rmfc_ros.core.trajectories.base import Reference
 
 ODOM_FRAME, BASE_FRAME = "odom", "base_link"
+
+
+class Frames:
+    """The frame ids of one vehicle: ODOM_FRAME and BASE_FRAME after `prefix` (a fleet's
+    "uav1/", the `frame_prefix` parameter of every node; "" alone), as tf2 names them."""
+
+    def __init__(self, prefix: str = ""):
+        self.prefix = prefix
+        self.odom, self.base = prefix + ODOM_FRAME, prefix + BASE_FRAME
+
+
+FRAMES = Frames()
 
 
 def _floats(v) -> list:
@@ -42,11 +54,11 @@ def clock_msg(ns: int, out: Clock | None = None) -> Clock:
     return m
 
 
-def odom_msg(o: Odom, ns: int, out: Odometry | None = None) -> Odometry:
+def odom_msg(o: Odom, ns: int, out: Odometry | None = None, frames: Frames = FRAMES) -> Odometry:
     m = Odometry() if out is None else out
     set_stamp(m.header.stamp, ns)
-    m.header.frame_id = ODOM_FRAME
-    m.child_frame_id = BASE_FRAME
+    m.header.frame_id = frames.odom
+    m.child_frame_id = frames.base
     pose, twist = m.pose.pose, m.twist.twist
     p, q = pose.position, pose.orientation
     p.x, p.y, p.z = _floats(o.position)
@@ -66,14 +78,15 @@ def generalized_from_msg(m: Odometry) -> tuple[np.ndarray, np.ndarray]:
                                    [ang.x, ang.y, ang.z])
 
 
-def reference_msg(r: Reference, ns: int, out: MultiDOFJointTrajectory | None = None) -> MultiDOFJointTrajectory:
+def reference_msg(r: Reference, ns: int, out: MultiDOFJointTrajectory | None = None,
+                  frames: Frames = FRAMES) -> MultiDOFJointTrajectory:
     """One point for base_link: pose, velocity and acceleration (yaw rate/acceleration in
     angular.z), stamped with the time it is the reference for."""
     m = MultiDOFJointTrajectory() if out is None else out
     set_stamp(m.header.stamp, ns)
     if out is None or not out.points:   # `out` from an earlier call has the point to refill
-        m.header.frame_id = ODOM_FRAME
-        m.joint_names = [BASE_FRAME]
+        m.header.frame_id = frames.odom
+        m.joint_names = [frames.base]
         m.points = [MultiDOFJointTrajectoryPoint(transforms=[Transform()], velocities=[Twist()],
                                                  accelerations=[Twist()])]
     pt = m.points[0]
@@ -104,7 +117,36 @@ def reference_from_msg(m: MultiDOFJointTrajectory) -> Reference:
                      np.array(vals[6:9]), yaw, vals[10], vals[11])
 
 
+PATH_STEP = 0.05   # [s] between the poses of a reference Path (20 Hz: smooth at 1 m/s)
+
+
+def path_times(duration: float, step: float = PATH_STEP) -> list[float]:
+    """Sample times [s] of a reference path over [0, duration]."""
+    n = max(1, int(round(duration / step)))
+    return [duration * i / n for i in range(n + 1)]
+
+
+def pose_stamped(position, yaw: float, ns: int, frame: str) -> PoseStamped:
+    m = PoseStamped()
+    set_stamp(m.header.stamp, ns)
+    m.header.frame_id = frame
+    p = m.pose.position
+    p.x, p.y, p.z = _floats(position)
+    m.pose.orientation.z, m.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    return m
+
+
+def path_msg(refs, frames: Frames = FRAMES, ns: int | None = None) -> Path:
+    """nav_msgs/Path of References in the odom frame, stamped at ns (default: the first's)."""
+    m = Path()
+    m.header.frame_id = frames.odom
+    set_stamp(m.header.stamp, ns if ns is not None else int(round(refs[0].t * 1e9)) if refs else 0)
+    m.poses = [pose_stamped(r.position, r.yaw, int(round(r.t * 1e9)), frames.odom) for r in refs]
+    return m
+
+
 def accel_msg(a, ns: int, frame: str = ODOM_FRAME, out: AccelStamped | None = None) -> AccelStamped:
+    """6 generalized accelerations (linear: x, y, z; angular: phi, theta, psi rows)."""
     m = AccelStamped() if out is None else out
     set_stamp(m.header.stamp, ns)
     m.header.frame_id = frame
@@ -121,10 +163,10 @@ def accel_from_msg(m: AccelStamped) -> np.ndarray:
     return np.array(vals)
 
 
-def wrench_msg(cmd, ns: int, out: WrenchStamped | None = None) -> WrenchStamped:
+def wrench_msg(cmd, ns: int, out: WrenchStamped | None = None, frame: str = BASE_FRAME) -> WrenchStamped:
     m = WrenchStamped() if out is None else out
     set_stamp(m.header.stamp, ns)
-    m.header.frame_id = BASE_FRAME
+    m.header.frame_id = frame
     u1, u2, u3, u4 = _floats(cmd)
     w = m.wrench
     w.force.z = u1

@@ -27,6 +27,27 @@ TOPICS = {
     "ground_truth/cmd_wrench": "geometry_msgs/msg/WrenchStamped",
     "diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
 }
+# What viz_node and trajectory_node publish for RViz and Foxglove (recorded too); /tf
+# only where tf2_msgs is installed. reference_path is sent once, transient local.
+VIEW_TOPICS = {
+    "reference_path": "nav_msgs/msg/Path",
+    "flown_path": "nav_msgs/msg/Path",
+    "markers": "visualization_msgs/msg/MarkerArray",
+    "/tf": "tf2_msgs/msg/TFMessage",
+}
+LATCHED_TOPICS = ("reference_path",)
+
+
+def view_topics() -> dict:
+    """VIEW_TOPICS whose message package this installation has."""
+    import importlib.util
+    return {t: n for t, n in VIEW_TOPICS.items() if importlib.util.find_spec(n.split("/")[0]) is not None}
+# /clock as rclcpp's ClockQoS publishes it (best effort, keep last 1): what `ros2 bag play
+# --clock` and a realtime plant send. A subscriber takes it with
+# qos_overrides./clock.subscription.reliability:=best_effort (clock_subscription).
+CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.BEST_EFFORT,
+                       durability=DurabilityPolicy.VOLATILE)
+CLOCK_RELIABILITY_PARAMETER = "qos_overrides./clock.subscription.reliability"
 # Node health (counters, link state, the run's outcome): the last status of each node is
 # kept for late joiners, so a plant started after the others still hears that they are ready.
 HEALTH_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
@@ -52,7 +73,9 @@ def declare(node, name, default, description, lo=None, hi=None, choices=None):
         d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
     from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
     try:
-        value = node.declare_parameter(name, default, d).value
+        # a managed node declares again on its next configure: the value set meanwhile counts
+        value = (node.get_parameter(name) if node.has_parameter(name) else
+                 node.declare_parameter(name, default, d)).value
     except InvalidParameterValueException as e:
         raise ValueError(f"parameter {name}: {e}") from None
     except InvalidParameterTypeException:
@@ -67,10 +90,11 @@ def declare(node, name, default, description, lo=None, hi=None, choices=None):
     return value
 
 
-def live_parameters(node, setters: dict, choices: dict | None = None):
+def live_parameters(node, setters: dict, choices: dict | None = None, unlocked=None):
     """Make a node's parameters act or refuse: a name in `setters` is applied from the
     next sample (setter(value) stores it where the loop reads it); every other parameter
-    is fixed for the run and a set_parameters call on it is refused with that reason.
+    is fixed for the run and a set_parameters call on it is refused with that reason,
+    unless unlocked() says the node reads them later (a managed node before configure).
     Strings and arrays longer than MAX_PARAMETER_LENGTH are refused whatever their name.
     Ranges are rclpy's (the descriptors of `declare`); `choices`: {name: allowed values}."""
     choices = choices or {}
@@ -81,11 +105,11 @@ def live_parameters(node, setters: dict, choices: dict | None = None):
             if isinstance(v, (str, bytes, list, tuple)) and len(v) > MAX_PARAMETER_LENGTH:
                 return SetParametersResult(successful=False, reason=f"{p.name}: longer than "
                                            f"{MAX_PARAMETER_LENGTH}")
-            if p.name == "use_sim_time":
-                continue        # rclpy's own; the time source handles it
-            if p.name not in setters:
+            if p.name == "use_sim_time" or p.name.startswith("qos_overrides."):
+                continue        # rclpy's own: the time source's, and read-only QoS overrides
+            if p.name not in setters and not (unlocked and unlocked()):
                 return SetParametersResult(successful=False, reason=f"{p.name} is fixed for the "
-                                           "run: restart the node to change it")
+                                           "run: restart the node (or clean a managed one up) to change it")
             if p.name in choices and v not in choices[p.name]:
                 return SetParametersResult(successful=False, reason=f"{p.name} must be one of "
                                            f"{choices[p.name]}")
@@ -95,6 +119,26 @@ def live_parameters(node, setters: dict, choices: dict | None = None):
         return SetParametersResult(successful=True)
 
     node.add_on_set_parameters_callback(cb)
+
+
+def clock_subscription(node, callback):
+    """/clock, reliable (lockstep: every tick is a sample) unless the node is started with
+    qos_overrides./clock.subscription.reliability:=best_effort (a replayed or realtime
+    clock); depth and history may be overridden the same way."""
+    from rclpy.qos_overriding_options import QoSOverridingOptions
+    from rosgraph_msgs.msg import Clock
+    return node.create_subscription(Clock, "/clock", callback, LOOP_QOS,
+                                    qos_overriding_options=QoSOverridingOptions.with_default_policies())
+
+
+def frames_from_params(node):
+    """The vehicle's frame ids (messages.Frames) from the `frame_prefix` parameter."""
+    from rmfc_ros.ros.messages import Frames
+    prefix = declare(node, "frame_prefix", "", "prefix of the frame ids (odom, base_link), e.g. uav1/ "
+                     "in a fleet; the same on every node of a vehicle")
+    if prefix and not prefix.endswith("/"):
+        raise ValueError(f"parameter frame_prefix={prefix!r} must end with '/' (e.g. uav1/)")
+    return Frames(prefix)
 
 
 def limits_from_params(node):
@@ -117,6 +161,16 @@ def field_default(cls, name: str):
     from dataclasses import MISSING, fields
     f = next(f for f in fields(cls) if f.name == name)
     return f.default if f.default is not MISSING else f.default_factory()
+
+
+def declare_control_params(node) -> None:
+    """Declare the controller-side parameters now (a managed node reads them at configure,
+    and `ros2 param set` may change them before); a bad value is reported there."""
+    try:
+        control_options_from_params(node)
+    except ValueError as e:
+        if not getattr(node, "autostart", True):
+            node.get_logger().warn(f"{e} (configure will refuse this)")
 
 
 def control_options_from_params(node) -> tuple:
@@ -225,9 +279,44 @@ def startup_objects_frozen():
         gc.unfreeze()
 
 
+# After a node's own close() (bag closed, timing written) the middleware's teardown gets
+# this long [s]; Fast DDS was seen to spin in rmw_destroy_node for over 40 s after a
+# peer vanished, so a node that must exit does so without it (README "Shutdown").
+TEARDOWN_TIMEOUT = 0.4
+
+
+def _bounded_teardown(ex, node, rc: int, name: str) -> None:
+    """close() the node, then shut the middleware down within TEARDOWN_TIMEOUT or _exit(rc)."""
+    import sys
+    import threading
+
+    import rclpy
+    close = getattr(node, "close", None) if node is not None else None
+    if close:
+        close()       # what must not be lost is written before anything can stall
+
+    def stalled():
+        print(f"{name}: the middleware's teardown took over {TEARDOWN_TIMEOUT} s; exiting without it",
+              file=sys.stderr, flush=True)
+        os._exit(rc)
+
+    t = threading.Timer(TEARDOWN_TIMEOUT, stalled)
+    t.daemon = True
+    t.start()
+    if ex is not None:
+        ex.shutdown(timeout_sec=TEARDOWN_TIMEOUT)
+    if node is not None:
+        node.destroy_node()
+    if rclpy.ok():
+        rclpy.shutdown()
+    t.cancel()
+
+
 def run_node(cls, args=None):
     """main() of a node: init, spin, destroy, shutdown; a bad parameter exits 2 in one line.
-    A node with a `done` attribute (the plant at the end of its flight) ends the spin."""
+    A node with a `done` attribute (the plant at the end of its flight) ends the spin.
+    SIGINT or SIGTERM (rclpy's handlers) end it the same way, within TEARDOWN_TIMEOUT of
+    its close()."""
     import sys
 
     import rclpy
@@ -239,6 +328,7 @@ def run_node(cls, args=None):
         print(f"{cls.__name__}: error: {str(e).splitlines()[0]}", file=sys.stderr)
         return 2
     node = ex = None
+    rc = 0
     try:
         kind = executor_kind()   # refused before the node exists (a recorder makes its bag)
         node = cls()
@@ -249,14 +339,15 @@ def run_node(cls, args=None):
                 ex.spin_once(timeout_sec=0.1)
         if getattr(node, "failed", None):
             print(f"{cls.__name__}: error: {node.failed}", file=sys.stderr)
-            return 1
+            rc = 1
     except ValueError as e:
         print(f"{cls.__name__}: error: {e}", file=sys.stderr)
-        return 2
+        rc = 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        close_nodes(ex, [node] if node is not None else [])
-        if rclpy.ok():
-            rclpy.shutdown()
-    return 0
+        try:
+            _bounded_teardown(ex, node, rc, cls.__name__)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            os._exit(rc)        # a second Ctrl-C during the teardown: out now
+    return rc

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -14,13 +15,14 @@ from rclpy.parameter import Parameter
 
 from rmfc_ros.core.control.factory import controller_spec
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
-from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
 from rmfc_ros.ros.nodes.controller_node import ControllerNode
 from rmfc_ros.ros.nodes.estimator_node import EstimatorNode
-from rmfc_ros.ros.node_common import (close_nodes, default_environment, executor_kind, make_executor,
-                                  startup_objects_frozen)
+from rmfc_ros.ros.node_common import (CLOCK_RELIABILITY_PARAMETER, close_nodes, default_environment,
+                                      executor_kind, make_executor, startup_objects_frozen)
 from rmfc_ros.ros.nodes.recorder_node import RecorderNode
 from rmfc_ros.ros.nodes.trajectory_node import TrajectoryNode
+from rmfc_ros.ros.nodes.viz_node import VizNode
 from sim_node.plant_node import PlantNode
 
 
@@ -30,37 +32,44 @@ def _params(d: dict) -> list[Parameter]:
 
 def node_params(bag, scenario: str, controller: str, options: dict | None, gains_file: str,
                 duration: float | None, noise_seed: int, mode: str = "lockstep",
-                vehicle: str = DEFAULT_VEHICLE, trajectory: str = DEFAULT_TRAJECTORY) -> list[tuple[str, dict]]:
+                vehicle: str = DEFAULT_VEHICLE, trajectory: str = DEFAULT_TRAJECTORY, viz: bool = True,
+                frame_prefix: str = "") -> list[tuple[str, dict]]:
     """(node name, parameters) of every node of a run, in start order (the plant last).
-    Both ways to fly a run -- one process, or a process per node -- start exactly these.
-    duration None: the trajectory's."""
+    Every way to fly a run -- one process, a process per node, `ros2 launch` -- starts
+    exactly these. duration None: the trajectory's. viz: with viz_node (TF, paths,
+    markers). frame_prefix: the vehicle's frame ids' prefix (a fleet's uav1/)."""
+    frames = {"frame_prefix": frame_prefix} if frame_prefix else {}
     ctrl = {"controller": controller, "scenario": scenario, "gains_file": gains_file,
-            "vehicle": vehicle, **(options or {})}
-    sim = {"use_sim_time": True}
-    nodes = [("recorder_node", {"bag": str(bag)}),
-             ("trajectory_node", {"trajectory": trajectory, **sim}),
+            "vehicle": vehicle, **(options or {}), **frames}
+    sim = {"use_sim_time": True, **frames}
+    # a realtime plant's /clock is best effort (plant_node), and so is what takes it
+    clock = {CLOCK_RELIABILITY_PARAMETER: "best_effort"} if mode == "realtime" else {}
+    nodes = [("recorder_node", {"bag": str(bag), **clock}),
+             ("trajectory_node", {"trajectory": trajectory, **sim, **clock}),
              ("controller_node", {**ctrl, **sim})]
+    if viz:
+        nodes.insert(1, ("viz_node", {**sim, "arm": load_vehicle(vehicle).arm or 0.18}))
     estimated = bool(controller_spec(controller).estimator_modes)
     if estimated:
         nodes.append(("estimator_node", {**ctrl, **sim}))
-    nodes.append(("plant_node", {"scenario": scenario, "vehicle": vehicle, "trajectory": trajectory,
+    nodes.append(("plant_node", {"scenario": scenario, "vehicle": vehicle, "trajectory": trajectory, **frames,
                                  "duration": float(duration or 0.0), "noise_seed": noise_seed,
                                  "mode": mode, "wait_for_recorder": True,
-                                 "wait_for_nodes": ",".join(name for name, _ in nodes),
+                                 "wait_for_nodes": ",".join(name for name, _ in nodes if name != "viz_node"),
                                  # odom subscribers: recorder, controller and the estimator if any
                                  "wait_for_subscribers": 3 if estimated else 2}))
     return nodes
 
 
 NODE_CLASSES = {"plant_node": PlantNode, "recorder_node": RecorderNode, "trajectory_node": TrajectoryNode,
-                "controller_node": ControllerNode, "estimator_node": EstimatorNode}
+                "controller_node": ControllerNode, "estimator_node": EstimatorNode, "viz_node": VizNode}
 
 
 def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc",
               options: dict | None = None, gains_file: str = "", duration: float | None = None,
               noise_seed: int = -1, wall_timeout: float = 600.0, start_timeout: float = 20.0,
               mode: str = "lockstep", executor: str | None = None, vehicle: str = DEFAULT_VEHICLE,
-              trajectory: str = DEFAULT_TRAJECTORY, params_files: tuple = ()) -> dict:
+              trajectory: str = DEFAULT_TRAJECTORY, params_files: tuple = (), viz: bool = True) -> dict:
     """Fly one run through the ROS nodes on one executor (node_common.make_executor),
     recording to `bag`. params_files: ROS params files every node reads (keyed /**),
     under the run's own parameters. Returns counters; `done` is False if the nodes never connected (start_timeout) or the run outlived
@@ -77,7 +86,7 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
         # so the plant takes cmd_wrench before the estimator and recorder do (measured in
         # 15 s realtime runs: odom->cmd_wrench latency p50 1.80 -> 1.66 ms, p99 2.42 -> 2.29 ms).
         for name, params in reversed(node_params(bag, scenario, controller, options, gains_file,
-                                                 duration, noise_seed, mode, vehicle, trajectory)):
+                                                 duration, noise_seed, mode, vehicle, trajectory, viz)):
             nodes.append(NODE_CLASSES[name](context=ctx, parameter_overrides=_params(params)))
         plant, recorder = nodes[0], nodes[-1]
         ex = make_executor(ctx, executor)
@@ -130,9 +139,24 @@ def _ros_args(params: dict, files=()) -> list[str]:
 
 
 def node_executable(name: str) -> str:
-    """The console script of a node, installed beside this Python (pip) or on PATH."""
-    here = Path(sys.executable).parent / name
-    return str(here) if here.exists() else name
+    """The console script of a node, where `ros2 run rmfc_ros <name>` finds it: lib/rmfc_ros
+    of the package's prefix (a colcon install, on AMENT_PREFIX_PATH), else beside this
+    Python (pip), else on PATH."""
+    from rmfc_ros.core.validation import ConfigError
+    try:
+        from ament_index_python.packages import get_package_prefix
+        candidates = [Path(get_package_prefix("rmfc_ros")) / "lib" / "rmfc_ros" / name]
+    except (ImportError, LookupError, ValueError, OSError):   # no ament index: not a colcon install
+        candidates = []
+    candidates.append(Path(sys.executable).parent / name)
+    for c in candidates:
+        if os.access(c, os.X_OK):
+            return str(c)
+    found = shutil.which(name)
+    if not found:
+        raise ConfigError(f"cannot find the {name} executable (looked in {', '.join(map(str, candidates))} "
+                          "and on PATH): install the package (pip install -e . or colcon build)")
+    return found
 
 
 def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "rmfc",
@@ -140,7 +164,7 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
                   noise_seed: int = -1, wall_timeout: float = 600.0, mode: str = "lockstep",
                   executor: str | None = None, plant_params: dict | None = None,
                   procs: dict | None = None, vehicle: str = DEFAULT_VEHICLE,
-                  trajectory: str = DEFAULT_TRAJECTORY, params_files: tuple = ()) -> dict:
+                  trajectory: str = DEFAULT_TRAJECTORY, params_files: tuple = (), viz: bool = True) -> dict:
     """The same run with each node its own OS process, started through its console script
     (what `ros2 run rmfc_ros <node>` starts), each spinning its own executor (`executor`,
     else $RMFC_EXECUTOR). The plant exits at the end of the flight and leaves its wall-clock
@@ -151,7 +175,7 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
     env = dict(os.environ)
     env["RMFC_EXECUTOR"] = executor_kind(executor)
     specs = node_params(bag, scenario, controller, options, gains_file, duration, noise_seed, mode,
-                        vehicle, trajectory)
+                        vehicle, trajectory, viz)
     logs = Path(str(bag) + ".logs")
     logs.mkdir(parents=True, exist_ok=True)
     timing_file = logs / "plant_timing.json"
@@ -193,12 +217,26 @@ def run_processes(bag: str | Path, scenario: str = "basic", controller: str = "r
                 "publish_times": timing.get("publish_times", []), "latencies": timing.get("latencies", []),
                 "late_commands": timing.get("late_commands", 0)}
     finally:
-        for p in procs.values():
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-        for name, p in procs.items():
-            try:
-                p.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
+        stop_processes(procs)
+
+
+SHUTDOWN_TIMEOUT = 5.0   # [s] from SIGINT to every node gone; then SIGKILL
+
+
+def stop_processes(procs: dict, timeout: float = SHUTDOWN_TIMEOUT) -> list[str]:
+    """SIGINT every node still running, SIGKILL any that has not exited `timeout` s later
+    (saying which on stderr); returns the names of the killed ones."""
+    for p in procs.values():
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+    end = time.monotonic() + timeout
+    killed = []
+    for name, p in procs.items():
+        try:
+            p.wait(timeout=max(0.0, end - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            print(f"rmfc: {name} did not exit within {timeout:g} s of SIGINT: killed", file=sys.stderr)
+            p.kill()
+            p.wait()
+            killed.append(name)
+    return killed

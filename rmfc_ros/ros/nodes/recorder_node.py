@@ -17,22 +17,32 @@ Nothing is lost silently:
 from __future__ import annotations
 
 import struct
+import time
 
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.clock import Clock as WallClock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
+from rclpy.qos_overriding_options import QoSOverridingOptions
 from rosgraph_msgs.msg import Clock
 
 from rmfc_ros.ros import messages as M
 from rmfc_ros.bag.mcap_io import BagWriter, message_class, qos_yaml
-from rmfc_ros.ros.health import Health
-from rmfc_ros.ros.node_common import LOOP_QOS, PROGRESS_TOPIC, TOPICS, declare, live_parameters, run_node
+from rmfc_ros.ros.health import Health, statuses
+from rmfc_ros.ros.node_common import (HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS, PROGRESS_TOPIC, TOPICS, declare,
+                                      live_parameters, run_node, view_topics)
 from rmfc_ros.core.validation import ConfigError
 
 
-def stamp_of(data: bytes) -> int:
-    """Stamp [ns] of a CDR-serialized stamped message (little-endian encapsulation)."""
-    sec, nsec = struct.unpack_from("<iI", data, 4)
+def stamp_of(data: bytes, offset: int = 4) -> int:
+    """Stamp [ns] of a CDR-serialized stamped message (little-endian encapsulation): at
+    byte 4 for a message that starts with its header (or a Clock), at 8 for an array of
+    stamped messages (TFMessage, MarkerArray: its length, then its first element's header)."""
+    sec, nsec = struct.unpack_from("<iI", data, offset)
     return sec * 1_000_000_000 + nsec
+
+
+ARRAY_TYPES = ("tf2_msgs/msg/TFMessage", "visualization_msgs/msg/MarkerArray")
 
 
 # Messages are held as they come and written when the sample's last message arrives
@@ -44,6 +54,7 @@ def stamp_of(data: bytes) -> int:
 # messages held since.
 FLUSH_AT = 32
 PROGRESS_EVERY = 10
+END_GRACE = 1.0   # [s] stop_with_plant: wall time after the plant's outcome to take its last messages
 SAMPLE_TOPICS = ("/clock", "odom", "ground_truth/odom", "reference", "disturbance", "cmd_wrench",
                  "ground_truth/disturbance", "ground_truth/cmd_wrench")
 
@@ -53,14 +64,19 @@ class RecorderNode(Node):
         super().__init__("recorder_node", **kw)
         bag = declare(self, "bag", "", "output rosbag2 directory (must not exist or be empty)")
         Ts = declare(self, "period", 0.01, "sample period [s], to find gaps in stamps", 0.001, 0.1)
+        self.stop_with_plant = declare(self, "stop_with_plant", False, "end (close the bag, exit) once "
+                                       "the plant's outcome is in diagnostics and its samples are recorded")
         live_parameters(self, {})
         if not bag:
             raise ValueError("parameter bag: give the output directory, -p bag:=DIR")
         ns = self.get_namespace().rstrip("/")
-        names = {t: (t if t.startswith("/") else f"{ns}/{t}") for t in TOPICS}
+        topics = {**TOPICS, **view_topics()}
+        names = {t: (t if t.startswith("/") else f"{ns}/{t}") for t in topics}
         qos = qos_yaml(reliable=True, depth=LOOP_QOS.depth)
+        latched = qos_yaml(reliable=True, depth=1, transient_local=True)
         try:
-            self.writer = BagWriter(bag, {names[t]: (TOPICS[t], qos) for t in TOPICS})
+            self.writer = BagWriter(bag, {names[t]: (topics[t], latched if t in LATCHED_TOPICS else qos)
+                                          for t in topics})
         except ConfigError as e:
             raise ValueError(str(e)) from None
         self.Ts_ns = M.step_ns(1, Ts)
@@ -74,24 +90,51 @@ class RecorderNode(Node):
         self.health = Health(self)
         self.progress = self.create_publisher(Clock, PROGRESS_TOPIC, LOOP_QOS)
         self._progress_msg = Clock()
+        self.done = False
+        self._outcome_at = None        # wall time the plant's outcome was heard
+        self._plant_samples = None
+        self._plant = f"{ns}/plant_node"
+        if self.stop_with_plant:
+            self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, HEALTH_QOS)
+            self.create_timer(0.05, self.check_end, clock=WallClock(clock_type=ClockType.STEADY_TIME))
         events = SubscriptionEventCallbacks(message_lost=self.on_lost)
-        for t, tname in TOPICS.items():
-            self.create_subscription(message_class(tname), t, self._writer_for(names[t]), LOOP_QOS, raw=True,
-                                     event_callbacks=events)
+        for t, tname in topics.items():
+            # /clock takes qos_overrides (node_common.clock_subscription): best effort in realtime
+            over = QoSOverridingOptions.with_default_policies() if t == "/clock" else None
+            self.create_subscription(message_class(tname), t, self._writer_for(names[t], tname in ARRAY_TYPES),
+                                     HEALTH_QOS if t in LATCHED_TOPICS else LOOP_QOS, raw=True,
+                                     event_callbacks=events, qos_overriding_options=over)
+
+    def on_diagnostics(self, msg: DiagnosticArray) -> None:
+        level, _, values = statuses(msg).get(self._plant, (None, None, {}))
+        if "outcome" in values and self._outcome_at is None:
+            self._outcome_at = time.monotonic()
+            self._plant_samples = int(values.get("samples", 0))
+
+    def check_end(self) -> None:
+        """stop_with_plant: done once every sample the plant reports is written (its
+        ground_truth/cmd_wrench), or END_GRACE s after its outcome (a failed run's last
+        sample may have no command)."""
+        if self._outcome_at is None or self.done:
+            return
+        if self.count(self._flush_topic) >= self._plant_samples or time.monotonic() - self._outcome_at > END_GRACE:
+            self.flush()
+            self.done = True
 
     def on_lost(self, status) -> None:
         self.lost += status.total_count_change
         self.health.count("messages lost (rmw)", status.total_count_change)
 
-    def _writer_for(self, topic: str):
+    def _writer_for(self, topic: str, array: bool = False):
         pending = self._pending
         last_of_sample = topic == self._flush_topic
         per_sample = topic in self._sample_topics
+        offset = 8 if array else 4
 
         def cb(data: bytes) -> None:
             if per_sample:
                 self.track(topic, stamp_of(data))
-            pending.append((topic, data))
+            pending.append((topic, data, stamp_of(data, offset)))
             if last_of_sample or len(pending) >= FLUSH_AT:
                 self.flush()
             if last_of_sample:
@@ -115,10 +158,10 @@ class RecorderNode(Node):
         """Write what is held, in arrival order; after a failed write, drop it (counted)."""
         if self.write_error is None:
             try:
-                for topic, data in self._pending:
-                    self.writer.write(topic, data, stamp_of(data))
+                for topic, data, ns in self._pending:
+                    self.writer.write(topic, data, ns)
             except OSError as e:
-                self.write_error = f"{e.strerror or e} at t={stamp_of(self._pending[-1][1]) * 1e-9:.2f} s"
+                self.write_error = f"{e.strerror or e} at t={self._pending[-1][2] * 1e-9:.2f} s"
                 self.get_logger().error(f"bag write failed ({self.write_error}): the flight goes on "
                                         "unrecorded; what was written stays readable")
                 self.health.set("write_error", self.write_error)

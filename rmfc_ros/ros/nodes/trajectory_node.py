@@ -1,15 +1,19 @@
 """trajectory_node: publishes the reference of `trajectory` (a registered kind, a preset,
 or a YAML / CSV file; default the paper's eq. 36 square) for every /clock tick it hears
-that is newer than the last (a replayed or second clock running behind is refused)."""
+that is newer than the last (a replayed or second clock running behind is refused), and
+once, for late joiners too, the whole reference as a nav_msgs/Path (reference_path) for
+RViz and Foxglove."""
 from __future__ import annotations
 
+from nav_msgs.msg import Path
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.health import Health
-from rmfc_ros.ros.node_common import LOOP_QOS, declare, limits_from_params, live_parameters, run_node
+from rmfc_ros.ros.node_common import (HEALTH_QOS, LOOP_QOS, clock_subscription, declare, frames_from_params,
+                                      limits_from_params, live_parameters, run_node)
 from rmfc_ros.core.safety import check_reference
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.validation import ConfigError
@@ -20,6 +24,7 @@ class TrajectoryNode(Node):
         super().__init__("trajectory_node", **kw)
         name = declare(self, "trajectory", DEFAULT_TRAJECTORY, "trajectory kind, preset, or YAML/CSV file")
         self.limits, setters = limits_from_params(self)
+        self.frames = frames_from_params(self)
         live_parameters(self, setters)
         try:
             self.traj = load_trajectory(name)
@@ -29,7 +34,11 @@ class TrajectoryNode(Node):
         self.health = Health(self, required={"/clock": 1})
         self.pub = self.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS)
         self.msg = MultiDOFJointTrajectory()   # refilled every tick (messages.py)
-        self.create_subscription(Clock, "/clock", self.on_clock, LOOP_QOS)
+        clock_subscription(self, self.on_clock)
+        # transient local: a viewer started after this node still gets it
+        self.path_pub = self.create_publisher(Path, "reference_path", HEALTH_QOS)
+        self.path_pub.publish(M.path_msg([self.traj.sample(t) for t in M.path_times(self.traj.duration)],
+                                         self.frames))
 
     def on_clock(self, msg: Clock) -> bool:
         ns = M.to_ns(msg.clock)
@@ -40,8 +49,9 @@ class TrajectoryNode(Node):
         if why:
             return self.health.refuse("reference (own output)", why)
         self.last_ns = ns
-        self.pub.publish(M.reference_msg(ref, ns, out=self.msg))
+        self.pub.publish(M.reference_msg(ref, ns, out=self.msg, frames=self.frames))
         return True
+
 
 def main(args=None):
     return run_node(TrajectoryNode, args)

@@ -1,0 +1,30 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+"""One flight: the five rmfc_ros nodes with consistent parameters, ending with the plant.
+
+    ros2 launch rmfc_ros sim.launch.py scenario:=wind controller:=rmfc [mode:=realtime]
+        [bag:=DIR] [duration:=S] [namespace:=uav1] [trajectory:=T] [vehicle:=V]
+
+The parameters are rmfc_ros.ros.stack.node_params's, the ones `rmfc run --processes`
+gives. The recorder closes its bag once the plant's samples are in (stop_with_plant);
+the launch ends when it has, and fails (exit 1) if the plant reported a failed run.
+"""
+from rmfc_ros.ros.launching import flight_arguments, flight_nodes
+
+from launch import LaunchDescription
+from launch.actions import OpaqueFunction
+
+
+def generate_launch_description():
+    return LaunchDescription([*flight_arguments(), OpaqueFunction(function=flight_nodes)])

@@ -1,0 +1,113 @@
+"""What the launch files (launch/*.launch.py) start: the nodes of a flight with the
+parameters of rmfc_ros.ros.stack.node_params, as launch_ros actions.
+
+A flight ends when its recorder has closed the bag (stop_with_plant: after the plant's
+last sample); a plant that reports a failed run makes `ros2 launch` exit non-zero.
+"""
+from __future__ import annotations
+
+import time
+
+from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER
+from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
+
+# launch argument -> (default, description)
+ARGUMENTS = {
+    "scenario": ("basic", "scenario name or YAML (config/scenarios)"),
+    "controller": (DEFAULT_CONTROLLER, "control law (rmfc list controllers)"),
+    "mode": ("lockstep", "lockstep (every sample waits for its command) or realtime (100 Hz wall timer)"),
+    "bag": ("", "output bag directory; empty = bags/<scenario>-<controller>-<time>"),
+    "duration": ("0.0", "flight time [s]; 0 = the trajectory's"),
+    "namespace": ("", "vehicle namespace, e.g. uav1"),
+    "trajectory": (DEFAULT_TRAJECTORY, "trajectory name or file (config/trajectories)"),
+    "vehicle": (DEFAULT_VEHICLE, "vehicle name or YAML (config/vehicles)"),
+    "gains_file": ("", "gains YAML; empty = config/gains/<controller>.yaml"),
+    "noise_seed": ("-1", "noise seed; -1 = the scenario's"),
+    "managed": ("true", "controller and estimator as lifecycle nodes that this launch configures and "
+                "activates; false: they start themselves (autostart)"),
+}
+MANAGED = ("controller_node", "estimator_node")
+
+
+class FlightFailed(RuntimeError):
+    """The plant ended the run as failed: `ros2 launch` reports it and exits 1."""
+
+
+def flight_arguments() -> list:
+    from launch.actions import DeclareLaunchArgument
+    return [DeclareLaunchArgument(k, default_value=d, description=h) for k, (d, h) in ARGUMENTS.items()]
+
+
+def _values(context) -> dict:
+    from launch.substitutions import LaunchConfiguration
+    return {k: LaunchConfiguration(k).perform(context) for k in ARGUMENTS}
+
+
+def flight_actions(v: dict, shutdown_when_done: bool = True) -> list:
+    """launch_ros Nodes of one flight (v: the ARGUMENTS' values as strings) and the event
+    handlers that end it."""
+    from launch.actions import EmitEvent, LogInfo, RegisterEventHandler
+    from launch.event_handlers import OnProcessExit
+    from launch.events import Shutdown
+    from launch_ros.actions import LifecycleNode, Node
+
+    from rmfc_ros.ros.stack import node_params
+    bag = v["bag"] or f"bags/{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
+    specs = node_params(bag, v["scenario"], v["controller"], {}, v["gains_file"], float(v["duration"]) or None,
+                        int(v["noise_seed"]), v["mode"], v["vehicle"], v["trajectory"])
+    ns = v["namespace"]
+    managed = v["managed"].lower() in ("true", "1", "yes")
+    nodes, driving = {}, []
+    for name, params in specs:
+        if name == "recorder_node":
+            params = {**params, "stop_with_plant": True}
+        kw = dict(package="rmfc_ros", executable=name, name=name, namespace=ns, output="screen",
+                  sigterm_timeout="3", sigkill_timeout="2")
+        if managed and name in MANAGED:
+            nodes[name] = LifecycleNode(parameters=[{**params, "autostart": False}], **kw)
+            driving += _drive(nodes[name])
+        else:
+            nodes[name] = Node(parameters=[params], **kw)
+    where = f"{ns}/" if ns else ""
+    ended = {}
+
+    def on_exit(name):
+        def cb(event, context):
+            ended[name] = event.returncode
+            if name == "plant_node" and event.returncode != 0:
+                raise FlightFailed(f"{where}plant_node ended the run as failed (exit {event.returncode}); "
+                                   f"{bag} holds what was recorded")
+            if len(ended) < 2:
+                return None
+            done = [LogInfo(msg=f"{where}flight complete: {bag}")]
+            if shutdown_when_done:
+                done.append(EmitEvent(event=Shutdown(reason=f"{where}recorder_node closed {bag}")))
+            return done
+        return cb
+
+    handlers = [RegisterEventHandler(OnProcessExit(target_action=nodes[n], on_exit=on_exit(n)))
+                for n in ("plant_node", "recorder_node")]
+    return [*nodes.values(), *driving, *handlers]
+
+
+def _drive(node) -> list:
+    """configure once the process is up, activate once inactive (launch_ros lifecycle events)."""
+    from launch.actions import EmitEvent, RegisterEventHandler
+    from launch.event_handlers import OnProcessStart
+    from launch.events import matches_action
+    from launch_ros.event_handlers import OnStateTransition
+    from launch_ros.events.lifecycle import ChangeState
+    from lifecycle_msgs.msg import Transition
+
+    def change(t):
+        return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node), transition_id=t))
+    return [RegisterEventHandler(OnProcessStart(target_action=node, on_start=[change(Transition.TRANSITION_CONFIGURE)])),
+            RegisterEventHandler(OnStateTransition(target_lifecycle_node=node, start_state="configuring",
+                                                   goal_state="inactive",
+                                                   entities=[change(Transition.TRANSITION_ACTIVATE)]))]
+
+
+def flight_nodes(context, *args, **kwargs) -> list:
+    """OpaqueFunction of sim.launch.py."""
+    return flight_actions(_values(context))

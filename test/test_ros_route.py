@@ -1,0 +1,218 @@
+"""The ROS 2 user's route through the real tools, on a colcon build of the package:
+`ros2 launch`, `ros2 run`, `ros2 topic`, `ros2 param`, `ros2 lifecycle`, Ctrl-C."""
+import math
+import os
+import re
+import signal
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+from rmfc_ros.experiments.score import bag_series, score_bag
+from rmfc_ros.ros.stack import _ros_args, node_params, run_stack
+
+
+def ros2(env, *args, timeout=60, check=True):
+    p = subprocess.run(["ros2", *args], env={**env, "ROS_DOMAIN_ID": os.environ["ROS_DOMAIN_ID"]},
+                       capture_output=True, text=True, timeout=timeout)
+    if check:
+        assert p.returncode == 0, f"ros2 {' '.join(args)}: {p.stdout}{p.stderr}"
+    return p
+
+
+def start(env, *cmd, log):
+    """A process in its own group, as a shell starts it (Ctrl-C reaches the group)."""
+    return subprocess.Popen(list(cmd), env={**env, "ROS_DOMAIN_ID": os.environ["ROS_DOMAIN_ID"]},
+                            stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+
+
+def run_for(env, seconds: float, *cmd) -> str:
+    """The output of a command that runs until Ctrl-C (ros2 topic hz), after `seconds`."""
+    p = subprocess.Popen(list(cmd), env={**env, "ROS_DOMAIN_ID": os.environ["ROS_DOMAIN_ID"]},
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    time.sleep(seconds)
+    os.killpg(p.pid, signal.SIGINT)
+    out, _ = p.communicate(timeout=10)
+    return out
+
+
+def interrupt(p, timeout=5.0) -> float:
+    """Ctrl-C to p's group; the seconds until it exited (at most timeout, then it is killed)."""
+    t0 = time.monotonic()
+    os.killpg(p.pid, signal.SIGINT)
+    try:
+        p.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+        return math.inf
+    return time.monotonic() - t0
+
+
+def test_ros2_launch_flies_a_lockstep_flight_that_scores_as_rmfc_run(colcon_install, domain, tmp_path):
+    _, env = colcon_install
+    bag = tmp_path / "launched"
+    p = subprocess.run(["ros2", "launch", "rmfc_ros", "sim.launch.py", "scenario:=payload", "controller:=rmfc",
+                        "duration:=5.0", f"bag:={bag}"], env={**env, "ROS_DOMAIN_ID": str(domain)},
+                       capture_output=True, text=True, timeout=180)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "flight complete" in p.stdout + p.stderr
+    alone = run_stack(tmp_path / "alone", "payload", "rmfc", duration=5.0)
+    assert alone["done"]
+    launched, solo = score_bag(bag), score_bag(tmp_path / "alone")
+    assert launched["complete"] and launched["samples"] == 501
+    assert launched["ise"] == solo["ise"] and launched["isci"] == solo["isci"]
+
+
+def test_ros2_launch_exits_1_when_the_flight_fails(colcon_install, domain, tmp_path):
+    _, env = colcon_install
+    p = subprocess.run(["ros2", "launch", "rmfc_ros", "sim.launch.py", "scenario:=payload", "controller:=rmfc",
+                        "duration:=5.0", f"bag:={tmp_path / 'b'}", "gains_file:=/no/such/gains.yaml"],
+                       env={**env, "ROS_DOMAIN_ID": str(domain)}, capture_output=True, text=True, timeout=180)
+    assert p.returncode != 0
+    assert "plant_node ended the run as failed" in p.stdout + p.stderr
+
+
+def test_ros2_run_of_every_node_flies_and_ctrl_c_ends_them_within_5_s(colcon_install, domain, tmp_path):
+    _, env = colcon_install
+    bag = tmp_path / "run"
+    procs = {}
+    with open(tmp_path / "nodes.log", "w") as log:
+        try:
+            for name, params in node_params(bag, "wind", "rmfc", {}, "", 2.0, -1):
+                procs[name] = start(env, "ros2", "run", "rmfc_ros", name, *_ros_args(params), log=log)
+            assert procs["plant_node"].wait(timeout=120) == 0, (tmp_path / "nodes.log").read_text()
+            ended = {name: interrupt(p) for name, p in procs.items() if name != "plant_node"}
+        finally:
+            for p in procs.values():
+                if p.poll() is None:
+                    os.killpg(p.pid, signal.SIGKILL)
+    assert set(ended) == {"recorder_node", "viz_node", "trajectory_node", "controller_node", "estimator_node"}
+    assert max(ended.values()) <= 5.0, ended
+    s = score_bag(bag)
+    assert s["complete"] and s["samples"] == 201
+    assert s["ise"] == score_bag(_solo(tmp_path, "wind", 2.0))["ise"]
+
+
+def _solo(tmp_path, scenario, duration):
+    bag = tmp_path / f"solo-{scenario}"
+    assert run_stack(bag, scenario, "rmfc", duration=duration)["done"]
+    return bag
+
+
+def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_path):
+    """ros2 topic hz near 100 Hz, /tf in a second process, a parameter that acts
+    (max_tilt bounds the tilt from then on) and one that is refused, and a deactivated
+    controller handing the vehicle to the plant's failsafe: the launch then fails."""
+    _, env = colcon_install
+    bag = tmp_path / "rt"
+    with open(tmp_path / "launch.log", "w") as log:
+        launch = start(env, "ros2", "launch", "rmfc_ros", "sim.launch.py", "scenario:=basic", "mode:=realtime",
+                       "duration:=20.0", f"bag:={bag}", log=log)
+        try:
+            tf = ros2(env, "topic", "echo", "--once", "--timeout", "60", "/tf", "tf2_msgs/msg/TFMessage",
+                      timeout=70)   # the flight is on
+            assert "child_frame_id: base_link" in tf.stdout and "frame_id: odom" in tf.stdout
+            ok = ros2(env, "param", "set", "/controller_node", "max_tilt", "0.1")
+            assert "Set parameter successful" in ok.stdout
+            t_set = _sim_time(env)
+            no = ros2(env, "param", "set", "/controller_node", "controller", "bs", check=False)
+            assert "Setting parameter failed" in no.stdout + no.stderr and "fixed for the run" in no.stdout + no.stderr
+            assert ros2(env, "param", "get", "/controller_node", "controller").stdout.split()[-1] == "rmfc"
+            hz = run_for(env, 5.0, "ros2", "topic", "hz", "/odom", "--window", "100")
+            rates = [float(r) for r in re.findall(r"average rate: ([0-9.]+)", hz)]
+            assert rates and 90.0 <= rates[-1] <= 110.0, hz
+            assert t_set < 9.0, f"the parameter came too late to test it (t = {t_set:.1f} s)"
+            out = ros2(env, "lifecycle", "set", "/controller_node", "deactivate")
+            assert "Transitioning successful" in out.stdout
+            rc = launch.wait(timeout=60)
+        finally:
+            if launch.poll() is None:
+                interrupt(launch)
+    assert rc != 0, (tmp_path / "launch.log").read_text()
+    s = score_bag(bag)
+    assert s["outcome"] == "failed" and "failsafe" in s["reason"]
+    series = bag_series(bag)
+    t, q = series["t"], series["q_true"]
+    tilt = np.hypot(q[:, 3], q[:, 4])
+    after = (t > t_set + 0.5) & (t < float(s["failsafe_t"]))
+    assert after.sum() > 50 and tilt[after & (t > 5.0)].max() < 0.13   # 0.34 rad without the bound
+
+
+def _sim_time(env) -> float:
+    out = ros2(env, "topic", "echo", "--once", "--timeout", "10", "--qos-reliability", "best_effort", "/clock",
+               "rosgraph_msgs/msg/Clock").stdout
+    sec = int(re.search(r"sec: (\d+)", out).group(1))
+    nsec = int(re.search(r"nanosec: (\d+)", out).group(1))
+    return sec + nsec * 1e-9
+
+
+def test_ros2_lifecycle_drives_the_controller(colcon_install, domain, tmp_path):
+    _, env = colcon_install
+    with open(tmp_path / "ctrl.log", "w") as log:
+        node = start(env, "ros2", "run", "rmfc_ros", "controller_node", "--ros-args", "-p", "autostart:=false",
+                     log=log)
+        try:
+            deadline = time.monotonic() + 30
+            while "/controller_node" not in ros2(env, "lifecycle", "nodes").stdout:
+                assert time.monotonic() < deadline, "the managed node never appeared"
+                time.sleep(0.5)
+            assert ros2(env, "lifecycle", "get", "/controller_node").stdout.startswith("unconfigured")
+            # configure loads and validates the gains: a missing file fails the transition
+            ros2(env, "param", "set", "/controller_node", "gains_file", "/no/such/gains.yaml")
+            bad = ros2(env, "lifecycle", "set", "/controller_node", "configure", check=False)
+            assert "Transitioning failed" in bad.stdout + bad.stderr
+            assert ros2(env, "lifecycle", "get", "/controller_node").stdout.startswith("unconfigured")
+            ros2(env, "param", "set", "/controller_node", "gains_file", "''")
+            ros2(env, "param", "set", "/controller_node", "controller", "indi")   # unconfigured: allowed
+            assert "successful" in ros2(env, "lifecycle", "set", "/controller_node", "configure").stdout
+            assert ros2(env, "lifecycle", "get", "/controller_node").stdout.startswith("inactive")
+            refused = ros2(env, "param", "set", "/controller_node", "controller", "bs", check=False)
+            assert "fixed for the run" in refused.stdout + refused.stderr       # configured: refused
+            for transition, state in (("activate", "active"), ("deactivate", "inactive"), ("cleanup", "unconfigured")):
+                assert "successful" in ros2(env, "lifecycle", "set", "/controller_node", transition).stdout
+                assert ros2(env, "lifecycle", "get", "/controller_node").stdout.startswith(state)
+            assert interrupt(node) <= 5.0
+        finally:
+            if node.poll() is None:
+                os.killpg(node.pid, signal.SIGKILL)
+    assert "configure failed: gains file /no/such/gains.yaml does not exist" in (tmp_path / "ctrl.log").read_text()
+
+
+def test_a_best_effort_clock_drives_the_reference(colcon_install, domain, tmp_path):
+    """What `ros2 bag play --clock` publishes (best effort, rclcpp's ClockQoS) runs the
+    trajectory node started with the QoS override for it; its reliable default does not
+    match such a publisher (as an rclcpp subscriber would not)."""
+    import rclpy
+    from rosgraph_msgs.msg import Clock
+    from trajectory_msgs.msg import MultiDOFJointTrajectory
+
+    from rmfc_ros.ros import messages as M
+    from rmfc_ros.ros.node_common import CLOCK_QOS, LOOP_QOS
+    _, env = colcon_install
+    got = {}
+    for reliability in ("best_effort", "reliable"):
+        with open(tmp_path / f"{reliability}.log", "w") as log:
+            traj = start(env, "ros2", "run", "rmfc_ros", "trajectory_node", "--ros-args", "-p", "use_sim_time:=true",
+                         "-p", f"qos_overrides./clock.subscription.reliability:={reliability}", log=log)
+            ctx = rclpy.Context()
+            rclpy.init(context=ctx)
+            try:
+                node = rclpy.create_node("bag_player", context=ctx)
+                pub = node.create_publisher(Clock, "/clock", CLOCK_QOS)
+                refs = []
+                node.create_subscription(MultiDOFJointTrajectory, "/reference", refs.append, LOOP_QOS)
+                ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
+                ex.add_node(node)
+                k, end = 0, time.monotonic() + 8.0
+                while time.monotonic() < end and len(refs) < 20:
+                    k += 1
+                    pub.publish(M.clock_msg(M.step_ns(k, 0.01)))
+                    ex.spin_once(timeout_sec=0.01)
+                got[reliability] = len(refs)
+            finally:
+                rclpy.shutdown(context=ctx)
+                interrupt(traj)
+    assert got["best_effort"] >= 20 and got["reliable"] == 0, got
