@@ -14,6 +14,11 @@ realtime: a 100 Hz wall timer steps with the newest valid command (ZOH), from th
   command on (sample 0 waits for it, step_timeout at most); a command is valid for
   command_timeout (sim time) after its stamp, then failsafe. A period over 1.5x nominal
   is an overrun (logged, counted).
+A fleet (fleet.launch.py) has one clock: its leader plant (`fleet`: the followers'
+  namespaces) publishes /clock and sends sample k+1 only once every follower has applied
+  sample k (their ground_truth/cmd_wrench); a follower (`clock: follow`) publishes its
+  sample k when tick k arrives. Lockstep only. The leader's end is the fleet's: a
+  follower whose clock is gone ends failed.
 Failsafe (safety.failsafe_command): level, brake, descend for failsafe_duration, then the
 run ends as failed ("failsafe at t = ..."), in the diagnostics (so in the bag) and in
 the exit status. Both modes start once every link is matched (try_start).
@@ -33,9 +38,9 @@ from rosgraph_msgs.msg import Clock
 
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.health import (READY, Health, endpoint_name, full_name, reported_endpoints, statuses,
-                             topology_waiting)
-from rmfc_ros.ros.node_common import (CLOCK_QOS, HEALTH_QOS, LOOP_QOS, PROGRESS_TOPIC, declare, frames_from_params,
-                                      limits_from_params, live_parameters, run_node)
+                                 topology_waiting)
+from rmfc_ros.ros.node_common import (CLOCK_QOS, HEALTH_QOS, LOOP_QOS, PROGRESS_TOPIC, clock_subscription, declare,
+                                      frames_from_params, limits_from_params, live_parameters, run_node)
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
 from rmfc_ros.ros.inputs import wrench_input
 from rmfc_ros.core.safety import FailsafeParams, failsafe_command, saturate_command
@@ -80,6 +85,15 @@ class PlantNode(Node):
                         "whose diagnostics must say their links are matched before the flight")
         ns = self.get_namespace().rstrip("/")
         self.wait_for_nodes = [n if n.startswith("/") else f"{ns}/{n}" for n in map(str.strip, names.split(",")) if n]
+        self.clock_role = declare(self, "clock", "publish", "publish: this plant's /clock; follow: step on "
+                                  "the fleet leader's (lockstep)", choices=("publish", "follow"))
+        fleet = declare(self, "fleet", "", "leader of a fleet: comma-separated namespaces of the follower "
+                        "plants to keep in step (e.g. /uav2,/uav3)")
+        self.followers = [("/" + f.strip().strip("/")) for f in fleet.split(",") if f.strip()]
+        if (self.followers or self.clock_role == "follow") and self.mode != "lockstep":
+            raise ValueError("a fleet (clock:=follow or fleet:=...) flies in mode lockstep")
+        if self.followers and self.clock_role == "follow":
+            raise ValueError("a follower (clock:=follow) cannot lead a fleet (fleet:=...)")
         self.wait_for_recorder = declare(self, "wait_for_recorder", False, "lockstep: pause for the "
                                          "recorder (recorder/progress), and start only once it is up")
         self.start_timeout = declare(self, "start_timeout", 30.0, "wall time to wait for them [s]", 0.1, 3600.0)
@@ -120,13 +134,18 @@ class PlantNode(Node):
         self.cmd = self.sim.last_cmd.copy()
         self.cmd_ns = None             # stamp of self.cmd (realtime), None before the first
         self.recorded_ns = -1          # newest sample the recorder holds
-        self._waiting_record = False   # lockstep: the next sample waits for the recorder
+        self._blocked = False          # lockstep: the next sample waits (recorder, fleet, tick)
+        self._blocked_at = None        # wall time [s] it began waiting
+        self.tick_ns = -1              # follower: the newest tick of the leader's clock
+        self.fleet_ns = {}             # leader: follower namespace -> newest sample it applied
+        self.fleet_done = set()        # leader: followers whose run has ended
         self._last_tick = None
         self._last_overrun_log = 0.0
         self.health = Health(self, stamp=lambda: self.ns())
         # realtime: best effort, as rclcpp's ClockQoS and `ros2 bag play --clock` publish it
         # (a late tick is superseded by the next); lockstep: every tick is a sample
-        self.clock_pub = self.create_publisher(Clock, "/clock", CLOCK_QOS if self.mode == "realtime" else LOOP_QOS)
+        self.clock_pub = None if self.clock_role == "follow" else \
+            self.create_publisher(Clock, "/clock", CLOCK_QOS if self.mode == "realtime" else LOOP_QOS)
         self.odom_pub = self.create_publisher(Odometry, "odom", LOOP_QOS)
         self.truth_pub = self.create_publisher(Odometry, "ground_truth/odom", LOOP_QOS)
         self.dist_pub = self.create_publisher(AccelStamped, "ground_truth/disturbance", LOOP_QOS)
@@ -141,6 +160,12 @@ class PlantNode(Node):
         self.plants_started = set()    # wall time [s] each plant heard of started its flight
         self.started_at = None
         self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, HEALTH_QOS)
+        if self.clock_role == "follow":
+            clock_subscription(self, self.on_clock)
+        for f in self.followers:
+            self.create_subscription(WrenchStamped, f"{f}/ground_truth/cmd_wrench",
+                                     (lambda name: lambda m: self.on_follower_applied(name, m))(f), LOOP_QOS)
+            self.create_subscription(DiagnosticArray, f"{f}/diagnostics", self.on_follower_status, HEALTH_QOS)
         self._ready_at = None
         self._held = []            # (publisher, message) of the ground truth, see publish_sample
         self.publish_times = []    # wall time [s, monotonic] of each sample's odom
@@ -197,7 +222,8 @@ class PlantNode(Node):
         """
         odom, truth = self.sim.measure()
         ns = self.ns()
-        self.clock_pub.publish(M.clock_msg(ns, out=self._msgs["clock"]))
+        if self.clock_pub is not None:
+            self.clock_pub.publish(M.clock_msg(ns, out=self._msgs["clock"]))
         truth_msg = M.odom_msg(truth, ns, out=self._msgs["truth"], frames=self.frames)
         # without sensor noise the measured odometry is the true one: one message for both
         self.odom_pub.publish(truth_msg if odom is truth else M.odom_msg(odom, ns, out=self._msgs["odom"],
@@ -217,6 +243,30 @@ class PlantNode(Node):
             return True
         return self.recorded_ns >= M.step_ns(self.sim.k - RECORD_WINDOW, self.Ts)
 
+    def fleet_in_step(self) -> bool:
+        """Leader: has every follower still flying applied sample k - 1?"""
+        prev = M.step_ns(self.sim.k - 1, self.Ts)
+        return all(self.fleet_ns.get(f, -1) >= prev for f in self.followers if f not in self.fleet_done)
+
+    def may_publish(self) -> str | None:
+        """Why sample k cannot go out yet (the recorder, the fleet, the leader's tick), or None."""
+        if not self.record_window_open():
+            return "the recorder"
+        if self.followers and not self.fleet_in_step():
+            return "the fleet"
+        if self.clock_role == "follow" and self.tick_ns < self.ns():
+            return "the clock"
+        return None
+
+    def resume(self) -> None:
+        """Send the sample that was waiting, once nothing holds it back."""
+        if self._blocked and not self.done and self.may_publish() is None:
+            self._blocked = False
+            if self.failsafe_at is None:
+                self.publish_sample()
+            else:
+                self.fly_failsafe()
+
     def advance(self, cmd) -> None:
         """Apply cmd to sample k: record it, integrate to k+1, publish sample k+1."""
         self.release()
@@ -235,10 +285,10 @@ class PlantNode(Node):
         if self.failsafe_at is not None and self.sim.t - self.failsafe_at >= self.failsafe_duration - 1e-9:
             self.fail(f"failsafe at t = {self.failsafe_at:.2f} s: {self.failsafe_reason}")
             return
-        if self.record_window_open():
+        if self.may_publish() is None:
             self.publish_sample()
         else:
-            self._waiting_record = True
+            self._blocked, self._blocked_at = True, time.monotonic()
 
     def summarize(self, outcome: str) -> None:
         """The run's outcome and counters into the last diagnostics status (so the bag)."""
@@ -311,7 +361,7 @@ class PlantNode(Node):
             self.cmd, self.cmd_ns = cmd, ns
             self.release()
             return True
-        if ns != self.ns() or self._waiting_record or self.failsafe_at is not None:
+        if ns != self.ns() or self._blocked or self.failsafe_at is not None:
             return self.health.refuse("cmd_wrench", "not for the current sample")
         self.cmd, self.cmd_ns = cmd, ns
         self.advance(cmd)
@@ -319,12 +369,26 @@ class PlantNode(Node):
 
     def on_progress(self, msg: Clock) -> None:
         self.recorded_ns = max(self.recorded_ns, M.to_ns(msg.clock))
-        if self._waiting_record and self.record_window_open():
-            self._waiting_record = False
-            if self.failsafe_at is None:
-                self.publish_sample()
-            else:
-                self.fly_failsafe()
+        self.resume()
+
+    def on_clock(self, msg: Clock) -> None:
+        """Follower: the leader's tick k lets this plant's sample k out."""
+        self.tick_ns = max(self.tick_ns, M.to_ns(msg.clock))
+        if self.started:
+            self.resume()
+
+    def on_follower_applied(self, follower: str, msg: WrenchStamped) -> None:
+        self.fleet_ns[follower] = max(self.fleet_ns.get(follower, -1), M.to_ns(msg.header.stamp))
+        self.resume()
+
+    def on_follower_status(self, msg: DiagnosticArray) -> None:
+        """Leader: a follower's readiness ("armed") and its end (an outcome)."""
+        got = statuses(msg)
+        self.peers.update(got)
+        for name, (_, _, values) in got.items():
+            if "outcome" in values:
+                self.fleet_done.add(name.rsplit("/", 1)[0])
+                self.resume()
 
     def on_diagnostics(self, msg: DiagnosticArray) -> None:
         got = statuses(msg)
@@ -365,6 +429,10 @@ class PlantNode(Node):
         for name in names:
             if self.peers.get(name, (None, ""))[1] != READY:
                 return f"{name} ({self.peers.get(name, (None, 'no status yet'))[1]})"
+        for f in self.followers:
+            st = self.peers.get(f"{f}/plant_node")
+            if st is None or "armed" not in st[2]:
+                return f"the follower {f}/plant_node ({st[1] if st else 'no status yet'})"
         reports = {name: reported_endpoints(self.peers[name][2]) for name in names}
         reports[full_name(self)] = self.health.endpoints()
         return topology_waiting(reports)
@@ -394,14 +462,25 @@ class PlantNode(Node):
             self.started_at = time.time()
             self.health.set("started_at", repr(self.started_at))
             self._last_tick = now
-            self.publish_sample()
+            if self.clock_role == "follow":     # sample 0 goes out with the leader's tick 0
+                self.health.set("armed", "1")
+                self.health.publish(force=True)
+                self.publish_times.append(now)  # the watchdog's reference until then
+                self._blocked, self._blocked_at = True, now
+                self.resume()
+            else:
+                self.publish_sample()
         elif now - self._created > self.start_timeout:
             self.fail(f"not started after {self.start_timeout} s: waiting for {why}")
+
+    def own_topics(self) -> tuple:
+        """The topics only this plant may publish: odom, and /clock unless it follows one."""
+        return (self.odom_pub.topic_name,) if self.clock_role == "follow" else ("/clock", self.odom_pub.topic_name)
 
     def refuse_second_plant(self) -> bool:
         """Before the flight: fail if /clock or odom has another publisher. In flight: fail
         if a plant that started earlier is heard of (earlier_plant)."""
-        for topic in ("/clock", self.odom_pub.topic_name):
+        for topic in self.own_topics():
             others = self.other_publishers(topic)
             if others and (not self.started or self.earlier_plant()):
                 self.fail(f"{topic} already has a publisher ({', '.join(others)}): one plant per "
@@ -414,7 +493,7 @@ class PlantNode(Node):
         other publisher of /clock or odom (any node can publish)."""
         if self.refuse_second_plant():
             return
-        for topic in ("/clock", self.odom_pub.topic_name):
+        for topic in self.own_topics():
             for name in self.other_publishers(topic):
                 if (topic, name) not in self._warned_publishers:
                     self._warned_publishers.add((topic, name))
@@ -433,7 +512,7 @@ class PlantNode(Node):
     # ---- timers ----------------------------------------------------------------------
     def fly_failsafe(self) -> None:
         """Lockstep: step the failsafe as far as the recorder window allows."""
-        while not self.done and not self._waiting_record:
+        while not self.done and not self._blocked:
             self.advance(self.failsafe_cmd())
 
     def on_watchdog(self) -> None:
@@ -442,9 +521,20 @@ class PlantNode(Node):
         self.watch_publishers()
         if self.done:
             return
-        if self._waiting_record:
-            if self.count_publishers(PROGRESS_TOPIC) < 1:
+        if self._blocked:
+            why = self.may_publish()
+            if why == "the recorder" and self.count_publishers(PROGRESS_TOPIC) < 1:
                 self.fail(f"the recorder is gone at t={self.sim.t:.2f} s: nothing records the flight")
+            elif why == "the clock" and self.started and self.count_publishers("/clock") < 1:
+                self.fail(f"the fleet's clock is gone at t={self.sim.t:.2f} s (its leader plant ended)")
+            elif why == "the fleet":
+                for f in self.followers:   # a follower that vanished without an outcome
+                    if f not in self.fleet_done and self.count_publishers(f"{f}/ground_truth/cmd_wrench") < 1:
+                        self.get_logger().warn(f"the follower {f} is gone at t={self.sim.t:.2f} s")
+                        self.fleet_done.add(f)
+                self.resume()
+            if not self.done and self._blocked and time.monotonic() - self._blocked_at > self.start_timeout:
+                self.fail(f"waited {self.start_timeout} s at t={self.sim.t:.2f} s for {why}")
             return
         if self.failsafe_at is not None:
             self.fly_failsafe()

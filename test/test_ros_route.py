@@ -216,3 +216,23 @@ def test_a_best_effort_clock_drives_the_reference(colcon_install, domain, tmp_pa
                 rclpy.shutdown(context=ctx)
                 interrupt(traj)
     assert got["best_effort"] >= 20 and got["reliable"] == 0, got
+
+
+def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(colcon_install, domain, tmp_path):
+    from rmfc_ros.bag.mcap_io import read_bag
+    _, env = colcon_install
+    root = tmp_path / "fleet"
+    p = subprocess.run(["ros2", "launch", "rmfc_ros", "fleet.launch.py", "n:=3", "scenario:=payload",
+                        "controller:=rmfc", "duration:=3.0", f"bag:={root}"],
+                       env={**env, "ROS_DOMAIN_ID": str(domain)}, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    solo = score_bag(_solo(tmp_path, "payload", 3.0))
+    for k in (1, 2, 3):
+        bag = root / f"uav{k}"
+        s = score_bag(bag, namespace=f"/uav{k}")
+        assert s["complete"] and s["samples"] == 301, s
+        assert s["ise"] == solo["ise"] and s["isci"] == solo["isci"]
+        msgs = read_bag(bag, topics=["/clock", f"/uav{k}/reference", f"/uav{k}/odom"])
+        assert [len(msgs[t]) for t in msgs] == [301, 301, 301]     # one clock, one reference each
+        odom = msgs[f"/uav{k}/odom"][0][1]
+        assert (odom.header.frame_id, odom.child_frame_id) == (f"uav{k}/odom", f"uav{k}/base_link")

@@ -44,9 +44,11 @@ def _values(context) -> dict:
     return {k: LaunchConfiguration(k).perform(context) for k in ARGUMENTS}
 
 
-def flight_actions(v: dict, shutdown_when_done: bool = True) -> list:
+def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None = None, ended: dict | None = None,
+                   vehicles: int = 1) -> list:
     """launch_ros Nodes of one flight (v: the ARGUMENTS' values as strings) and the event
-    handlers that end it."""
+    handlers that end it: a shutdown once `vehicles` plants and recorders have exited
+    (`ended`, shared by a fleet's flights). fleet: the plant's fleet parameters."""
     from launch.actions import EmitEvent, LogInfo, RegisterEventHandler
     from launch.event_handlers import OnProcessExit
     from launch.events import Shutdown
@@ -54,8 +56,10 @@ def flight_actions(v: dict, shutdown_when_done: bool = True) -> list:
 
     from rmfc_ros.ros.stack import node_params
     bag = v["bag"] or f"bags/{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
+    prefix = f"{v['namespace'].strip('/')}/" if fleet is not None else ""
     specs = node_params(bag, v["scenario"], v["controller"], {}, v["gains_file"], float(v["duration"]) or None,
-                        int(v["noise_seed"]), v["mode"], v["vehicle"], v["trajectory"])
+                        int(v["noise_seed"]), v["mode"], v["vehicle"], v["trajectory"], frame_prefix=prefix,
+                        fleet=fleet)
     ns = v["namespace"]
     managed = v["managed"].lower() in ("true", "1", "yes")
     nodes, driving = {}, []
@@ -70,19 +74,19 @@ def flight_actions(v: dict, shutdown_when_done: bool = True) -> list:
         else:
             nodes[name] = Node(parameters=[params], **kw)
     where = f"{ns}/" if ns else ""
-    ended = {}
+    ended = {} if ended is None else ended
 
     def on_exit(name):
         def cb(event, context):
-            ended[name] = event.returncode
+            ended[where + name] = event.returncode
             if name == "plant_node" and event.returncode != 0:
                 raise FlightFailed(f"{where}plant_node ended the run as failed (exit {event.returncode}); "
                                    f"{bag} holds what was recorded")
-            if len(ended) < 2:
+            if len(ended) < 2 * vehicles:
                 return None
-            done = [LogInfo(msg=f"{where}flight complete: {bag}")]
+            done = [LogInfo(msg=f"flight complete: {bag}" if vehicles == 1 else f"fleet of {vehicles} complete")]
             if shutdown_when_done:
-                done.append(EmitEvent(event=Shutdown(reason=f"{where}recorder_node closed {bag}")))
+                done.append(EmitEvent(event=Shutdown(reason="every recorder closed its bag")))
             return done
         return cb
 
@@ -111,3 +115,32 @@ def _drive(node) -> list:
 def flight_nodes(context, *args, **kwargs) -> list:
     """OpaqueFunction of sim.launch.py."""
     return flight_actions(_values(context))
+
+
+def fleet_arguments() -> list:
+    from launch.actions import DeclareLaunchArgument
+    return [DeclareLaunchArgument("n", default_value="3", description="vehicles, namespaces uav1..uavN"),
+            *(a for a in flight_arguments() if a.name not in ("namespace",))]
+
+
+def fleet_nodes(context, *args, **kwargs) -> list:
+    """OpaqueFunction of fleet.launch.py: n flights in namespaces uav1..uavn on one clock
+    (uav1's plant leads, plant_node's fleet), each with its own bag <bag>/uavK and frame
+    ids uavK/odom, uavK/base_link."""
+    from launch.substitutions import LaunchConfiguration
+    n = int(LaunchConfiguration("n").perform(context))
+    if not 1 <= n <= 50:
+        raise ValueError(f"n:={n}: a fleet has 1 to 50 vehicles")
+    v = _values_without(context, "namespace")
+    root = v["bag"] or f"bags/fleet-{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
+    ended, actions = {}, []
+    for k in range(1, n + 1):
+        role = ({"fleet": ",".join(f"/uav{j}" for j in range(2, n + 1))} if k == 1 else {"clock": "follow"})
+        actions += flight_actions({**v, "namespace": f"uav{k}", "bag": f"{root}/uav{k}"}, fleet=role,
+                                  ended=ended, vehicles=n)
+    return actions
+
+
+def _values_without(context, *names) -> dict:
+    from launch.substitutions import LaunchConfiguration
+    return {k: (LaunchConfiguration(k).perform(context) if k not in names else "") for k in ARGUMENTS}

@@ -33,11 +33,12 @@ def _params(d: dict) -> list[Parameter]:
 def node_params(bag, scenario: str, controller: str, options: dict | None, gains_file: str,
                 duration: float | None, noise_seed: int, mode: str = "lockstep",
                 vehicle: str = DEFAULT_VEHICLE, trajectory: str = DEFAULT_TRAJECTORY, viz: bool = True,
-                frame_prefix: str = "") -> list[tuple[str, dict]]:
+                frame_prefix: str = "", fleet: dict | None = None) -> list[tuple[str, dict]]:
     """(node name, parameters) of every node of a run, in start order (the plant last).
     Every way to fly a run -- one process, a process per node, `ros2 launch` -- starts
     exactly these. duration None: the trajectory's. viz: with viz_node (TF, paths,
-    markers). frame_prefix: the vehicle's frame ids' prefix (a fleet's uav1/)."""
+    markers). frame_prefix: the vehicle's frame ids' prefix (a fleet's uav1/). fleet: the
+    plant's `clock` and `fleet` parameters in a fleet (plant_node)."""
     frames = {"frame_prefix": frame_prefix} if frame_prefix else {}
     ctrl = {"controller": controller, "scenario": scenario, "gains_file": gains_file,
             "vehicle": vehicle, **(options or {}), **frames}
@@ -57,7 +58,7 @@ def node_params(bag, scenario: str, controller: str, options: dict | None, gains
                                  "mode": mode, "wait_for_recorder": True,
                                  "wait_for_nodes": ",".join(name for name, _ in nodes if name != "viz_node"),
                                  # odom subscribers: recorder, controller and the estimator if any
-                                 "wait_for_subscribers": 3 if estimated else 2}))
+                                 "wait_for_subscribers": 3 if estimated else 2, **(fleet or {})}))
     return nodes
 
 
