@@ -7,10 +7,12 @@ STAMP  := $(VENV)/.rmfc-installed
 OUT    ?= bags/table
 # every law with the gains of one robust tuning protocol (README "Tuning")
 GAINS  ?= config/gains/robust
+# the parts of ROS 2 no registry ships (ros2cli, launch, tf2_msgs, ament lint), built into the venv
+ROS2_TOOLS ?= ../shared/ros2-tools
 # DDS stays on this machine unless the caller says otherwise.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
-.PHONY: setup run table-headless test bench clean
+.PHONY: setup ros2-tools run table-headless test bench clean
 
 setup: $(STAMP)
 
@@ -30,8 +32,22 @@ run: setup
 table-headless: setup
 	$(VENV)/bin/rmfc table --headless --gains $(GAINS) --out $(OUT)-headless
 
-test: setup
-	$(PY) -m pytest -q test
+ros2-tools: setup
+	@if [ -x $(ROS2_TOOLS)/install.sh ]; then $(ROS2_TOOLS)/install.sh $(VENV); \
+	else echo "make: no $(ROS2_TOOLS)/install.sh: the tests use the ROS 2 tools on PATH, or skip saying which is missing"; fi
+
+# the suite as a ROS user runs it: colcon build, then colcon test, in a temporary workspace
+# (plain pytest where no ROS 2 command line exists)
+test: ros2-tools
+	@set -e; \
+	if [ -f $(VENV)/ros2-tools/setup.sh ]; then . $(VENV)/ros2-tools/setup.sh; fi; \
+	if ! command -v ros2 >/dev/null; then $(PY) -m pytest -q test; exit; fi; \
+	ws=$$(mktemp -d /tmp/rmfc_ros-colcon.XXXXXX); cd $$ws; \
+	colcon build --base-paths $(CURDIR) --packages-select rmfc_ros >build.log 2>&1 || { tail -30 build.log; exit 1; }; \
+	. install/setup.sh; \
+	colcon test --base-paths $(CURDIR) --packages-select rmfc_ros --return-code-on-test-failure \
+	  --event-handlers console_direct+ --pytest-args -q; \
+	colcon test-result --all --verbose; rm -rf $$ws
 
 bench: setup
 	$(PY) bench/headless.py

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """Batched core speed: vehicle-seconds simulated per wall second for N vehicles at once,
 beside the scalar core (one flight after another) and the batched plant alone (the
 floor: the same steps with a fixed hover command), and memory per vehicle.
@@ -121,7 +134,8 @@ def main() -> None:
         for n in args.sizes:
             if n >= 100 * args.workers:
                 wall = parallel(n, d, args.controller, args.workers)
-                par.append({"n": n, "workers": args.workers, "wall_s": wall, "vehicle_seconds_per_second": n * d / wall})
+                par.append({"n": n, "workers": args.workers, "wall_s": wall,
+                            "vehicle_seconds_per_second": n * d / wall})
     out = {"controller": args.controller, "duration_s": d, "cores": os.cpu_count(),
            "scalar_vehicle_seconds_per_second": d / s, "rows": rows, "parallel": par,
            "best_vehicle_seconds_per_second": max(r["vehicle_seconds_per_second"] for r in rows + par)}

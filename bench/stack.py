@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """ROS stack speed beside its floor, measured in the same run (issue 3).
 
 floor: the same five nodes, topics, QoS, use_sim_time and executor, with callbacks that
@@ -37,7 +50,7 @@ from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.node_common import (LOOP_QOS, TOPICS, default_environment, make_executor,
-                                  startup_objects_frozen)
+                                      startup_objects_frozen)
 from rmfc_ros.bag.mcap_io import message_class
 from rmfc_ros.ros.stack import run_processes, run_stack
 

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """N simulated vehicles stepped at once: the plant of sim_node.dynamics with a leading
 vehicle axis, each vehicle with its own body (mass, inertia, rotors, friction) and
 disturbances. State (N, 16) as Quadrotor's; one RK4 with the same substeps and the same
@@ -35,7 +48,7 @@ class BatchPlant:
         self.substeps = vehicles[0].substeps
         f = lambda k: np.array([getattr(v, k) for v in vehicles], float)   # noqa: E731
         self.mass = np.asarray(masses, float)
-        self.I = np.stack((f("Ix"), f("Iy"), f("Iz")))                  # (3, N)
+        self.I = np.stack((f("Ix"), f("Iy"), f("Iz")))                  # (3, N)  # noqa: E741
         self.g = vehicles[0].g
         self.Kft_m = f("Kft").T / self.mass                             # (3, N)
         self.Kfa = f("Kfa").T

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """plant_node: the simulator on ROS, and the vehicle's flight controller (DESIGN.md 1, 4, 5, 8).
 
 pub: /clock, odom (measured), ground_truth/odom, ground_truth/disturbance,
@@ -226,8 +239,8 @@ class PlantNode(Node):
             self.clock_pub.publish(M.clock_msg(ns, out=self._msgs["clock"]))
         truth_msg = M.odom_msg(truth, ns, out=self._msgs["truth"], frames=self.frames)
         # without sensor noise the measured odometry is the true one: one message for both
-        self.odom_pub.publish(truth_msg if odom is truth else M.odom_msg(odom, ns, out=self._msgs["odom"],
-                                                                                 frames=self.frames))
+        self.odom_pub.publish(truth_msg if odom is truth else
+                              M.odom_msg(odom, ns, out=self._msgs["odom"], frames=self.frames))
         self.publish_times.append(time.monotonic())
         self._held.append((self.truth_pub, truth_msg))
 

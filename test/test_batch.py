@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """The batched core: vehicle i of a batch equals the scalar run of the same case."""
 import numpy as np
 import pytest
@@ -22,8 +35,9 @@ def cases(controller, kind):
     for i, (vehicle, payload, inertia) in enumerate((("ardrone", 1.0, 1.0), ("ardrone", 1.3, 0.7), ("f450", 1.1, 1.2))):
         sc = scenario_from_dict({"name": kind, "seed": 10 + i, "payload_mass_factor": payload,
                                  "model_inertia_factor": inertia, **DISTURBANCES[kind]})
-        g = type(base)(**{k: tuple(np.asarray(getattr(base, k)) * (1 + 0.05 * i if k in controller_spec(controller).tuned
-                                                                  else 1.0)) for k in vars(base)})
+        tuned = controller_spec(controller).tuned
+        g = type(base)(**{k: tuple(np.asarray(getattr(base, k)) * (1 + 0.05 * i if k in tuned else 1.0))
+                          for k in vars(base)})
         out.append(Case(sc, load_vehicle(vehicle), g))
     return out
 

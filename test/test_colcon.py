@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """The ament route: colcon builds the package, and `ros2 run`'s lookup finds every node."""
 import os
 import subprocess
@@ -14,6 +27,15 @@ EXECUTABLES = ["plant_node", "trajectory_node", "estimator_node", "controller_no
 @pytest.fixture(scope="module")
 def install(colcon_install):
     return colcon_install[0]
+
+
+def _env(install):
+    """Only the install tree on the paths: what it needs, not what this venv has."""
+    env = dict(os.environ)
+    env["AMENT_PREFIX_PATH"] = str(install / "rmfc_ros")
+    site = next((install / "rmfc_ros" / "lib").glob("python3*/site-packages"))
+    env["PYTHONPATH"] = str(site)
+    return env
 
 
 def test_ros2_run_lookup_finds_every_executable(install):

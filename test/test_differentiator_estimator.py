@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 import numpy as np
 import pytest
 
@@ -55,7 +68,8 @@ def test_literal_rmfc_equals_ipd_with_alpha_b_plus_kappa():
     alpha = model.input_gain + kappa
     K = dict(K_ES=(20.0,) * 6, K_DI=(5.0,) * 6)
     rmfc = RMFC(model, RMFCGains(kappa=tuple(kappa), **K), estimator_mode="literal")
-    ipd = MFC(model, MFCGains(K_P=K["K_ES"], K_D=K["K_DI"], alpha_scale=tuple(alpha / model.input_gain)), estimator_mode="mfc_literal")
+    ipd = MFC(model, MFCGains(K_P=K["K_ES"], K_D=K["K_DI"], alpha_scale=tuple(alpha / model.input_gain)),
+              estimator_mode="mfc_literal")
     e1 = DisturbanceEstimator(model, Ts, (11, 11), "literal", kappa=kappa)
     e2 = DisturbanceEstimator(model, Ts, (11, 11), "mfc_literal", alpha=alpha)
     rng = np.random.default_rng(1)

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """Disturbances beyond the paper and vehicles as data."""
 import numpy as np
 import pytest
@@ -62,7 +75,7 @@ def test_every_scenario_key_is_checked(data, word):
 
 def test_the_ardrone_mixer_is_the_papers_plus_frame():
     v = load_vehicle("ardrone")
-    b, d, l = v.thrust_coeff, v.drag_coeff, v.arm
+    b, d, l = v.thrust_coeff, v.drag_coeff, v.arm   # noqa: E741 (the paper's l)
     np.testing.assert_allclose(v.mixer(), [[b, b, b, b], [0, -l * b, 0, l * b], [-l * b, 0, l * b, 0],
                                            [-d, d, -d, d]], rtol=1e-15, atol=0)
 

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """Faults and attacks (README "Faults and bad input"): a real rclpy attacker node on the
 test's domain against the node executables started as `rmfc run --processes` starts
 them, real signals to real processes, bags read back from disk."""
@@ -341,6 +354,7 @@ def test_a_stopped_recorder_pauses_lockstep_and_loses_nothing(tmp_path):
 
 def test_a_second_plant_is_refused_in_one_line(tmp_path):
     procs_of_attack = {}
+
     def attack(atk, procs):
         atk.wait_for_time(1.0)
         from rmfc_ros.ros.stack import node_executable

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """Registries and their contracts: every controller x vehicle x trajectory flies headless,
 one case of each new kind flies through ROS as it does headless, the layers import as
 documented, and the params files hold the declared defaults."""
@@ -176,8 +189,8 @@ def test_a_new_kind_through_ros_equals_headless(tmp_path, controller, trajectory
 
 
 DISTURBANCE_CASES = {"wind": {}, "turbulence": {"w20": 15.4, "mean_wind": [2.0, 1.0, 0.0]},
-                     "air_wind": {"velocity": [4.0, 0.0, 0.0]}, "noise": {"amplitude": 0.005, "velocity": 0.02,
-                                                                        "rates": 0.01},
+                     "air_wind": {"velocity": [4.0, 0.0, 0.0]},
+                     "noise": {"amplitude": 0.005, "velocity": 0.02, "rates": 0.01},
                      "delay": {"samples": 2}}
 
 

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """The ROS 2 user's route through the real tools, on a colcon build of the package:
 `ros2 launch`, `ros2 run`, `ros2 topic`, `ros2 param`, `ros2 lifecycle`, Ctrl-C."""
 import math
@@ -8,7 +21,6 @@ import subprocess
 import time
 
 import numpy as np
-import pytest
 
 from rmfc_ros.experiments.score import bag_series, score_bag
 from rmfc_ros.ros.stack import _ros_args, node_params, run_stack

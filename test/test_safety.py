@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """The gates and the failsafe law of rmfc_ros.core.safety (numpy only)."""
 import math
 
@@ -6,7 +19,7 @@ import pytest
 
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
 from rmfc_ros.core.safety import (FailsafeParams, JumpGate, Limits, OdomGate, StampGate, check_command,
-                             check_estimate, check_state, failsafe_command, saturate_command)
+                                  check_estimate, check_state, failsafe_command, saturate_command)
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle
 from sim_node.dynamics import Quadrotor

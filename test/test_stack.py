@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """Launch-free integration tests: real rclpy nodes on real executors, real MCAP bags."""
 import json
 import os
@@ -85,8 +98,8 @@ def test_independent_readers_open_the_bag(rmfc_bag):
         for conn, t, raw in reader.messages(connections=odom):
             msg = reader.deserialize(raw, conn.msgtype)
             stamps.append(msg.header.stamp.sec * 10 ** 9 + msg.header.stamp.nanosec)
-        for conn, t, raw in reader.messages(connections=[c for c in reader.connections
-                                                          if c.topic in ("/ground_truth/odom", "/reference")]):
+        wanted = [c for c in reader.connections if c.topic in ("/ground_truth/odom", "/reference")]
+        for conn, t, raw in reader.messages(connections=wanted):
             msg = reader.deserialize(raw, conn.msgtype)
             ns = msg.header.stamp.sec * 10 ** 9 + msg.header.stamp.nanosec
             if conn.topic == "/reference":

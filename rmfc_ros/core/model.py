@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """The paper's nominal quadrotor model, eq. (1)-(3) and its compact form eq. (6).
 
     M q'' + C(q, q') q' + G = B u,        q = (x, y, z, phi, theta, psi)
@@ -60,7 +73,7 @@ class NominalModel:
 
     def _set(self, nominal: np.ndarray, design: np.ndarray, g: float) -> None:
         """nominal, design: (..., 4) of (m, Ix, Iy, Iz)."""
-        m, I = nominal[..., :1], nominal[..., 1:]
+        m, I = nominal[..., :1], nominal[..., 1:]   # noqa: E741 (the paper's I)
         self.g = float(g)
         self.inertia = I                                              # (..., 3) [kg m^2]
         self.mass_diag = np.concatenate((np.repeat(m, 3, -1), I), -1)   # diag(M), (..., 6)
@@ -111,7 +124,7 @@ class NominalModel:
             dphi, dtheta, dpsi = eta_dot.tolist()
             return np.array([(Iz - Iy) * dtheta * dpsi, (Ix - Iz) * dphi * dpsi, (Iy - Ix) * dphi * dtheta])
         dphi, dtheta, dpsi = eta_dot[..., 0], eta_dot[..., 1], eta_dot[..., 2]
-        I = self.inertia
+        I = self.inertia   # noqa: E741 (the paper's I)
         return np.stack(((I[..., 2] - I[..., 1]) * dtheta * dpsi,
                          (I[..., 0] - I[..., 2]) * dphi * dpsi,
                          (I[..., 1] - I[..., 0]) * dphi * dtheta), -1)

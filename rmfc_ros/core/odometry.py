@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """What a nav_msgs/Odometry carries, as plain numbers, and its conversion to (q, q').
 
 REP-103/105: pose of base_link in odom (ENU, z up), orientation as a quaternion (x, y, z, w),
@@ -14,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rmfc_ros.core.rotations import (body_rates_to_euler_rates, euler_to_quaternion,
-                                quaternion_to_euler, rotation)
+                                     quaternion_to_euler, rotation)
 
 
 @dataclass

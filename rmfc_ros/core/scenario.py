@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """Scenarios as data (config/scenarios/*.yaml), READING.md "Scenarios".
 
 A scenario says what differs from the ideal flight: the flying mass (payload), the
@@ -124,7 +137,8 @@ def with_draws(scenario: Scenario, vehicle, p: dict) -> tuple:
         base = dist["wind"].get("amplitudes", disturbances.registry()["wind"].amplitudes)
         dist["wind"]["amplitudes"] = [a * float(p["wind_amplitude"]) for a in base]
     if "wind_phase" in p:
-        dist["wind"]["t_ref"] = dist["wind"].get("t_ref", disturbances.registry()["wind"].t_ref) + float(p["wind_phase"])
+        t_ref = dist["wind"].get("t_ref", disturbances.registry()["wind"].t_ref)
+        dist["wind"]["t_ref"] = t_ref + float(p["wind_phase"])
     inertia = float(p.get("inertia_factor", 1.0))
     body = vehicle if inertia == 1.0 else vehicle.replace(Ix=vehicle.Ix * inertia, Iy=vehicle.Iy * inertia,
                                                           Iz=vehicle.Iz * inertia)

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """The closed loop of N flights at once: the batched plant (sim_node.batch), the same
 estimator and control laws as one flight (their arrays take a leading vehicle axis),
 one trajectory sampled once per step, in the order closed_loop.simulate calls them.
@@ -120,7 +133,8 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
     last = np.full(N, n - 1)
     e2_prev = f2_prev = None
     u_prev = None
-    logs = {k: np.zeros((N, n, w)) for k, w in (("q_true", 6), ("q_ref", 6), ("cmd", 4), ("estimate", 6))} if log else None
+    logs = ({k: np.zeros((N, n, w)) for k, w in (("q_true", 6), ("q_ref", 6), ("cmd", 4), ("estimate", 6))}
+            if log else None)
     with np.errstate(all="ignore"):
         for k in range(n):
             x = plant.state

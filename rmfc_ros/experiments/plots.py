@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """rmfc plot: the paper's Figure 3 (x, y, z tracking errors) and Figure 4 (u1..u4) style
 PNGs, the x-y path against the square, and dF^ against the disturbance the plant applied --
 all from bags alone. plot_bags returns, per figure, the series it drew (read back from the
@@ -49,7 +62,7 @@ def plot_bags(bags, out, labels=None) -> dict:
         for i, ax in enumerate(axes):
             ax.plot(s["t"], e[:, i], label=lab, lw=0.9)
     drawn["figure3_errors.png"] = _save_time_panels(fig, axes, [f"Error {n} [m]" for n in AXES[:3]],
-                                                     "Tracking errors (Figure 3)", out / "figure3_errors.png")
+                                                    "Tracking errors (Figure 3)", out / "figure3_errors.png")
 
     fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
     for s, lab in zip(series, labels):

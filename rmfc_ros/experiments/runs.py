@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """The paper's experiment as a list of paired runs (`rmfc table`).
 
 Every scenario x controller x profile is a cell of `runs` flights. Run i of a scenario is
@@ -64,7 +77,7 @@ class RunSpec:
         p = "" if self.profile == "full" else "-" + self.profile.replace(" ", "_")
         nc = f"-Nc{self.draws['noise_amplitude']:g}" if self.profile == CURVE else ""
         where = "".join(f"-{Path(x).stem}" for x, d in ((self.vehicle, DEFAULT_VEHICLE),
-                                                       (self.trajectory, DEFAULT_TRAJECTORY)) if x != d)
+                                                        (self.trajectory, DEFAULT_TRAJECTORY)) if x != d)
         return f"{self.scenario}-{self.controller}{p}{nc}-run{self.run:02d}{where}"
 
 

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """Node health on `diagnostics` (diagnostic_msgs/DiagnosticArray, ROS's convention):
 counters of what a node refused, whether its links are matched, and the run's outcome.
 
@@ -137,7 +150,8 @@ class Health:
         if self.level != DiagnosticStatus.ERROR:
             waiting = self.waiting_for()
             self.ready = not waiting and self.hold is None
-            self.message = self.hold or (READY if self.ready else "waiting for links: " + ", ".join(sorted(set(waiting))))
+            links = READY if not waiting else "waiting for links: " + ", ".join(sorted(set(waiting)))
+            self.message = self.hold or links
         self.publish()
 
     def status(self) -> tuple:

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """What the launch files (launch/*.launch.py) start: the nodes of a flight with the
 parameters of rmfc_ros.ros.stack.node_params, as launch_ros actions.
 
@@ -106,7 +119,8 @@ def _drive(node) -> list:
 
     def change(t):
         return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node), transition_id=t))
-    return [RegisterEventHandler(OnProcessStart(target_action=node, on_start=[change(Transition.TRANSITION_CONFIGURE)])),
+    configure = change(Transition.TRANSITION_CONFIGURE)
+    return [RegisterEventHandler(OnProcessStart(target_action=node, on_start=[configure])),
             RegisterEventHandler(OnStateTransition(target_lifecycle_node=node, start_state="configuring",
                                                    goal_state="inactive",
                                                    entities=[change(Transition.TRANSITION_ACTIVATE)]))]

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """What every node shares: topic names and QoS, parameter declaration with ranges, and
 the environment defaults (DDS on this machine unless the user says otherwise)."""
 from __future__ import annotations
@@ -42,6 +55,8 @@ def view_topics() -> dict:
     """VIEW_TOPICS whose message package this installation has."""
     import importlib.util
     return {t: n for t, n in VIEW_TOPICS.items() if importlib.util.find_spec(n.split("/")[0]) is not None}
+
+
 # /clock as rclcpp's ClockQoS publishes it (best effort, keep last 1): what `ros2 bag play
 # --clock` and a realtime plant send. A subscriber takes it with
 # qos_overrides./clock.subscription.reliability:=best_effort (clock_subscription).

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """All five nodes in one process on one executor, lockstep, recorded (rmfc run)."""
 from __future__ import annotations
 
@@ -73,8 +86,8 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
               trajectory: str = DEFAULT_TRAJECTORY, params_files: tuple = (), viz: bool = True) -> dict:
     """Fly one run through the ROS nodes on one executor (node_common.make_executor),
     recording to `bag`. params_files: ROS params files every node reads (keyed /**),
-    under the run's own parameters. Returns counters; `done` is False if the nodes never connected (start_timeout) or the run outlived
-    wall_timeout -- never a hang."""
+    under the run's own parameters. Returns counters; `done` is False if the nodes never
+    connected (start_timeout) or the run outlived wall_timeout -- never a hang."""
     default_environment()
     executor = executor_kind(executor)   # a bad choice fails before any node or bag exists
     file_args = _params_file_args(params_files)
@@ -111,7 +124,8 @@ def run_stack(bag: str | Path, scenario: str = "basic", controller: str = "rmfc"
         wall = time.monotonic() - t0
         timing = plant.timing()
         return {**timing, "done": plant.done and not plant.failed, "failed": "plant_node" if plant.failed else None,
-                "error": plant.failed, "wall_s": wall, "rtf": plant.duration / wall, "step_wall_s": plant.stepping_time(),
+                "error": plant.failed, "wall_s": wall, "rtf": plant.duration / wall,
+                "step_wall_s": plant.stepping_time(),
                 "counts": dict(recorder.writer.counts), "recorder": recorder.summary(),
                 "publish_times": list(plant.publish_times), "latencies": list(plant.latencies)}
     finally:

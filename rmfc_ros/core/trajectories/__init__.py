@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """Trajectories: one module per kind (the classes with a KIND, found here), plus named
 YAML presets in config/trajectories/ (`kind:` and that kind's parameters), plus files:
 
@@ -27,7 +40,8 @@ def kinds() -> dict:
         for m in pkgutil.iter_modules(__path__):
             mod = importlib.import_module(f"{__name__}.{m.name}")
             for obj in vars(mod).values():
-                if isinstance(obj, type) and issubclass(obj, Trajectory) and obj.KIND and obj.__module__ == mod.__name__:
+                if (isinstance(obj, type) and issubclass(obj, Trajectory) and obj.KIND
+                        and obj.__module__ == mod.__name__):
                     _KINDS[obj.KIND] = obj
     return _KINDS
 

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """The trajectory template, the reference sample, and the smooth phase shared by the
 closed curves.
 
@@ -60,7 +73,9 @@ def smooth_step(t: float, t1: float, T: float, Lr: float) -> tuple[float, float,
     """Eq. (36)'s step: (sigma, sigma', sigma'') of a rise of Lr [m] over T [s] from t1,
     s = (t - t1)/T in (0, 1], D = s^5 + (1-s)^5:
         sigma  = Lr s^5 / D,   sigma' = (Lr/T) 5 s^4 (1-s)^4 / D^2
-        sigma''= (Lr/T^2) 10 s^3 (1-s)^3 [2(1-2s) D - 5 s(1-s)(s^4 - (1-s)^4)] / D^3."""
+        sigma''= (Lr/T^2) 10 s^3 (1-s)^3 [2(1-2s) D - 5 s(1-s)(s^4 - (1-s)^4)] / D^3.
+    Outside the rise: (0, 0, 0) before t1, (Lr, 0, 0) after t1 + T.
+    """
     if t <= t1:
         return 0.0, 0.0, 0.0
     if t >= t1 + T:

@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """controller_node: any registered law (parameter `controller`) on ROS, a managed node
 (rmfc_ros.ros.lifecycle: configure loads the gains, activate publishes).
 
@@ -82,11 +95,12 @@ class ControllerNode(ManagedNode):
         return self.take("odom", got if isinstance(got, str) else (got[0], got[1:]))
 
     def on_reference(self, msg) -> bool:
-        return self.take("reference", reference_input(msg, self.gates["reference"], self.limits, self.now(), self.frames))
+        got = reference_input(msg, self.gates["reference"], self.limits, self.now(), self.frames)
+        return self.take("reference", got)
 
     def on_disturbance(self, msg) -> bool:
-        return self.take("disturbance", estimate_input(msg, self.gates["disturbance"], self.limits, self.now(),
-                                                         self.frames))
+        got = estimate_input(msg, self.gates["disturbance"], self.limits, self.now(), self.frames)
+        return self.take("disturbance", got)
 
     def take(self, kind: str, got) -> bool:
         if isinstance(got, str):

@@ -1,12 +1,26 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """viz_node: what RViz and Foxglove draw of a flight, from the vehicle's own topics.
 
 sub: odom, cmd_wrench, disturbance (each optional: a real vehicle's odometry alone is
 enough); pub: /tf (tf2_msgs/TFMessage, odom -> base_link for every odometry message,
 frame ids with the vehicle's frame_prefix), flown_path (nav_msgs/Path, a pose every
-PATH_STEP s of sim time, sent every PATH_PUBLISH_STEP s), markers (visualization_msgs/MarkerArray every MARKER_STEP s: the
-vehicle, the thrust vector u1 along body z, and the estimated disturbance dF^'s position
-rows at the vehicle). Without tf2_msgs (a ROS install that lacks it) TF is off, said in
-one log line, and the rest is published.
+PATH_STEP s of sim time, sent every PATH_PUBLISH_STEP s), markers
+(visualization_msgs/MarkerArray every MARKER_STEP s: the vehicle, the thrust vector u1
+along body z, and the estimated disturbance dF^'s position rows at the vehicle).
+Without tf2_msgs (a ROS install that lacks it) TF is off, said in one log line, and the
+rest is published.
 """
 from __future__ import annotations
 
@@ -80,7 +94,8 @@ class VizNode(Node):
     def on_odom(self, msg: Odometry) -> None:
         ns = M.to_ns(msg.header.stamp)
         p, q = msg.pose.pose.position, msg.pose.pose.orientation
-        if not np.isfinite([p.x, p.y, p.z, q.x, q.y, q.z, q.w]).all() or q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2 < 0.5:
+        values = np.array([p.x, p.y, p.z, q.x, q.y, q.z, q.w])
+        if not np.isfinite(values).all() or values[3:] @ values[3:] < 0.5:   # no pose to draw
             return
         if self.tf_pub is not None:
             t = self._tf.transforms[0]

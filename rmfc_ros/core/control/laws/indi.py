@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """Incremental nonlinear dynamic inversion (INDI: Smeur, Chu & de Croon, JGCD 2016;
 Tal & Karaman, TCST 2021): the outer loop on the (filtered) measured linear
 acceleration, the inner loop on the (filtered) measured angular acceleration, each
@@ -75,12 +88,12 @@ class INDI(CascadeController):
     def position_law(self, e, e_dot, acc_r, est):
         G = self.gains
         return self._U_f + self._m[..., :3] * (acc_r + G.k_p[..., :3] * e + G.k_d[..., :3] * e_dot
-                                              - self._acc_f[..., :3])
+                                               - self._acc_f[..., :3])
 
     def attitude_law(self, e, e_dot, acc_r, eta_dot, est):
         G = self.gains
         return self._tau_f + self._m[..., 3:] * (acc_r + G.k_p[..., 3:] * e + G.k_d[..., 3:] * e_dot
-                                                - self._acc_f[..., 3:])
+                                                 - self._acc_f[..., 3:])
 
 
 SPEC = ControllerSpec("indi", "INDI", INDI, INDIGains, tuned=("k_p", "k_d"),

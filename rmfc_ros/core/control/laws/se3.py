@@ -1,3 +1,16 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
 """Geometric tracking control on SE(3) (Lee, Leok & McClamroch, CDC 2010), the default
 controller of RotorPy and RotorS: the attitude error is taken on SO(3) and the thrust
 along the body z axis, so no Euler angle (and no yaw wrap) enters the law."""
@@ -81,7 +94,8 @@ class SE3(Controller):
         eW = W - Wd_b
         J = md[..., 3:]
         JW = J * W
-        M = J * (-G.k_R * eR - G.k_W * eW) + np.cross(W, JW) - J * (np.cross(W, Wd_b) - (RtRd @ Wd_dot[..., None])[..., 0])
+        M = (J * (-G.k_R * eR - G.k_W * eW) + np.cross(W, JW)
+             - J * (np.cross(W, Wd_b) - (RtRd @ Wd_dot[..., None])[..., 0]))
         f = np.sum(F * R[..., :, 2], -1)
         eta_d = euler_of_rotation(Rd)        # logged (eq. 35); yaw as the reference gives it,
         eta_d[..., 2] = ref.yaw                # unwrapped like the measured one

@@ -1,0 +1,47 @@
+# rosdep keys of the Python packages rmfc_ros needs that the rosdistro index (rosdep/python.yaml)
+# has no key for: each installs with pip. Use it by adding one line to rosdep's sources and updating:
+#   echo "yaml file://$(ros2 pkg prefix rmfc_ros)/share/rmfc_ros/rosdep/rmfc_ros.yaml" \
+#     | sudo tee /etc/ros/rosdep/sources.list.d/50-rmfc_ros.list && rosdep update
+# The versions this project is tested with are requirements.txt's.
+python3-mcap-pip:
+  debian:
+    pip:
+      packages: [mcap]
+  ubuntu:
+    pip:
+      packages: [mcap]
+python3-mcap-ros2-support-pip:
+  debian:
+    pip:
+      packages: [mcap-ros2-support]
+  ubuntu:
+    pip:
+      packages: [mcap-ros2-support]
+python3-deap-pip:
+  debian:
+    pip:
+      packages: [deap]
+  ubuntu:
+    pip:
+      packages: [deap]
+python3-dask-distributed-pip:
+  debian:
+    pip:
+      packages: [dask, distributed]
+  ubuntu:
+    pip:
+      packages: [dask, distributed]
+python3-pyarrow-pip:
+  debian:
+    pip:
+      packages: [pyarrow]
+  ubuntu:
+    pip:
+      packages: [pyarrow]
+python3-rosbags-pip:
+  debian:
+    pip:
+      packages: [rosbags]
+  ubuntu:
+    pip:
+      packages: [rosbags]
