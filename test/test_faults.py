@@ -537,7 +537,7 @@ def test_a_nan_command_in_a_bag_is_one_line(short_bag, tmp_path):
     from rmfc_ros.bag.mcap_io import BagWriter, qos_yaml
     data = read_bag(short_bag)
     out = tmp_path / "nan"
-    topics = {t: (type(msgs[0][1]).__module__.split(".")[0] + "/msg/" + type(msgs[0][1]).__name__, qos_yaml(True, 100))
+    topics = {t: (type(msgs[0][1]).__module__.split(".")[0] + "/msg/" + type(msgs[0][1]).__name__, qos_yaml(True))
               for t, msgs in data.items()}
     w = BagWriter(out, topics)
     for t, msgs in data.items():

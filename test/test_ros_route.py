@@ -248,3 +248,10 @@ def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(
         assert [len(msgs[t]) for t in msgs] == [301, 301, 301]     # one clock, one reference each
         odom = msgs[f"/uav{k}/odom"][0][1]
         assert (odom.header.frame_id, odom.child_frame_id) == (f"uav{k}/odom", f"uav{k}/base_link")
+    # one /tf tree holds every vehicle's frames, each under its prefix (read with rosbags)
+    from rosbags.highlevel import AnyReader
+    with AnyReader([root / "uav2"]) as reader:
+        conns = [c for c in reader.connections if c.topic == "/tf"]
+        frames = {(m.transforms[0].header.frame_id, m.transforms[0].child_frame_id)
+                  for m in (reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(connections=conns))}
+    assert frames == {(f"uav{k}/odom", f"uav{k}/base_link") for k in (1, 2, 3)}

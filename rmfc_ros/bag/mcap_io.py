@@ -12,7 +12,9 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """rosbag2 directories with one MCAP file (DESIGN.md section 6): what `ros2 bag record
--s mcap` writes -- profile ros2, ros2msg schemas, cdr messages, metadata.yaml version 9.
+-s mcap` of Jazzy writes -- profile ros2, one ros2msg schema per type, cdr messages, each
+channel's offered QoS as a YAML string with Jazzy's infinite durations, a rosbag2
+metadata record, and metadata.yaml version 8 (no YAML anchors; custom_data {str: str}).
 
 BagWriter takes raw CDR bytes as rclpy hands them to a raw subscription; read_bag gives
 them back deserialized. Schemas are built from the installed .msg files.
@@ -103,13 +105,34 @@ def type_hash(type_name: str) -> str:
     return next(h["hash_string"] for h in data["type_hashes"] if h["type_name"] == type_name)
 
 
-def qos_yaml(reliable: bool, depth: int, transient_local: bool = False) -> list[dict]:
-    """offered_qos_profiles entry as rosbag2 writes it (enum values as integers)."""
-    inf = {"sec": 2147483647, "nsec": 4294967295}
-    return [{"history": 1, "depth": depth, "reliability": 1 if reliable else 2,
-             "durability": 1 if transient_local else 2, "deadline": inf, "lifespan": inf,
-             "liveliness": 1, "liveliness_lease_duration": inf,
-             "avoid_ros_namespace_conventions": False}]
+METADATA_VERSION = 8          # rosbag2 Jazzy's BagMetadata::version
+# rmw's infinite duration as Jazzy's rosbag2 writes it (int64 max ns as sec + nsec)
+INFINITE = {"sec": 9223372036, "nsec": 854775807}
+
+
+def qos_yaml(reliable: bool, transient_local: bool = False) -> str:
+    """offered_qos_profiles as rosbag2 writes it: a YAML string of one profile (enum
+    values as integers; history 3 = unknown and depth 0: what the graph tells of a
+    publisher's offer)."""
+    profile = [{"history": 3, "depth": 0, "reliability": 1 if reliable else 2,
+                "durability": 1 if transient_local else 2, "deadline": dict(INFINITE), "lifespan": dict(INFINITE),
+                "liveliness": 1, "liveliness_lease_duration": dict(INFINITE),
+                "avoid_ros_namespace_conventions": False}]
+    return _dump(profile).rstrip("\n")
+
+
+class _Dumper(yaml.SafeDumper):
+    """YAML as rosbag2 (yaml-cpp) writes it: no anchors or aliases, lists indented."""
+
+    def ignore_aliases(self, data):
+        return True
+
+    def increase_indent(self, flow=False, indentless=False):
+        return super().increase_indent(flow, False)
+
+
+def _dump(data) -> str:
+    return yaml.dump(data, Dumper=_Dumper, sort_keys=False, default_flow_style=False, width=1 << 30)
 
 
 def check_new_bag(path) -> None:
@@ -129,7 +152,7 @@ def check_new_bag(path) -> None:
 
 class BagWriter:
     """Writes one rosbag2 directory. topics: {name: (type like 'nav_msgs/msg/Odometry',
-    qos list from qos_yaml)}. write(topic, cdr_bytes, log_time_ns); close() finishes the
+    offered QoS string from qos_yaml)}. write(topic, cdr_bytes, log_time_ns); close() finishes the
     MCAP (summary, index, rosbag2 metadata record) and metadata.yaml."""
 
     def __init__(self, directory: str | Path, topics: dict[str, tuple[str, list]]):
@@ -153,13 +176,14 @@ class BagWriter:
         self.topics = topics
         self.counts = {t: 0 for t in topics}
         self._channels = {}
+        schemas = {}      # one per type, shared by its topics
         for name, (tname, qos) in topics.items():
-            sid = self._w.register_schema(name=tname, encoding="ros2msg",
-                                          data=message_definition(tname).encode())
+            if tname not in schemas:
+                schemas[tname] = self._w.register_schema(name=tname, encoding="ros2msg",
+                                                         data=message_definition(tname).encode())
             self._channels[name] = self._w.register_channel(
-                topic=name, message_encoding="cdr", schema_id=sid,
-                metadata={"offered_qos_profiles": yaml.safe_dump(qos, sort_keys=False),
-                          "topic_type_hash": type_hash(tname)})
+                topic=name, message_encoding="cdr", schema_id=schemas[tname],
+                metadata={"offered_qos_profiles": qos, "topic_type_hash": type_hash(tname)})
         self._t0 = self._t1 = None
         self.closed = False
         self.custom_data = {}
@@ -174,11 +198,16 @@ class BagWriter:
         self._t0 = log_time_ns if self._t0 is None else min(self._t0, log_time_ns)
         self._t1 = log_time_ns if self._t1 is None else max(self._t1, log_time_ns)
 
+    def newest_ns(self) -> int:
+        """Log time [ns] of the newest message written (0 before the first)."""
+        return self._t1 or 0
+
     def _metadata(self) -> dict:
+        """The rosbag2_bagfile_information mapping (BagMetadata, version 8)."""
         t0, t1 = self._t0 or 0, self._t1 or 0
         total = sum(self.counts.values())
-        return {"rosbag2_bagfile_information": {
-            "version": 9, "storage_identifier": "mcap",
+        return {
+            "version": METADATA_VERSION, "storage_identifier": "mcap",
             "duration": {"nanoseconds": t1 - t0},
             "starting_time": {"nanoseconds_since_epoch": t0},
             "message_count": total,
@@ -190,12 +219,14 @@ class BagWriter:
             "relative_file_paths": [self.file.name],
             "files": [{"path": self.file.name, "starting_time": {"nanoseconds_since_epoch": t0},
                        "duration": {"nanoseconds": t1 - t0}, "message_count": total}],
-            "custom_data": dict(self.custom_data), "ros_distro": "jazzy"}}
+            "custom_data": {str(k): str(v) for k, v in self.custom_data.items()} or None,
+            "ros_distro": "jazzy"}
 
     def _write_metadata(self) -> str:
-        text = yaml.safe_dump(self._metadata(), sort_keys=False)
-        (self.dir / "metadata.yaml").write_text(text)
-        return text
+        """metadata.yaml; returns the inner mapping's YAML, what the MCAP record holds."""
+        info = self._metadata()
+        (self.dir / "metadata.yaml").write_text(_dump({"rosbag2_bagfile_information": info}))
+        return _dump(info)
 
     def close(self, custom_data: dict | None = None) -> None:
         """Finish the MCAP and metadata.yaml; custom_data: {str: str} for metadata.yaml."""

@@ -23,6 +23,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 from rmfc_ros.experiments.score import bag_series  # noqa: E402
 
@@ -102,4 +103,82 @@ def plot_bags(bags, out, labels=None) -> dict:
         fig.savefig(out / name, dpi=110)
         drawn[name] = _lines(fig)
         plt.close(fig)
+    for b, lab in zip(bags, labels):       # what the Foxglove layout shows, where the bag has it
+        name = f"flight_view_{lab}.png" if len(bags) > 1 else "flight_view.png"
+        if flight_view(b, out / name) is not None:
+            drawn[name] = {}
     return drawn
+
+
+LAYOUT_TOPICS = ("/reference_path", "/flown_path", "/markers", "/tracking_error", "/ground_truth/cmd_wrench",
+                 "/disturbance", "/ground_truth/disturbance")
+
+
+def flight_view(bag, path) -> dict | None:
+    """The panes of config/foxglove/rmfc_flight.json drawn from the bag's own view topics
+    (viz_node's): the 3D paths with the thrust arrows, the tracking error, the applied
+    inputs and the estimate against the applied disturbance. None for a bag without them."""
+    from rmfc_ros.bag.mcap_io import bag_messages, read_bag
+    have = {topic for _, topic, _, _ in bag_messages(bag, topics=["/flown_path", "/tracking_error"])}
+    if have != {"/flown_path", "/tracking_error"}:
+        return None
+    wanted = [t for t in LAYOUT_TOPICS if t != "/disturbance" or "/disturbance" in
+              {tp for _, tp, _, _ in bag_messages(bag, topics=["/disturbance"])}]
+    d = read_bag(bag, topics=wanted)
+
+    def xyz(poses):
+        return np.array([[p.pose.position.x, p.pose.position.y, p.pose.position.z] for p in poses])
+
+    def series(topic, *fields):
+        msgs = d.get(topic, [])
+        t = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for _, m in msgs])
+        vals = [np.array([_field(m, f) for _, m in msgs]) for f in fields]
+        return t, vals
+
+    fig = plt.figure(figsize=(12, 7))
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    ref, flown = xyz(d["/reference_path"][-1][1].poses), xyz(d["/flown_path"][-1][1].poses)
+    ax3.plot(*ref.T, "k--", lw=1, label="/reference_path")
+    ax3.plot(*flown.T, color="#e0522b", lw=1.2, label="/flown_path")
+    for _, arr in d["/markers"][::40]:             # the thrust arrow every 4 s
+        for mk in arr.markers:
+            if mk.ns == "thrust":
+                a, b = mk.points
+                ax3.plot([a.x, b.x], [a.y, b.y], [a.z, b.z], color="#1f5fbf", lw=1)
+    ax3.set_xlabel("x [m]")
+    ax3.set_ylabel("y [m]")
+    ax3.set_zlabel("z [m]")
+    ax3.legend(fontsize=7)
+    ax3.set_title("3D (odom frame): paths, thrust markers", fontsize=9)
+    panes = [("/tracking_error", ("vector.x", "vector.y", "vector.z"), "tracking error [m]"),
+             ("/ground_truth/cmd_wrench", ("wrench.force.z", "wrench.torque.x", "wrench.torque.y",
+                                           "wrench.torque.z"), "applied u1 [N], u2-u4 [N m]")]
+    for i, (topic, fields, title) in enumerate(panes):
+        ax = fig.add_subplot(3, 2, 2 * i + 2)
+        t, vals = series(topic, *fields)
+        for f, v in zip(fields, vals):
+            ax.plot(t, v, lw=0.8, label=f)
+        ax.set_title(title, fontsize=9)
+        ax.legend(fontsize=6, ncol=4)
+        ax.grid(alpha=0.3)
+    ax = fig.add_subplot(3, 2, 6)
+    for topic, color in (("/ground_truth/disturbance", "k"), ("/disturbance", "#1f5fbf")):
+        if topic in d:
+            t, (x, z) = series(topic, "accel.linear.x", "accel.linear.z")
+            ax.plot(t, x, color=color, lw=0.8, label=f"{topic} x")
+            ax.plot(t, z, color=color, lw=0.8, ls="--", label=f"{topic} z")
+    ax.set_title("disturbance: estimate vs applied [m/s²]", fontsize=9)
+    ax.set_xlabel("time [s]")
+    ax.legend(fontsize=6, ncol=2)
+    ax.grid(alpha=0.3)
+    fig.suptitle(f"{Path(bag).name}: the panes of config/foxglove/rmfc_flight.json, from the bag")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return {"reference_path": ref, "flown_path": flown}
+
+
+def _field(msg, dotted: str):
+    for part in dotted.split("."):
+        msg = getattr(msg, part)
+    return msg

@@ -46,6 +46,7 @@ VIEW_TOPICS = {
     "reference_path": "nav_msgs/msg/Path",
     "flown_path": "nav_msgs/msg/Path",
     "markers": "visualization_msgs/msg/MarkerArray",
+    "tracking_error": "geometry_msgs/msg/Vector3Stamped",
     "/tf": "tf2_msgs/msg/TFMessage",
 }
 LATCHED_TOPICS = ("reference_path",)

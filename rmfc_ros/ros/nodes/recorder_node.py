@@ -85,8 +85,8 @@ class RecorderNode(Node):
         ns = self.get_namespace().rstrip("/")
         topics = {**TOPICS, **view_topics()}
         names = {t: (t if t.startswith("/") else f"{ns}/{t}") for t in topics}
-        qos = qos_yaml(reliable=True, depth=LOOP_QOS.depth)
-        latched = qos_yaml(reliable=True, depth=1, transient_local=True)
+        qos = qos_yaml(reliable=True)
+        latched = qos_yaml(reliable=True, transient_local=True)
         try:
             self.writer = BagWriter(bag, {names[t]: (topics[t], latched if t in LATCHED_TOPICS else qos)
                                           for t in topics})
@@ -100,7 +100,9 @@ class RecorderNode(Node):
         self._sample_topics = {names[t] for t in SAMPLE_TOPICS}
         self._flush_topic = names["ground_truth/cmd_wrench"]
         self._pending = []
-        self.health = Health(self)
+        # stamped with the newest sample recorded: the bag's time axis is the flight's, and
+        # the recorder (no use_sim_time) would otherwise stamp its status with wall time
+        self.health = Health(self, stamp=lambda: self.writer.newest_ns())
         self.progress = self.create_publisher(Clock, PROGRESS_TOPIC, LOOP_QOS)
         self._progress_msg = Clock()
         self.done = False

@@ -13,8 +13,9 @@
 # limitations under the License.
 """viz_node: what RViz and Foxglove draw of a flight, from the vehicle's own topics.
 
-sub: odom, cmd_wrench, disturbance (each optional: a real vehicle's odometry alone is
-enough); pub: /tf (tf2_msgs/TFMessage, odom -> base_link for every odometry message,
+sub: odom, reference, cmd_wrench, disturbance (each optional: a real vehicle's odometry
+alone is enough); pub: tracking_error (geometry_msgs/Vector3Stamped, reference - odom
+position [m] of each stamp both have), /tf (tf2_msgs/TFMessage, odom -> base_link for every odometry message,
 frame ids with the vehicle's frame_prefix), flown_path (nav_msgs/Path, a pose every
 PATH_STEP s of sim time, sent every PATH_PUBLISH_STEP s), markers
 (visualization_msgs/MarkerArray every MARKER_STEP s: the vehicle, the thrust vector u1
@@ -25,9 +26,10 @@ rest is published.
 from __future__ import annotations
 
 import numpy as np
-from geometry_msgs.msg import AccelStamped, Point, TransformStamped, WrenchStamped
+from geometry_msgs.msg import AccelStamped, Point, TransformStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry, Path
 from rclpy.node import Node
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
 
 from rmfc_ros.core.rotations import quaternion_to_euler, thrust_direction
@@ -69,6 +71,11 @@ class VizNode(Node):
             self._tf = TFMessage(transforms=[TransformStamped()])
         self.path_pub = self.create_publisher(Path, "flown_path", LOOP_QOS)
         self.marker_pub = self.create_publisher(MarkerArray, "markers", LOOP_QOS)
+        self.error_pub = self.create_publisher(Vector3Stamped, "tracking_error", LOOP_QOS)
+        self._error = Vector3Stamped()
+        self._error.header.frame_id = self.frames.odom
+        self.refs = {}          # stamp ns -> reference position, until its odometry comes
+        self.positions = {}     # stamp ns -> measured position, until its reference comes
         self.path = M.path_msg([], self.frames)
         self.cmd = None        # last (u1, u2, u3, u4)
         self.estimate = None   # last dF^ (6,)
@@ -76,8 +83,35 @@ class VizNode(Node):
         self._next_path = 0
         self._next_markers = 0
         self.create_subscription(Odometry, "odom", self.on_odom, LOOP_QOS)
+        self.create_subscription(MultiDOFJointTrajectory, "reference", self.on_reference, LOOP_QOS)
         self.create_subscription(WrenchStamped, "cmd_wrench", self.on_cmd, LOOP_QOS)
         self.create_subscription(AccelStamped, "disturbance", self.on_estimate, LOOP_QOS)
+
+    def on_reference(self, msg: MultiDOFJointTrajectory) -> None:
+        try:
+            ref = M.reference_from_msg(msg)
+        except ValueError:
+            return
+        self.match(M.to_ns(msg.header.stamp), ref=ref.position)
+
+    def match(self, ns: int, ref=None, pos=None) -> None:
+        """Publish reference - odom position once both of stamp ns are in (either order)."""
+        if ref is not None:
+            pos = self.positions.pop(ns, None)
+            if pos is None:
+                self.refs[ns] = ref
+        else:
+            ref = self.refs.pop(ns, None)
+            if ref is None:
+                self.positions[ns] = pos
+        for box in (self.refs, self.positions):    # a stamp that never pairs: dropped
+            while len(box) > 200:
+                del box[next(iter(box))]
+        if ref is not None and pos is not None:
+            e = np.asarray(ref) - pos
+            M.set_stamp(self._error.header.stamp, ns)
+            self._error.vector.x, self._error.vector.y, self._error.vector.z = (float(v) for v in e)
+            self.error_pub.publish(self._error)
 
     def on_cmd(self, msg: WrenchStamped) -> None:
         try:
@@ -97,6 +131,7 @@ class VizNode(Node):
         values = np.array([p.x, p.y, p.z, q.x, q.y, q.z, q.w])
         if not np.isfinite(values).all() or values[3:] @ values[3:] < 0.5:   # no pose to draw
             return
+        self.match(ns, pos=values[:3].copy())
         if self.tf_pub is not None:
             t = self._tf.transforms[0]
             t.header.stamp = msg.header.stamp
