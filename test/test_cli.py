@@ -64,6 +64,8 @@ def test_table_cells_are_medians_of_paired_flights_beside_the_paper(tmp_path):
                  if r["scenario"] == "payload" and r["run"] == i}
         assert len(draws) == 1
     assert len({r["mass_factor"] for r in runs if r["scenario"] == "payload" and r["profile"] == "full"}) == 3
+    from rmfc_ros.experiments.runs import model_draws
+    assert model_draws("payload", 2) == model_draws("payload", 3)[:2]   # run i's draw does not depend on --runs
     # BS sags under payload in every flight: its median is far above R-MFC's, as printed or not
     for prof in ("full", "as printed"):
         assert cells[("payload", "bs", prof)]["ise_median"] > 10 * cells[("payload", "rmfc", prof)]["ise_median"]

@@ -104,3 +104,25 @@ def test_tuning_refuses_an_unknown_controller_and_penalises_only_divergence(monk
     monkeypatch.setattr(batch, "simulate_batch", fails(TypeError("a bug")))
     with pytest.raises(TypeError):                                     # a bug is not a bad genome
         Evaluator("rmfc", duration=2.0)([list(lo)])
+
+
+def test_a_clock_qos_override_stays_on_the_clock_subscription():
+    """rclpy writes qos_overrides into the profile it is handed: with the shared LOOP_QOS,
+    one realtime run in a process made every later endpoint best effort (a plant then
+    never heard recorder/progress)."""
+    import rclpy
+    from rclpy.parameter import Parameter
+    from rclpy.qos import ReliabilityPolicy
+
+    from rmfc_ros.ros.node_common import CLOCK_RELIABILITY_PARAMETER, LOOP_QOS, clock_subscription
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        node = rclpy.create_node("qos_check", context=ctx,
+                                 parameter_overrides=[Parameter(CLOCK_RELIABILITY_PARAMETER, value="best_effort")])
+        sub = clock_subscription(node, lambda m: None)
+        assert sub.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
+        assert LOOP_QOS.reliability == ReliabilityPolicy.RELIABLE
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)

@@ -96,11 +96,12 @@ def as_printed(controller: str, gains=None) -> tuple[dict, object]:
 
 def model_draws(scenario: str, runs: int, seed: int = DEFAULT_SEED) -> list[dict]:
     """The drawn parameters of runs 1..runs of a scenario: its own stream, so a cell's
-    flights do not depend on which other scenarios the table has."""
+    flights do not depend on which other scenarios the table has, and run i's draw does
+    not depend on `runs` (a table of 2 runs flies the first 2 of a table of 20)."""
     rng = np.random.default_rng([seed, zlib.crc32(scenario.encode())])
-    lo, hi = 1 - MODEL_SPREAD, 1 + MODEL_SPREAD
-    m, j = rng.uniform(lo, hi, runs), rng.uniform(lo, hi, runs)
-    return [{"mass_factor": float(m[i]), "inertia_factor": float(j[i]), "noise_seed": i + 1} for i in range(runs)]
+    mj = rng.uniform(1 - MODEL_SPREAD, 1 + MODEL_SPREAD, (runs, 2))
+    return [{"mass_factor": float(m), "inertia_factor": float(j), "noise_seed": i + 1}
+            for i, (m, j) in enumerate(mj)]
 
 
 def table_runs(scenarios=TABLE_SCENARIOS, controllers=None, runs: int = DEFAULT_RUNS,

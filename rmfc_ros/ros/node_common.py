@@ -141,10 +141,18 @@ def clock_subscription(node, callback):
     """/clock, reliable (lockstep: every tick is a sample) unless the node is started with
     qos_overrides./clock.subscription.reliability:=best_effort (a replayed or realtime
     clock); depth and history may be overridden the same way."""
-    from rclpy.qos_overriding_options import QoSOverridingOptions
     from rosgraph_msgs.msg import Clock
-    return node.create_subscription(Clock, "/clock", callback, LOOP_QOS,
-                                    qos_overriding_options=QoSOverridingOptions.with_default_policies())
+    return node.create_subscription(Clock, "/clock", callback, **overridable(LOOP_QOS))
+
+
+def overridable(qos: QoSProfile) -> dict:
+    """create_subscription keywords for a subscription that takes qos_overrides: a copy of
+    `qos` (rclpy writes the overrides into the profile it is given, and a shared one would
+    carry them to every endpoint created after it in the process)."""
+    from rclpy.qos_overriding_options import QoSOverridingOptions
+    copy = QoSProfile(history=qos.history, depth=qos.depth, reliability=qos.reliability,
+                      durability=qos.durability)
+    return {"qos_profile": copy, "qos_overriding_options": QoSOverridingOptions.with_default_policies()}
 
 
 def frames_from_params(node):

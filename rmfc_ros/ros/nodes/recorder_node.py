@@ -36,14 +36,13 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import Clock as WallClock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
-from rclpy.qos_overriding_options import QoSOverridingOptions
 from rosgraph_msgs.msg import Clock
 
 from rmfc_ros.ros import messages as M
 from rmfc_ros.bag.mcap_io import BagWriter, message_class, qos_yaml
 from rmfc_ros.ros.health import Health, statuses
 from rmfc_ros.ros.node_common import (HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS, PROGRESS_TOPIC, TOPICS, declare,
-                                      live_parameters, run_node, view_topics)
+                                      live_parameters, overridable, run_node, view_topics)
 from rmfc_ros.core.validation import ConfigError
 
 
@@ -115,10 +114,10 @@ class RecorderNode(Node):
         events = SubscriptionEventCallbacks(message_lost=self.on_lost)
         for t, tname in topics.items():
             # /clock takes qos_overrides (node_common.clock_subscription): best effort in realtime
-            over = QoSOverridingOptions.with_default_policies() if t == "/clock" else None
+            qos = (overridable(LOOP_QOS) if t == "/clock" else
+                   {"qos_profile": HEALTH_QOS if t in LATCHED_TOPICS else LOOP_QOS})
             self.create_subscription(message_class(tname), t, self._writer_for(names[t], tname in ARRAY_TYPES),
-                                     HEALTH_QOS if t in LATCHED_TOPICS else LOOP_QOS, raw=True,
-                                     event_callbacks=events, qos_overriding_options=over)
+                                     raw=True, event_callbacks=events, **qos)
 
     def on_diagnostics(self, msg: DiagnosticArray) -> None:
         level, _, values = statuses(msg).get(self._plant, (None, None, {}))
