@@ -66,3 +66,15 @@ def test_installed_command_runs_from_the_install_tree(install):
     where = subprocess.run([sys.executable, "-c", "import rmfc_ros.core.paths as p; print(p.config_dir())"],
                            env=env, cwd=install, capture_output=True, text=True)
     assert str(install) in where.stdout   # scenarios come from share/rmfc_ros/config
+
+
+def test_rmfc_run_processes_finds_the_nodes_of_the_colcon_install(install):
+    """rmfc run --processes starts the executables ros2 run would: lib/rmfc_ros of the
+    package's prefix (they are not on PATH in a colcon install)."""
+    code = "from rmfc_ros.ros.stack import node_executable as n; print(n('plant_node')); print(n('viz_node'))"
+    env = _env(install)
+    env["PATH"] = "/usr/bin:/bin"        # nothing of the venv's on PATH
+    p = subprocess.run([sys.executable, "-c", code], env=env, cwd=install, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    for line in p.stdout.split():
+        assert Path(line).parent == install / "rmfc_ros" / "lib" / "rmfc_ros"

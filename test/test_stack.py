@@ -394,3 +394,19 @@ def test_a_bag_cut_short_reads_up_to_its_last_chunk(rmfc_bag, tmp_path):
     assert stamps == [M.step_ns(k, 0.01) for k in range(len(stamps))]   # a clean prefix
     s = score_bag(cut)
     assert s["truncated"] and s["t_end"] < 40.0
+
+
+def test_a_node_that_ignores_sigint_is_killed_after_the_shutdown_timeout(capfd):
+    from rmfc_ros.ros.stack import stop_processes
+    stubborn = subprocess.Popen([sys.executable, "-c", "import signal, time\n"
+                                 "signal.signal(signal.SIGINT, signal.SIG_IGN)\nprint('up', flush=True)\n"
+                                 "time.sleep(60)"], stdout=subprocess.PIPE, text=True)
+    polite = subprocess.Popen([sys.executable, "-c", "import time\nprint('up', flush=True)\ntime.sleep(60)"],
+                              stdout=subprocess.PIPE, text=True)
+    for p in (stubborn, polite):
+        assert p.stdout.readline().strip() == "up"
+    t0 = time.monotonic()
+    killed = stop_processes({"stubborn": stubborn, "polite": polite}, timeout=1.0)
+    assert killed == ["stubborn"] and 1.0 <= time.monotonic() - t0 < 3.0
+    assert stubborn.returncode == -9 and polite.returncode != 0 and polite.returncode != -9
+    assert "stubborn did not exit within 1 s of SIGINT: killed" in capfd.readouterr().err
