@@ -86,7 +86,7 @@ def _ros_run(args, opts, where: str) -> int:
     run = run_processes if args.processes else run_stack
     r = run(bag, args.scenario, args.controller, opts, args.gains or "",
             noise_seed=-1 if args.seed is None else args.seed, vehicle=args.vehicle,
-            trajectory=args.trajectory, params_files=tuple(args.params_file or ()))
+            trajectory=args.trajectory, params_files=tuple(args.params_file or ()), viz=not args.no_viz)
     if not r["done"]:
         why = f"{r['failed']} failed: {r['error']}" if r.get("failed") else f"stopped at step {r.get('steps')}"
         print(f"rmfc: error: the run did not finish ({why}); {bag} holds what was recorded",
@@ -351,6 +351,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--estimator", default=None, help="aligned|literal (rmfc), mfc|mfc_literal (mfc)")
     r.add_argument("--no-feedforward", action="store_true", help="eq. 31 as printed (no chi_r'')")
     r.add_argument("--executor", choices=EXECUTORS, default=None, help=EXECUTOR_HELP)
+    r.add_argument("--no-viz", action="store_true", help="without viz_node (TF, paths, markers: 1.3x a lockstep step)")
     r.add_argument("--params-file", action="append", help="a ROS params file (keyed /**) every node "
                    "reads, under the run's own flags; repeatable")
     r.set_defaults(func=cmd_run)

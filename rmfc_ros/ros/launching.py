@@ -37,6 +37,7 @@ ARGUMENTS = {
     "vehicle": (DEFAULT_VEHICLE, "vehicle name or YAML (config/vehicles)"),
     "gains_file": ("", "gains YAML; empty = config/gains/<controller>.yaml"),
     "noise_seed": ("-1", "noise seed; -1 = the scenario's"),
+    "viz": ("true", "with viz_node: /tf, paths, markers, tracking_error"),
     "managed": ("true", "controller and estimator as lifecycle nodes that this launch configures and "
                 "activates; false: they start themselves (autostart)"),
 }
@@ -71,8 +72,8 @@ def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None 
     bag = v["bag"] or f"bags/{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
     prefix = f"{v['namespace'].strip('/')}/" if fleet is not None else ""
     specs = node_params(bag, v["scenario"], v["controller"], {}, v["gains_file"], float(v["duration"]) or None,
-                        int(v["noise_seed"]), v["mode"], v["vehicle"], v["trajectory"], frame_prefix=prefix,
-                        fleet=fleet)
+                        int(v["noise_seed"]), v["mode"], v["vehicle"], v["trajectory"],
+                        viz=v["viz"].lower() in ("true", "1", "yes"), frame_prefix=prefix, fleet=fleet)
     ns = v["namespace"]
     managed = v["managed"].lower() in ("true", "1", "yes")
     nodes, driving = {}, []
