@@ -46,7 +46,7 @@ test: ros2-tools
 	colcon build --base-paths $(CURDIR) --packages-select rmfc_ros >build.log 2>&1 || { tail -30 build.log; exit 1; }; \
 	. install/setup.sh; \
 	colcon test --base-paths $(CURDIR) --packages-select rmfc_ros --return-code-on-test-failure \
-	  --event-handlers console_direct+ --pytest-args -q; \
+	  --event-handlers console_direct+ --pytest-args -q --durations=12; \
 	colcon test-result --all --verbose; rm -rf $$ws
 
 bench: setup

@@ -20,8 +20,9 @@ from pathlib import Path
 
 import pytest
 
-# DDS stays on this machine in every test run, and each test session gets its own domain
-# so that concurrent runs (a developer's and CI's) cannot hear each other.
+# DDS stays on this machine in every test run; each test session gets its own domain, so
+# that concurrent runs (a developer's and CI's) cannot hear each other, and each test a
+# domain of its own within it (`domain`, autouse).
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", str(60 + os.getpid() % 40))
 
@@ -67,9 +68,10 @@ def colcon_install(tmp_path_factory, ros2_env):
     return base / "install", env
 
 
-@pytest.fixture
+@pytest.fixture(autouse=True)
 def domain():
-    """A ROS_DOMAIN_ID of this test's own (set in os.environ for the processes it starts)."""
+    """A ROS_DOMAIN_ID of this test's own (set in os.environ for the nodes and processes it
+    starts), so that nothing a test leaves behind talks to the next."""
     base = int(os.environ["ROS_DOMAIN_ID"])
     d = (base + next(_domains)) % 101    # Fast DDS's ports are valid for domains 0-101
     old = os.environ["ROS_DOMAIN_ID"]

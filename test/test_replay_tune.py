@@ -87,7 +87,9 @@ def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
         ex.add_node(rec)
         ex.add_node(player)
         _wait_matched(ex, rep)
-        rep.play(rate=0, after_each=lambda ns: [ex.spin_once(timeout_sec=0) for _ in range(10)])
+        # a stamp is ~13 messages (the loop's and viz_node's): spin well past that each stamp,
+        # or the recorder falls behind the reliable queues' depth of 100 and loses samples
+        rep.play(rate=0, after_each=lambda ns: [ex.spin_once(timeout_sec=0) for _ in range(40)])
         end = time.monotonic() + 3
         while time.monotonic() < end:
             ex.spin_once(timeout_sec=0.02)

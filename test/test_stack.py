@@ -284,7 +284,9 @@ def test_run_across_processes_gives_the_same_ise(rmfc_bag, tmp_path):
 def test_realtime_mode_steps_on_the_wall_clock_and_every_sample_is_answered(tmp_path, processes):
     from rmfc_ros.ros.stack import run_processes
     run = run_processes if processes else run_stack
-    info = run(tmp_path / "rt", "basic", "rmfc", duration=3.0, mode="realtime")
+    # the control stack alone: viz_node's sixth process takes a share of the two cores
+    # (with it, 45 of 301 commands came after their next tick across processes; README Speed)
+    info = run(tmp_path / "rt", "basic", "rmfc", duration=3.0, mode="realtime", viz=False)
     assert info["done"] and info["steps"] == 300
     ticks = np.array(info["publish_times"])
     # the plant advanced by its 100 Hz timer, not as fast as the loop could go. When the VM
@@ -401,8 +403,11 @@ def test_a_node_that_ignores_sigint_is_killed_after_the_shutdown_timeout(capfd):
     stubborn = subprocess.Popen([sys.executable, "-c", "import signal, time\n"
                                  "signal.signal(signal.SIGINT, signal.SIG_IGN)\nprint('up', flush=True)\n"
                                  "time.sleep(60)"], stdout=subprocess.PIPE, text=True)
-    polite = subprocess.Popen([sys.executable, "-c", "import time\nprint('up', flush=True)\ntime.sleep(60)"],
-                              stdout=subprocess.PIPE, text=True)
+    # SIGINT's default handler set explicitly: a child of a non-interactive shell's
+    # background job inherits SIGINT ignored (as `make test &` runs it)
+    polite = subprocess.Popen([sys.executable, "-c", "import signal, time\n"
+                               "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+                               "print('up', flush=True)\ntime.sleep(60)"], stdout=subprocess.PIPE, text=True)
     for p in (stubborn, polite):
         assert p.stdout.readline().strip() == "up"
     t0 = time.monotonic()

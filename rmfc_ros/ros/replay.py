@@ -23,7 +23,7 @@ from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock
 
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.node_common import LOOP_QOS
+from rmfc_ros.ros.node_common import HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS
 from rmfc_ros.bag.mcap_io import bag_messages, message_class
 from rmfc_ros.core.validation import ConfigError
 
@@ -47,7 +47,10 @@ class Replayer:
         self.pubs = {}
         for _, topic, tname, _ in self.messages:
             if topic not in self.pubs:
-                self.pubs[topic] = node.create_publisher(message_class(tname), topic, LOOP_QOS)
+                # a latched topic (reference_path) goes out as it was recorded: transient local
+                latched = any(topic.endswith("/" + t) for t in LATCHED_TOPICS)
+                self.pubs[topic] = node.create_publisher(message_class(tname), topic,
+                                                         HEALTH_QOS if latched else LOOP_QOS)
         # a replay without the bag's /clock still drives sim-time subscribers
         self.own_clock = "/clock" not in self.pubs
         if self.own_clock:
