@@ -120,16 +120,23 @@ def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_pat
     controller handing the vehicle to the plant's failsafe: the launch then fails."""
     _, env = colcon_install
     bag = tmp_path / "rt"
+    # the /tf listener is up before the flight is: its first transform is sample 0's
+    echo = subprocess.Popen(["ros2", "topic", "echo", "--once", "--timeout", "90", "/tf", "tf2_msgs/msg/TFMessage"],
+                            env={**env, "ROS_DOMAIN_ID": os.environ["ROS_DOMAIN_ID"]}, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    time.sleep(3.0)
     with open(tmp_path / "launch.log", "w") as log:
         launch = start(env, "ros2", "launch", "rmfc_ros", "sim.launch.py", "scenario:=basic", "mode:=realtime",
                        "duration:=20.0", f"bag:={bag}", log=log)
         try:
-            tf = ros2(env, "topic", "echo", "--once", "--timeout", "60", "/tf", "tf2_msgs/msg/TFMessage",
-                      timeout=70)   # the flight is on
-            assert "child_frame_id: base_link" in tf.stdout and "frame_id: odom" in tf.stdout
+            tf, _ = echo.communicate(timeout=100)   # the flight is on
+            on = time.monotonic()
+            assert "child_frame_id: base_link" in tf and "frame_id: odom" in tf, tf
             ok = ros2(env, "param", "set", "/controller_node", "max_tilt", "0.1")
             assert "Set parameter successful" in ok.stdout
-            t_set = _sim_time(env)
+            # realtime: sim time runs at most as fast as wall time and the first transform
+            # was sample 0's, so this bounds the sim time the bound applied from
+            t_set = time.monotonic() - on + 1.0
             no = ros2(env, "param", "set", "/controller_node", "controller", "bs", check=False)
             assert "Setting parameter failed" in no.stdout + no.stderr and "fixed for the run" in no.stdout + no.stderr
             assert ros2(env, "param", "get", "/controller_node", "controller").stdout.split()[-1] == "rmfc"
@@ -153,14 +160,6 @@ def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_pat
     # the commanded tilt is bounded at 0.1 rad; the attitude loop overshoots it a little
     # (0.14-0.16 rad seen), against 0.34 rad without the bound
     assert after.sum() > 50 and tilt[after & (t > 5.0)].max() < 0.2
-
-
-def _sim_time(env) -> float:
-    out = ros2(env, "topic", "echo", "--once", "--timeout", "10", "--qos-reliability", "best_effort", "/clock",
-               "rosgraph_msgs/msg/Clock").stdout
-    sec = int(re.search(r"sec: (\d+)", out).group(1))
-    nsec = int(re.search(r"nanosec: (\d+)", out).group(1))
-    return sec + nsec * 1e-9
 
 
 def test_ros2_lifecycle_drives_the_controller(colcon_install, domain, tmp_path):
