@@ -478,7 +478,6 @@ class PlantNode(Node):
             if self.clock_role == "follow":     # sample 0 goes out with the leader's tick 0
                 self.health.set("armed", "1")
                 self.health.publish(force=True)
-                self.publish_times.append(now)  # the watchdog's reference until then
                 self._blocked, self._blocked_at = True, now
                 self.resume()
             else:

@@ -118,13 +118,10 @@ def flight_view(bag, path) -> dict | None:
     """The panes of config/foxglove/rmfc_flight.json drawn from the bag's own view topics
     (viz_node's): the 3D paths with the thrust arrows, the tracking error, the applied
     inputs and the estimate against the applied disturbance. None for a bag without them."""
-    from rmfc_ros.bag.mcap_io import bag_messages, read_bag
-    have = {topic for _, topic, _, _ in bag_messages(bag, topics=["/flown_path", "/tracking_error"])}
-    if have != {"/flown_path", "/tracking_error"}:
+    from rmfc_ros.bag.mcap_io import read_bag
+    d = read_bag(bag, topics=list(LAYOUT_TOPICS))    # one read; a topic without messages is absent
+    if not {"/reference_path", "/flown_path", "/tracking_error"} <= set(d):
         return None
-    wanted = [t for t in LAYOUT_TOPICS if t != "/disturbance" or "/disturbance" in
-              {tp for _, tp, _, _ in bag_messages(bag, topics=["/disturbance"])}]
-    d = read_bag(bag, topics=wanted)
 
     def xyz(poses):
         return np.array([[p.pose.position.x, p.pose.position.y, p.pose.position.z] for p in poses])
@@ -140,7 +137,7 @@ def flight_view(bag, path) -> dict | None:
     ref, flown = xyz(d["/reference_path"][-1][1].poses), xyz(d["/flown_path"][-1][1].poses)
     ax3.plot(*ref.T, "k--", lw=1, label="/reference_path")
     ax3.plot(*flown.T, color="#e0522b", lw=1.2, label="/flown_path")
-    for _, arr in d["/markers"][::40]:             # the thrust arrow every 4 s
+    for _, arr in d.get("/markers", [])[::40]:        # the thrust arrow every 4 s
         for mk in arr.markers:
             if mk.ns == "thrust":
                 a, b = mk.points

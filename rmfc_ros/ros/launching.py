@@ -53,9 +53,10 @@ def flight_arguments() -> list:
     return [DeclareLaunchArgument(k, default_value=d, description=h) for k, (d, h) in ARGUMENTS.items()]
 
 
-def _values(context) -> dict:
+def _values(context, without=()) -> dict:
+    """The ARGUMENTS' values as strings; those in `without` empty (a fleet sets them)."""
     from launch.substitutions import LaunchConfiguration
-    return {k: LaunchConfiguration(k).perform(context) for k in ARGUMENTS}
+    return {k: "" if k in without else LaunchConfiguration(k).perform(context) for k in ARGUMENTS}
 
 
 def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None = None, ended: dict | None = None,
@@ -146,7 +147,7 @@ def fleet_nodes(context, *args, **kwargs) -> list:
     n = int(LaunchConfiguration("n").perform(context))
     if not 1 <= n <= 50:
         raise ValueError(f"n:={n}: a fleet has 1 to 50 vehicles")
-    v = _values_without(context, "namespace")
+    v = _values(context, without=("namespace",))
     root = v["bag"] or f"bags/fleet-{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
     ended, actions = {}, []
     for k in range(1, n + 1):
@@ -154,8 +155,3 @@ def fleet_nodes(context, *args, **kwargs) -> list:
         actions += flight_actions({**v, "namespace": f"uav{k}", "bag": f"{root}/uav{k}"}, fleet=role,
                                   ended=ended, vehicles=n)
     return actions
-
-
-def _values_without(context, *names) -> dict:
-    from launch.substitutions import LaunchConfiguration
-    return {k: (LaunchConfiguration(k).perform(context) if k not in names else "") for k in ARGUMENTS}
