@@ -13,9 +13,13 @@
 # limitations under the License.
 """ament_python package: `colcon build` installs the node executables under
 lib/rmfc_ros (where `ros2 run rmfc_ros <node>` looks) and config/ under share/rmfc_ros."""
+import runpy
 from glob import glob
 
 from setuptools import find_packages, setup
+
+# the node registry names every node's console script once (standard library only)
+NODES = runpy.run_path("rmfc_ros/stack/nodes.py")
 
 package_name = "rmfc_ros"
 
@@ -45,14 +49,6 @@ setup(
     description="R-MFC quadrotor control (Bouzid et al., CCTA 2017) on ROS 2 Jazzy",
     license="Apache-2.0",
     entry_points={
-        "console_scripts": [
-            "rmfc = rmfc_ros.cli:main",
-            "plant_node = sim_node.plant_node:main",
-            "trajectory_node = rmfc_ros.ros.nodes.trajectory_node:main",
-            "estimator_node = rmfc_ros.ros.nodes.estimator_node:main",
-            "controller_node = rmfc_ros.ros.nodes.controller_node:main",
-            "recorder_node = rmfc_ros.ros.nodes.recorder_node:main",
-            "viz_node = rmfc_ros.ros.nodes.viz_node:main",
-        ],
+        "console_scripts": ["rmfc = rmfc_ros.cli:main", *NODES["console_scripts"]()],
     },
 )

@@ -27,8 +27,8 @@ import time
 import numpy as np
 
 from rmfc_ros.core.control.factory import ControlOptions, controllers
-from rmfc_ros.experiments.closed_loop import simulate
 from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.experiments.closed_loop import simulate
 from sim_node.simulator import Simulator
 
 DURATION = 40.0

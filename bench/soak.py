@@ -31,15 +31,16 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from rmfc_ros.bag.mcap_io import read_bag  # noqa: E402
+from rmfc_ros.core.flight import Flight  # noqa: E402
 from rmfc_ros.experiments.score import score_bag  # noqa: E402
-from rmfc_ros.ros.stack import run_processes  # noqa: E402
+from rmfc_ros.stack.processes import run_processes  # noqa: E402
 
 TOPICS = ("/clock", "/odom", "/ground_truth/odom", "/reference", "/disturbance", "/cmd_wrench",
           "/ground_truth/disturbance", "/ground_truth/cmd_wrench")
 
 
 def one(bag: Path, mode: str, duration: float, controller: str) -> dict:
-    info = run_processes(bag, "basic", controller, duration=duration, mode=mode, wall_timeout=300)
+    info = run_processes(Flight(controller=controller, duration=duration, mode=mode), bag, wall_timeout=300)
     s = score_bag(bag)
     n = int(round(duration / 0.01)) + 1
     counts = {t: len(m) for t, m in read_bag(bag, topics=list(TOPICS)).items()}

@@ -24,7 +24,7 @@ the medians; the five-process floor runs the do-nothing nodes a process each. re
 odom -> cmd_wrench latency and the 100 Hz period jitter, each after the same floor on a
 100 Hz wall timer (what rclpy and the machine itself do).
 
-Both executors (node_common.make_executor) are measured, each beside its own floor.
+Both executors (rmfc_ros.ros.lifetime.make_executor) are measured, each beside its own floor.
 
     .venv/bin/python bench/stack.py [--duration 40] [--repeats 3] [--executors single,events]
 """
@@ -48,11 +48,14 @@ from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.node_common import (LOOP_QOS, TOPICS, default_environment, make_executor,
-                                      startup_objects_frozen)
 from rmfc_ros.bag.mcap_io import message_class
-from rmfc_ros.ros.stack import run_processes, run_stack
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.ros import default_environment
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.lifetime import make_executor, startup_objects_frozen
+from rmfc_ros.ros.qos import LOOP_QOS, TOPICS
+from rmfc_ros.stack.inprocess import run_stack
+from rmfc_ros.stack.processes import run_processes
 
 SIM = [Parameter("use_sim_time", value=True)]
 
@@ -68,7 +71,7 @@ def _loop_messages():
 
 
 # the stack's start order across processes; in one process they are created in reverse,
-# the plant first, as rmfc_ros.ros.stack.run_stack creates its nodes
+# the plant first, as rmfc_ros.stack.inprocess.run_stack creates its nodes
 ROLES = ("recorder", "trajectory", "controller", "estimator", "plant")
 CLOCK_SUBSCRIBERS = 5   # the trajectory's own, the time sources of the 3 sim-time nodes, the recorder
 
@@ -279,13 +282,12 @@ def lockstep(n: int, executor: str, repeats: int, parts: set, tmp: Path) -> None
     for r in range(repeats):
         floors.append(floor_run(n, executor))
         if "one" in parts:
-            info = run_stack(tmp / f"one-{executor}{r}", "basic", "rmfc", duration=n * 0.01, executor=executor)
+            info = run_stack(Flight(duration=n * 0.01), tmp / f"one-{executor}{r}", executor=executor)
             # from the first sample to the last, as the floor is timed
             ones.append((info["step_wall_s"] / n, float(np.median(np.diff(info["publish_times"])))))
         if "proc" in parts:
             pfloors.append(floor_processes(n, executor))
-            info = run_processes(tmp / f"proc-{executor}{r}", "basic", "rmfc", duration=n * 0.01,
-                                 executor=executor)
+            info = run_processes(Flight(duration=n * 0.01), tmp / f"proc-{executor}{r}", executor=executor)
             procs.append(info["step_wall_s"] / n)
     floor, floor_med = np.median(floors, axis=0)
     print(f"[{executor}] floor (do-nothing nodes, same topology)  {floor * 1e3:6.3f} ms/step  "

@@ -23,13 +23,14 @@ import statistics
 import tempfile
 from pathlib import Path
 
-from rmfc_ros.ros.node_common import default_environment
-from rmfc_ros.ros.stack import run_stack
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.ros import default_environment
+from rmfc_ros.stack.inprocess import run_stack
 
 
 def step_ms(viz: bool, duration: float) -> float:
     with tempfile.TemporaryDirectory() as d:
-        info = run_stack(Path(d) / "bag", "wind", "rmfc", duration=duration, viz=viz)
+        info = run_stack(Flight(scenario="wind", duration=duration, viz=viz), Path(d) / "bag")
         assert info["done"], info
         return 1e3 * info["step_wall_s"] / info["steps"]
 

@@ -32,8 +32,9 @@ import time
 import numpy as np
 from rclpy.node import Node
 
-from rmfc_ros.ros.node_common import default_environment
-from rmfc_ros.ros.stack import run_stack
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.ros import default_environment
+from rmfc_ros.stack.inprocess import run_stack
 
 
 def timed_run(duration: float, executor: str):
@@ -53,7 +54,7 @@ def timed_run(duration: float, executor: str):
     Node.create_subscription = create_timed
     try:
         with tempfile.TemporaryDirectory() as d:
-            info = run_stack(f"{d}/bag", duration=duration, mode="realtime", executor=executor)
+            info = run_stack(Flight(duration=duration, mode="realtime"), f"{d}/bag", executor=executor)
     finally:
         Node.create_subscription = create
     return info, log

@@ -1,22 +1,35 @@
-# plant_node parameters: `plant_node --ros-args --params-file config/plant.yaml`. Keyed
-# /** so that a namespaced plant (-r __ns:=/uav1) still takes them; every value here is
-# the node's declared default (test_params_files_hold_the_declared_defaults).
+# plant_node parameters, generated from its PARAMS by `make params` (rmfc_ros/stack/paramdocs.py):
+# `plant_node --ros-args --params-file config/plant.yaml`. Keyed /** so that a
+# namespaced node (-r __ns:=/uav1) takes them too. live: applied from the next sample;
+# the others are fixed for the run.
 /**:
   ros__parameters:
-    scenario: basic            # config/scenarios/<name>.yaml or a path
-    vehicle: ardrone           # config/vehicles/<name>.yaml or a path
-    trajectory: square         # its duration is the flight's unless `duration` is set
-    mode: lockstep             # lockstep | realtime
-    duration: 0.0              # [s]; 0 = the trajectory's
-    period: 0.01               # [s], 100 Hz
-    step_timeout: 2.0          # lockstep: wall seconds to wait for a sample's command; then failsafe
-    command_timeout: 0.2       # realtime: sim seconds a command stays valid after its stamp; then failsafe
-    failsafe_duration: 0.5     # [s] flown on the failsafe (level, brake, descend) before the run ends failed
-    wait_for_recorder: false   # lockstep: pause for the recorder (rmfc run sets it)
-    noise_seed: -1             # -1 = the scenario's seed
-    wait_for_subscribers: 1    # odom subscribers before sample 0 (rmfc run sets 2 or 3)
-    wait_for_nodes: ""         # comma-separated nodes whose diagnostics must say "links matched" first
-    start_timeout: 30.0        # [s] give up if they never appear
-    start_settle: 0.5          # [s] after they appear (both modes wait for them)
-    abort_distance: 100.0      # [m] a run that leaves this ball has diverged
-    timing_file: ""            # JSON of sample wall times and odom->cmd latencies, written at exit
+    scenario: basic                      # scenario name or YAML path
+    vehicle: ardrone                     # vehicle name or YAML path (config/vehicles)
+    trajectory: square                   # the flight's trajectory (its duration is the flight's unless `duration` is set)
+    mode: lockstep                       # time mode; lockstep | realtime
+    duration: 0.0                        # flight time [s]; 0 = the trajectory's; [0.0, 3600.0]
+    period: 0.01                         # control period [s]; [0.001, 0.1]
+    step_timeout: 2.0                    # lockstep: wall seconds to wait for a sample's command before the controller counts as lost; [0.001, 60.0]; live
+    command_timeout: 0.2                 # realtime: sim seconds a command stays valid after its stamp; [0.001, 10.0]; live
+    failsafe_duration: 0.5               # sim seconds flown on the failsafe before the run ends; [0.0, 600.0]; live
+    noise_seed: -1                       # noise seed, -1 = the scenario's; [-1, 2147483647]
+    wait_for_subscribers: 1              # odom subscribers to wait for; [0, 100]
+    wait_for_nodes: ''                   # comma-separated nodes (relative to this namespace) whose diagnostics must say their links are matched before the flight
+    clock: publish                       # publish: this plant's /clock; follow: step on the fleet leader's (lockstep); publish | follow
+    fleet: ''                            # leader of a fleet: comma-separated namespaces of the follower plants to keep in step (e.g. /uav2,/uav3)
+    wait_for_recorder: false             # lockstep: pause for the recorder (recorder/progress), and start only once it is up
+    start_timeout: 30.0                  # wall time to wait for them [s]; [0.1, 3600.0]
+    abort_distance: 100.0                # distance from the origin that ends the run as diverged [m]; [1.0, 1000000.0]; live
+    start_settle: 0.5                    # wait after every link is matched [s]; [0.0, 60.0]
+    timing_file: ''                      # JSON file to write the wall times of samples and command latencies to at exit; empty = none
+    frame_prefix: ''                     # prefix of the frame ids (odom, base_link), e.g. uav1/ in a fleet; the same on every node of a vehicle
+    limits.max_position: 1000.0          # gate bound: |p| from the odom origin [m]; [1.0e-06, 1000000000000.0]; live
+    limits.max_speed: 30.0               # gate bound: |v| [m/s]; [1.0e-06, 1000000000000.0]; live
+    limits.max_tilt: 1.3962634015954636  # gate bound: |roll|, |pitch| [rad]; [1.0e-06, 1000000000000.0]; live
+    limits.max_rate: 20.0                # gate bound: each Euler rate [rad/s]; [1.0e-06, 1000000000000.0]; live
+    limits.jump: 0.25                    # gate bound: position innovation at dt = 0 [m]; [1.0e-06, 1000000000000.0]; live
+    limits.max_acceleration: 50.0        # gate bound: widens the jump gate with dt [m/s^2]; [1.0e-06, 1000000000000.0]; live
+    limits.max_thrust: 60.0              # gate bound: u1 [N]; [1.0e-06, 1000000000000.0]; live
+    limits.max_torque: 5.0               # gate bound: |u2|, |u3|, |u4| [N m]; [1.0e-06, 1000000000000.0]; live
+    limits.max_disturbance: 500.0        # gate bound: each generalized acceleration of dF^ [m/s^2, rad/s^2]; [1.0e-06, 1000000000000.0]; live

@@ -1,5 +1,17 @@
-# trajectory_node parameters (keyed /** for namespaced vehicles; the declared defaults).
+# trajectory_node parameters, generated from its PARAMS by `make params` (rmfc_ros/stack/paramdocs.py):
+# `trajectory_node --ros-args --params-file config/trajectory.yaml`. Keyed /** so that a
+# namespaced node (-r __ns:=/uav1) takes them too. live: applied from the next sample;
+# the others are fixed for the run.
 /**:
   ros__parameters:
-    trajectory: square         # a kind (square, circle, figure8, helix, waypoints, samples),
-                               # a preset (config/trajectories/*.yaml) or a .yaml / .csv file
+    trajectory: square                   # trajectory kind, preset, or YAML/CSV file
+    frame_prefix: ''                     # prefix of the frame ids (odom, base_link), e.g. uav1/ in a fleet; the same on every node of a vehicle
+    limits.max_position: 1000.0          # gate bound: |p| from the odom origin [m]; [1.0e-06, 1000000000000.0]; live
+    limits.max_speed: 30.0               # gate bound: |v| [m/s]; [1.0e-06, 1000000000000.0]; live
+    limits.max_tilt: 1.3962634015954636  # gate bound: |roll|, |pitch| [rad]; [1.0e-06, 1000000000000.0]; live
+    limits.max_rate: 20.0                # gate bound: each Euler rate [rad/s]; [1.0e-06, 1000000000000.0]; live
+    limits.jump: 0.25                    # gate bound: position innovation at dt = 0 [m]; [1.0e-06, 1000000000000.0]; live
+    limits.max_acceleration: 50.0        # gate bound: widens the jump gate with dt [m/s^2]; [1.0e-06, 1000000000000.0]; live
+    limits.max_thrust: 60.0              # gate bound: u1 [N]; [1.0e-06, 1000000000000.0]; live
+    limits.max_torque: 5.0               # gate bound: |u2|, |u3|, |u4| [N m]; [1.0e-06, 1000000000000.0]; live
+    limits.max_disturbance: 500.0        # gate bound: each generalized acceleration of dF^ [m/s^2, rad/s^2]; [1.0e-06, 1000000000000.0]; live

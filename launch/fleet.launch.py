@@ -19,10 +19,10 @@ uav1's plant publishes /clock and keeps the others in step (lockstep); each vehi
 its own nodes, reference, frame ids (uavK/odom, uavK/base_link) and bag DIR/uavK, which
 scores as that flight alone would.
 """
-from rmfc_ros.ros.launching import fleet_arguments, fleet_nodes
+from launch.actions import OpaqueFunction
 
 from launch import LaunchDescription
-from launch.actions import OpaqueFunction
+from rmfc_ros.stack.launching import fleet_arguments, fleet_nodes
 
 
 def generate_launch_description():

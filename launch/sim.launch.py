@@ -16,14 +16,14 @@
     ros2 launch rmfc_ros sim.launch.py scenario:=wind controller:=rmfc [mode:=realtime]
         [bag:=DIR] [duration:=S] [namespace:=uav1] [trajectory:=T] [vehicle:=V]
 
-The parameters are rmfc_ros.ros.stack.node_params's, the ones `rmfc run --processes`
+The parameters are rmfc_ros.stack.params.node_params's, the ones `rmfc run --processes`
 gives. The recorder closes its bag once the plant's samples are in (stop_with_plant);
 the launch ends when it has, and fails (exit 1) if the plant reported a failed run.
 """
-from rmfc_ros.ros.launching import flight_arguments, flight_nodes
+from launch.actions import OpaqueFunction
 
 from launch import LaunchDescription
-from launch.actions import OpaqueFunction
+from rmfc_ros.stack.launching import flight_arguments, flight_nodes
 
 
 def generate_launch_description():

@@ -11,9 +11,11 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""The `rmfc` command: run, table, tune (headless or through the ROS stack), score,
-replay, plot. A thin layer: argument parsing over rmfc_ros.experiments and rmfc_ros.ros;
-choices come from the registries (controllers, trajectories, vehicles).
+"""The `rmfc` command: run, table, tune, sweep (headless or through the ROS stack), score,
+replay, plot, list. Argument parsing and printing only: each command turns its arguments
+into a Flight (or a table or sweep spec) and calls rmfc_ros.experiments; choices come
+from the registries (controllers, trajectories, vehicles). The headless and offline
+commands run without ROS: what needs rclpy is imported where it is used.
 
 User mistakes (unknown scenario, bad parameter, missing file) print one line on stderr
 and exit with status 2; no traceback.
@@ -22,80 +24,65 @@ from __future__ import annotations
 
 import argparse
 import json
-import multiprocessing as mp
 import os
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
+from tqdm import tqdm
 
+from rmfc_ros.core import disturbances
+from rmfc_ros.core.control.factory import controllers, gains_path
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.scenario import available_scenarios
+from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, available_trajectories
 from rmfc_ros.core.validation import ConfigError
-from rmfc_ros.ros import EXECUTORS
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, available_vehicles, load_vehicle
+from rmfc_ros.experiments import single
+from rmfc_ros.experiments.plots import plot_bags
+from rmfc_ros.experiments.runs import DEFAULT_RUNS, DEFAULT_SEED, NOISE_LEVELS, NOISE_RUNS, PROFILES, TABLE_SCENARIOS
+from rmfc_ros.experiments.score import score_bag
+from rmfc_ros.experiments.sweep import load_spec, plan, run_sweep
+from rmfc_ros.experiments.table_run import TableSpec, run_table
+from rmfc_ros.experiments.tuning import gains_document, tune
+from rmfc_ros.ros import EXECUTORS, default_environment
 
 
-def _check_names(args) -> None:
-    """Load what the names refer to before anything flies: a mistake is one line."""
-    from rmfc_ros.core.scenario import load_scenario
-    from rmfc_ros.core.trajectories import load_trajectory
-    from rmfc_ros.core.vehicles import load_vehicle
-    for sc in getattr(args, "scenarios", None) or [getattr(args, "scenario", "basic")]:
-        load_scenario(sc)
-    load_trajectory(args.trajectory)
-    load_vehicle(args.vehicle)
+def flight_of(args, **extra) -> Flight:
+    """The Flight of a command's --scenario, --controller, --vehicle, --trajectory, ..."""
+    opts = {}
+    if getattr(args, "no_feedforward", False):
+        opts["feedforward"] = False
+    if getattr(args, "estimator", None):
+        opts["estimator_mode"] = args.estimator
+    seed = args.seed if args.command == "run" else None     # table's and tune's --seed draw, not noise
+    return Flight(scenario=getattr(args, "scenario", "basic"), controller=getattr(args, "controller", "rmfc"),
+                  vehicle=args.vehicle, trajectory=args.trajectory, options=opts,
+                  noise_seed=-1 if seed is None else seed, viz=not getattr(args, "no_viz", False), **extra)
 
 
 def cmd_run(args) -> int:
-    from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
-    from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
-    from rmfc_ros.experiments.paper import paper_value
-    from rmfc_ros.experiments.runs import RunSpec, fly_headless
-    opts = {}
-    if args.no_feedforward:
-        opts["feedforward"] = False
-    if args.estimator:
-        opts["estimator_mode"] = args.estimator
-    spec = RunSpec(args.scenario, args.controller, draws={} if args.seed is None else {"noise_seed": args.seed},
-                   options=opts, vehicle=args.vehicle, trajectory=args.trajectory)
+    flight = flight_of(args, gains_file=args.gains or "")
     if args.gains:
-        from rmfc_ros.core.control.factory import load_gains
-        spec.gains = load_gains(args.controller, args.gains)
-    spec.control_options()  # validate before flying
-    _check_names(args)
-    where = f"vehicle={args.vehicle} trajectory={args.trajectory}"
-    if not args.headless:
-        return _ros_run(args, opts, where)
-    t0 = time.perf_counter()
-    r = fly_headless(spec)
-    wall = time.perf_counter() - t0
-    status = f" DIVERGED at t={r['t_end']:.2f} s" if r["diverged"] else ""
-    p_ise, p_isci = paper_value(args.scenario, args.controller) \
-        if (args.vehicle, args.trajectory) == (DEFAULT_VEHICLE, DEFAULT_TRAJECTORY) else (None, None)
-    print(f"scenario={args.scenario} controller={args.controller} {where} ISE={r['ise']:.6f} m^2 s "
-          f"ISCI={r['isci']:.3f} N^2 s (paper: ISE={p_ise}, ISCI={p_isci})"
-          f"{status} [{wall:.2f} s wall, headless]")
-    return 1 if r["diverged"] else 0
-
-
-def _ros_run(args, opts, where: str) -> int:
-    from rmfc_ros.bag.mcap_io import check_new_bag
-    from rmfc_ros.experiments.score import score_bag
-    from rmfc_ros.ros.stack import run_processes, run_stack
-    bag = Path(args.bag or f"bags/{args.scenario}-{args.controller}-{time.strftime('%Y%m%d-%H%M%S')}")
-    check_new_bag(bag)
-    run = run_processes if args.processes else run_stack
-    r = run(bag, args.scenario, args.controller, opts, args.gains or "",
-            noise_seed=-1 if args.seed is None else args.seed, vehicle=args.vehicle,
-            trajectory=args.trajectory, params_files=tuple(args.params_file or ()), viz=not args.no_viz)
-    if not r["done"]:
+        flight.gains()      # a bad file is refused before anything flies
+    where = f"scenario={flight.scenario} controller={flight.controller} vehicle={flight.vehicle} " \
+            f"trajectory={flight.trajectory}"
+    if args.headless:
+        r = single.headless_run(flight)
+        status = f" DIVERGED at t={r['t_end']:.2f} s" if r["diverged"] else ""
+        print(f"{where} ISE={r['ise']:.6f} m^2 s ISCI={r['isci']:.3f} N^2 s (paper: ISE={r['paper_ise']}, "
+              f"ISCI={r['paper_isci']}){status} [{r['wall_s']:.2f} s wall, headless]")
+        return 1 if r["diverged"] else 0
+    from rmfc_ros.experiments import ros_route  # deferred: `run --headless` runs without ROS
+    bag = Path(args.bag) if args.bag else ros_route.default_bag(flight)
+    got = ros_route.fly_one(flight, bag, args.processes, tuple(args.params_file or ()))
+    r, s = got["run"], got["score"]
+    if s is None:
         why = f"{r['failed']} failed: {r['error']}" if r.get("failed") else f"stopped at step {r.get('steps')}"
-        print(f"rmfc: error: the run did not finish ({why}); {bag} holds what was recorded",
-              file=sys.stderr)
+        print(f"rmfc: error: the run did not finish ({why}); {bag} holds what was recorded", file=sys.stderr)
         return 1
-    s = score_bag(bag)
-    print(f"scenario={args.scenario} controller={args.controller} {where} ISE={s['ise']:.6f} m^2 s "
-          f"ISCI={s['isci']:.3f} N^2 s bag={bag} [{r['wall_s']:.1f} s wall, lockstep, "
-          f"{'processes' if args.processes else 'one process'}]")
+    print(f"{where} ISE={s['ise']:.6f} m^2 s ISCI={s['isci']:.3f} N^2 s bag={bag} [{r['wall_s']:.1f} s wall, "
+          f"lockstep, {'processes' if args.processes else 'one process'}]")
     if not s["complete"]:
         print(f"rmfc: error: {bag} is INCOMPLETE: {'; '.join(s['problems'])}", file=sys.stderr)
         return 1
@@ -122,7 +109,6 @@ def _score_line(r: dict) -> str:
 
 def cmd_score(args) -> int:
     """Exit 0 only if every bag holds a complete run; 1 if any is INCOMPLETE."""
-    from rmfc_ros.experiments.score import score_bag
     rows = [score_bag(b, args.namespace) for b in args.bags]
     if args.json:
         print(json.dumps(rows, indent=2))
@@ -132,69 +118,26 @@ def cmd_score(args) -> int:
     return 0 if all(r["complete"] for r in rows) else 1
 
 
-def _init_ros_worker(base_domain: int, counter) -> None:
-    """Each table worker flies on its own DDS domain, so parallel runs cannot hear each other."""
-    with counter.get_lock():
-        i = counter.value
-        counter.value += 1
-    os.environ["ROS_DOMAIN_ID"] = str((base_domain + 1 + i) % 101)
-
-
 def cmd_table(args) -> int:
-    from tqdm import tqdm
-
-    from rmfc_ros.experiments import table
-    from rmfc_ros.experiments.runs import fly_headless, fly_ros, table_runs
-    _check_names(args)
-    for k in ("runs", "noise_runs"):
-        if getattr(args, k) < 1:
-            raise ConfigError(f"--{k.replace('_', '-')} must be at least 1, got {getattr(args, k)}")
-    if any(not (0.0 <= x < 1.0) for x in args.noise_levels):
-        raise ConfigError(f"--noise-levels must be in [0, 1) m/rad, got {args.noise_levels}")
-    runs = table_runs(args.scenarios, args.controllers, runs=args.runs, profiles=args.profiles,
-                      noise_levels=args.noise_levels, noise_runs=args.noise_runs, seed=args.seed,
-                      vehicle=args.vehicle, trajectory=args.trajectory, gains=args.gains)
+    spec = TableSpec(scenarios=tuple(args.scenarios), controllers=tuple(args.controllers), runs=args.runs,
+                     profiles=tuple(args.profiles), noise_levels=tuple(args.noise_levels),
+                     noise_runs=args.noise_runs, seed=args.seed, base=flight_of(args), gains=args.gains,
+                     headless=args.headless)
     out = Path(args.out)
-    if not args.headless and out.exists() and any(p.suffix == ".mcap" for p in out.rglob("*.mcap")):
-        raise ConfigError(f"{out} already holds bags: give a new --out directory")
-    out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
-    workers = max(1, min(args.workers, len(runs)))
-    results = []
-    ctx = mp.get_context("spawn")
-    if args.headless:
-        pool, fn, jobs = ctx.Pool(workers), fly_headless, runs
-    else:
-        base = int(os.environ.get("ROS_DOMAIN_ID", "0"))
-        pool = ctx.Pool(workers, initializer=_init_ros_worker, initargs=(base, ctx.Value("i", 0)))
-        fn, jobs = fly_ros, [(r, out) for r in runs]
-    with pool:
-        for r in tqdm(pool.imap(fn, jobs), total=len(runs), desc="rmfc table", unit="run", file=sys.stderr):
-            results.append(r)
-    if not args.headless:
-        from rmfc_ros.experiments.plots import plot_bags
-        for scen in dict.fromkeys(r["scenario"] for r in results if r["profile"] == "full"):
-            first = [r for r in results if r["scenario"] == scen and r["profile"] == "full" and r["run"] == 1]
-            plot_bags([r["bag"] for r in first], out / "plots" / scen,
-                      labels=[table.label(r["controller"]) for r in first])
-    wall = time.perf_counter() - t0
-    mode = "headless" if args.headless else "ros-lockstep"
-    meta = {"mode": mode, "flights": len(runs), "runs_per_cell": args.runs, "profiles": list(args.profiles),
-            "noise_levels": list(args.noise_levels), "noise_runs": args.noise_runs, "seed": args.seed,
-            "vehicle": args.vehicle, "trajectory": args.trajectory, "gains": args.gains or "config/gains",
-            "wall_s": round(wall, 2), "workers": workers,
-            "command": "rmfc " + " ".join(sys.argv[1:])}
-    table.write(out, results, f"rmfc_ros table ({mode}) beside the paper's Table 3", meta)
+    with tqdm(total=len(spec.flights()), desc="rmfc table", unit="run", file=sys.stderr) as bar:
+        r = run_table(spec, out, args.workers, progress=lambda _: bar.update(1),
+                      command="rmfc " + " ".join(sys.argv[1:]))
     print((out / "table.md").read_text())
-    print(f"{len(runs)} flights in {wall:.1f} s with {workers} workers -> {out}/table.json, {out}/table.md, "
-          f"{out}/plots")
+    m = r["meta"]
+    print(f"{m['flights']} flights in {m['wall_s']:.1f} s with {m['workers']} workers -> {out}/table.json, "
+          f"{out}/table.md, {out}/plots")
     return 0
 
 
 def cmd_replay(args) -> int:
-    import rclpy
+    import rclpy  # deferred: the offline commands run without ROS
 
-    from rmfc_ros.ros.replay import Replayer
+    from rmfc_ros.ros.replay import Replayer  # deferred: as rclpy
     if args.rate < 0:
         raise ConfigError(f"--rate must be >= 0, got {args.rate}")
     rclpy.init()
@@ -217,72 +160,42 @@ def cmd_replay(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    from rmfc_ros.experiments.plots import plot_bags
     drawn = plot_bags(args.bags, args.out)
     print(f"wrote {', '.join(sorted(drawn))} to {args.out}")
     return 0
 
 
 def cmd_tune(args) -> int:
-    import shlex
-
-    import yaml
-    from tqdm import tqdm
-
-    from rmfc_ros.core.control.base import TABLE2_K_DI, TABLE2_K_ES, gains_to_dict
-    from rmfc_ros.core.control.factory import file_options, gains_path
-    from rmfc_ros.experiments.tuning import decode, tune
-    for name in ("generations", "population", "workers"):
+    for name in ("generations", "population", "workers", "seeds"):
         if getattr(args, name) < 1:
             raise ConfigError(f"--{name} must be >= 1")
     if args.population < 4:
         raise ConfigError("--population must be >= 4")
+    flight = flight_of(args, duration=args.duration or 0.0)
+    for s in args.scenarios:
+        flight.replace(scenario=s)
     bar = tqdm(total=args.generations, desc=f"tune {args.controller}", unit="gen", file=sys.stderr)
-    log_lines = []
 
     def progress(gen, best):
-        log_lines.append(f"generation {gen}: best fitness {best:.6f}")
         bar.update(1)
         bar.set_postfix(best=f"{best:.5f}")
-        print(log_lines[-1], file=sys.stderr)
+        print(f"generation {gen}: best fitness {best:.6f}", file=sys.stderr)
 
     t0 = time.perf_counter()
-    _check_names(args)
-    r = tune(args.controller, args.generations, args.population, args.seed, args.workers,
-             duration=args.duration, progress=progress, vehicle=args.vehicle, trajectory=args.trajectory,
+    r = tune(flight, args.generations, args.population, args.seed, args.workers, progress=progress,
              scenarios=tuple(args.scenarios), seeds=tuple(range(1, args.seeds + 1)))
     bar.close()
     wall = time.perf_counter() - t0
-    gains = decode(args.controller, r["best"])
     out = Path(args.out) if args.out else gains_path(args.controller)
-    data = gains_to_dict(gains)
-    protocol = "the paper's protocol" if list(args.scenarios) == ["basic"] else "the robust protocol"
-    header = [f"# {args.controller} gains tuned by {protocol} (GA, fitness eq. 35 over "
-              f"{', '.join(args.scenarios)}; noise seeds 1-{args.seeds}; vehicle {args.vehicle}, "
-              f"trajectory {args.trajectory})",
-              f"# command: rmfc {' '.join(shlex.quote(a) for a in sys.argv[1:])}",
-              f"# seed {args.seed}, {args.generations} generations x {args.population}, "
-              f"{f'{args.duration:g} s' if args.duration else 'the trajectory'}'s horizon, {wall:.0f} s wall on "
-              f"{args.workers} workers",
-              f"# best fitness per generation: {', '.join(f'{h:.6f}' for h in r['history'])}"]
-    if args.controller == "rmfc":
-        rel = [abs(a / b - 1) for a, b in zip(list(gains.K_ES) + list(gains.K_DI), TABLE2_K_ES + TABLE2_K_DI)]
-        header.append(f"# distance from Table 2: mean |relative difference| {np.mean(rel):.1%}, max {max(rel):.1%}")
     out.parent.mkdir(parents=True, exist_ok=True)
-    doc = {args.controller: data}
-    options = dict(file_options(args.controller))      # the law's own settings stay with its gains
-    if options:
-        doc["options"] = options
-    out.write_text("\n".join(header) + "\n" + yaml.safe_dump(doc, default_flow_style=None, sort_keys=False))
+    out.write_text(gains_document(flight, r, sys.argv[1:], args.scenarios, args.seeds, args.generations,
+                                  args.population, args.seed, args.workers, wall))
     print(f"best fitness {r['fitness']:.6f} after {args.generations} generations ({wall:.0f} s) -> {out}")
     return 0
 
 
 def cmd_sweep(args) -> int:
     """A Monte Carlo sweep on the batched core, chunks as Dask tasks; resumes from DIR."""
-    from tqdm import tqdm
-
-    from rmfc_ros.experiments.sweep import load_spec, plan, run_sweep
     spec = load_spec(args.spec)
     if args.workers < 1:
         raise ConfigError("--workers must be >= 1")
@@ -299,11 +212,6 @@ def cmd_sweep(args) -> int:
 def cmd_list(args) -> int:
     """Print every registered name, by kind: what --controller, --trajectory, --vehicle
     and a scenario's disturbance keys accept."""
-    from rmfc_ros.core import disturbances
-    from rmfc_ros.core.control.factory import controllers
-    from rmfc_ros.core.scenario import available_scenarios
-    from rmfc_ros.core.trajectories import available_trajectories
-    from rmfc_ros.core.vehicles import available_vehicles, load_vehicle
     kinds = {"controllers": lambda: [f"{n:10s} {s.label:8s} {s.reference}" for n, s in controllers().items()],
              "trajectories": available_trajectories,
              "vehicles": lambda: [f"{n:10s} {load_vehicle(n).source}" for n in available_vehicles()],
@@ -322,9 +230,6 @@ EXECUTOR_HELP = ("rclpy executor of the nodes: events (EventsExecutor, the defau
 
 def _flight_args(p, controller_default: str | None = "rmfc") -> None:
     """--controller, --vehicle, --trajectory, each with the registry's names."""
-    from rmfc_ros.core.control.factory import controllers
-    from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, available_trajectories
-    from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, available_vehicles
     if controller_default is not None:
         p.add_argument("--controller", default=controller_default, choices=list(controllers()))
     p.add_argument("--vehicle", default=DEFAULT_VEHICLE,
@@ -334,12 +239,7 @@ def _flight_args(p, controller_default: str | None = "rmfc") -> None:
                         f"(default {DEFAULT_TRAJECTORY})")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    from rmfc_ros.core.control.factory import controllers
-    from rmfc_ros.experiments.runs import (DEFAULT_RUNS, DEFAULT_SEED, NOISE_LEVELS, NOISE_RUNS, PROFILES,
-                                           TABLE_SCENARIOS)
-    p = argparse.ArgumentParser(prog="rmfc", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="command", required=True)
+def _run_parser(sub) -> None:
     r = sub.add_parser("run", help="fly one scenario with one controller and print ISE/ISCI")
     r.add_argument("--scenario", default="basic")
     _flight_args(r)
@@ -355,12 +255,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--params-file", action="append", help="a ROS params file (keyed /**) every node "
                    "reads, under the run's own flags; repeatable")
     r.set_defaults(func=cmd_run)
-    sw = sub.add_parser("sweep", help="Monte Carlo flights on the batched core (Dask), resumable")
-    sw.add_argument("spec", help="sweep spec YAML (rmfc_ros/experiments/sweep.py)")
-    sw.add_argument("--out", required=True, help="output directory (a killed sweep resumes from it)")
-    sw.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="local Dask worker processes")
-    sw.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of a running Dask scheduler")
-    sw.set_defaults(func=cmd_sweep)
+
+
+def _offline_parsers(sub) -> None:
     ls = sub.add_parser("list", help="the registered controllers, trajectories, vehicles, disturbances, scenarios")
     ls.add_argument("kind", nargs="?", choices=("controllers", "trajectories", "vehicles", "disturbances",
                                                 "scenarios"))
@@ -380,6 +277,15 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("bags", nargs="+")
     pl.add_argument("--out", required=True)
     pl.set_defaults(func=cmd_plot)
+
+
+def _study_parsers(sub) -> None:
+    sw = sub.add_parser("sweep", help="Monte Carlo flights on the batched core (Dask), resumable")
+    sw.add_argument("spec", help="sweep spec YAML (rmfc_ros/experiments/sweep.py)")
+    sw.add_argument("--out", required=True, help="output directory (a killed sweep resumes from it)")
+    sw.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="local Dask worker processes")
+    sw.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of a running Dask scheduler")
+    sw.set_defaults(func=cmd_sweep)
     tu = sub.add_parser("tune", help="genetic-algorithm tuning on the basic scenario (eq. 35)")
     tu.add_argument("--controller", required=True, choices=list(controllers()))
     _flight_args(tu, None)
@@ -412,11 +318,19 @@ def build_parser() -> argparse.ArgumentParser:
     _flight_args(t, None)
     t.add_argument("--executor", choices=EXECUTORS, default=None, help=EXECUTOR_HELP)
     t.set_defaults(func=cmd_table)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="rmfc", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    _run_parser(sub)
+    _offline_parsers(sub)
+    _study_parsers(sub)
     return p
 
 
 def main(argv=None) -> int:
-    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    default_environment()
     args = build_parser().parse_args(argv)
     if getattr(args, "executor", None):
         os.environ["RMFC_EXECUTOR"] = args.executor   # this process, its workers and node processes

@@ -101,7 +101,7 @@ class BatchPlant:
         out[5] = tm * (ct * cf) - self.g - k[2] * rz
         if self.accel is not None:
             out[3:6] += self.accel(t).T
-        I, f = self.I, self.Kfa
+        I, f = self.I, self.Kfa  # noqa: E741 -- the inertia, as in the equations
         tt = st / ct
         out[6] = p + sf * tt * q + cf * tt * r
         out[7] = cf * q - sf * r

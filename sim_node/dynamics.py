@@ -11,7 +11,7 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""The "true" quadrotor the simulator integrates (READING.md "Plant beyond the nominal model").
+"""The "true" quadrotor the simulator integrates (docs/paper/READING.md "Plant beyond the nominal model").
 
 It is deliberately richer than the controller's nominal model (rmfc_ros.core.model):
 - full rigid-body rotation: body rates omega = (p, q, r) with Euler's equations

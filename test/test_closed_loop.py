@@ -22,9 +22,10 @@ import numpy as np
 import pytest
 
 from rmfc_ros.core.control.factory import ControlOptions, controller_spec
-from rmfc_ros.experiments.closed_loop import simulate
 from rmfc_ros.core.scenario import load_scenario
-from rmfc_ros.experiments.paper import PAPER_SCENARIOS as SCENARIOS, paper_value
+from rmfc_ros.experiments.closed_loop import simulate
+from rmfc_ros.experiments.paper import PAPER_SCENARIOS as SCENARIOS
+from rmfc_ros.experiments.paper import paper_value
 
 
 @functools.lru_cache(maxsize=None)
@@ -61,7 +62,7 @@ def test_backstepping_degrades_under_wind_rmfc_does_not():
 
 @pytest.mark.parametrize("scenario", ["basic", "payload", "wind"])
 def test_feedforward_off_tracks_worse(scenario):
-    """READING.md: eq. 31 without chi_r'' only covers constant references."""
+    """docs/paper/READING.md: eq. 31 without chi_r'' only covers constant references."""
     on, off = flight(scenario, "rmfc").ise(), flight(scenario, "rmfc", feedforward=False).ise()
     assert off > 5 * on
 
@@ -73,7 +74,7 @@ def test_rmfc_at_or_below_paper_ise(scenario):
 
 @pytest.mark.parametrize("scenario", ["basic", "uncertainty", "noise", "wind"])
 def test_rmfc_isci_within_3_percent_of_paper(scenario):
-    """Where the scenario matches the text (payload does not: READING.md)."""
+    """Where the scenario matches the text (payload does not: docs/paper/READING.md)."""
     ours, paper = flight(scenario, "rmfc").isci(), paper_value(scenario, "rmfc")[1]
     assert abs(ours / paper - 1) < 0.03
 

@@ -59,8 +59,8 @@ def test_installed_command_runs_from_the_install_tree(install):
                        env=env, cwd=install, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     from rmfc_ros.core.control.factory import ControlOptions
-    from rmfc_ros.experiments.closed_loop import simulate
     from rmfc_ros.core.scenario import load_scenario
+    from rmfc_ros.experiments.closed_loop import simulate
     expected = simulate(load_scenario("wind"), ControlOptions(controller="bs")).ise()
     assert f"ISE={expected:.6f}" in p.stdout   # the installed copy flies what the source tree flies
     where = subprocess.run([sys.executable, "-c", "import rmfc_ros.core.paths as p; print(p.config_dir())"],
@@ -71,7 +71,7 @@ def test_installed_command_runs_from_the_install_tree(install):
 def test_rmfc_run_processes_finds_the_nodes_of_the_colcon_install(install):
     """rmfc run --processes starts the executables ros2 run would: lib/rmfc_ros of the
     package's prefix (they are not on PATH in a colcon install)."""
-    code = "from rmfc_ros.ros.stack import node_executable as n; print(n('plant_node')); print(n('viz_node'))"
+    code = "from rmfc_ros.stack.processes import node_executable as n; print(n('plant_node')); print(n('viz_node'))"
     env = _env(install)
     env["PATH"] = "/usr/bin:/bin"        # nothing of the venv's on PATH
     p = subprocess.run([sys.executable, "-c", code], env=env, cwd=install, capture_output=True, text=True)

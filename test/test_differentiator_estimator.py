@@ -16,12 +16,12 @@ import pytest
 
 from rmfc_ros.core.control.laws.mfc import MFC, MFCGains
 from rmfc_ros.core.control.laws.rmfc import RMFC, RMFCGains
-from rmfc_ros.core.vehicles import load_vehicle
 from rmfc_ros.core.estimation.differentiator import Differentiator, known_kernel
 from rmfc_ros.core.estimation.estimator import DisturbanceEstimator
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.rotations import thrust_direction
 from rmfc_ros.core.trajectories.base import Reference
+from rmfc_ros.core.vehicles import load_vehicle
 
 Ts = 0.01
 
@@ -62,7 +62,7 @@ def test_known_kernel_reproduces_zoh_acceleration(N):
 
 
 def test_literal_rmfc_equals_ipd_with_alpha_b_plus_kappa():
-    """READING.md: with eq. 8 literal, R-MFC is iPD with alpha = Bc + kappa, step by step."""
+    """docs/paper/READING.md: with eq. 8 literal, R-MFC is iPD with alpha = Bc + kappa, step by step."""
     model = NominalModel(load_vehicle().model_params())
     kappa = 3.0 * model.input_gain
     alpha = model.input_gain + kappa
@@ -92,7 +92,7 @@ def test_aligned_estimate_recovers_a_constant_disturbance():
     q, v = np.zeros(6), np.zeros(6)
     rng = np.random.default_rng(2)
     cmd = None
-    for k in range(100):
+    for _k in range(100):
         out = est.update(q, v, cmd)
         cmd = np.array([4.2 + 0.1 * rng.normal(), 0.001 * rng.normal(), 0.0, 0.0])
         # attitude rows first (they do not depend on the thrust), then the thrust vector

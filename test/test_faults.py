@@ -29,14 +29,16 @@ from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
 
-from rmfc_ros.ros import messages as M
 from rmfc_ros.bag.mcap_io import read_bag
 from rmfc_ros.core.control.factory import ControlOptions
-from rmfc_ros.experiments.closed_loop import simulate
-from rmfc_ros.ros.node_common import LOOP_QOS, close_nodes
+from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.experiments.closed_loop import simulate
 from rmfc_ros.experiments.score import bag_series, score_bag
-from rmfc_ros.ros.stack import run_processes
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.lifetime import close_nodes
+from rmfc_ros.ros.qos import LOOP_QOS
+from rmfc_ros.stack.processes import run_processes
 
 DURATION = 6.0
 
@@ -71,7 +73,16 @@ class Attacker:
     def wait_for_time(self, t: float, timeout: float = 60.0) -> None:
         end = time.monotonic() + timeout
         while self.sim_time() < t:
-            assert time.monotonic() < end, f"the flight never reached t={t}"
+            assert time.monotonic() < end, f"the flight never reached t={t} ({len(self.odom)} odom heard)"
+            time.sleep(0.002)
+
+    def matched(self, pub, timeout: float = 5.0) -> None:
+        """Wait until `pub` is matched with every subscriber the graph shows on its topic:
+        a foreign publisher that has joined the flight (DDS discovery of a new endpoint
+        takes a few hundred ms, a lockstep second of flight less)."""
+        end = time.monotonic() + timeout
+        while pub.get_subscription_count() < self.node.count_subscribers(pub.topic_name):
+            assert time.monotonic() < end, f"{pub.topic_name}: never matched"
             time.sleep(0.002)
 
     def close(self):
@@ -86,7 +97,7 @@ def fly(tmp_path, attack, mode="lockstep", scenario="basic", controller="rmfc", 
     bag = tmp_path / "bag"
     procs, result = {}, {}
     t = threading.Thread(target=lambda: result.update(run_processes(
-        bag, scenario, controller, duration=duration, mode=mode, wall_timeout=120,
+        Flight(scenario=scenario, controller=controller, duration=duration, mode=mode), bag, wall_timeout=120,
         plant_params=plant_params, procs=procs)))
     atk = Attacker()
     try:
@@ -105,13 +116,14 @@ def plant_log(bag) -> str:
 
 def all_values(msg) -> list[float]:
     """Every float of a wrench, accel, odometry or reference message."""
-    if isinstance(msg, WrenchStamped):
+    kind = type(msg).__name__       # the bag reader's classes are built from the bag's schemas
+    if kind == "WrenchStamped":
         w = msg.wrench
         return [w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z]
-    if isinstance(msg, AccelStamped):
+    if kind == "AccelStamped":
         a = msg.accel
         return [a.linear.x, a.linear.y, a.linear.z, a.angular.x, a.angular.y, a.angular.z]
-    if isinstance(msg, Odometry):
+    if kind == "Odometry":
         p, q, v, w = msg.pose.pose.position, msg.pose.pose.orientation, msg.twist.twist.linear, msg.twist.twist.angular
         return [p.x, p.y, p.z, q.x, q.y, q.z, q.w, v.x, v.y, v.z, w.x, w.y, w.z]
     pt = msg.points[0]
@@ -156,6 +168,7 @@ def test_a_future_stamped_odom_is_ignored(tmp_path):
     def attack(atk, procs):
         atk.wait_for_time(1.0)     # joins the flight (a plant refuses to start beside a second odom source)
         pub = atk.node.create_publisher(Odometry, "odom", LOOP_QOS)
+        atk.matched(pub)
         atk.wait_for_time(2.0)
         m = atk.odom[-1][1]
         ns = M.to_ns(m.header.stamp) + 1000 * 10 ** 9
@@ -167,7 +180,7 @@ def test_a_future_stamped_odom_is_ignored(tmp_path):
     assert info["done"] and s["complete"], s["problems"]
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
     for node in ("/estimator_node", "/controller_node"):
-        assert s["rejected"][node]["odom: stamp ahead of the clock"] == 1
+        assert s["rejected"].get(node, {}).get("odom: stamp ahead of the clock") == 1, s["rejected"]
 
 
 def test_huge_and_nan_values_anywhere_are_never_published_by_a_node(tmp_path):
@@ -308,7 +321,7 @@ def test_a_flood_of_10000_messages_never_gives_a_false_success(tmp_path, topic):
 
 def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
     old = tmp_path / "old"      # 6 s of old commands: the replay's discovery of the plant may take a while
-    assert run_processes(old, "basic", "bs", duration=6.0)["done"]
+    assert run_processes(Flight(controller="bs", duration=6.0), old)["done"]
 
     def attack(atk, procs):
         from rmfc_ros.ros.replay import Replayer
@@ -357,7 +370,7 @@ def test_a_second_plant_is_refused_in_one_line(tmp_path):
 
     def attack(atk, procs):
         atk.wait_for_time(1.0)
-        from rmfc_ros.ros.stack import node_executable
+        from rmfc_ros.stack.processes import node_executable
         procs_of_attack["second"] = subprocess.run(
             [node_executable("plant_node"), "--ros-args", "-p", "wait_for_subscribers:=0"],
             capture_output=True, text=True, timeout=60)
@@ -374,7 +387,8 @@ def test_a_second_plant_is_refused_in_one_line(tmp_path):
 
 def set_parameter(atk, node, name, value):
     """One set_parameters call from the attacker; the SetParametersResult."""
-    from rcl_interfaces.msg import Parameter as P, ParameterType, ParameterValue
+    from rcl_interfaces.msg import Parameter as P
+    from rcl_interfaces.msg import ParameterType, ParameterValue
     from rcl_interfaces.srv import SetParameters
     cli = atk.node.create_client(SetParameters, f"/{node}/set_parameters")
     assert cli.wait_for_service(timeout_sec=10)
@@ -493,7 +507,7 @@ def _corrupt(src_bag, dst, how):
 @pytest.fixture(scope="module")
 def short_bag(tmp_path_factory):
     bag = tmp_path_factory.mktemp("fault-bags") / "short"
-    assert run_processes(bag, "basic", "bs", duration=3.0)["done"]
+    assert run_processes(Flight(controller="bs", duration=3.0), bag)["done"]
     return bag
 
 

@@ -84,15 +84,16 @@ def test_a_misspelt_scenario_key_is_one_line_naming_it(tmp_path):
 
 
 def test_tuning_refuses_an_unknown_controller_and_penalises_only_divergence(monkeypatch):
+    from rmfc_ros.core.flight import Flight
     from rmfc_ros.experiments.tuning import PENALTY, Evaluator, bounds, decode
     with pytest.raises(ConfigError):
         decode("pid", [1.0] * 12)
     with pytest.raises(ConfigError):
-        Evaluator("pid", duration=1.0)([[1.0] * 12])
+        Evaluator(Flight(controller="pid", duration=1.0))([[1.0] * 12])
     with pytest.raises(ConfigError):     # a configuration error is not a bad genome
-        Evaluator("rmfc", duration=1.0, vehicle="no_such_vehicle")([list(bounds("rmfc")[0])])
+        Evaluator(Flight(duration=1.0, vehicle="no_such_vehicle"))([list(bounds("rmfc")[0])])
     lo, _ = bounds("rmfc")
-    assert Evaluator("rmfc", duration=2.0)([list(lo)])[0] < PENALTY
+    assert Evaluator(Flight(duration=2.0))([list(lo)])[0] < PENALTY
     import rmfc_ros.experiments.batch as batch
 
     def fails(exc):
@@ -100,10 +101,10 @@ def test_tuning_refuses_an_unknown_controller_and_penalises_only_divergence(monk
             raise exc
         return simulate_batch
     monkeypatch.setattr(batch, "simulate_batch", fails(ValueError("non-finite measurement or estimate")))
-    assert Evaluator("rmfc", duration=2.0)([list(lo)]) == [PENALTY]     # a numerical failure: diverged
+    assert Evaluator(Flight(duration=2.0))([list(lo)]) == [PENALTY]     # a numerical failure: diverged
     monkeypatch.setattr(batch, "simulate_batch", fails(TypeError("a bug")))
     with pytest.raises(TypeError):                                     # a bug is not a bad genome
-        Evaluator("rmfc", duration=2.0)([list(lo)])
+        Evaluator(Flight(duration=2.0))([list(lo)])
 
 
 def test_a_clock_qos_override_stays_on_the_clock_subscription():
@@ -114,7 +115,7 @@ def test_a_clock_qos_override_stays_on_the_clock_subscription():
     from rclpy.parameter import Parameter
     from rclpy.qos import ReliabilityPolicy
 
-    from rmfc_ros.ros.node_common import CLOCK_RELIABILITY_PARAMETER, LOOP_QOS, clock_subscription
+    from rmfc_ros.ros.qos import CLOCK_RELIABILITY_PARAMETER, LOOP_QOS, clock_subscription
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     try:

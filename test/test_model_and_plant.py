@@ -16,10 +16,10 @@ import math
 import numpy as np
 import pytest
 
+from rmfc_ros.core.control.factory import ControlOptions, make_controller, make_estimator
 from rmfc_ros.core.control.laws.bs import BSGains
 from rmfc_ros.core.control.laws.mfc import MFCGains
 from rmfc_ros.core.control.laws.rmfc import RMFCGains
-from rmfc_ros.core.control.factory import ControlOptions, make_controller, make_estimator
 from rmfc_ros.core.model import ModelParams, NominalModel, thrust_vector_to_attitude
 from rmfc_ros.core.odometry import generalized_from_odom, odom_from_state
 from rmfc_ros.core.rotations import thrust_direction

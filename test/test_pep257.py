@@ -12,8 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-from ament_pep257.main import main
 import pytest
+from ament_pep257.main import main
 
 # The project's docstrings open with a summary paragraph that may start with a symbol
 # (t, u1, name) and run over lines: D205, D209, D213, D400, D401, D403 and D415 do not

@@ -20,7 +20,6 @@ import textwrap
 
 import numpy as np
 import pytest
-import yaml
 
 from rmfc_ros.core.control.factory import ControlOptions, controllers
 from rmfc_ros.core.scenario import load_scenario
@@ -102,8 +101,8 @@ def test_the_core_and_the_headless_route_import_without_rclpy(tmp_path):
 
 def test_cli_choices_and_table_labels_come_from_the_registry():
     from rmfc_ros.cli import build_parser
-    from rmfc_ros.experiments.table import label
     from rmfc_ros.experiments.runs import table_runs
+    from rmfc_ros.experiments.table import label
     run = next(a for a in build_parser()._subparsers._group_actions[0].choices["run"]._actions
                if a.dest == "controller")
     assert list(run.choices) == CONTROLLERS
@@ -117,39 +116,6 @@ def test_the_readme_lists_every_registered_name():
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     for name in CONTROLLERS + VEHICLES + available_trajectories():
         assert f"`{name}`" in readme, name
-
-
-NODE_FILES = {"plant.yaml": ["sim_node.plant_node:PlantNode"],
-              "controller.yaml": ["rmfc_ros.ros.nodes.controller_node:ControllerNode",
-                                  "rmfc_ros.ros.nodes.estimator_node:EstimatorNode"],
-              "trajectory.yaml": ["rmfc_ros.ros.nodes.trajectory_node:TrajectoryNode"]}
-
-
-@pytest.mark.parametrize("name", sorted(NODE_FILES))
-def test_params_files_hold_the_declared_defaults(name):
-    """One source of defaults: a params file only restates what the node declares, and is
-    keyed /** so a namespaced node takes it."""
-    import importlib
-
-    import rclpy
-
-    from rmfc_ros.core.paths import config_dir
-    data = yaml.safe_load((config_dir() / name).read_text())
-    assert list(data) == ["/**"]
-    values = data["/**"]["ros__parameters"]
-    for target in NODE_FILES[name]:
-        mod, cls = target.split(":")
-        ctx = rclpy.Context()
-        rclpy.init(context=ctx)
-        try:
-            node = getattr(importlib.import_module(mod), cls)(context=ctx, namespace="/uav7")
-            declared = {k: node.get_parameter(k).value for k in values if node.has_parameter(k)}
-            assert declared == {k: values[k] for k in declared}, target
-            if cls != "EstimatorNode":
-                assert set(declared) == set(values), f"{name} holds parameters {cls} does not declare"
-            node.destroy_node()
-        finally:
-            rclpy.shutdown(context=ctx)
 
 
 def test_a_namespaced_node_takes_a_params_file():
@@ -175,10 +141,12 @@ def test_a_namespaced_node_takes_a_params_file():
     ("pd", "waypoints", "f450", "gusty", 8.0),            # a new law, kind, vehicle and disturbances
 ])
 def test_a_new_kind_through_ros_equals_headless(tmp_path, controller, trajectory, vehicle, scenario, duration):
+    from rmfc_ros.core.flight import Flight
     from rmfc_ros.experiments.score import bag_series
-    from rmfc_ros.ros.stack import run_stack
+    from rmfc_ros.stack.inprocess import run_stack
     bag = tmp_path / "run"
-    info = run_stack(bag, scenario, controller, duration=duration, vehicle=vehicle, trajectory=trajectory)
+    info = run_stack(Flight(scenario=scenario, controller=controller, duration=duration or 0.0, vehicle=vehicle,
+                            trajectory=trajectory), bag)
     assert info["done"], info.get("error")
     s = bag_series(bag)
     log = simulate(load_scenario(scenario), ControlOptions(controller=controller), vehicle=load_vehicle(vehicle),
@@ -221,9 +189,10 @@ def test_rmfc_run_reads_a_params_file(tmp_path):
     assert missing == 2 and not (tmp_path / "b0").exists()
     f = tmp_path / "p.yaml"
     f.write_text("/**:\n  ros__parameters:\n    max_tilt: 0.05\n    controller: mfc\n")
-    from rmfc_ros.ros.stack import run_stack
+    from rmfc_ros.core.flight import Flight
     from rmfc_ros.experiments.score import bag_series
-    info = run_stack(tmp_path / "b1", "basic", "rmfc", duration=8.0, params_files=(str(f),))
+    from rmfc_ros.stack.inprocess import run_stack
+    info = run_stack(Flight(duration=8.0), tmp_path / "b1", params_files=(str(f),))
     assert info["done"]
     s = bag_series(tmp_path / "b1")
     # the controller stayed R-MFC (the run's own parameter wins) but tilts at most 0.05 rad

@@ -20,17 +20,19 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
-from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.node_common import LOOP_QOS, close_nodes
-from rmfc_ros.ros.replay import Replayer
+from rmfc_ros.core.flight import Flight
 from rmfc_ros.experiments.score import bag_series, score_bag
-from rmfc_ros.ros.stack import run_stack
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.lifetime import close_nodes
+from rmfc_ros.ros.qos import LOOP_QOS
+from rmfc_ros.ros.replay import Replayer
+from rmfc_ros.stack.inprocess import run_stack
 
 
 @pytest.fixture(scope="module")
 def short_bag(tmp_path_factory):
     bag = tmp_path_factory.mktemp("replay") / "wind-rmfc"
-    assert run_stack(bag, "wind", "rmfc", duration=15.0)["done"]
+    assert run_stack(Flight(scenario="wind", duration=15.0), bag)["done"]
     return bag
 
 
@@ -106,9 +108,9 @@ def test_ga_improves_a_bad_population_and_is_reproducible():
     lo, hi = bounds("rmfc")
     # stiff and barely damped: K_ES near its upper bound, K_DI at its lower bound
     bad = [list(np.concatenate((hi[:6] * rng.uniform(0.9, 1.0, 6), lo[6:]))) for _ in range(6)]
-    f0 = min(Evaluator("rmfc", 10.0)(bad))
-    r1 = tune("rmfc", generations=3, population=6, seed=7, initial=bad, duration=10.0)
-    r2 = tune("rmfc", generations=3, population=6, seed=7, initial=bad, duration=10.0)
+    f0 = min(Evaluator(Flight(duration=10.0))(bad))
+    r1 = tune(Flight(duration=10.0), generations=3, population=6, seed=7, initial=bad)
+    r2 = tune(Flight(duration=10.0), generations=3, population=6, seed=7, initial=bad)
     assert r1["fitness"] < 0.8 * f0
     assert r1["best"] == r2["best"] and r1["history"] == r2["history"]
     assert all(b <= a for a, b in zip(r1["history"], r1["history"][1:]))   # elitism

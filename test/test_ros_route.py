@@ -22,8 +22,10 @@ import time
 
 import numpy as np
 
+from rmfc_ros.core.flight import Flight
 from rmfc_ros.experiments.score import bag_series, score_bag
-from rmfc_ros.ros.stack import _ros_args, node_params, run_stack
+from rmfc_ros.stack.inprocess import run_stack
+from rmfc_ros.stack.params import node_params, ros_args
 
 
 def ros2(env, *args, timeout=60, check=True):
@@ -71,7 +73,7 @@ def test_ros2_launch_flies_a_lockstep_flight_that_scores_as_rmfc_run(colcon_inst
                        capture_output=True, text=True, timeout=180)
     assert p.returncode == 0, p.stdout + p.stderr
     assert "flight complete" in p.stdout + p.stderr
-    alone = run_stack(tmp_path / "alone", "payload", "rmfc", duration=5.0)
+    alone = run_stack(Flight(scenario="payload", duration=5.0), tmp_path / "alone")
     assert alone["done"]
     launched, solo = score_bag(bag), score_bag(tmp_path / "alone")
     assert launched["complete"] and launched["samples"] == 501
@@ -93,8 +95,8 @@ def test_ros2_run_of_every_node_flies_and_ctrl_c_ends_them_within_5_s(colcon_ins
     procs = {}
     with open(tmp_path / "nodes.log", "w") as log:
         try:
-            for name, params in node_params(bag, "wind", "rmfc", {}, "", 2.0, -1):
-                procs[name] = start(env, "ros2", "run", "rmfc_ros", name, *_ros_args(params), log=log)
+            for name, params in node_params(Flight(scenario="wind", duration=2.0), bag):
+                procs[name] = start(env, "ros2", "run", "rmfc_ros", name, *ros_args(params), log=log)
             assert procs["plant_node"].wait(timeout=120) == 0, (tmp_path / "nodes.log").read_text()
             ended = {name: interrupt(p) for name, p in procs.items() if name != "plant_node"}
         finally:
@@ -110,7 +112,7 @@ def test_ros2_run_of_every_node_flies_and_ctrl_c_ends_them_within_5_s(colcon_ins
 
 def _solo(tmp_path, scenario, duration):
     bag = tmp_path / f"solo-{scenario}"
-    assert run_stack(bag, scenario, "rmfc", duration=duration)["done"]
+    assert run_stack(Flight(scenario=scenario, duration=duration), bag)["done"]
     return bag
 
 
@@ -203,7 +205,7 @@ def test_a_best_effort_clock_drives_the_reference(colcon_install, domain, tmp_pa
     from trajectory_msgs.msg import MultiDOFJointTrajectory
 
     from rmfc_ros.ros import messages as M
-    from rmfc_ros.ros.node_common import CLOCK_QOS, LOOP_QOS
+    from rmfc_ros.ros.qos import CLOCK_QOS, LOOP_QOS
     _, env = colcon_install
     got = {}
     for reliability in ("best_effort", "reliable"):

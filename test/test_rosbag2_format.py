@@ -33,9 +33,10 @@ def reference():
 
 @pytest.fixture(scope="module")
 def ours(tmp_path_factory):
-    from rmfc_ros.ros.stack import run_stack
+    from rmfc_ros.core.flight import Flight
+    from rmfc_ros.stack.inprocess import run_stack
     bag = tmp_path_factory.mktemp("bags") / "ours"
-    assert run_stack(bag, "payload", "rmfc", duration=1.0)["done"]
+    assert run_stack(Flight(scenario="payload", duration=1.0), bag)["done"]
     return bag
 
 

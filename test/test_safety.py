@@ -18,8 +18,18 @@ import numpy as np
 import pytest
 
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
-from rmfc_ros.core.safety import (FailsafeParams, JumpGate, Limits, OdomGate, StampGate, check_command,
-                                  check_estimate, check_state, failsafe_command, saturate_command)
+from rmfc_ros.core.safety import (
+    FailsafeParams,
+    JumpGate,
+    Limits,
+    OdomGate,
+    StampGate,
+    check_command,
+    check_estimate,
+    check_state,
+    failsafe_command,
+    saturate_command,
+)
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle
 from sim_node.dynamics import Quadrotor

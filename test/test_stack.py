@@ -24,21 +24,23 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
-from rmfc_ros.ros import messages as M
 from rmfc_ros.core.control.factory import ControlOptions
-from rmfc_ros.experiments.closed_loop import simulate
-from rmfc_ros.ros.node_common import LOOP_QOS, close_nodes
+from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.odometry import odom_from_state
 from rmfc_ros.core.scenario import load_scenario
-from rmfc_ros.experiments.score import bag_series, score_bag
-from rmfc_ros.ros.stack import run_stack
 from rmfc_ros.core.trajectories.square import SquareTrajectory
+from rmfc_ros.experiments.closed_loop import simulate
+from rmfc_ros.experiments.score import bag_series, score_bag
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.lifetime import close_nodes
+from rmfc_ros.ros.qos import LOOP_QOS
+from rmfc_ros.stack.inprocess import run_stack
 
 
 @pytest.fixture(scope="module")
 def rmfc_bag(tmp_path_factory):
     bag = tmp_path_factory.mktemp("bags") / "basic-rmfc"
-    info = run_stack(bag, "basic", "rmfc")
+    info = run_stack(Flight(), bag)
     assert info["done"] and info["deadline_misses"] == 0
     return bag
 
@@ -55,7 +57,7 @@ def test_lockstep_run_reproduces_headless(rmfc_bag):
 @pytest.mark.parametrize("scenario, controller, executor", [("wind", "bs", "events"), ("uncertainty", "mfc", "single")])
 def test_short_lockstep_runs_reproduce_headless_on_either_executor(tmp_path, scenario, controller, executor):
     bag = tmp_path / f"{scenario}-{controller}"
-    info = run_stack(bag, scenario, controller, duration=12.0, executor=executor)
+    info = run_stack(Flight(scenario=scenario, controller=controller, duration=12.0), bag, executor=executor)
     assert info["done"]
     s = bag_series(bag)
     log = simulate(load_scenario(scenario), ControlOptions(controller=controller), duration=12.0)
@@ -65,7 +67,8 @@ def test_short_lockstep_runs_reproduce_headless_on_either_executor(tmp_path, sce
 
 def test_an_rclpy_without_the_events_executor_falls_back_to_single(monkeypatch, capsys):
     from rclpy.executors import SingleThreadedExecutor
-    from rmfc_ros.ros.node_common import make_executor
+
+    from rmfc_ros.ros.lifetime import make_executor
     monkeypatch.setitem(sys.modules, "rclpy.experimental", None)   # import fails as on an older rclpy
     monkeypatch.delenv("RMFC_EXECUTOR", raising=False)
     ctx = rclpy.Context()
@@ -263,7 +266,7 @@ def test_parameters_out_of_range_are_refused():
     ("scenario:=mars", "unknown scenario"),
 ])
 def test_a_node_started_with_a_bad_parameter_exits_2_in_one_line(arg, message):
-    from rmfc_ros.ros.stack import node_executable
+    from rmfc_ros.stack.processes import node_executable
     p = subprocess.run([node_executable("plant_node"), "--ros-args", "-p", arg],
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 2
@@ -271,9 +274,9 @@ def test_a_node_started_with_a_bad_parameter_exits_2_in_one_line(arg, message):
 
 
 def test_run_across_processes_gives_the_same_ise(rmfc_bag, tmp_path):
-    from rmfc_ros.ros.stack import run_processes
+    from rmfc_ros.stack.processes import run_processes
     bag = tmp_path / "basic-rmfc-processes"
-    info = run_processes(bag, "basic", "rmfc")
+    info = run_processes(Flight(), bag)
     assert info["done"], info
     assert not score_bag(bag)["truncated"]     # the recorder, stopped by SIGINT, closed its bag
     assert score_bag(bag)["ise"] == pytest.approx(score_bag(rmfc_bag)["ise"], rel=1e-12)
@@ -282,7 +285,7 @@ def test_run_across_processes_gives_the_same_ise(rmfc_bag, tmp_path):
 
 @pytest.mark.parametrize("processes", [False, True], ids=["one-process", "processes"])
 def test_realtime_mode_steps_on_the_wall_clock_and_every_sample_is_answered(tmp_path, processes):
-    from rmfc_ros.ros.stack import run_processes
+    from rmfc_ros.stack.processes import run_processes
     run = run_processes if processes else run_stack
     # the control stack alone: viz_node's sixth process takes a share of the two cores
     # (with it, 45 of 301 commands came after their next tick across processes; README Speed)
@@ -344,9 +347,9 @@ def test_realtime_latency_counts_a_command_that_comes_after_the_next_tick():
 
 
 def test_nodes_load_their_params_files():
+    from rmfc_ros.core.paths import config_dir
     from rmfc_ros.ros.nodes.controller_node import ControllerNode
     from sim_node.plant_node import PlantNode
-    from rmfc_ros.core.paths import config_dir
     ctx = rclpy.Context()
     rclpy.init(context=ctx, args=["--ros-args", "--params-file", str(config_dir() / "plant.yaml"),
                                   "--params-file", str(config_dir() / "controller.yaml"),
@@ -365,14 +368,14 @@ def test_nodes_load_their_params_files():
 
 def test_a_diverging_run_ends_quickly_and_says_so(tmp_path):
     import yaml
-    # the literal estimator with kappa = 0 is unstable (READING.md): the run must end, not
+    # the literal estimator with kappa = 0 is unstable (docs/paper/READING.md): the run must end, not
     # hang. A gate refuses what the divergence produces (the estimator its own estimate
     # beyond limits.max_disturbance, or the controller odometry faster than
     # limits.max_speed), no command comes, and the plant's failsafe ends the run.
     gains = tmp_path / "g.yaml"
     gains.write_text(yaml.safe_dump({"rmfc": {"kappa": [0.0] * 6}}))
     t0 = time.monotonic()
-    info = run_stack(tmp_path / "div", "basic", "rmfc", {"estimator_mode": "literal"}, str(gains),
+    info = run_stack(Flight(options={"estimator_mode": "literal"}, gains_file=str(gains)), tmp_path / "div",
                      wall_timeout=120)
     assert not info["done"] and "failsafe" in info["error"]
     assert time.monotonic() - t0 < 60
@@ -399,7 +402,7 @@ def test_a_bag_cut_short_reads_up_to_its_last_chunk(rmfc_bag, tmp_path):
 
 
 def test_a_node_that_ignores_sigint_is_killed_after_the_shutdown_timeout(capfd):
-    from rmfc_ros.ros.stack import stop_processes
+    from rmfc_ros.stack.processes import stop_processes
     stubborn = subprocess.Popen([sys.executable, "-c", "import signal, time\n"
                                  "signal.signal(signal.SIGINT, signal.SIG_IGN)\nprint('up', flush=True)\n"
                                  "time.sleep(60)"], stdout=subprocess.PIPE, text=True)

@@ -46,7 +46,7 @@ def test_square_shape_and_peaks():
     acc = np.array([s.acceleration for s in samples])
     np.testing.assert_allclose(traj.sample(20.0).position, [2, 2, 2])
     np.testing.assert_allclose(traj.sample(40.0).position, [0, 0, 0], atol=1e-12)
-    assert abs(vel.max() - 2.0) < 1e-3           # READING.md: peak speed 2 m/s
+    assert abs(vel.max() - 2.0) < 1e-3           # docs/paper/READING.md: peak speed 2 m/s
     assert abs(np.abs(acc).max() - 3.05) < 0.01  # and peak acceleration 3.05 m/s^2
     assert pos.min() >= -1e-12 and pos.max() <= 2 + 1e-12
 

@@ -26,9 +26,10 @@ LAYOUT = Path(__file__).resolve().parent.parent / "config" / "foxglove" / "rmfc_
 
 @pytest.fixture(scope="module")
 def bag(tmp_path_factory):
-    from rmfc_ros.ros.stack import run_stack
+    from rmfc_ros.core.flight import Flight
+    from rmfc_ros.stack.inprocess import run_stack
     out = tmp_path_factory.mktemp("viz") / "wind"
-    assert run_stack(out, "wind", "rmfc", duration=12.0)["done"]
+    assert run_stack(Flight(scenario="wind", duration=12.0), out)["done"]
     return out
 
 
@@ -51,7 +52,7 @@ def test_the_foxglove_layout_shows_topics_and_fields_the_bag_has(bag):
     walk(layout["layout"])
     assert panels == set(layout["configById"])
     wanted = {}
-    for pid, cfg in layout["configById"].items():
+    for _pid, cfg in layout["configById"].items():
         for topic in cfg.get("topics", {}):
             wanted.setdefault(topic, [])
         for p in cfg.get("paths", []):

@@ -11,16 +11,19 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""rosbag2 directories with one MCAP file (DESIGN.md section 6): what `ros2 bag record
+"""rosbag2 directories with one MCAP file (docs/architecture.md, "Bags"): what `ros2 bag record
 -s mcap` of Jazzy writes -- profile ros2, one ros2msg schema per type, cdr messages, each
 channel's offered QoS as a YAML string with Jazzy's infinite durations, a rosbag2
 metadata record, and metadata.yaml version 8 (no YAML anchors; custom_data {str: str}).
 
 BagWriter takes raw CDR bytes as rclpy hands them to a raw subscription; read_bag gives
-them back deserialized. Schemas are built from the installed .msg files.
+them back decoded from the schema each bag carries (mcap_ros2's decoder, no rclpy: a bag
+reads on a machine without ROS, and with message packages this installation lacks).
+Schemas are built from the installed .msg files.
 """
 from __future__ import annotations
 
+import importlib
 import json
 import os
 import re
@@ -28,7 +31,11 @@ import sys
 from pathlib import Path
 
 import yaml
+from mcap.exceptions import EndOfFile, InvalidMagic
+from mcap.records import Channel, DataEnd, Message, Schema
+from mcap.stream_reader import CRCValidationError, StreamReader
 from mcap.writer import CompressionType, Writer
+from mcap_ros2.decoder import DecoderFactory
 
 from rmfc_ros.core.validation import ConfigError
 
@@ -95,7 +102,6 @@ def message_definition(type_name: str) -> str:
 
 def message_class(type_name: str):
     """The Python message class of 'pkg/msg/Type'."""
-    import importlib
     pkg, _, name = type_name.split("/")
     return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
@@ -270,16 +276,13 @@ def _read_file(f: Path, topics) -> tuple[list, bool]:
     checked: a CRC mismatch or a record that is not MCAP raises ConfigError; a file cut
     anywhere (a recorder killed outright, a disk that filled) gives every message of its
     complete chunks, and complete=False if the data section's end was never reached."""
-    from mcap.exceptions import EndOfFile, InvalidMagic
-    from mcap.records import Channel, DataEnd, Message, Schema
-    from mcap.stream_reader import CRCValidationError, StreamReader
     schemas, channels, out = {}, {}, []
     complete = False
     with open(f, "rb") as fh:
         try:
             for r in StreamReader(fh, skip_magic=False, validate_crcs=True).records:
                 if isinstance(r, Schema):
-                    schemas[r.id] = r.name
+                    schemas[r.id] = r
                 elif isinstance(r, Channel):
                     channels[r.id] = (r.topic, r.schema_id)
                 elif isinstance(r, Message):
@@ -287,7 +290,7 @@ def _read_file(f: Path, topics) -> tuple[list, bool]:
                         raise ConfigError(f"{f}: corrupt: a message of an unknown channel")
                     topic, sid = channels[r.channel_id]
                     if topics is None or topic in topics:
-                        out.append((r.log_time, topic, schemas.get(sid, ""), r.data))
+                        out.append((r.log_time, topic, schemas.get(sid), r.data))
                 elif isinstance(r, DataEnd):
                     complete = True
                     break
@@ -305,11 +308,9 @@ def _read_file(f: Path, topics) -> tuple[list, bool]:
     return out, complete
 
 
-def bag_messages(path, topics=None, truncated: list | None = None):
-    """(log_time_ns, topic, type name, cdr bytes) of every message of a rosbag2 MCAP
-    directory or .mcap file, in log-time order (_read_file). The name of each file cut
-    short is appended to `truncated`. A path that is not a bag, or a corrupt one, raises
-    ConfigError."""
+def _records(path, topics=None, truncated: list | None = None) -> list:
+    """(log_time_ns, topic, Schema record or None, cdr bytes) of every message of a bag,
+    in log-time order (_read_file)."""
     out = []
     for f in _mcap_files(path):
         got, complete = _read_file(f, topics)
@@ -320,27 +321,33 @@ def bag_messages(path, topics=None, truncated: list | None = None):
     return out
 
 
+def bag_messages(path, topics=None, truncated: list | None = None):
+    """(log_time_ns, topic, type name, cdr bytes) of every message of a rosbag2 MCAP
+    directory or .mcap file, in log-time order (_read_file). The name of each file cut
+    short is appended to `truncated`. A path that is not a bag, or a corrupt one, raises
+    ConfigError."""
+    return [(t, topic, schema.name if schema else "", data) for t, topic, schema, data in
+            _records(path, topics, truncated)]
+
+
 def read_bag(path: str | Path, topics=None, truncated: list | None = None) -> dict[str, list]:
-    """{topic: [(log_time_ns, message), ...]} of a rosbag2 MCAP directory or .mcap file.
-    A topic whose message package this installation lacks (tf2_msgs without it) is left
-    out when every topic is read, and is a ConfigError when it is asked for."""
-    from rclpy.serialization import deserialize_message
+    """{topic: [(log_time_ns, message), ...]} of a rosbag2 MCAP directory or .mcap file,
+    each message decoded from its channel's ros2msg schema (attributes as the ROS message's:
+    msg.header.stamp.sec, ...). A topic without a schema is left out when every topic is
+    read, and is a ConfigError when it is asked for."""
     out: dict[str, list] = {}
-    types = {}
-    for t, topic, tname, data in bag_messages(path, topics, truncated):
-        if topic not in types:
-            try:
-                types[topic] = message_class(tname)
-            except (ImportError, AttributeError, ValueError):
-                if topics is not None:
-                    raise ConfigError(f"{path}: {topic} holds {tname or 'an unnamed type'}, which this "
-                                      "installation has no Python messages for") from None
-                types[topic] = None
-        if types[topic] is None:
+    decoders, factory = {}, DecoderFactory()
+    for t, topic, schema, data in _records(path, topics, truncated):
+        if topic not in decoders:
+            decoders[topic] = factory.decoder_for("cdr", schema) if schema is not None and schema.data else None
+            if decoders[topic] is None and topics is not None:
+                raise ConfigError(f"{path}: {topic} has no ros2msg schema to decode it with")
+        if decoders[topic] is None:
             continue
         try:
-            msg = deserialize_message(data, types[topic])
-        except Exception:
-            raise ConfigError(f"{path}: corrupt: a {tname or 'message'} on {topic} does not deserialize") from None
+            msg = decoders[topic](data)
+        except Exception:   # noqa: BLE001 -- any decoding failure is a corrupt message
+            name = schema.name if schema is not None else "message"
+            raise ConfigError(f"{path}: corrupt: a {name} on {topic} does not deserialize") from None
         out.setdefault(topic, []).append((t, msg))
     return out

@@ -11,7 +11,7 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""Table 3's metrics (READING.md "Metrics") and eq. (35)'s GA fitness.
+"""Table 3's metrics (docs/paper/READING.md "Metrics") and eq. (35)'s GA fitness.
 
 ISE  = int_0^tf (ex^2 + ey^2 + ez^2) dt on the TRUE position, trapezoidal rule on the
        samples (t_k, e_k);

@@ -26,8 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rmfc_ros.core.rotations import (body_rates_to_euler_rates, euler_to_quaternion,
-                                     quaternion_to_euler, rotation)
+from rmfc_ros.core.rotations import body_rates_to_euler_rates, euler_to_quaternion, quaternion_to_euler, rotation
 
 
 @dataclass

@@ -17,6 +17,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import yaml
+
+from rmfc_ros.core.validation import ConfigError
+
 
 def config_dir() -> Path:
     here = Path(__file__).resolve().parents[2] / "config"
@@ -32,9 +36,7 @@ def config_dir() -> Path:
 def read_mapping(path: Path, what: str) -> dict:
     """The mapping a YAML file holds (empty file: {}); ConfigError naming `what` (e.g.
     "scenario file") for unreadable, invalid or non-mapping content."""
-    import yaml
 
-    from rmfc_ros.core.validation import ConfigError
     try:
         data = yaml.safe_load(Path(path).read_text()) or {}
     except OSError as e:

@@ -11,7 +11,7 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""Input gates and the vehicle-side failsafe law (DESIGN.md section 8). Numpy only.
+"""Input gates and the vehicle-side failsafe law (docs/architecture.md, "Faults"). Numpy only.
 
 A node passes every message through a gate before the core sees it, and every output
 through the same limits before it goes out, so no message on the network can put a
@@ -23,7 +23,7 @@ Units: SI, angles in rad; stamps in integer ns of sim time (timebase.py).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -43,15 +43,16 @@ class Limits:
     scenario's largest innovation is 0.03 m.
     """
 
-    max_position: float = 1000.0        # |p| [m] from the odom origin
-    max_speed: float = 30.0             # |v| [m/s]
-    max_tilt: float = math.radians(80)  # |roll|, |pitch| [rad]
-    max_rate: float = 20.0              # each Euler rate [rad/s]
-    jump: float = 0.25                  # position innovation at dt = 0 [m]
-    max_acceleration: float = 50.0      # [m/s^2], widens the jump gate with dt
-    max_thrust: float = 60.0            # u1 [N]
-    max_torque: float = 5.0             # |u2|, |u3|, |u4| [N m]
-    max_disturbance: float = 500.0      # each generalized acceleration of dF^ [m/s^2, rad/s^2]
+    max_position: float = field(default=1000.0, metadata={"doc": "|p| from the odom origin [m]"})
+    max_speed: float = field(default=30.0, metadata={"doc": "|v| [m/s]"})
+    max_tilt: float = field(default=math.radians(80), metadata={"doc": "|roll|, |pitch| [rad]"})
+    max_rate: float = field(default=20.0, metadata={"doc": "each Euler rate [rad/s]"})
+    jump: float = field(default=0.25, metadata={"doc": "position innovation at dt = 0 [m]"})
+    max_acceleration: float = field(default=50.0, metadata={"doc": "widens the jump gate with dt [m/s^2]"})
+    max_thrust: float = field(default=60.0, metadata={"doc": "u1 [N]"})
+    max_torque: float = field(default=5.0, metadata={"doc": "|u2|, |u3|, |u4| [N m]"})
+    max_disturbance: float = field(default=500.0, metadata={"doc": "each generalized acceleration of dF^ "
+                                                                   "[m/s^2, rad/s^2]"})
 
     def __post_init__(self):
         for f in fields(self):

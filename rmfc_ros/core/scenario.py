@@ -11,7 +11,7 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""Scenarios as data (config/scenarios/*.yaml), READING.md "Scenarios".
+"""Scenarios as data (config/scenarios/*.yaml), docs/paper/READING.md "Scenarios".
 
 A scenario says what differs from the ideal flight: the flying mass (payload), the
 controller's model error (the controller's inertia and mass = factor x true), and any
@@ -23,7 +23,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
-
 
 from rmfc_ros.core import disturbances
 from rmfc_ros.core.model import ModelParams

@@ -33,8 +33,7 @@ import numpy as np
 
 from rmfc_ros.core.model import GRAVITY, ModelParams
 from rmfc_ros.core.paths import config_dir, read_mapping
-from rmfc_ros.core.validation import (ConfigError, require_nonnegative, require_positive,
-                                      require_vector)
+from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive, require_vector
 
 DEFAULT_VEHICLE = "ardrone"
 # rotor angles [deg] about +z from +x, in rotor order, and the spins of a 4-rotor layout

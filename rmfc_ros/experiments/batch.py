@@ -15,8 +15,8 @@
 estimator and control laws as one flight (their arrays take a leading vehicle axis),
 one trajectory sampled once per step, in the order closed_loop.simulate calls them.
 
-    cases = [Case(load_scenario("payload").with_seed(s), load_vehicle("ardrone")) for s in ...]
-    out = simulate_batch(cases, ControlOptions(controller="rmfc"))
+    flights = [Flight(scenario="payload", noise_seed=s) for s in range(8)]
+    out = fly_batch(flights)
     out.ise, out.isci, out.fitness, out.diverged, out.t_end     # each (N,)
 
 Vehicle i of a batch equals closed_loop.simulate of the same case to 1e-9 m
@@ -32,7 +32,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rmfc_ros.core.control.factory import ControlOptions, load_gains, make_controller, make_estimator
+from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.model import NominalModel
+from rmfc_ros.core.rotations import body_rates_to_euler_rates
 from rmfc_ros.core.scenario import Scenario
 from rmfc_ros.core.timebase import n_samples, step_time
 from rmfc_ros.core.trajectories import Trajectory, load_trajectory
@@ -49,6 +51,11 @@ class Case:
     scenario: Scenario
     vehicle: Vehicle = field(default_factory=load_vehicle)
     gains: object = None
+
+    @classmethod
+    def of(cls, flight: Flight, gains=None) -> "Case":
+        """The case of a Flight (its draws and noise seed applied)."""
+        return cls(*flight.models(), gains)
 
 
 @dataclass
@@ -104,7 +111,6 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
                    trajectory: Trajectory | None = None, duration: float | None = None,
                    log: bool = False) -> BatchResult:
     """Fly every case of the list at once and score each as closed_loop.simulate does."""
-    from rmfc_ros.core.rotations import body_rates_to_euler_rates
     if not cases:
         raise ConfigError("a batch needs at least one case")
     trajectory = trajectory or load_trajectory()
@@ -179,3 +185,17 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
     # the scalar ISCI is over the samples flown: the last flown sample's interval is not
     # counted (it is "never applied"), which the subtraction above did for diverged ones
     return BatchResult(ise, isci, fit / span, ~alive, t_end, logs)
+
+
+def fly_batch(flights: list[Flight], gains: list | None = None, log: bool = False) -> BatchResult:
+    """Fly Flights as one batch. They share controller, options, trajectory and duration
+    (else ConfigError); gains: one gains object per flight (None: each flight's file)."""
+    if not flights:
+        raise ConfigError("a batch needs at least one flight")
+    shared = {(f.controller, tuple(sorted(f.options.items())), f.trajectory, f.seconds) for f in flights}
+    if len(shared) != 1:
+        raise ConfigError("a batch's flights share controller, options, trajectory and duration")
+    gains = gains or [f.gains() if f.gains_file else None for f in flights]
+    first = flights[0]
+    return simulate_batch([Case.of(f, g) for f, g in zip(flights, gains)], first.control_options(),
+                          first.load_trajectory(), first.seconds, log=log)

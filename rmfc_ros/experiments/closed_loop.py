@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """The whole experiment without ROS: the same core pieces, called in the order the
-lockstep nodes call them (DESIGN.md section 5), so a ROS run can reproduce it exactly.
+lockstep nodes call them (docs/architecture.md, "Time"), so a ROS run can reproduce it exactly.
 
 Per step k (t_k = k Ts, k = 0..n): the plant measures (odom_k, truth_k); the trajectory
 gives ref_k; the estimator takes odom_k and the input applied over the last period; the
@@ -26,6 +26,7 @@ import numpy as np
 
 from rmfc_ros.core import metrics
 from rmfc_ros.core.control.factory import ControlOptions, make_controller, make_estimator
+from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.odometry import generalized_from_odom
 from rmfc_ros.core.scenario import Scenario
@@ -128,3 +129,12 @@ def simulate(scenario: Scenario, opts: ControlOptions = ControlOptions(), gains=
             sim.step(cmd)
     return RunLog(t[:last], n, log["q_true"][:last], log["q_meas"][:last], log["q_ref"][:last],
                   log["cmd"][:last], log["estimate"][:last], log["dist"][:last])
+
+
+def fly(flight: Flight, gains=None, stop_on_divergence: bool = True) -> RunLog:
+    """Fly a Flight headless: its scenario and vehicle with the draws applied, its
+    trajectory for flight.seconds. gains: a gains object (None: the flight's gains file)."""
+    scenario, vehicle = flight.models()
+    return simulate(scenario, flight.control_options(), flight.gains() if gains is None else gains,
+                    vehicle=vehicle, trajectory=flight.load_trajectory(), duration=flight.seconds,
+                    stop_on_divergence=stop_on_divergence)

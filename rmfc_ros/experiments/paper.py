@@ -21,7 +21,7 @@ TABLE3 = {
     "wind":        {"bs": (0.28, 675.040), "mfc": (0.0884, 688.0810), "rmfc": (0.0425, 678.4928)},
 }
 PAPER_SCENARIOS = tuple(TABLE3)   # the five scenarios of the paper's text
-# payload100 (mass x 2) is what Table 3's MFC/R-MFC payload ISCI imply (READING.md).
+# payload100 (mass x 2) is what Table 3's MFC/R-MFC payload ISCI imply (docs/paper/READING.md).
 TABLE3["payload100"] = TABLE3["payload"]
 
 

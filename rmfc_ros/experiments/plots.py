@@ -25,6 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from rmfc_ros.bag.mcap_io import read_bag
 from rmfc_ros.experiments.score import bag_series  # noqa: E402
 
 AXES = ("x", "y", "z", "phi", "theta", "psi")
@@ -118,7 +119,6 @@ def flight_view(bag, path) -> dict | None:
     """The panes of config/foxglove/rmfc_flight.json drawn from the bag's own view topics
     (viz_node's): the 3D paths with the thrust arrows, the tracking error, the applied
     inputs and the estimate against the applied disturbance. None for a bag without them."""
-    from rmfc_ros.bag.mcap_io import read_bag
     d = read_bag(bag, topics=list(LAYOUT_TOPICS))    # one read; a topic without messages is absent
     if not {"/reference_path", "/flown_path", "/tracking_error"} <= set(d):
         return None

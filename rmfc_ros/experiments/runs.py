@@ -19,23 +19,25 @@ the flying mass and the true inertia each drawn uniformly within +-MODEL_SPREAD 
 scenario's (the controller keeps its nominal model, so its model error is the scenario's
 plus the draw). Profiles: "full" (chi_r'' feed-forward, each law's own estimator) and
 "as printed" (eq. 31 without chi_r'' for every law, and R-MFC with the literal eq. 8
-estimator, READING.md). The noise curve adds `noise_runs` flights of the basic scenario
+estimator, docs/paper/READING.md). The noise curve adds `noise_runs` flights of the basic scenario
 at each Nc of `noise_levels`, full profile.
 """
 from __future__ import annotations
 
 import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from rmfc_ros.core.control.factory import load_gains
 from rmfc_ros.core.control.factory import controllers as controllers_registered
+from rmfc_ros.core.control.factory import load_gains
 from rmfc_ros.core.control.laws.rmfc import RMFCGains
+from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
+from rmfc_ros.experiments.closed_loop import fly
 from rmfc_ros.experiments.paper import PAPER_SCENARIOS
 
 TABLE_SCENARIOS = PAPER_SCENARIOS + ("payload100",)
@@ -49,36 +51,36 @@ NOISE_RUNS = 3
 CURVE = "noise curve"        # the `profile` of the noise-curve flights
 
 
-@dataclass
+@dataclass(frozen=True)
 class RunSpec:
-    """One flight: scenario, controller, profile, run index, drawn parameters
-    (rmfc_ros.core.scenario.with_draws) and the options and gains of the profile."""
+    """One flight of the table: its Flight (draws included), profile, run index, and the
+    gains object of its profile (None: the flight's gains file)."""
 
-    scenario: str
-    controller: str
+    flight: Flight
     profile: str = "full"
     run: int = 1
-    draws: dict = field(default_factory=dict)
-    options: dict = field(default_factory=dict)
     gains: object = None
-    vehicle: str = DEFAULT_VEHICLE
-    trajectory: str = DEFAULT_TRAJECTORY
 
-    def control_options(self):
-        from rmfc_ros.core.control.factory import ControlOptions
-        return ControlOptions(controller=self.controller, **self.options)
+    @property
+    def scenario(self) -> str:
+        return self.flight.scenario
 
-    def flight(self) -> tuple:
-        """(Scenario, Vehicle) this run flies."""
-        from rmfc_ros.core.scenario import load_scenario, with_draws
-        return with_draws(load_scenario(self.scenario), load_vehicle(self.vehicle), self.draws)
+    @property
+    def controller(self) -> str:
+        return self.flight.controller
 
     def name(self) -> str:
+        f = self.flight
         p = "" if self.profile == "full" else "-" + self.profile.replace(" ", "_")
-        nc = f"-Nc{self.draws['noise_amplitude']:g}" if self.profile == CURVE else ""
-        where = "".join(f"-{Path(x).stem}" for x, d in ((self.vehicle, DEFAULT_VEHICLE),
-                                                        (self.trajectory, DEFAULT_TRAJECTORY)) if x != d)
-        return f"{self.scenario}-{self.controller}{p}{nc}-run{self.run:02d}{where}"
+        nc = f"-Nc{f.draws['noise_amplitude']:g}" if self.profile == CURVE else ""
+        where = "".join(f"-{Path(x).stem}" for x, d in ((f.vehicle, DEFAULT_VEHICLE),
+                                                        (f.trajectory, DEFAULT_TRAJECTORY)) if x != d)
+        return f"{f.scenario}-{f.controller}{p}{nc}-run{self.run:02d}{where}"
+
+
+def row(scenario: str, controller: str, ise: float, isci: float, profile: str = "full", **extra) -> dict:
+    """One flight's entry of table.json."""
+    return {"scenario": scenario, "controller": controller, "profile": profile, "ise": ise, "isci": isci, **extra}
 
 
 def as_printed(controller: str, gains=None) -> tuple[dict, object]:
@@ -114,18 +116,18 @@ def table_runs(scenarios=TABLE_SCENARIOS, controllers=None, runs: int = DEFAULT_
     controllers = list(controllers or controllers_registered())
     given = {c: load_gains(c, Path(gains) / f"{c}.yaml") if gains else None for c in controllers}
     out = []
-    where = {"vehicle": vehicle, "trajectory": trajectory}
+    base = {"vehicle": vehicle, "trajectory": trajectory}
     for s in scenarios:
         for i, d in enumerate(model_draws(s, runs, seed), start=1):
             for profile in profiles:
                 for c in controllers:
                     opts, g = as_printed(c, given[c]) if profile == "as printed" else ({}, given[c])
-                    out.append(RunSpec(s, c, profile, i, d, opts, g, **where))
+                    out.append(RunSpec(Flight(scenario=s, controller=c, options=opts, draws=d, **base), profile, i, g))
     for nc in noise_levels:
         for i, d in enumerate(model_draws(f"noise {nc:g}", noise_runs, seed), start=1):
             for c in controllers:
-                out.append(RunSpec("basic", c, CURVE, i, {**d, "noise_amplitude": float(nc)}, gains=given[c],
-                                   **where))
+                flight = Flight(scenario="basic", controller=c, draws={**d, "noise_amplitude": float(nc)}, **base)
+                out.append(RunSpec(flight, CURVE, i, given[c]))
     return out
 
 
@@ -137,51 +139,14 @@ def estimate_rms_error(estimate, true) -> list[float] | None:
     return [float(v) for v in np.sqrt(np.mean((estimate - true) ** 2, axis=0))]
 
 
-def _row(spec: RunSpec, ise: float, isci: float, **extra) -> dict:
-    from rmfc_ros.experiments.table import row
-    return row(spec.scenario, spec.controller, ise, isci, spec.profile, run=spec.run,
-               vehicle=spec.vehicle, trajectory=spec.trajectory, **spec.draws, **extra)
+def row_of(spec: RunSpec, ise: float, isci: float, **extra) -> dict:
+    f = spec.flight
+    return row(f.scenario, f.controller, ise, isci, spec.profile, run=spec.run, vehicle=f.vehicle,
+               trajectory=f.trajectory, **f.draws, **extra)
 
 
 def fly_headless(spec: RunSpec) -> dict:
     """Fly one RunSpec headless and return its table row."""
-    from rmfc_ros.core.trajectories import load_trajectory
-    from rmfc_ros.experiments.closed_loop import simulate
-    scenario, vehicle = spec.flight()
-    log = simulate(scenario, spec.control_options(), spec.gains, vehicle=vehicle,
-                   trajectory=load_trajectory(spec.trajectory))
-    return _row(spec, log.ise(), log.isci(), diverged=log.diverged, t_end=float(log.t[-1]),
+    log = fly(spec.flight, spec.gains)
+    return row_of(spec, log.ise(), log.isci(), diverged=log.diverged, t_end=float(log.t[-1]),
                 delta_f_rms=estimate_rms_error(log.estimate, log.true_disturbance))
-
-
-def fly_ros(job) -> dict:
-    """Fly (RunSpec, out dir) through the ROS stack into DIR/<name>, score it from the bag.
-    The drawn scenario and vehicle are files in DIR/inputs, beside the gains of a profile
-    that changes them: what the nodes read is on disk with the bags."""
-    import yaml
-
-    from rmfc_ros.core.control.base import gains_to_dict
-    from rmfc_ros.core.scenario import scenario_to_dict
-    from rmfc_ros.core.vehicles import vehicle_to_dict
-    from rmfc_ros.experiments.score import bag_series, score_series
-    from rmfc_ros.ros.stack import run_stack
-    spec, out = job
-    bag = out / spec.name()
-    inputs = out / "inputs"
-    inputs.mkdir(parents=True, exist_ok=True)
-    scenario, vehicle = spec.flight()
-    files = {"scenario": scenario_to_dict(scenario), "vehicle": vehicle_to_dict(vehicle)}
-    if spec.gains is not None:
-        files["gains"] = {spec.controller: gains_to_dict(spec.gains)}
-    paths = {}
-    for k, data in files.items():
-        paths[k] = inputs / f"{spec.name()}-{k}.yaml"
-        paths[k].write_text(yaml.safe_dump(data, sort_keys=False))
-    info = run_stack(bag, str(paths["scenario"]), spec.controller, spec.options, str(paths.get("gains", "")),
-                     noise_seed=-1, vehicle=str(paths["vehicle"]), trajectory=spec.trajectory,
-                     viz=False)   # the table scores its bags; what a viewer draws is not needed
-    series = bag_series(bag)
-    s = score_series(series, bag)   # what `rmfc score` computes, from one read of the bag
-    return _row(spec, s["ise"], s["isci"], bag=str(bag), diverged=not info["done"], t_end=s["t_end"],
-                deadline_misses=info["deadline_misses"],
-                delta_f_rms=estimate_rms_error(series["estimate"], series["true_disturbance"]))

@@ -26,11 +26,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from rmfc_ros.ros import messages as M
-from rmfc_ros.core import metrics
 from rmfc_ros.bag.mcap_io import read_bag
-from rmfc_ros.ros.health import statuses
+from rmfc_ros.core import metrics
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.ros import decode as M
+from rmfc_ros.ros.decode import statuses
 
 
 def _first_per_stamp(msgs) -> tuple[dict, int]:

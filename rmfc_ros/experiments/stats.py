@@ -23,6 +23,7 @@ the reference law's on the same runs.
 from __future__ import annotations
 
 import numpy as np
+from scipy.stats import wilcoxon
 
 REFERENCE = "rmfc"
 # A diverged flight ranks above any flown one in the paired test (its ISE stops at 50 m
@@ -47,7 +48,6 @@ def quartiles(values) -> tuple:
 def paired_p(a: list[dict], b: list[dict]) -> float | None:
     """Two-sided Wilcoxon signed-rank p of two cells' ISEs paired by `run`; None when the
     runs do not pair or every pair is tied."""
-    from scipy.stats import wilcoxon
 
     def ise(rs):
         return {r["run"]: DIVERGED_RANK if r["diverged"] or not np.isfinite(r["ise"]) else r["ise"] for r in rs}

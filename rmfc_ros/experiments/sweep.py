@@ -44,16 +44,26 @@ curve). `gains: DIR` flies every law with DIR/<controller>.yaml.
 """
 from __future__ import annotations
 
+import csv
 import itertools
 import json
 import os
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from rmfc_ros.core.control.factory import controller_spec, load_gains
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.paths import read_mapping
 from rmfc_ros.core.scenario import DRAWN as PARAMETERS
+from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.core.trajectories import load_trajectory
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.core.vehicles import load_vehicle
+from rmfc_ros.experiments.batch import fly_batch
+from rmfc_ros.experiments.stats import summarize
 
 KEYS = ("controllers", "scenarios", "trajectories", "vehicles", "runs", "seed", "duration", "chunk",
         "distributions", "gains")
@@ -92,11 +102,6 @@ def _names(spec: dict, key: str, check) -> list:
 
 def load_spec(path: str | Path) -> SweepSpec:
     """A validated SweepSpec from a YAML file; every mistake is one ConfigError line."""
-    from rmfc_ros.core.control.factory import controller_spec
-    from rmfc_ros.core.scenario import load_scenario
-    from rmfc_ros.core.trajectories import load_trajectory
-    from rmfc_ros.core.vehicles import load_vehicle
-    from rmfc_ros.core.paths import read_mapping
     data = read_mapping(Path(path), "sweep spec")
     unknown = [k for k in data if k not in KEYS]
     if unknown:
@@ -136,7 +141,6 @@ def load_spec(path: str | Path) -> SweepSpec:
             raise ConfigError(f"sweep spec: {name}.{kind} {args} is empty or has a negative spread")
     kw["distributions"] = dist
     if data.get("gains") is not None:
-        from rmfc_ros.core.control.factory import load_gains
         g = Path(str(data["gains"]))
         g = g if g.is_absolute() or g.is_dir() else Path(path).parent / g
         for c in kw["controllers"]:
@@ -149,7 +153,6 @@ def load_spec(path: str | Path) -> SweepSpec:
 
 
 def _check_cell(spec: SweepSpec, cell) -> None:
-    from rmfc_ros.core.scenario import load_scenario
     sc = load_scenario(cell[1])
     for name in ("wind_amplitude", "wind_phase"):
         if name in spec.distributions and "wind" not in sc.disturbances:
@@ -189,29 +192,16 @@ def plan(spec: SweepSpec) -> list[dict]:
     return chunks
 
 
-def _case(scenario, vehicle, p: dict, gains=None):
-    """The Case of one flight with its drawn parameters applied."""
-    from rmfc_ros.core.scenario import with_draws
-    from rmfc_ros.experiments.batch import Case
-    return Case(*with_draws(scenario, vehicle, p), gains)
-
-
 def run_chunk(chunk: dict) -> list[dict]:
     """The rows of one chunk: its flights in one batch (a Dask task; pure)."""
-    from rmfc_ros.core.control.factory import ControlOptions
-    from rmfc_ros.core.scenario import load_scenario
-    from rmfc_ros.core.trajectories import load_trajectory
-    from rmfc_ros.core.vehicles import load_vehicle
-    from rmfc_ros.experiments.batch import simulate_batch
-    from rmfc_ros.core.control.factory import load_gains
     controller, scenario, trajectory, vehicle = chunk["cell"]
-    sc, v, traj = load_scenario(scenario), load_vehicle(vehicle), load_trajectory(trajectory)
     gains = load_gains(controller, Path(chunk["gains"]) / f"{controller}.yaml") if chunk.get("gains") else None
     d = chunk["draws"]
     n = len(d["noise_seed"])
     params = [{k: d[k][i] for k in d} for i in range(n)]
-    out = simulate_batch([_case(sc, v, p, gains) for p in params], ControlOptions(controller=controller), traj,
-                         chunk["duration"])
+    flights = [Flight(scenario=scenario, controller=controller, vehicle=vehicle, trajectory=trajectory,
+                      duration=float(chunk["duration"] or 0.0), draws=p) for p in params]
+    out = fly_batch(flights, [gains] * n)
     rows = []
     for i, p in enumerate(params):
         rows.append({"cell": chunk["cell_index"], "run": chunk["start"] + i, "controller": controller,
@@ -248,7 +238,6 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
               progress=None) -> dict:
     """Run every chunk not yet on disk under out/chunks, then write the table, summary and
     plots. Returns {"flights", "chunks", "redone", "skipped", "wall_s"}."""
-    import time
     from distributed import as_completed
     out = Path(out)
     (out / "chunks").mkdir(parents=True, exist_ok=True)
@@ -295,9 +284,7 @@ def assemble(out: Path, chunks: list[dict]):
 def summary(rows: list[dict], out: Path) -> list[dict]:
     """Median, IQR (25-75 %) of ISE and ISCI, the failure rate and the paired test against
     R-MFC per cell (rmfc_ros.experiments.stats) -> summary.csv."""
-    import csv
 
-    from rmfc_ros.experiments.stats import summarize
     res = summarize(rows, ("controller", "scenario", "trajectory", "vehicle"))
     for line in res:
         line["wilcoxon_p_vs_rmfc"] = line.pop("p_vs_rmfc")

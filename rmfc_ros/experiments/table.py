@@ -26,6 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
+from rmfc_ros.core.control.factory import controllers
+from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
 from rmfc_ros.experiments.paper import paper_value
 from rmfc_ros.experiments.runs import CURVE
 from rmfc_ros.experiments.stats import cells, summarize
@@ -35,20 +38,12 @@ KEYS = ("scenario", "controller", "profile")
 
 def label(controller: str) -> str:
     """A controller's name in tables and plots (its registry spec's label)."""
-    from rmfc_ros.core.control.factory import controllers
     spec = controllers().get(controller)
     return spec.label if spec else controller
 
 
-def row(scenario: str, controller: str, ise: float, isci: float, profile: str = "full", **extra) -> dict:
-    """One flight's entry of table.json."""
-    return {"scenario": scenario, "controller": controller, "profile": profile, "ise": ise, "isci": isci, **extra}
-
-
 def _papers(r: dict) -> bool:
     """Does Table 3 have this flight's cell? (the square, the AR.Drone, no noise curve)"""
-    from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
-    from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
     return (r["profile"] != CURVE and r.get("vehicle", DEFAULT_VEHICLE) == DEFAULT_VEHICLE
             and r.get("trajectory", DEFAULT_TRAJECTORY) == DEFAULT_TRAJECTORY)
 

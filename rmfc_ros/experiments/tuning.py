@@ -28,15 +28,21 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import random
+import shlex
 import signal
 import threading
 from dataclasses import dataclass
 
 import numpy as np
+import yaml
 from deap import base, tools
 
-from rmfc_ros.core.control.factory import ControlOptions, controller_spec
+from rmfc_ros.core.control.base import TABLE2_K_DI, TABLE2_K_ES, gains_to_dict
+from rmfc_ros.core.control.factory import controller_spec, file_options
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.experiments.batch import fly_batch
 
 PENALTY = 1e3
 BOUND_FACTOR = (0.5, 1.5)
@@ -75,38 +81,37 @@ def encode(controller: str, gains) -> list[float]:
 class Evaluator:
     """Fitness of a population, flown on the batched core (experiments/batch.py): every
     genome of the list is a vehicle of one batch per scenario and seed; a genome's
-    fitness is the mean over them of eq. (35), PENALTY if it diverged in any. Picklable,
-    so a pool can evaluate parts of a population. evaluator(genomes) -> list of floats."""
+    fitness is the mean over them of eq. (35), PENALTY if it diverged in any. flight: the
+    controller, vehicle, trajectory and duration every candidate flies (its scenario is
+    replaced by each of `scenarios`). Picklable, so a pool can evaluate parts of a
+    population. evaluator(genomes) -> list of floats."""
 
-    controller: str
-    duration: float | None = None      # [s]; None = the trajectory's
-    vehicle: str = "ardrone"
-    trajectory: str = "square"
+    flight: Flight
     scenarios: tuple = ("basic",)
     seeds: tuple = (None,)              # noise seeds (scenarios with random disturbances)
 
+    @property
+    def controller(self) -> str:
+        return self.flight.controller
+
     def __call__(self, genomes) -> list[float]:
-        from rmfc_ros.core.scenario import load_scenario
-        from rmfc_ros.core.trajectories import load_trajectory
-        from rmfc_ros.core.vehicles import load_vehicle
-        from rmfc_ros.experiments import batch
         gains = [decode(self.controller, g) for g in genomes]
-        vehicle, traj = load_vehicle(self.vehicle), load_trajectory(self.trajectory)
         # every (scenario, seed) of the fitness x every genome; the ones that share their
         # disturbance keys fly in one batch (fewer, larger batches: the core is faster per
         # vehicle at larger N)
         groups: dict[tuple, list] = {}
         for name in self.scenarios:
+            flight = self.flight.replace(scenario=name)
             sc = load_scenario(name)
             random = any(k in sc.disturbances for k in ("noise", "turbulence"))
             for seed in (self.seeds if random else (None,)):
-                run = sc if seed is None else sc.with_seed(seed)
-                groups.setdefault(tuple(run.disturbances), []).extend(batch.Case(run, vehicle, g) for g in gains)
+                run = flight if seed is None else flight.replace(noise_seed=int(seed))
+                groups.setdefault(tuple(sc.disturbances), []).extend((run, g) for g in gains)
         total = np.zeros(len(genomes))
         runs = 0
         for cases in groups.values():
             try:
-                out = batch.simulate_batch(cases, ControlOptions(controller=self.controller), traj, self.duration)
+                out = fly_batch([f for f, _ in cases], [g for _, g in cases])
             except ConfigError:
                 raise
             except (ValueError, FloatingPointError, OverflowError, np.linalg.LinAlgError):
@@ -121,20 +126,20 @@ def _exit_on_term(signum, frame):
     raise SystemExit(128 + signum)
 
 
-def tune(controller: str, generations: int = 12, population: int = 24, seed: int = 1,
-         workers: int = 1, initial=None, duration: float | None = None, elite: int = 2,
-         spread: float = 0.3, progress=None, vehicle: str = "ardrone", trajectory: str = "square",
+def tune(flight: Flight, generations: int = 12, population: int = 24, seed: int = 1,
+         workers: int = 1, initial=None, elite: int = 2, spread: float = 0.3, progress=None,
          scenarios: tuple = ("basic",), seeds: tuple = (None,)) -> dict:
-    """Run the GA. initial: a genome the first population spreads around (+-spread,
-    relative), default the current gains file; or a list of genomes used as they are.
+    """Run the GA for flight's controller (on its vehicle, trajectory and duration).
+    initial: a genome the first population spreads around (+-spread, relative), default
+    the flight's gains file; or a list of genomes used as they are.
     Each generation is one batch per scenario and seed (Evaluator), split over `workers`
     processes. Returns {'best': genome, 'fitness': f, 'history': [best per generation]}."""
     rng = random.Random(seed)
-    evaluate = Evaluator(controller, duration, vehicle, trajectory, tuple(scenarios), tuple(seeds))
+    controller = flight.controller
+    evaluate = Evaluator(flight, tuple(scenarios), tuple(seeds))
     lo, hi = bounds(controller)
     if initial is None:
-        from rmfc_ros.core.control.factory import load_gains
-        initial = encode(controller, load_gains(controller))
+        initial = encode(controller, flight.gains())
     if initial and isinstance(initial[0], (list, tuple, np.ndarray)):
         pop = [list(np.clip(g, lo, hi)) for g in initial][:population]
     else:
@@ -201,3 +206,27 @@ def tune(controller: str, generations: int = 12, population: int = 24, seed: int
     if not history:
         history.append(float(fits[best]))
     return {"best": [float(g) for g in pop[best]], "fitness": float(fits[best]), "history": history}
+
+
+def gains_document(flight: Flight, result: dict, argv: list, scenarios, seeds: int, generations: int,
+                   population: int, seed: int, workers: int, wall: float) -> str:
+    """The gains YAML of a tuning run: a header saying how it was made (the command, the
+    protocol, the fitness history), the gains, and the law's options (they stay with it)."""
+    controller = flight.controller
+    gains = decode(controller, result["best"])
+    protocol = "the paper's protocol" if list(scenarios) == ["basic"] else "the robust protocol"
+    header = [f"# {controller} gains tuned by {protocol} (GA, fitness eq. 35 over {', '.join(scenarios)}; "
+              f"noise seeds 1-{seeds}; vehicle {flight.vehicle}, trajectory {flight.trajectory})",
+              f"# command: rmfc {' '.join(shlex.quote(a) for a in argv)}",
+              f"# seed {seed}, {generations} generations x {population}, "
+              f"{f'{flight.duration:g} s' if flight.duration else 'the trajectory'}'s horizon, {wall:.0f} s wall on "
+              f"{workers} workers",
+              f"# best fitness per generation: {', '.join(f'{h:.6f}' for h in result['history'])}"]
+    if controller == "rmfc":
+        rel = [abs(a / b - 1) for a, b in zip(list(gains.K_ES) + list(gains.K_DI), TABLE2_K_ES + TABLE2_K_DI)]
+        header.append(f"# distance from Table 2: mean |relative difference| {np.mean(rel):.1%}, max {max(rel):.1%}")
+    doc = {controller: gains_to_dict(gains)}
+    options = dict(file_options(controller))      # the law's own settings stay with its gains
+    if options:
+        doc["options"] = options
+    return "\n".join(header) + "\n" + yaml.safe_dump(doc, default_flow_style=None, sort_keys=False)

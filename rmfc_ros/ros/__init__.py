@@ -11,7 +11,17 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""The ROS 2 layer: nodes, message conversion, QoS, parameters, health. Importing this
-package alone does not import rclpy (the CLI reads EXECUTORS without it)."""
+"""The ROS 2 runtime, one module a concern: qos (topics and profiles), params (the
+declarative parameter specs), lifetime (executors, main, teardown), health (diagnostics
+and link state), messages and inputs (conversion and gates), source_lock (one publisher
+per topic), lifecycle (managed nodes), replay. The nodes are in rmfc_ros.ros.nodes and
+sim_node. Importing this package alone does not import rclpy (the CLI reads EXECUTORS
+and sets the environment without it)."""
+import os
 
 EXECUTORS = ("events", "single")
+
+
+def default_environment() -> None:
+    """DDS stays on this machine unless the user says otherwise."""
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")

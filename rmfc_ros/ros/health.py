@@ -33,7 +33,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.node_common import HEALTH_QOS
+from rmfc_ros.ros.decode import statuses  # noqa: F401  (the nodes read peers' statuses)
+from rmfc_ros.ros.qos import HEALTH_QOS
 
 IGNORED_TOPICS = ("/rosout", "/parameter_events")
 READY = "links matched"
@@ -208,8 +209,3 @@ def reported_endpoints(values: dict) -> dict:
             n, m = v.split()
             out[k] = (int(n), int(m))
     return out
-
-
-def statuses(msg: DiagnosticArray) -> dict:
-    """{node name: (level, message, {key: value})} of a DiagnosticArray."""
-    return {s.name: (s.level, s.message, {kv.key: kv.value for kv in s.values}) for s in msg.status}

@@ -19,8 +19,8 @@ child base_link, references and estimates in odom, wrenches in base_link.
 """
 from __future__ import annotations
 
+from rmfc_ros.core.safety import OdomGate, StampGate, check_command, check_estimate, check_reference
 from rmfc_ros.ros import messages as M
-from rmfc_ros.core.safety import StampGate, OdomGate, check_estimate, check_reference
 
 
 def _frame(msg, frame: str) -> str | None:
@@ -80,7 +80,6 @@ def estimate_input(msg, gate: StampGate, lim, now_ns: int, frames: M.Frames = M.
 def wrench_input(msg, lim, frames: M.Frames = M.FRAMES):
     """(ns, cmd (4,)) of a WrenchStamped in BASE_FRAME within the limits, else a reason
     (stamps are the receiver's to judge: what is current differs by node)."""
-    from rmfc_ros.core.safety import check_command
     why = _frame(msg, frames.base)
     if why:
         return why

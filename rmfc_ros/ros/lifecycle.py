@@ -30,16 +30,17 @@ from __future__ import annotations
 
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 
-from rmfc_ros.ros.node_common import declare
+from rmfc_ros.ros.params import Param, declare
 
 INACTIVE = "inactive (lifecycle)"
+AUTOSTART = Param("autostart", True, "configure and activate at start; false: wait for `ros2 lifecycle set` "
+                  "or a launch file")
 
 
 class ManagedNode(LifecycleNode):
     def __init__(self, name: str, **kw):
         super().__init__(name, **kw)
-        self.autostart = declare(self, "autostart", True, "configure and activate at start; false: wait for "
-                                 "`ros2 lifecycle set` or a launch file")
+        self.autostart = declare(self, AUTOSTART)
         self.configured = False
         self.config_error = None
         self.health = None

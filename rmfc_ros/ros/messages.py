@@ -11,7 +11,8 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""Field-by-field conversion between ROS messages and the core's plain numbers.
+"""Field-by-field conversion between ROS messages and the core's plain numbers: the
+builders here, the readers in rmfc_ros.ros.decode (re-exported).
 
 No rclpy here, only message classes: stamps are integer nanoseconds of sim time, so a
 stamp t_k = k Ts is exact and two streams are matched by equality. The builders take an
@@ -30,9 +31,17 @@ from nav_msgs.msg import Odometry, Path
 from rosgraph_msgs.msg import Clock
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
-from rmfc_ros.core.odometry import Odom, generalized_coordinates
+from rmfc_ros.core.odometry import Odom
 from rmfc_ros.core.timebase import step_ns  # noqa: F401  (re-exported for the nodes)
 from rmfc_ros.core.trajectories.base import Reference
+from rmfc_ros.ros.decode import (  # noqa: F401  (re-exported: M.to_ns, M.wrench_from_msg, ...)
+    accel_from_msg,
+    generalized_from_msg,
+    reference_from_msg,
+    statuses,
+    to_ns,
+    wrench_from_msg,
+)
 
 ODOM_FRAME, BASE_FRAME = "odom", "base_link"
 
@@ -57,10 +66,6 @@ def set_stamp(t: Time, ns: int) -> None:
     t.sec, t.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
 
 
-def to_ns(t: Time) -> int:
-    return int(t.sec) * 1_000_000_000 + int(t.nanosec)
-
-
 def clock_msg(ns: int, out: Clock | None = None) -> Clock:
     m = Clock() if out is None else out
     set_stamp(m.clock, ns)
@@ -80,15 +85,6 @@ def odom_msg(o: Odom, ns: int, out: Odometry | None = None, frames: Frames = FRA
     lin.x, lin.y, lin.z = _floats(o.linear)
     ang.x, ang.y, ang.z = _floats(o.angular)
     return m
-
-
-def generalized_from_msg(m: Odometry) -> tuple[np.ndarray, np.ndarray]:
-    """(q, q') of an Odometry, each (6,): odometry.generalized_from_odom without building
-    the Odom first. Raises ValueError for a non-finite or degenerate message."""
-    p, q = m.pose.pose.position, m.pose.pose.orientation
-    lin, ang = m.twist.twist.linear, m.twist.twist.angular
-    return generalized_coordinates([p.x, p.y, p.z], [q.x, q.y, q.z, q.w], [lin.x, lin.y, lin.z],
-                                   [ang.x, ang.y, ang.z])
 
 
 def reference_msg(r: Reference, ns: int, out: MultiDOFJointTrajectory | None = None,
@@ -112,22 +108,6 @@ def reference_msg(r: Reference, ns: int, out: MultiDOFJointTrajectory | None = N
     la.x, la.y, la.z = _floats(r.acceleration)
     vel.angular.z, acc.angular.z = float(r.yaw_rate), float(r.yaw_acceleration)
     return m
-
-
-def reference_from_msg(m: MultiDOFJointTrajectory) -> Reference:
-    if not m.points or not m.points[0].transforms:
-        raise ValueError("reference holds no point")
-    pt = m.points[0]
-    tf = pt.transforms[0]
-    vel = pt.velocities[0] if pt.velocities else Twist()
-    acc = pt.accelerations[0] if pt.accelerations else Twist()
-    yaw = 2.0 * math.atan2(tf.rotation.z, tf.rotation.w)
-    vals = [tf.translation.x, tf.translation.y, tf.translation.z, vel.linear.x, vel.linear.y,
-            vel.linear.z, acc.linear.x, acc.linear.y, acc.linear.z, yaw, vel.angular.z, acc.angular.z]
-    if not all(math.isfinite(v) for v in vals):
-        raise ValueError("reference holds NaN or Inf")
-    return Reference(to_ns(m.header.stamp) * 1e-9, np.array(vals[0:3]), np.array(vals[3:6]),
-                     np.array(vals[6:9]), yaw, vals[10], vals[11])
 
 
 PATH_STEP = 0.05   # [s] between the poses of a reference Path (20 Hz: smooth at 1 m/s)
@@ -168,14 +148,6 @@ def accel_msg(a, ns: int, frame: str = ODOM_FRAME, out: AccelStamped | None = No
     return m
 
 
-def accel_from_msg(m: AccelStamped) -> np.ndarray:
-    lin, ang = m.accel.linear, m.accel.angular
-    vals = (lin.x, lin.y, lin.z, ang.x, ang.y, ang.z)
-    if not all(map(math.isfinite, vals)):
-        raise ValueError("disturbance holds NaN or Inf")
-    return np.array(vals)
-
-
 def wrench_msg(cmd, ns: int, out: WrenchStamped | None = None, frame: str = BASE_FRAME) -> WrenchStamped:
     m = WrenchStamped() if out is None else out
     set_stamp(m.header.stamp, ns)
@@ -185,13 +157,3 @@ def wrench_msg(cmd, ns: int, out: WrenchStamped | None = None, frame: str = BASE
     w.force.z = u1
     w.torque.x, w.torque.y, w.torque.z = u2, u3, u4
     return m
-
-
-def wrench_from_msg(m: WrenchStamped) -> np.ndarray:
-    """(u1, u2, u3, u4) [N, N m]. force.x/y are not used (a quadrotor's thrust is along
-    body z) but must be finite like the rest: a NaN anywhere marks a broken message."""
-    f, t = m.wrench.force, m.wrench.torque
-    vals = (f.z, t.x, t.y, t.z)
-    if not all(map(math.isfinite, vals)) or not (math.isfinite(f.x) and math.isfinite(f.y)):
-        raise ValueError("wrench holds NaN or Inf")
-    return np.array(vals)

@@ -22,10 +22,10 @@ from itertools import groupby
 from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock
 
-from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.node_common import HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS
 from rmfc_ros.bag.mcap_io import bag_messages, message_class
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.qos import HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS
 
 
 def raw_messages(path, topics=None) -> list[tuple[int, str, str, bytes]]:

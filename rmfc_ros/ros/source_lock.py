@@ -33,14 +33,23 @@ when the twin alone delivered.
 The source is the publisher of the first message `callback` accepts (callback returns
 True); messages of any other publisher are counted as foreign and never delivered, and
 each new foreign publisher is warned about once.
+
+The ctypes structures mirror Jazzy's rmw/types.h. check_layout() proves the mirror
+against the running rmw once per process, before the first SingleSource: a message it
+publishes itself must come back with the GID the graph shows for its publisher; if not,
+the node refuses to start with one line (SourceLockUnavailable). To be removed once
+rclpy hands a subscription callback its message info (the publisher GID).
 """
 from __future__ import annotations
 
 import ctypes
+import os
 import time
 from collections import OrderedDict, deque
+from itertools import count
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from rclpy.type_support import check_for_type_support
 
@@ -74,6 +83,13 @@ class _MessageInfo(ctypes.Structure):          # rmw_message_info_t
 
 
 _LIBS = {}
+_CHECKED = {}         # rmw implementation -> None (layout proven) or why it is not
+_CHECK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+_checks = count()
+
+
+class SourceLockUnavailable(ValueError):
+    """The ctypes mirror of rmw_message_info_t does not match the running rmw."""
 
 
 def _libs():
@@ -83,10 +99,67 @@ def _libs():
         rcutils.rcutils_uint8_array_init.argtypes = [ctypes.POINTER(_SerializedMessage), ctypes.c_size_t,
                                                      ctypes.POINTER(_Allocator)]
         rcutils.rcutils_uint8_array_fini.argtypes = [ctypes.POINTER(_SerializedMessage)]
+        # the message info as a plain pointer: check_layout may hand it another layout to refute
         rcl.rcl_take_serialized_message.argtypes = [ctypes.c_void_p, ctypes.POINTER(_SerializedMessage),
-                                                    ctypes.POINTER(_MessageInfo), ctypes.c_void_p]
+                                                    ctypes.c_void_p, ctypes.c_void_p]
         _LIBS.update(rcl=rcl, rcutils=rcutils)
     return _LIBS["rcl"], _LIBS["rcutils"]
+
+
+def _take(sub, buf, info):
+    """(cdr bytes, publisher gid) of a raw subscription's next message, or None."""
+    rcl = _libs()[0]
+    with sub:
+        rc = rcl.rcl_take_serialized_message(sub.pointer, ctypes.byref(buf), ctypes.byref(info), None)
+    if rc != 0:      # RCL_RET_SUBSCRIPTION_TAKE_FAILED: nothing there
+        return None
+    return ctypes.string_at(buf.buffer, buf.buffer_length), bytes(info.publisher_gid.data)
+
+
+def _new_buffer() -> _SerializedMessage:
+    rcutils = _libs()[1]
+    buf = _SerializedMessage()
+    alloc = rcutils.rcutils_get_default_allocator()
+    if rcutils.rcutils_uint8_array_init(ctypes.byref(buf), 0, ctypes.byref(alloc)) != 0:
+        raise RuntimeError("cannot allocate a serialized message buffer")
+    return buf
+
+
+def check_layout(node, msg_type, timeout: float = 2.0) -> None:
+    """Prove the ctypes layout against the running rmw (module doc), once per process:
+    publish one message on a private topic, take it through a twin, and compare the GID
+    the twin reports with the graph's. SourceLockUnavailable (one line) if they differ."""
+    rmw = _rclpy.rclpy_get_rmw_implementation_identifier()
+    if rmw not in _CHECKED:
+        _CHECKED[rmw] = _loopback(node, msg_type, timeout)
+    if _CHECKED[rmw] is not None:
+        raise SourceLockUnavailable(_CHECKED[rmw])
+
+
+def _loopback(node, msg_type, timeout: float, info_type=_MessageInfo) -> str | None:
+    topic = f"/_rmfc/source_lock_check_{os.getpid()}_{next(_checks)}"
+    pub = node.create_publisher(msg_type, topic, _CHECK_QOS)
+    twin = _rclpy.Subscription(node.handle, msg_type, topic, _CHECK_QOS.get_c_qos_profile())
+    buf, info = _new_buffer(), info_type()
+    try:
+        pub.publish(msg_type())
+        end = time.monotonic() + timeout
+        got = graph = None
+        while time.monotonic() < end and (got is None or graph is None):
+            got = got or _take(twin, buf, info)
+            graph = graph or [bytes(i.endpoint_gid) for i in node.get_publishers_info_by_topic(topic)]
+            time.sleep(0.005)
+        if got is None:
+            return f"source lock: no loopback message on {topic} within {timeout} s: cannot check the rmw layout"
+        if got[1] not in (graph or []):
+            return (f"source lock: this rmw's rmw_message_info_t does not match the layout source_lock.py "
+                    f"mirrors (publisher GID {got[1].hex()} not in the graph's {[g.hex() for g in graph or []]}); "
+                    "refusing to start rather than misattribute commands")
+        return None
+    finally:
+        twin.destroy_when_not_in_use()
+        node.destroy_publisher(pub)
+        _libs()[1].rcutils_uint8_array_fini(ctypes.byref(buf))
 
 
 class SingleSource:
@@ -104,13 +177,11 @@ class SingleSource:
         self.unattributed = 0
         self._warned = set()
         self._senders = OrderedDict()   # cdr bytes -> GIDs of the twin's copies not yet matched
-        self._rcl, rcutils = _libs()
+        self._rcl, _ = _libs()
         check_for_type_support(msg_type)
+        check_layout(node, msg_type)
         self._twin = _rclpy.Subscription(node.handle, msg_type, topic, qos.get_c_qos_profile())
-        self._buf = _SerializedMessage()
-        alloc = rcutils.rcutils_get_default_allocator()
-        if rcutils.rcutils_uint8_array_init(ctypes.byref(self._buf), 0, ctypes.byref(alloc)) != 0:
-            raise RuntimeError("cannot allocate a serialized message buffer")
+        self._buf = _new_buffer()
         self._info = _MessageInfo()
         self._buf_ref, self._info_ref = ctypes.byref(self._buf), ctypes.byref(self._info)
         self._rcl_take = self._rcl.rcl_take_serialized_message

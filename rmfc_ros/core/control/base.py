@@ -25,11 +25,11 @@ them (state_on_se3), so a law on SE(3) needs nothing else; ref: trajectories.Ref
 estimate: the estimator's output, shape (6,) (dF^ for R-MFC, F^ for MFC, zeros without
 an estimator). eta_ref: the attitude reference of the last step, (3,) [rad], for logs.
 
-Cascade (READING.md "Virtual inputs", "The R-MFC law"): a position law gives the thrust
+Cascade (docs/paper/READING.md "Virtual inputs", "The R-MFC law"): a position law gives the thrust
 vector U [N] in the world; eq. (4)-(5) turn it into u1 [N] and the reference roll and
 pitch; a command filter gives their rates and accelerations; an attitude law gives the
 torques (u2, u3, u4) [N m]. The paper's gains act at acceleration level per axis
-(READING.md "Gains"): e'' + K_DI e' + K_ES e = 0 with e = q_r - q.
+(docs/paper/READING.md "Gains"): e'' + K_DI e' + K_ES e = 0 with e = q_r - q.
 """
 from __future__ import annotations
 
@@ -42,8 +42,7 @@ from scipy.linalg import expm
 from rmfc_ros.core.model import NominalModel, thrust_vector_to_attitude
 from rmfc_ros.core.rotations import euler_rates_to_body_rates, rotation
 from rmfc_ros.core.trajectories.base import Reference
-from rmfc_ros.core.validation import (ConfigError, require_nonnegative, require_positive,
-                                      require_vector)
+from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive, require_vector
 
 # Table 2 of the paper, order (x, y, z, phi, theta, psi).
 TABLE2_K_ES = (23.33, 22.19, 21.77, 18.77, 20.672, 19.16)
@@ -96,7 +95,7 @@ def gains_to_dict(gains) -> dict:
 
 class CommandFilter:
     """Second-order command filter y'' = wn^2 (r - y) - 2 zeta wn y' per channel, giving
-    the reference angles' rates and accelerations the attitude loop needs (READING.md
+    the reference angles' rates and accelerations the attitude loop needs (docs/paper/READING.md
     "Cascade"). Exact discretisation at Ts with a first-order hold: r is taken to ramp
     linearly between samples, so a ramp passes with no staircase ripple on y''.
     wn = 0 selects plain backward finite differences (exact on noise-free samples).
@@ -225,7 +224,7 @@ class CascadeController(Controller):
         eta_r_dot = np.concatenate((ang_d, yaw[..., 1:2]), -1)
         eta_r_ddot = np.concatenate((ang_dd, yaw[..., 2:]), -1)
         # The attitude loop always gets eta_r' and eta_r'': without them the cascade with
-        # Table 2 gains diverges (READING.md "Cascade"); the switch is eq. 31's chi_r''.
+        # Table 2 gains diverges (docs/paper/READING.md "Cascade"); the switch is eq. 31's chi_r''.
         tau = self.attitude_law(wrap_angle(eta_r - q[..., 3:]), eta_r_dot - q_dot[..., 3:],
                                 eta_r_ddot, q_dot[..., 3:], est[..., 3:])
         return np.concatenate((u1[..., None], tau), -1)

@@ -27,7 +27,7 @@ from dataclasses import dataclass, fields
 from functools import lru_cache
 from pathlib import Path
 
-
+from rmfc_ros.core.control import laws
 from rmfc_ros.core.control.base import ControllerSpec, gains_from_dict
 from rmfc_ros.core.estimation.estimator import DisturbanceEstimator
 from rmfc_ros.core.model import NominalModel
@@ -40,7 +40,6 @@ DEFAULT_CONTROLLER = "rmfc"
 @lru_cache(maxsize=1)
 def controllers() -> dict[str, ControllerSpec]:
     """name -> ControllerSpec of every law module in rmfc_ros.core.control.laws."""
-    from rmfc_ros.core.control import laws
     found = {}
     for m in sorted(pkgutil.iter_modules(laws.__path__), key=lambda m: m.name):
         spec = getattr(importlib.import_module(f"{laws.__name__}.{m.name}"), "SPEC", None)

@@ -30,7 +30,7 @@ class SensorNoise:
     """measured = true + n. amplitude: Nc of eq. (37) [m and rad] on position and Euler
     angles; velocity [m/s] (world) and rates [rad/s] (body) likewise. distribution
     `uniform`: n = a rand(.) with rand on [0, 1) as Matlab's (biased, mean a/2, the paper's
-    reading, READING.md); `normal`: n ~ N(0, a^2). Seeded by the scenario's seed (plus
+    reading, docs/paper/READING.md); `normal`: n ~ N(0, a^2). Seeded by the scenario's seed (plus
     `seed`); the pose draws come first, so a pose-only noise is the stream it always was."""
 
     KEY = "noise"
@@ -100,7 +100,7 @@ class NoiseBatch:
                 continue
             d = s.rng.random((self.K, w)) if s.distribution == "uniform" else s.rng.standard_normal((self.K, w))
             col = 0
-            for part, (lo, hi), amp in ((0, (0, 6), s.amplitude), (1, (6, 9), s.velocity), (2, (9, 12), s.rates)):
+            for _part, (lo, hi), amp in ((0, (0, 6), s.amplitude), (1, (6, 9), s.velocity), (2, (9, 12), s.rates)):
                 if amp > 0:
                     buf[j, :, lo:hi] = amp * d[:, col:col + hi - lo]
                     col += hi - lo

@@ -22,7 +22,7 @@ window N = 2h + 1 samples, Ts [s] apart, weights
 estimating q'' at the window centre: exact on cubics with a delay of h Ts, noise gain
 about sqrt(720) / (Ts^2 N^2.5). `known_kernel` gives the weights that the same filter puts
 on a zero-order-held acceleration over the window's N-1 intervals (they sum to 1): the
-discrete form of the continuous MFC estimator of READING.md, used by the estimator to
+discrete form of the continuous MFC estimator of docs/paper/READING.md, used by the estimator to
 time-align what it already knows.
 """
 from __future__ import annotations

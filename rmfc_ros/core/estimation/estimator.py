@@ -16,11 +16,11 @@
 Per control step k (Ts apart) the estimator takes the measured q_k, q'_k and the wrench
 (u1 [N], u2, u3, u4 [N m]) commanded over the last period, and returns a generalized
 acceleration [m/s^2, rad/s^2], shape (6,). The generalized input u_{k-1} of eq. (6) it
-uses is the force actually applied, u1 R(eta) e3 with the measured attitude (READING.md),
+uses is the force actually applied, u1 R(eta) e3 with the measured attitude (docs/paper/READING.md),
 R(eta) e3 averaged over the period's two ends since the vehicle turns during it (a
 choice: it halves the half-sample lag of using eta_{k-1} alone), and the torques.
 
-Modes (READING.md, "The R-MFC law"):
+Modes (docs/paper/READING.md, "The R-MFC law"):
 - "aligned" (R-MFC default): dF^_k = q''^_k - sum_m d_m [F(q,q') + (Bc+kappa) u]_{k-N+1+m}
   with d the differentiator's kernel for a known ZOH signal (sum d = 1): the known part
   is subtracted with the same delay the differentiator gives q''^, so only dF is delayed.
@@ -38,7 +38,7 @@ import numpy as np
 from rmfc_ros.core.estimation.differentiator import Differentiator, known_kernel
 from rmfc_ros.core.model import NominalModel, generalized_input
 from rmfc_ros.core.rotations import thrust_direction
-from rmfc_ros.core.validation import ConfigError, require_vector, require_nonnegative, require_positive
+from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive, require_vector
 
 MODES = ("aligned", "literal", "mfc", "mfc_literal")
 

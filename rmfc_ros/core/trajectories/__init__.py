@@ -26,6 +26,7 @@ from pathlib import Path
 
 from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.trajectories.base import Reference, Trajectory  # noqa: F401 (the interface)
+from rmfc_ros.core.trajectories.samples import SampledTrajectory
 from rmfc_ros.core.validation import ConfigError
 
 DEFAULT_TRAJECTORY = "square"
@@ -72,7 +73,6 @@ def _yaml(path: Path) -> Trajectory:
 
 def load_trajectory(name_or_path: str = DEFAULT_TRAJECTORY) -> Trajectory:
     """A trajectory by kind, preset name, or the path of a YAML or CSV file."""
-    from rmfc_ros.core.trajectories.samples import SampledTrajectory
     name = str(name_or_path)
     p = Path(name)
     if p.suffix == ".csv":

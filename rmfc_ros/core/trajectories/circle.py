@@ -19,8 +19,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rmfc_ros.core.trajectories.base import (Reference, Trajectory, curve_reference, laps_period,
-                                             ramped_phase, smooth_step)
+from rmfc_ros.core.trajectories.base import (
+    Reference,
+    Trajectory,
+    curve_reference,
+    laps_period,
+    ramped_phase,
+    smooth_step,
+)
 from rmfc_ros.core.validation import require_finite, require_nonnegative, require_positive
 
 

@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from rmfc_ros.core.trajectories.base import Reference, Trajectory
 from rmfc_ros.core.validation import ConfigError
@@ -69,6 +68,7 @@ class SampledTrajectory(Trajectory):
         if np.any(np.diff(a[:, 0]) <= 0):
             raise ConfigError("samples: the times must increase")
         object.__setattr__(self, "_t", a[:, 0])
+        from scipy.interpolate import CubicSpline  # deferred: 0.35 s of every node's start-up, for CSV flights only
         object.__setattr__(self, "_spline", CubicSpline(a[:, 0], a[:, 1:], bc_type="clamped"))
         if not self.duration:
             object.__setattr__(self, "duration", float(a[-1, 0]))

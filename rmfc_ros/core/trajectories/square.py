@@ -11,7 +11,7 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""The paper's 3D square reference, eq. (36), with closed-form derivatives (READING.md):
+"""The paper's 3D square reference, eq. (36), with closed-form derivatives (docs/paper/READING.md):
 one smooth step of height Lr [m] and duration T [s] up at t1 and down at t3 on each
 axis. Peak speed 2 m/s, peak acceleration 3.05 m/s^2 for the paper's T = 5 s, Lr = 2 m."""
 from __future__ import annotations

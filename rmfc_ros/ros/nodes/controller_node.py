@@ -27,15 +27,19 @@ from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from rmfc_ros.ros import messages as M
 from rmfc_ros.core.control.factory import make_controller
-from rmfc_ros.ros.health import Health
-from rmfc_ros.ros.lifecycle import ManagedNode
-from rmfc_ros.ros.inputs import estimate_input, odom_input, reference_input
-from rmfc_ros.ros.node_common import (LOOP_QOS, control_options_from_params, declare_control_params,
-                                      frames_from_params, limits_from_params, live_parameters, run_node)
 from rmfc_ros.core.safety import OdomGate, StampGate, check_command, saturate_command
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.control_params import CONTROL_PARAMS, control_params, declare_control_params
+from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.inputs import estimate_input, odom_input, reference_input
+from rmfc_ros.ros.lifecycle import AUTOSTART, ManagedNode
+from rmfc_ros.ros.lifetime import run_node
+from rmfc_ros.ros.params import FRAME_PARAMS, LIMIT_PARAMS, frames_from_params, limits_from_params, live_parameters
+from rmfc_ros.ros.qos import LOOP_QOS
+
+PARAMS = (*CONTROL_PARAMS, AUTOSTART, *FRAME_PARAMS, *LIMIT_PARAMS)
 
 
 class ControllerNode(ManagedNode):
@@ -48,12 +52,12 @@ class ControllerNode(ManagedNode):
         setters["feedforward"] = lambda v: self.ctrl is not None and setattr(self.ctrl, "feedforward", bool(v))
         setters["max_tilt"] = lambda v: self.ctrl is not None and setattr(self.ctrl, "max_tilt", float(v))
         declare_control_params(self)
-        live_parameters(self, setters, unlocked=lambda: not self.configured)
+        live_parameters(self, PARAMS, setters, unlocked=lambda: not self.configured)
         self.start()
 
     def configure_core(self) -> None:
         """Gains, model and law from the parameters (lifecycle.py); then the endpoints."""
-        opts, gains, model = control_options_from_params(self)
+        opts, gains, model = control_params(self)
         try:
             self.ctrl = make_controller(model, opts, gains)
         except ConfigError as e:

@@ -26,16 +26,28 @@ from __future__ import annotations
 from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 
-from rmfc_ros.ros import messages as M
 from rmfc_ros.core.control.factory import make_controller, make_estimator
-from rmfc_ros.ros.health import Health
-from rmfc_ros.ros.lifecycle import ManagedNode
-from rmfc_ros.ros.inputs import odom_input, wrench_input
-from rmfc_ros.ros.node_common import (LOOP_QOS, control_options_from_params, declare_control_params,
-                                      frames_from_params, limits_from_params, live_parameters, run_node)
 from rmfc_ros.core.safety import OdomGate, check_estimate
-from rmfc_ros.ros.source_lock import SingleSource
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.control_params import CONTROL_PARAMS, control_params, declare_control_params
+from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.inputs import odom_input, wrench_input
+from rmfc_ros.ros.lifecycle import AUTOSTART, ManagedNode
+from rmfc_ros.ros.lifetime import run_node
+from rmfc_ros.ros.params import (
+    FRAME_PARAMS,
+    LIMIT_PARAMS,
+    fixed,
+    frames_from_params,
+    limits_from_params,
+    live_parameters,
+)
+from rmfc_ros.ros.qos import LOOP_QOS
+from rmfc_ros.ros.source_lock import SingleSource
+
+# the controller's parameters (the estimator runs the mode that goes with the law), read once
+PARAMS = (*fixed(CONTROL_PARAMS), AUTOSTART, *FRAME_PARAMS, *LIMIT_PARAMS)
 
 
 class EstimatorNode(ManagedNode):
@@ -46,12 +58,12 @@ class EstimatorNode(ManagedNode):
         self.limits, setters = limits_from_params(self)
         self.frames = frames_from_params(self)
         declare_control_params(self)
-        live_parameters(self, setters, unlocked=lambda: not self.configured)
+        live_parameters(self, PARAMS, setters, unlocked=lambda: not self.configured)
         self.start()
 
     def configure_core(self) -> None:
         """The estimator from the parameters (lifecycle.py); then the endpoints."""
-        opts, gains, model = control_options_from_params(self)
+        opts, gains, model = control_params(self)
         try:
             self.est = make_estimator(model, opts, make_controller(model, opts, gains))
         except ConfigError as e:

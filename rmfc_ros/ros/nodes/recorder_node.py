@@ -33,17 +33,19 @@ import struct
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.clock import Clock as WallClock, ClockType
+from rclpy.clock import Clock as WallClock
+from rclpy.clock import ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from rmfc_ros.ros import messages as M
 from rmfc_ros.bag.mcap_io import BagWriter, message_class, qos_yaml
-from rmfc_ros.ros.health import Health, statuses
-from rmfc_ros.ros.node_common import (HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS, PROGRESS_TOPIC, TOPICS, declare,
-                                      live_parameters, overridable, run_node, view_topics)
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.health import Health, statuses
+from rmfc_ros.ros.lifetime import run_node
+from rmfc_ros.ros.params import Param, declare_params, live_parameters
+from rmfc_ros.ros.qos import HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS, PROGRESS_TOPIC, TOPICS, overridable, view_topics
 
 
 def stamp_of(data: bytes, offset: int = 4) -> int:
@@ -70,15 +72,18 @@ END_GRACE = 1.0   # [s] stop_with_plant: wall time after the plant's outcome to 
 SAMPLE_TOPICS = ("/clock", "odom", "ground_truth/odom", "reference", "disturbance", "cmd_wrench",
                  "ground_truth/disturbance", "ground_truth/cmd_wrench")
 
+PARAMS = (Param("bag", "", "output rosbag2 directory (must not exist or be empty)"),
+          Param("period", 0.01, "sample period [s], to find gaps in stamps", (0.001, 0.1)),
+          Param("stop_with_plant", False, "end (close the bag, exit) once the plant's outcome is in diagnostics "
+                "and its samples are recorded"))
+
 
 class RecorderNode(Node):
     def __init__(self, **kw):
         super().__init__("recorder_node", **kw)
-        bag = declare(self, "bag", "", "output rosbag2 directory (must not exist or be empty)")
-        Ts = declare(self, "period", 0.01, "sample period [s], to find gaps in stamps", 0.001, 0.1)
-        self.stop_with_plant = declare(self, "stop_with_plant", False, "end (close the bag, exit) once "
-                                       "the plant's outcome is in diagnostics and its samples are recorded")
-        live_parameters(self, {})
+        cfg = declare_params(self, PARAMS)
+        bag, Ts, self.stop_with_plant = cfg.bag, cfg.period, cfg.stop_with_plant
+        live_parameters(self, PARAMS, {})
         if not bag:
             raise ValueError("parameter bag: give the output directory, -p bag:=DIR")
         ns = self.get_namespace().rstrip("/")
@@ -113,7 +118,7 @@ class RecorderNode(Node):
             self.create_timer(0.05, self.check_end, clock=WallClock(clock_type=ClockType.STEADY_TIME))
         events = SubscriptionEventCallbacks(message_lost=self.on_lost)
         for t, tname in topics.items():
-            # /clock takes qos_overrides (node_common.clock_subscription): best effort in realtime
+            # /clock takes qos_overrides (qos.clock_subscription): best effort in realtime
             qos = (overridable(LOOP_QOS) if t == "/clock" else
                    {"qos_profile": HEALTH_QOS if t in LATCHED_TOPICS else LOOP_QOS})
             self.create_subscription(message_class(tname), t, self._writer_for(names[t], tname in ARRAY_TYPES),

@@ -23,22 +23,34 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from trajectory_msgs.msg import MultiDOFJointTrajectory
 
-from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.health import Health
-from rmfc_ros.ros.node_common import (HEALTH_QOS, LOOP_QOS, clock_subscription, declare, frames_from_params,
-                                      limits_from_params, live_parameters, run_node)
 from rmfc_ros.core.safety import check_reference
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.lifetime import run_node
+from rmfc_ros.ros.params import (
+    FRAME_PARAMS,
+    LIMIT_PARAMS,
+    Param,
+    declare,
+    frames_from_params,
+    limits_from_params,
+    live_parameters,
+)
+from rmfc_ros.ros.qos import HEALTH_QOS, LOOP_QOS, clock_subscription
+
+PARAMS = (Param("trajectory", DEFAULT_TRAJECTORY, "trajectory kind, preset, or YAML/CSV file"),
+          *FRAME_PARAMS, *LIMIT_PARAMS)
 
 
 class TrajectoryNode(Node):
     def __init__(self, **kw):
         super().__init__("trajectory_node", **kw)
-        name = declare(self, "trajectory", DEFAULT_TRAJECTORY, "trajectory kind, preset, or YAML/CSV file")
+        name = declare(self, PARAMS[0])
         self.limits, setters = limits_from_params(self)
         self.frames = frames_from_params(self)
-        live_parameters(self, setters)
+        live_parameters(self, PARAMS, setters)
         try:
             self.traj = load_trajectory(name)
         except ConfigError as e:

@@ -34,7 +34,9 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from rmfc_ros.core.rotations import quaternion_to_euler, thrust_direction
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.node_common import LOOP_QOS, declare, frames_from_params, live_parameters, run_node
+from rmfc_ros.ros.lifetime import run_node
+from rmfc_ros.ros.params import FRAME_PARAMS, Param, declare, frames_from_params, live_parameters
+from rmfc_ros.ros.qos import LOOP_QOS
 
 MARKER_STEP = 0.1       # [s] sim time between marker arrays (10 Hz: enough to watch)
 PATH_PUBLISH_STEP = 0.5  # [s] sim time between flown_path messages (each holds the whole path)
@@ -54,13 +56,15 @@ def _arrow(mid: int, frame: str, start, vec, rgba, ns_stamp: int, ns: str) -> Ma
     m.pose.orientation.w = 1.0
     return m
 
+PARAMS = (Param("arm", 0.18, "drawn arm length of the vehicle [m]", (0.01, 10.0), live=True), *FRAME_PARAMS)
+
 
 class VizNode(Node):
     def __init__(self, **kw):
         super().__init__("viz_node", **kw)
         self.frames = frames_from_params(self)
-        self.arm = declare(self, "arm", 0.18, "drawn arm length of the vehicle [m]", 0.01, 10.0)
-        live_parameters(self, {"arm": lambda v: setattr(self, "arm", float(v))})
+        self.arm = declare(self, PARAMS[0])
+        live_parameters(self, PARAMS, {"arm": lambda v: setattr(self, "arm", float(v))})
         try:
             from tf2_msgs.msg import TFMessage
         except ImportError:

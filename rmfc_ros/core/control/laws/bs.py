@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """Backstepping on the nominal model (Bouabdallah & Siegwart, ICRA 2005), no estimator
-(READING.md "Baselines")."""
+(docs/paper/READING.md "Baselines")."""
 from __future__ import annotations
 
 import math

@@ -22,8 +22,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rmfc_ros.core.control.base import (TABLE2_K_DI, TABLE2_K_ES, CascadeController, CommandFilter,
-                                        ControllerSpec, gain_vector)
+from rmfc_ros.core.control.base import (
+    TABLE2_K_DI,
+    TABLE2_K_ES,
+    CascadeController,
+    CommandFilter,
+    ControllerSpec,
+    gain_vector,
+)
 from rmfc_ros.core.rotations import thrust_direction
 from rmfc_ros.core.validation import ConfigError, require_positive
 

@@ -12,13 +12,12 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """Classic model-free control, iPD (Fliess & Join; the paper's ref. [5], eq. 11 with
-K_I = 0 and READING.md's sign)."""
+K_I = 0 and docs/paper/READING.md's sign)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from rmfc_ros.core.control.base import (TABLE2_K_DI, TABLE2_K_ES, CascadeController, ControllerSpec,
-                                        gain_vector)
+from rmfc_ros.core.control.base import TABLE2_K_DI, TABLE2_K_ES, CascadeController, ControllerSpec, gain_vector
 
 
 @dataclass

@@ -11,7 +11,7 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""A PD controller with feed-forward: the README's worked example of a new law, in one
+"""A PD controller with feed-forward: the worked example of a new law (docs/extending.md), in one
 file (plus config/gains/pd.yaml). It uses the cascade (eq. 4-5, command filter) and
 model-based gravity and inertia compensation, no estimator."""
 from __future__ import annotations
@@ -52,4 +52,4 @@ class PD(CascadeController):
         return self._m[..., 3:] * (self.gains.kp[..., 3:] * e + self.gains.kd[..., 3:] * e_dot + acc_r)
 
 
-SPEC = ControllerSpec("pd", "PD+FF", PD, PDGains, tuned=("kp", "kd"), reference="README, Extending")
+SPEC = ControllerSpec("pd", "PD+FF", PD, PDGains, tuned=("kp", "kd"), reference="docs/extending.md")

@@ -18,8 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rmfc_ros.core.control.base import (TABLE2_K_DI, TABLE2_K_ES, CascadeController, ControllerSpec,
-                                        gain_vector)
+from rmfc_ros.core.control.base import TABLE2_K_DI, TABLE2_K_ES, CascadeController, ControllerSpec, gain_vector
 from rmfc_ros.core.validation import require_nonnegative
 
 

@@ -20,8 +20,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rmfc_ros.core.control.base import (TABLE2_K_DI, TABLE2_K_ES, CommandFilter, Controller,
-                                        ControllerSpec, checked_inputs, gain_vector, state_on_se3)
+from rmfc_ros.core.control.base import (
+    TABLE2_K_DI,
+    TABLE2_K_ES,
+    CommandFilter,
+    Controller,
+    ControllerSpec,
+    checked_inputs,
+    gain_vector,
+    state_on_se3,
+)
 from rmfc_ros.core.rotations import euler_of_rotation
 
 

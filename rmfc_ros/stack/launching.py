@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """What the launch files (launch/*.launch.py) start: the nodes of a flight with the
-parameters of rmfc_ros.ros.stack.node_params, as launch_ros actions.
+parameters of rmfc_ros.stack.params.node_params, as launch_ros actions.
 
 A flight ends when its recorder has closed the bag (stop_with_plant: after the plant's
 last sample); a plant that reports a failed run makes `ros2 launch` exit non-zero.
@@ -21,9 +21,20 @@ from __future__ import annotations
 
 import time
 
+from launch.actions import DeclareLaunchArgument, EmitEvent, LogInfo, RegisterEventHandler
+from launch.event_handlers import OnProcessExit, OnProcessStart
+from launch.events import Shutdown, matches_action
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import LifecycleNode, Node
+from launch_ros.event_handlers import OnStateTransition
+from launch_ros.events.lifecycle import ChangeState
+from lifecycle_msgs.msg import Transition
+
 from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER
+from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
+from rmfc_ros.stack.params import node_params
 
 # launch argument -> (default, description)
 ARGUMENTS = {
@@ -49,14 +60,19 @@ class FlightFailed(RuntimeError):
 
 
 def flight_arguments() -> list:
-    from launch.actions import DeclareLaunchArgument
     return [DeclareLaunchArgument(k, default_value=d, description=h) for k, (d, h) in ARGUMENTS.items()]
 
 
 def _values(context, without=()) -> dict:
     """The ARGUMENTS' values as strings; those in `without` empty (a fleet sets them)."""
-    from launch.substitutions import LaunchConfiguration
     return {k: "" if k in without else LaunchConfiguration(k).perform(context) for k in ARGUMENTS}
+
+
+def flight_of(v: dict) -> Flight:
+    """The Flight of the ARGUMENTS' values (strings); a bad one is a ConfigError."""
+    return Flight(scenario=v["scenario"], controller=v["controller"], vehicle=v["vehicle"],
+                  trajectory=v["trajectory"], duration=float(v["duration"]), noise_seed=int(v["noise_seed"]),
+                  gains_file=v["gains_file"], mode=v["mode"], viz=v["viz"].lower() in ("true", "1", "yes"))
 
 
 def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None = None, ended: dict | None = None,
@@ -64,17 +80,9 @@ def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None 
     """launch_ros Nodes of one flight (v: the ARGUMENTS' values as strings) and the event
     handlers that end it: a shutdown once `vehicles` plants and recorders have exited
     (`ended`, shared by a fleet's flights). fleet: the plant's fleet parameters."""
-    from launch.actions import EmitEvent, LogInfo, RegisterEventHandler
-    from launch.event_handlers import OnProcessExit
-    from launch.events import Shutdown
-    from launch_ros.actions import LifecycleNode, Node
-
-    from rmfc_ros.ros.stack import node_params
     bag = v["bag"] or f"bags/{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
     prefix = f"{v['namespace'].strip('/')}/" if fleet is not None else ""
-    specs = node_params(bag, v["scenario"], v["controller"], {}, v["gains_file"], float(v["duration"]) or None,
-                        int(v["noise_seed"]), v["mode"], v["vehicle"], v["trajectory"],
-                        viz=v["viz"].lower() in ("true", "1", "yes"), frame_prefix=prefix, fleet=fleet)
+    specs = node_params(flight_of(v), bag, frame_prefix=prefix, fleet=fleet)
     ns = v["namespace"]
     managed = v["managed"].lower() in ("true", "1", "yes")
     nodes, driving = {}, []
@@ -112,13 +120,6 @@ def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None 
 
 def _drive(node) -> list:
     """configure once the process is up, activate once inactive (launch_ros lifecycle events)."""
-    from launch.actions import EmitEvent, RegisterEventHandler
-    from launch.event_handlers import OnProcessStart
-    from launch.events import matches_action
-    from launch_ros.event_handlers import OnStateTransition
-    from launch_ros.events.lifecycle import ChangeState
-    from lifecycle_msgs.msg import Transition
-
     def change(t):
         return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node), transition_id=t))
     configure = change(Transition.TRANSITION_CONFIGURE)
@@ -134,7 +135,6 @@ def flight_nodes(context, *args, **kwargs) -> list:
 
 
 def fleet_arguments() -> list:
-    from launch.actions import DeclareLaunchArgument
     return [DeclareLaunchArgument("n", default_value="3", description="vehicles, namespaces uav1..uavN"),
             *(a for a in flight_arguments() if a.name not in ("namespace",))]
 
@@ -143,7 +143,6 @@ def fleet_nodes(context, *args, **kwargs) -> list:
     """OpaqueFunction of fleet.launch.py: n flights in namespaces uav1..uavn on one clock
     (uav1's plant leads, plant_node's fleet), each with its own bag <bag>/uavK and frame
     ids uavK/odom, uavK/base_link."""
-    from launch.substitutions import LaunchConfiguration
     n = int(LaunchConfiguration("n").perform(context))
     if not 1 <= n <= 50:
         raise ValueError(f"n:={n}: a fleet has 1 to 50 vehicles")

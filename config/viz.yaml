@@ -1,0 +1,8 @@
+# viz_node parameters, generated from its PARAMS by `make params` (rmfc_ros/stack/paramdocs.py):
+# `viz_node --ros-args --params-file config/viz.yaml`. Keyed /** so that a
+# namespaced node (-r __ns:=/uav1) takes them too. live: applied from the next sample;
+# the others are fixed for the run.
+/**:
+  ros__parameters:
+    arm: 0.18         # drawn arm length of the vehicle [m]; [0.01, 10.0]; live
+    frame_prefix: ''  # prefix of the frame ids (odom, base_link), e.g. uav1/ in a fleet; the same on every node of a vehicle

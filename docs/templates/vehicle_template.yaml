@@ -1,0 +1,13 @@
+# A vehicle: copy to config/vehicles/<name>.yaml (`--vehicle <name>`, or give the path).
+# Every key is checked; the mixer follows from arm, layout and spins; the controller's
+# nominal model is this vehicle's, with the scenario's model errors.
+source: "where the numbers come from (a paper, a data sheet, a measurement)"
+m: 0.5                   # mass [kg]
+Ix: 0.003                # inertia [kg m^2], body x (FLU)
+Iy: 0.003
+Iz: 0.006
+thrust_coeff: 8.0e-6     # rotor thrust = thrust_coeff * w^2 [N s^2]
+drag_coeff: 2.4e-7       # rotor drag torque = drag_coeff * w^2 [N m s^2]
+arm: 0.17                # centre to rotor [m]
+layout: x                # plus | x
+spins: [1, -1, 1, -1]    # rotor spin directions (+1 counter-clockwise seen from above)

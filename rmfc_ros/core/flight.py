@@ -1,0 +1,119 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+"""One flight as a value: what flies (controller, its options and gains), what it flies in
+(scenario, vehicle, trajectory, drawn parameters), for how long and how (time mode).
+
+Every entry point takes a Flight: the headless loop (experiments.closed_loop.fly), the
+batched core (experiments.batch.Case.of), the in-process and multi-process ROS stacks
+and the launch files' parameters (rmfc_ros.stack), `rmfc table`'s runs, the sweep's
+flights and the tuner's candidates. It is frozen and checked when made: a name that is
+not registered, a file that does not load or a value out of range is a ConfigError in
+one line, before anything flies.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER, ControlOptions, controllers, load_gains
+from rmfc_ros.core.scenario import DRAWN, Scenario, load_scenario, with_draws
+from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, Trajectory, load_trajectory
+from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, Vehicle, load_vehicle
+
+MODES = ("lockstep", "realtime")
+OPTIONS = tuple(f for f in ControlOptions.__dataclass_fields__ if f != "controller")
+MAX_DURATION = 3600.0      # [s], plant_node's `duration` range
+
+
+class FrozenDict(dict):
+    """A dict that refuses changes (a Flight's options and draws), and pickles (a pool's jobs)."""
+
+    def _refuse(self, *args, **kwargs):
+        raise TypeError("a Flight is frozen: make a new one with Flight.replace")
+
+    __setitem__ = __delitem__ = update = pop = popitem = clear = setdefault = _refuse
+
+    def __reduce__(self):
+        return FrozenDict, (dict(self),)
+
+
+@dataclass(frozen=True)
+class Flight:
+    """scenario, vehicle, trajectory: registered names or YAML (CSV) paths; controller: a
+    registered law; options: ControlOptions fields (estimator_mode, feedforward, ...);
+    gains_file: a gains YAML ("" = config/gains/<controller>.yaml); duration [s]: 0 = the
+    trajectory's (`seconds` is the resolved one); noise_seed: -1 = the scenario's;
+    draws: Monte Carlo draws (rmfc_ros.core.scenario.with_draws: mass_factor,
+    inertia_factor, noise_amplitude, ..., noise_seed); mode: lockstep or realtime (ROS
+    only); viz: with viz_node (ROS only)."""
+
+    scenario: str = "basic"
+    controller: str = DEFAULT_CONTROLLER
+    vehicle: str = DEFAULT_VEHICLE
+    trajectory: str = DEFAULT_TRAJECTORY
+    duration: float = 0.0
+    noise_seed: int = -1
+    gains_file: str = ""
+    options: dict = field(default_factory=dict)
+    draws: dict = field(default_factory=dict)
+    mode: str = "lockstep"
+    viz: bool = True
+    seconds: float = field(init=False, compare=False)
+
+    def __post_init__(self):
+        if self.controller not in controllers():
+            raise ConfigError(f"unknown controller {self.controller!r}; registered: {', '.join(controllers())}")
+        if self.mode not in MODES:
+            raise ConfigError(f"mode {self.mode!r} must be one of {MODES}")
+        d = self.duration
+        if not (isinstance(d, (int, float)) and math.isfinite(d) and 0.0 <= d <= MAX_DURATION):
+            raise ConfigError(f"duration must be a number of seconds in [0, {MAX_DURATION:g}] (0 = the "
+                              f"trajectory's), got {d!r}")
+        if not isinstance(self.noise_seed, int) or self.noise_seed < -1:
+            raise ConfigError(f"noise seed must be an integer >= 0 (or -1: the scenario's), got {self.noise_seed!r}")
+        unknown = sorted(set(self.draws) - set(DRAWN) - {"noise_seed"})
+        if unknown:
+            raise ConfigError(f"unknown drawn parameter {unknown[0]!r}; expected one of {list(DRAWN)}")
+        bad = sorted(set(self.options) - set(OPTIONS))
+        if bad:
+            raise ConfigError(f"unknown controller option {bad[0]!r}; expected one of {list(OPTIONS)}")
+        object.__setattr__(self, "options", FrozenDict(self.options))
+        object.__setattr__(self, "draws", FrozenDict(self.draws))
+        self.control_options()                      # the options name real fields with valid values
+        load_scenario(self.scenario)
+        load_vehicle(self.vehicle)
+        object.__setattr__(self, "seconds", float(d) or self.load_trajectory().duration)
+
+    def replace(self, **changes) -> "Flight":
+        """A copy with some fields changed, checked again."""
+        return replace(self, **changes)
+
+    def control_options(self) -> ControlOptions:
+        return ControlOptions(controller=self.controller, **self.options)
+
+    def gains(self):
+        """The gains of gains_file, or the controller's default file."""
+        return load_gains(self.controller, self.gains_file or None)
+
+    def load_trajectory(self) -> Trajectory:
+        return load_trajectory(self.trajectory)
+
+    def models(self) -> tuple[Scenario, Vehicle]:
+        """(Scenario, Vehicle) this flight flies: the noise seed and the draws applied."""
+        sc = load_scenario(self.scenario)
+        if self.noise_seed >= 0:
+            sc = sc.with_seed(self.noise_seed)
+        return with_draws(sc, load_vehicle(self.vehicle), dict(self.draws)) if self.draws else \
+            (sc, load_vehicle(self.vehicle))

@@ -1,0 +1,156 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+"""A node's process lifetime: the executor that spins it, main() (init, spin, close,
+bounded teardown), and how a run's nodes leave the graph."""
+from __future__ import annotations
+
+import gc
+import os
+import sys
+import threading
+from contextlib import contextmanager
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.ros import EXECUTORS, default_environment
+
+try:
+    from rclpy.experimental import EventsExecutor
+except ImportError:     # an rclpy before 7.1: make_executor falls back to single
+    EventsExecutor = None
+
+# After a node's own close() (bag closed, timing written) the middleware's teardown gets
+# this long [s]; Fast DDS was seen to spin in rmw_destroy_node for over 40 s after a
+# peer vanished, so a node that must exit does so without it (README "Shutdown").
+TEARDOWN_TIMEOUT = 0.4
+
+
+def executor_kind(kind: str | None = None) -> str:
+    """`kind`, else $RMFC_EXECUTOR, else "events"; ConfigError for anything else."""
+    kind = kind or os.environ.get("RMFC_EXECUTOR", "") or "events"
+    if kind not in EXECUTORS:
+        raise ConfigError(f"executor {kind!r} must be one of {EXECUTORS} (RMFC_EXECUTOR)")
+    return kind
+
+
+def make_executor(context=None, kind: str | None = None):
+    """The executor that spins a run's nodes: `kind`, else $RMFC_EXECUTOR, else "events".
+
+    events: rclpy's EventsExecutor (rclpy.experimental, in Jazzy since rclpy 7.1): a C++
+      event queue, no wait set rebuilt per callback -- measured 4-5x less executor cost
+      per step than single (bench/stack.py). Lockstep results are the same bit for bit.
+    single: rclpy.executors.SingleThreadedExecutor, what a plain rclpy.spin() uses.
+    An rclpy without the EventsExecutor falls back to single, saying so on stderr.
+    """
+    if executor_kind(kind) == "events":
+        if EventsExecutor is not None:
+            return EventsExecutor(context=context)
+        print("rmfc_ros: this rclpy has no EventsExecutor; using the SingleThreadedExecutor", file=sys.stderr)
+    return SingleThreadedExecutor(context=context)
+
+
+def close_nodes(ex, nodes, context=None) -> None:
+    """End a run's nodes so that their endpoints leave the ROS graph now: each node's
+    close() (if it has one), the executor's shutdown (it holds their handles in use, so
+    destroy_node alone only marks them), destroy_node, the context's shutdown. Without
+    the executor's shutdown a run's publishers stay in the graph until the garbage
+    collector finds the executor's cycles, and the next plant in the same process sees a
+    second /clock or cmd_wrench publisher and refuses to fly."""
+    for n in nodes:
+        close = getattr(n, "close", None)
+        if close:
+            close()
+    if ex is not None:
+        ex.shutdown(timeout_sec=1.0)
+    for n in nodes:
+        n.destroy_node()
+    if context is not None and context.ok():
+        rclpy.shutdown(context=context)
+
+
+@contextmanager
+def startup_objects_frozen():
+    """For the flight, move everything built so far (modules, nodes, parameters) out of
+    the cyclic garbage collector's generations: a full collection in flight then scans
+    only what the loop allocates. Measured: a full collection at start-up size pauses
+    15-20 ms, which in realtime mode is a missed 10 ms period. Unfrozen afterwards, so
+    that many runs in one process (tests, rmfc table workers) free their nodes' cycles."""
+    gc.collect()
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
+def _bounded_teardown(ex, node, rc: int, name: str) -> None:
+    """close() the node, then shut the middleware down within TEARDOWN_TIMEOUT or _exit(rc)."""
+    close = getattr(node, "close", None) if node is not None else None
+    if close:
+        close()       # what must not be lost is written before anything can stall
+
+    def stalled():
+        print(f"{name}: the middleware's teardown took over {TEARDOWN_TIMEOUT} s; exiting without it",
+              file=sys.stderr, flush=True)
+        os._exit(rc)
+
+    t = threading.Timer(TEARDOWN_TIMEOUT, stalled)
+    t.daemon = True
+    t.start()
+    if ex is not None:
+        ex.shutdown(timeout_sec=TEARDOWN_TIMEOUT)
+    if node is not None:
+        node.destroy_node()
+    if rclpy.ok():
+        rclpy.shutdown()
+    t.cancel()
+
+
+def run_node(cls, args=None) -> int:
+    """main() of a node: init, spin, destroy, shutdown; a bad parameter exits 2 in one line.
+    A node with a `done` attribute (the plant at the end of its flight) ends the spin.
+    SIGINT or SIGTERM (rclpy's handlers) end it the same way, within TEARDOWN_TIMEOUT of
+    its close()."""
+    default_environment()
+    try:
+        rclpy.init(args=args)
+    except Exception as e:  # noqa: BLE001 -- a malformed --ros-args: rcl's message, no traceback
+        print(f"{cls.__name__}: error: {str(e).splitlines()[0]}", file=sys.stderr)
+        return 2
+    node = ex = None
+    rc = 0
+    try:
+        kind = executor_kind()   # refused before the node exists (a recorder makes its bag)
+        node = cls()
+        ex = make_executor(kind=kind)
+        ex.add_node(node)
+        with startup_objects_frozen():
+            while rclpy.ok() and not getattr(node, "done", False):
+                ex.spin_once(timeout_sec=0.1)
+        if getattr(node, "failed", None):
+            print(f"{cls.__name__}: error: {node.failed}", file=sys.stderr)
+            rc = 1
+    except (ValueError, ConfigError) as e:
+        print(f"{cls.__name__}: error: {e}", file=sys.stderr)
+        rc = 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        try:
+            _bounded_teardown(ex, node, rc, cls.__name__)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            os._exit(rc)        # a second Ctrl-C during the teardown: out now
+    return rc

@@ -1,0 +1,310 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+"""How a flight steps, without rclpy: the sample loop, what may hold a sample back, and a
+stepper per time mode (docs/architecture.md, "Time").
+
+PlantLoop: publish sample k (out.sample), take its command, record it (out.applied),
+  integrate to k+1, let the supervisor judge, publish k+1, unless a hold keeps it back.
+Holds (lockstep): the recorder window (sample k goes out once the recorder holds
+  k - RECORD_WINDOW), the fleet (a leader's sample k+1 waits until every follower applied
+  k), the leader's clock (a follower's sample k waits for tick k). Each names what it
+  waits for and says when that is gone.
+LockstepStepper: a command counts only for the sample it is stamped for; none within
+  step_timeout wall seconds engages the failsafe (a vehicle failure while the controller
+  is in the graph, an infrastructure failure once it has left it).
+RealtimeStepper: a 100 Hz wall timer steps with the newest valid command (ZOH), valid
+  for command_timeout sim seconds after its stamp; sample 0 waits for the first command
+  (step_timeout at most); a period over 1.5x nominal is an overrun (logged, counted).
+"""
+from __future__ import annotations
+
+import time
+
+from rmfc_ros.core.timebase import step_ns
+from sim_node.supervisor import FLEW, INFRASTRUCTURE, VEHICLE, FlightSupervisor, Outcome
+
+# Samples the plant may run ahead of the recorder (lockstep): below LOOP_QOS's depth of
+# 100, so a reliable writer never overwrites a sample the recorder has not taken.
+RECORD_WINDOW = 50
+
+
+class PlantLoop:
+    """The sample loop of one flight. sim: sim_node.simulator.Simulator; n_steps: the
+    flight's last sample index; out: the node's side, with sample(ns) (publish /clock and
+    odom of the current sample), applied(cmd, ns) (record the command applied to it),
+    release() (send what was held back) and ended(outcome)."""
+
+    def __init__(self, sim, n_steps: int, sup: FlightSupervisor, out, holds=(), clock=time.monotonic):
+        self.sim, self.n_steps, self.sup, self.out = sim, n_steps, sup, out
+        self.holds = list(holds)
+        self.clock = clock
+        self.publish_times = []       # wall time [s, monotonic] of each sample's odom
+        self.blocked = False          # the next sample waits for a hold
+        self.blocked_at = None        # wall time [s] it began waiting
+
+    def ns(self) -> int:
+        """The current sample's stamp [ns]."""
+        return step_ns(self.sim.k, self.sim.Ts)
+
+    def held_by(self) -> str | None:
+        """What the current sample waits for (a hold's name), or None."""
+        k, ns = self.sim.k, self.ns()
+        return next((h.name for h in self.holds if h.holds(k, ns)), None)
+
+    def send(self) -> None:
+        """Publish the current sample, or mark it blocked if a hold keeps it back."""
+        if self.held_by() is not None:
+            self.blocked, self.blocked_at = True, self.clock()
+            return
+        self.out.sample(self.ns())
+        self.publish_times.append(self.clock())
+
+    def resume(self) -> None:
+        """Send the sample that was waiting, once nothing holds it back."""
+        if self.blocked and not self.sup.ended and self.held_by() is None:
+            self.blocked = False
+            if self.sup.in_failsafe:
+                self.fly_failsafe()
+            else:
+                self.send()
+
+    def advance(self, cmd) -> None:
+        """Apply cmd (4,) [N, N m] to the current sample: record it, integrate to the next,
+        judge, publish the next."""
+        self.out.applied(cmd, self.ns())
+        if self.sim.k >= self.n_steps:
+            self.end(Outcome(FLEW))
+            return
+        self.sim.step(cmd)
+        outcome = self.sup.judge(self.sim.t, self.sim.plant.state)
+        if outcome is not None:
+            self.out.ended(outcome)
+            return
+        self.send()
+
+    def end(self, outcome: Outcome) -> None:
+        if not self.sup.ended:
+            self.out.ended(self.sup.end(outcome))
+
+    def failsafe_cmd(self):
+        p = self.sim.plant
+        return self.sup.failsafe_command(p.state, p.mass, (p.p.Ix, p.p.Iy, p.p.Iz), p.p.g)
+
+    def fly_failsafe(self) -> None:
+        """Step the failsafe law as far as the holds allow."""
+        while not self.sup.ended and not self.blocked:
+            self.advance(self.failsafe_cmd())
+
+    def stepping_time(self) -> float:
+        """Wall seconds from the first sample to the last (start-up excluded)."""
+        return self.publish_times[-1] - self.publish_times[0] if self.publish_times else 0.0
+
+
+# ---- holds ---------------------------------------------------------------------------------
+class RecorderWindow:
+    """Lockstep with a recorder: sample k waits until the recorder holds k - window.
+    present() -> bool: is the recorder's progress publisher in the graph?"""
+
+    name = "the recorder"
+
+    def __init__(self, Ts: float, present, window: int = RECORD_WINDOW):
+        self.Ts, self.present, self.window = Ts, present, window
+        self.recorded_ns = -1          # newest sample the recorder holds
+
+    def record(self, ns: int) -> None:
+        self.recorded_ns = max(self.recorded_ns, ns)
+
+    def holds(self, k: int, ns: int) -> bool:
+        return self.recorded_ns < step_ns(k - self.window, self.Ts)
+
+    def gone(self, t: float) -> str | None:
+        return None if self.present() else f"the recorder is gone at t={t:.2f} s: nothing records the flight"
+
+
+class FleetHold:
+    """A fleet leader: sample k+1 waits until every follower still flying applied sample k.
+    present(follower) -> bool: is its ground_truth/cmd_wrench publisher in the graph?"""
+
+    name = "the fleet"
+
+    def __init__(self, followers: list[str], Ts: float, present, warn):
+        self.followers, self.Ts, self.present, self.warn = followers, Ts, present, warn
+        self.applied = {}              # follower namespace -> newest sample it applied [ns]
+        self.done = set()              # followers whose flight has ended
+
+    def record(self, follower: str, ns: int) -> None:
+        self.applied[follower] = max(self.applied.get(follower, -1), ns)
+
+    def holds(self, k: int, ns: int) -> bool:
+        prev = step_ns(k - 1, self.Ts)
+        return any(self.applied.get(f, -1) < prev for f in self.followers if f not in self.done)
+
+    def gone(self, t: float) -> str | None:
+        """Drop a follower that vanished without an outcome (the fleet flies on)."""
+        for f in self.followers:
+            if f not in self.done and not self.present(f):
+                self.warn(f"the follower {f} is gone at t={t:.2f} s")
+                self.done.add(f)
+        return None
+
+
+class LeaderClock:
+    """A fleet follower: sample k waits for the leader's tick k. present() -> bool: is
+    there a /clock publisher?"""
+
+    name = "the clock"
+
+    def __init__(self, present):
+        self.present = present
+        self.tick_ns = -1              # the newest tick of the leader's clock
+
+    def record(self, ns: int) -> None:
+        self.tick_ns = max(self.tick_ns, ns)
+
+    def holds(self, k: int, ns: int) -> bool:
+        return self.tick_ns < ns
+
+    def gone(self, t: float) -> str | None:
+        return None if self.present() else f"the fleet's clock is gone at t={t:.2f} s (its leader plant ended)"
+
+
+# ---- steppers ------------------------------------------------------------------------------
+class LockstepStepper:
+    """Lockstep (module doc). controller_present() -> bool: has cmd_wrench a publisher?"""
+
+    def __init__(self, loop: PlantLoop, step_timeout: float, start_timeout: float, controller_present,
+                 clock=time.monotonic):
+        self.loop, self.step_timeout, self.start_timeout = loop, step_timeout, start_timeout
+        self.controller_present, self.clock = controller_present, clock
+        self.deadline_misses = 0
+        self.cmd_ns = None
+
+    def start(self) -> None:
+        self.loop.send()
+
+    def on_command(self, ns: int, cmd) -> str | None:
+        """Take the command stamped ns [ns] for the current sample; a reason if refused."""
+        loop = self.loop
+        if ns != loop.ns() or loop.blocked or loop.sup.in_failsafe:
+            return "not for the current sample"
+        self.cmd_ns = ns
+        loop.advance(cmd)
+        return None
+
+    def on_timer(self) -> None:
+        """The watchdog: a blocked sample's holds (gone: the flight ends), the failsafe's
+        steps, and the deadline of the current sample's command."""
+        loop, now = self.loop, self.clock()
+        if loop.blocked:
+            self._check_holds(now)
+        elif loop.sup.in_failsafe:
+            loop.fly_failsafe()
+        elif now - loop.publish_times[-1] > self.step_timeout:
+            self.deadline_misses += 1
+            t = loop.sim.t
+            if self.controller_present():
+                loop.sup.engage_failsafe(t, f"no valid cmd_wrench for t={t:.2f} s within {self.step_timeout} s")
+            else:
+                loop.sup.engage_failsafe(t, f"the controller (cmd_wrench's publisher) is gone at t={t:.2f} s",
+                                         INFRASTRUCTURE)
+            loop.out.failsafe_engaged(loop.sup)
+            loop.fly_failsafe()
+
+    def _check_holds(self, now: float) -> None:
+        loop = self.loop
+        why = loop.held_by()
+        for h in loop.holds:
+            if h.name == why and (gone := h.gone(loop.sim.t)):
+                loop.end(Outcome(INFRASTRUCTURE, gone))
+                return
+        loop.resume()
+        if loop.blocked and now - loop.blocked_at > self.start_timeout:
+            loop.end(Outcome(INFRASTRUCTURE, f"waited {self.start_timeout} s at t={loop.sim.t:.2f} s for {why}"))
+
+
+class FollowerStepper(LockstepStepper):
+    """A fleet follower: sample 0 goes out with the leader's tick 0."""
+
+    def start(self) -> None:
+        self.loop.blocked, self.loop.blocked_at = True, self.clock()
+        self.loop.resume()
+
+
+class RealtimeStepper:
+    """Realtime (module doc). warn(text): a log line."""
+
+    def __init__(self, loop: PlantLoop, step_timeout: float, command_timeout: float, warn, clock=time.monotonic):
+        self.loop, self.step_timeout, self.command_timeout = loop, step_timeout, command_timeout
+        self.warn, self.clock = warn, clock
+        self.cmd = loop.sim.last_cmd.copy()
+        self.cmd_ns = None             # stamp of self.cmd, None before the first
+        self.deadline_misses = 0
+        self.overruns = 0
+        self.latencies = []            # odom publish -> its cmd_wrench received [s]
+        self.late_commands = 0         # commands that came after the next tick
+        self._last_tick = None
+        self._last_overrun_log = 0.0
+
+    def start(self) -> None:
+        self._last_tick = self.clock()
+        self.loop.send()
+
+    def on_command(self, ns: int, cmd) -> str | None:
+        loop = self.loop
+        if ns > loop.ns():
+            return "stamp ahead of the clock"
+        if self.cmd_ns is not None and ns <= self.cmd_ns:
+            return "stamp not newer than the last accepted"
+        # every command is charged to the sample it answers, a late one too (it is still
+        # applied, from the next tick on), so the percentiles cover them all
+        k = ns // step_ns(1, loop.sim.Ts)
+        if 0 <= k < len(loop.publish_times):
+            self.latencies.append(self.clock() - loop.publish_times[k])
+            self.late_commands += k < loop.sim.k
+        self.cmd, self.cmd_ns = cmd, ns
+        loop.out.release()
+        return None
+
+    def on_timer(self) -> None:
+        """One 100 Hz tick: the first command's wait, overruns, the command's validity, a step."""
+        loop, now = self.loop, self.clock()
+        sup = loop.sup
+        if self.cmd_ns is None and not sup.in_failsafe:
+            # like an offboard mode that needs a setpoint stream before it is entered:
+            # sample 0 waits for the controller's first command (its first answer pays
+            # one-time costs), for step_timeout at most
+            self._last_tick = now
+            if now - loop.publish_times[0] <= self.step_timeout:
+                return
+            self._engage(f"no first cmd_wrench within {self.step_timeout} s")
+        self._count_overrun(now)
+        if not sup.in_failsafe:
+            Ts_ns = step_ns(1, loop.sim.Ts)
+            if loop.ns() - self.cmd_ns > Ts_ns * round(self.command_timeout / loop.sim.Ts):
+                self._engage(f"no valid cmd_wrench for {self.command_timeout} s")
+        loop.advance(self.cmd if not sup.in_failsafe else loop.failsafe_cmd())
+
+    def _engage(self, reason: str) -> None:
+        self.deadline_misses += 1
+        self.loop.sup.engage_failsafe(self.loop.sim.t, reason, VEHICLE)
+        self.loop.out.failsafe_engaged(self.loop.sup)
+
+    def _count_overrun(self, now: float) -> None:
+        if now - self._last_tick > 1.5 * self.loop.sim.Ts:
+            self.overruns += 1
+            if now - self._last_overrun_log > 1.0:
+                self._last_overrun_log = now
+                self.warn(f"overrun at t={self.loop.sim.t:.2f} s: {1e3 * (now - self._last_tick):.1f} ms "
+                          f"since the last tick ({self.overruns} overruns)")
+        self._last_tick = now

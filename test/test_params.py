@@ -1,0 +1,127 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+"""One parameter spec per node (its PARAMS): the declarations, the set_parameters policy,
+config/<node>.yaml and the README's tables all come from it, and the generated files are
+current (`make params`)."""
+import pytest
+import rclpy
+import yaml
+from rcl_interfaces.msg import ParameterType
+from rclpy.parameter import Parameter
+
+from rmfc_ros.core.paths import config_dir
+from rmfc_ros.ros.params import Param, declare_params, live_parameters
+from rmfc_ros.stack import paramdocs
+from rmfc_ros.stack.nodes import NODES, node_class, node_spec
+
+KINDS = {bool: ParameterType.PARAMETER_BOOL, int: ParameterType.PARAMETER_INTEGER,
+         float: ParameterType.PARAMETER_DOUBLE, str: ParameterType.PARAMETER_STRING}
+NEEDS = {"recorder_node": [Parameter("bag", value="")]}    # the recorder refuses to start without a bag
+
+
+@pytest.fixture
+def ctx():
+    c = rclpy.Context()
+    rclpy.init(context=c)
+    yield c
+    rclpy.shutdown(context=c)
+
+
+def _node(name, ctx, tmp_path, **kw):
+    params = [Parameter("bag", value=str(tmp_path / "bag"))] if name == "recorder_node" else []
+    return node_class(name)(context=ctx, parameter_overrides=params, **kw)
+
+
+def test_the_generated_params_files_and_readme_tables_are_current():
+    assert paramdocs.outdated() == [], "run `make params`"
+
+
+@pytest.mark.parametrize("name", list(NODES))
+def test_a_node_declares_exactly_its_spec(name, ctx, tmp_path):
+    node = _node(name, ctx, tmp_path, namespace="/uav7")
+    try:
+        spec = node_spec(name)
+        declared = {p for p in node._parameters if p not in ("use_sim_time", "start_type_description_service")
+                    and not p.startswith("qos_overrides.")}
+        assert declared == {p.name for p in spec}
+        for p in spec:
+            assert node.describe_parameter(p.name).type == KINDS[type(p.default)], p.name
+            if name != "recorder_node" or p.name != "bag":
+                assert node.get_parameter(p.name).value == p.default, p.name
+    finally:
+        node.destroy_node()
+
+
+@pytest.mark.parametrize("name", [n for n, e in NODES.items() if e.config])
+def test_a_params_file_restates_the_spec_and_a_namespaced_node_takes_it(name, tmp_path):
+    data = yaml.safe_load((config_dir() / NODES[name].config).read_text())
+    assert list(data) == ["/**"]
+    values = data["/**"]["ros__parameters"]
+    assert values == {p.name: p.default for p in node_spec(name)}
+    c = rclpy.Context()
+    extra = ["-p", f"bag:={tmp_path / 'bag'}"] if name == "recorder_node" else []
+    rclpy.init(context=c, args=["--ros-args", "--params-file", str(config_dir() / NODES[name].config),
+                                "-r", "__ns:=/uav3", *extra])
+    try:
+        node = node_class(name)(context=c)
+        assert node.get_namespace() == "/uav3"
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=c)
+
+
+def test_live_parameters_apply_and_fixed_ones_are_refused(ctx, tmp_path):
+    node = _node("plant_node", ctx, tmp_path)
+    try:
+        live = [p for p in node_spec("plant_node") if p.live]
+        fixed = [p for p in node_spec("plant_node") if not p.live]
+        assert {p.name for p in live} >= {"step_timeout", "abort_distance", "limits.max_speed"}
+        assert node.set_parameters([Parameter("abort_distance", value=42.0)])[0].successful
+        assert node.sup.abort_distance == 42.0
+        assert node.set_parameters([Parameter("limits.max_speed", value=3.0)])[0].successful
+        assert node.limits.max_speed == 3.0
+        for p in fixed[:3]:
+            r = node.set_parameters([Parameter(p.name, value=p.default)])[0]
+            assert not r.successful and "fixed for the run" in r.reason
+        r = node.set_parameters([Parameter("abort_distance", value=0.5)])[0]     # below its range
+        assert not r.successful
+    finally:
+        node.destroy_node()
+
+
+def test_a_spec_with_a_live_parameter_and_no_setter_is_refused(ctx):
+    node = rclpy.create_node("spec_test", context=ctx)
+    try:
+        spec = (Param("gain", 1.0, "a live gain [1/s]", (0.0, 10.0), live=True),
+                Param("mode", "a", "a choice", choices=("a", "b")))
+        v = declare_params(node, spec)
+        assert (v.gain, v.mode) == (1.0, "a")
+        with pytest.raises(RuntimeError, match="live parameters"):
+            live_parameters(node, spec, {})
+        live_parameters(node, spec, {"gain": lambda x: None})
+        assert not node.set_parameters([Parameter("mode", value="b")])[0].successful
+    finally:
+        node.destroy_node()
+
+
+def test_a_bad_value_is_one_line(ctx):
+    node = rclpy.create_node("spec_test2", context=ctx,
+                             parameter_overrides=[Parameter("mode", value="c"), Parameter("gain", value=20)])
+    try:
+        with pytest.raises(ValueError, match=r"gain must be a floating-point number"):
+            declare_params(node, (Param("gain", 1.0, "g", (0.0, 10.0)),))
+        with pytest.raises(ValueError, match=r"mode='c' must be one of \('a', 'b'\)"):
+            declare_params(node, (Param("mode", "a", "m", choices=("a", "b")),))
+    finally:
+        node.destroy_node()
