@@ -12,7 +12,7 @@ ROS2_TOOLS ?= ../shared/ros2-tools
 # DDS stays on this machine unless the caller says otherwise.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
-.PHONY: setup ros2-tools run table-headless test bench clean
+.PHONY: setup ros2-tools run table-headless test test-fast lint params bench clean
 
 setup: $(STAMP)
 
@@ -48,6 +48,23 @@ test: ros2-tools
 	colcon test --base-paths $(CURDIR) --packages-select rmfc_ros --return-code-on-test-failure \
 	  --event-handlers console_direct+ --pytest-args -q --durations=12; \
 	colcon test-result --all --verbose; rm -rf $$ws
+
+# the inner loop: the tests that start no ROS node (core, batch, statistics, layers,
+# templates' headless flights, the bag bookkeeping), plain pytest
+FAST_TESTS ?= test/test_layers.py test/test_closed_loop.py test/test_baselines.py test/test_batch.py \
+	test/test_differentiator_estimator.py test/test_disturbances.py test/test_model_and_plant.py \
+	test/test_safety.py test/test_stats.py test/test_trajectory.py test/test_record.py test/test_flight.py
+test-fast: setup
+	$(PY) -m pytest -q -p no:cacheprovider $(FAST_TESTS)
+
+# ruff (ruff.toml) over the tree, and the generated parameter files current
+lint: setup
+	$(VENV)/bin/ruff check .
+	$(PY) -m rmfc_ros.stack.paramdocs --check
+
+# config/<node>.yaml and the README's parameter tables from each node's PARAMS
+params: setup
+	$(PY) -m rmfc_ros.stack.paramdocs
 
 bench: setup
 	$(PY) bench/headless.py

@@ -13,7 +13,12 @@
 # limitations under the License.
 
 import pytest
-from ament_copyright.main import main
+
+# a ROS install's ament lint tools, or ../shared/ros2-tools/install.sh .venv; else skipped, saying so
+ament_copyright = pytest.importorskip(
+    "ament_copyright.main", reason="ament_copyright is missing: run ../shared/ros2-tools/install.sh .venv "
+    "(or source a ROS 2 Jazzy install)")
+main = ament_copyright.main
 
 
 @pytest.mark.copyright

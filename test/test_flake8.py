@@ -13,13 +13,18 @@
 # limitations under the License.
 
 import pytest
-from ament_flake8.main import main_with_errors
+
+# a ROS install's ament lint tools, or ../shared/ros2-tools/install.sh .venv; else skipped, saying so
+ament_flake8 = pytest.importorskip(
+    "ament_flake8.main", reason="ament_flake8 is missing: run ../shared/ros2-tools/install.sh .venv "
+    "(or source a ROS 2 Jazzy install)")
+main_with_errors = ament_flake8.main_with_errors
 
 
 @pytest.mark.flake8
 @pytest.mark.linter
 def test_flake8():
-    # the project's line length (120), not ament's 99 (README "Choices")
+    # the project's line length (120), not ament's 99 (docs/decisions/0006-ros-tooling.md)
     rc, errors = main_with_errors(argv=['--linelength', '120'])
     assert rc == 0, \
         'Found %d code style errors / warnings:\n' % len(errors) + \

@@ -20,14 +20,17 @@ import yaml
 from rcl_interfaces.msg import ParameterType
 from rclpy.parameter import Parameter
 
+from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.paths import config_dir
+from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros.params import Param, declare_params, live_parameters
+from rmfc_ros.ros.qos import CLOCK_RELIABILITY_PARAMETER
 from rmfc_ros.stack import paramdocs
 from rmfc_ros.stack.nodes import NODES, node_class, node_spec
+from rmfc_ros.stack.params import node_params
 
 KINDS = {bool: ParameterType.PARAMETER_BOOL, int: ParameterType.PARAMETER_INTEGER,
          float: ParameterType.PARAMETER_DOUBLE, str: ParameterType.PARAMETER_STRING}
-NEEDS = {"recorder_node": [Parameter("bag", value="")]}    # the recorder refuses to start without a bag
 
 
 @pytest.fixture
@@ -125,3 +128,21 @@ def test_a_bad_value_is_one_line(ctx):
             declare_params(node, (Param("mode", "a", "m", choices=("a", "b")),))
     finally:
         node.destroy_node()
+
+
+def test_every_route_starts_the_nodes_with_the_flights_parameters(tmp_path):
+    """node_params is what rmfc run, --processes and the launch files start: from the Flight."""
+    flight = Flight(scenario="wind", controller="bs", vehicle="crazyflie", trajectory="circle", duration=7.0,
+                    noise_seed=3, options={"feedforward": False}, mode="realtime", viz=False)
+    nodes = dict(node_params(flight, tmp_path / "bag"))
+    assert list(nodes) == ["recorder_node", "trajectory_node", "controller_node", "plant_node"]   # bs: no estimator
+    plant = nodes["plant_node"]
+    assert (plant["scenario"], plant["vehicle"], plant["trajectory"], plant["duration"], plant["noise_seed"],
+            plant["mode"]) == ("wind", "crazyflie", "circle", 7.0, 3, "realtime")
+    assert nodes["controller_node"]["feedforward"] is False and nodes["controller_node"]["controller"] == "bs"
+    assert nodes["trajectory_node"][CLOCK_RELIABILITY_PARAMETER] == "best_effort"     # a realtime /clock
+    for name, params in nodes.items():     # every name is one the node's spec declares
+        spec = {p.name for p in node_spec(name)} | {"use_sim_time", CLOCK_RELIABILITY_PARAMETER}
+        assert set(params) <= spec, name
+    with pytest.raises(ConfigError, match="drawn parameters"):
+        node_params(flight.replace(draws={"mass_factor": 1.2}), tmp_path / "bag")

@@ -13,11 +13,16 @@
 # limitations under the License.
 
 import pytest
-from ament_pep257.main import main
+
+# a ROS install's ament lint tools, or ../shared/ros2-tools/install.sh .venv; else skipped, saying so
+ament_pep257 = pytest.importorskip(
+    "ament_pep257.main", reason="ament_pep257 is missing: run ../shared/ros2-tools/install.sh .venv "
+    "(or source a ROS 2 Jazzy install)")
+main = ament_pep257.main
 
 # The project's docstrings open with a summary paragraph that may start with a symbol
 # (t, u1, name) and run over lines: D205, D209, D213, D400, D401, D403 and D415 do not
-# apply (README "Choices"); everything else ament_pep257 checks does.
+# apply (docs/decisions/0006-ros-tooling.md); everything else ament_pep257 checks does.
 PARAGRAPH_SUMMARIES = ['D205', 'D209', 'D213', 'D400', 'D401', 'D403', 'D415']
 
 

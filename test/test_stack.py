@@ -211,7 +211,8 @@ def test_recorder_on_odometry_alone_holds_a_bounded_few_and_loses_none_at_close(
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
 
-    from rmfc_ros.ros.nodes.recorder_node import FLUSH_AT, RecorderNode
+    from rmfc_ros.bag.record import FLUSH_AT
+    from rmfc_ros.ros.nodes.recorder_node import RecorderNode
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     bag = tmp_path / "odom-only"

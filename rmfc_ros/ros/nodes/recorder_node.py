@@ -15,21 +15,22 @@
 
 Log time of each message = its own stamp (header.stamp, or the Clock value), read from
 the CDR bytes without deserializing (both start right after the 4-byte encapsulation
-header), so a bag's time axis is sim time. SIGINT/SIGTERM close a valid bag.
+header), so a bag's time axis is sim time. SIGINT/SIGTERM close a valid bag. The holding,
+writing and gap counting are rmfc_ros.bag.record's (no ROS); this node wires it to the
+subscriptions, the flow control and the end of the flight.
 
 Nothing is lost silently:
 - lockstep: after writing sample k (its ground_truth/cmd_wrench, the plant's last
   message of a sample) the recorder publishes k on recorder/progress every
   PROGRESS_EVERY samples, and the plant never runs more than RECORD_WINDOW samples ahead
-  of it (plant_node), so a stopped recorder pauses the flight;
+  of it (sim_node/stepping.py), so a stopped recorder pauses the flight;
 - realtime: rclpy's message-lost events and gaps in each per-sample topic's stamps are
   counted, published in diagnostics and written into metadata.yaml's custom_data;
 - a write that fails (disk full, read-only) is logged once, the flight goes on
-  unrecorded, and what was written stays readable (complete chunks, bag.py).
+  unrecorded, and what was written stays readable (complete chunks, bag/mcap_io.py).
 """
 from __future__ import annotations
 
-import struct
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -40,6 +41,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
 from rmfc_ros.bag.mcap_io import BagWriter, message_class, qos_yaml
+from rmfc_ros.bag.record import Recording
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.health import Health, statuses
@@ -47,26 +49,9 @@ from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import Param, declare_params, live_parameters
 from rmfc_ros.ros.qos import HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS, PROGRESS_TOPIC, TOPICS, overridable, view_topics
 
-
-def stamp_of(data: bytes, offset: int = 4) -> int:
-    """Stamp [ns] of a CDR-serialized stamped message (little-endian encapsulation): at
-    byte 4 for a message that starts with its header (or a Clock), at 8 for an array of
-    stamped messages (TFMessage, MarkerArray: its length, then its first element's header)."""
-    sec, nsec = struct.unpack_from("<iI", data, offset)
-    return sec * 1_000_000_000 + nsec
-
-
 ARRAY_TYPES = ("tf2_msgs/msg/TFMessage", "visualization_msgs/msg/MarkerArray")
 
 
-# Messages are held as they come and written when the sample's last message arrives
-# (ground_truth/cmd_wrench), or once this many are held (a source without a plant, such
-# as a vehicle's odometry alone). On one executor this takes the bag's disk work, and
-# the occasional chunk close, out of the odom -> cmd_wrench window: the plant publishes
-# that message after it took the command. Measured, realtime: the chunk closes were the
-# latency's p99 tail (0.25 ms in the window instead of 0.02). A crash loses at most the
-# messages held since.
-FLUSH_AT = 32
 PROGRESS_EVERY = 10
 END_GRACE = 1.0   # [s] stop_with_plant: wall time after the plant's outcome to take its last messages
 SAMPLE_TOPICS = ("/clock", "odom", "ground_truth/odom", "reference", "disturbance", "cmd_wrench",
@@ -97,16 +82,13 @@ class RecorderNode(Node):
         except ConfigError as e:
             raise ValueError(str(e)) from None
         self.Ts_ns = M.step_ns(1, Ts)
-        self.write_error = None
         self.lost = 0                       # rmw message-lost events (realtime overflow)
-        self.gaps = {}                      # topic -> samples missing between stamps
-        self._last = {}                     # topic -> newest stamp
-        self._sample_topics = {names[t] for t in SAMPLE_TOPICS}
         self._flush_topic = names["ground_truth/cmd_wrench"]
-        self._pending = []
         # stamped with the newest sample recorded: the bag's time axis is the flight's, and
         # the recorder (no use_sim_time) would otherwise stamp its status with wall time
         self.health = Health(self, stamp=lambda: self.writer.newest_ns())
+        self.recording = Recording(self.writer, self.Ts_ns, [names[t] for t in SAMPLE_TOPICS], self._flush_topic,
+                                   self.health.count, self.on_write_error)
         self.progress = self.create_publisher(Clock, PROGRESS_TOPIC, LOOP_QOS)
         self._progress_msg = Clock()
         self.done = False
@@ -145,52 +127,35 @@ class RecorderNode(Node):
         self.health.count("messages lost (rmw)", status.total_count_change)
 
     def _writer_for(self, topic: str, array: bool = False):
-        pending = self._pending
-        last_of_sample = topic == self._flush_topic
-        per_sample = topic in self._sample_topics
-        offset = 8 if array else 4
+        add, offset, progress, msg = self.recording.add, 8 if array else 4, self.progress, self._progress_msg
+        Ts_ns = self.Ts_ns
 
         def cb(data: bytes) -> None:
-            if per_sample:
-                self.track(topic, stamp_of(data))
-            pending.append((topic, data, stamp_of(data, offset)))
-            if last_of_sample or len(pending) >= FLUSH_AT:
-                self.flush()
-            if last_of_sample:
-                k = stamp_of(data) // self.Ts_ns
-                if k % PROGRESS_EVERY == 0:
-                    M.set_stamp(self._progress_msg.clock, stamp_of(data))
-                    self.progress.publish(self._progress_msg)
+            done = add(topic, data, offset)
+            if done is not None and (done // Ts_ns) % PROGRESS_EVERY == 0:
+                M.set_stamp(msg.clock, done)
+                progress.publish(msg)
         return cb
 
-    def track(self, topic: str, ns: int) -> None:
-        """Count samples missing between consecutive stamps of a per-sample topic."""
-        last = self._last.get(topic)
-        if last is not None and ns > last + self.Ts_ns:
-            missing = (ns - last) // self.Ts_ns - 1
-            self.gaps[topic] = self.gaps.get(topic, 0) + missing
-            self.health.count(f"samples missing on {topic}", missing)
-        if last is None or ns > last:
-            self._last[topic] = ns
+    def on_write_error(self, why: str) -> None:
+        self.get_logger().error(f"bag write failed ({why}): the flight goes on unrecorded; what was written "
+                                "stays readable")
+        self.health.set("write_error", why)
+
+    @property
+    def write_error(self) -> str | None:
+        return self.recording.write_error
+
+    @property
+    def gaps(self) -> dict:
+        return self.recording.gaps
 
     def flush(self) -> None:
-        """Write what is held, in arrival order; after a failed write, drop it (counted)."""
-        if self.write_error is None:
-            try:
-                for topic, data, ns in self._pending:
-                    self.writer.write(topic, data, ns)
-            except OSError as e:
-                self.write_error = f"{e.strerror or e} at t={self._pending[-1][2] * 1e-9:.2f} s"
-                self.get_logger().error(f"bag write failed ({self.write_error}): the flight goes on "
-                                        "unrecorded; what was written stays readable")
-                self.health.set("write_error", self.write_error)
-        if self.write_error is not None:
-            self.health.count("messages not recorded (write error)", len(self._pending))
-        self._pending.clear()
+        self.recording.flush()
 
     def count(self, topic: str) -> int:
         """Messages of `topic` written so far."""
-        return self.writer.counts.get(topic, 0)
+        return self.recording.count(topic)
 
     def summary(self) -> dict:
         """Losses, for metadata.yaml's custom_data and the run summary."""

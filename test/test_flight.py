@@ -1,0 +1,81 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+"""The Flight value every entry point takes: checked when made (one ConfigError line),
+frozen, its duration resolved from the trajectory, and the same flight whichever route
+flies it (headless, batched, the nodes' parameters)."""
+import dataclasses
+import pickle
+
+import numpy as np
+import pytest
+
+from rmfc_ros.core.control.factory import ControlOptions
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.experiments.batch import fly_batch
+from rmfc_ros.experiments.closed_loop import fly, simulate
+
+
+@pytest.mark.parametrize("bad, says", [
+    ({"controller": "pid"}, "unknown controller 'pid'"),
+    ({"scenario": "mars"}, "mars"),
+    ({"vehicle": "no_such"}, "unknown vehicle 'no_such'"),
+    ({"trajectory": "zigzag"}, "zigzag"),
+    ({"duration": -1.0}, "duration must be"),
+    ({"duration": float("nan")}, "duration must be"),
+    ({"noise_seed": -2}, "noise seed"),
+    ({"mode": "fast"}, "mode 'fast'"),
+    ({"options": {"feedforwrd": False}}, "unknown controller option 'feedforwrd'"),
+    ({"options": {"estimator_mode": "literal"}, "controller": "bs"}, "uses no estimator"),
+    ({"draws": {"mass": 1.2}}, "unknown drawn parameter 'mass'"),
+])
+def test_a_bad_flight_is_one_line_before_anything_flies(bad, says):
+    with pytest.raises(ConfigError, match=says) as e:
+        Flight(**bad)
+    assert "\n" not in str(e.value)
+
+
+def test_a_flight_is_frozen_resolves_its_duration_and_pickles():
+    f = Flight(trajectory="circle", options={"feedforward": False}, draws={"mass_factor": 1.1})
+    assert f.duration == 0.0 and f.seconds == 30.0            # the circle's
+    assert f.replace(trajectory="square").seconds == 40.0     # resolved again, not kept
+    assert f.replace(duration=5.0).seconds == 5.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        f.controller = "bs"
+    with pytest.raises(TypeError):
+        f.options["feedforward"] = True
+    assert pickle.loads(pickle.dumps(f)) == f                  # a pool's job
+
+
+def test_a_flight_flies_the_same_headless_and_batched():
+    flights = [Flight(scenario="payload", duration=6.0, draws={"mass_factor": m, "noise_seed": 3}) for m in (0.9, 1.1)]
+    batch = fly_batch(flights)
+    for i, f in enumerate(flights):
+        log = fly(f)
+        assert batch.ise[i] == pytest.approx(log.ise(), rel=1e-9, abs=1e-12)
+    assert batch.ise[0] != batch.ise[1]                       # the draws act
+
+
+def test_fly_is_simulate_of_the_flights_models():
+    f = Flight(scenario="wind", controller="mfc", duration=8.0, noise_seed=4)
+    sc, v = f.models()
+    direct = simulate(load_scenario("wind").with_seed(4), ControlOptions(controller="mfc"), vehicle=v, duration=8.0)
+    np.testing.assert_array_equal(fly(f).q_true, direct.q_true)
+    assert sc.seed == 4
+
+
+def test_a_batch_refuses_flights_that_do_not_share_a_law_and_a_trajectory():
+    with pytest.raises(ConfigError, match="share controller"):
+        fly_batch([Flight(duration=1.0), Flight(controller="bs", duration=1.0)])
