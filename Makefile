@@ -16,10 +16,10 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
 setup: $(STAMP)
 
-$(STAMP): requirements.txt setup.py package.xml
+$(STAMP): requirements.txt requirements-dev.txt setup.py package.xml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --disable-pip-version-check --upgrade pip
-	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt -r requirements-dev.txt
 	$(PY) -m pip install -q --disable-pip-version-check --no-deps -e .
 	touch $(STAMP)
 
@@ -57,9 +57,11 @@ FAST_TESTS ?= test/test_layers.py test/test_closed_loop.py test/test_baselines.p
 test-fast: setup
 	$(PY) -m pytest -q -p no:cacheprovider $(FAST_TESTS)
 
-# ruff (ruff.toml) over the tree, and the generated parameter files current
+# ruff (ruff.toml) and flake8 (what ament_flake8 checks) over the tree, and the generated
+# parameter files current
 lint: setup
 	$(VENV)/bin/ruff check .
+	$(VENV)/bin/flake8 --max-line-length 120 --extend-ignore W503,W504,E203 rmfc_ros sim_node test bench launch docs setup.py
 	$(PY) -m rmfc_ros.stack.paramdocs --check
 
 # config/<node>.yaml and the README's parameter tables from each node's PARAMS

@@ -546,19 +546,21 @@ def test_a_stray_mcap_beside_the_bag_is_not_merged(short_bag, tmp_path):
 
 def test_a_nan_command_in_a_bag_is_one_line(short_bag, tmp_path):
     """A bag whose applied commands hold a NaN (written with our writer) is refused."""
-    from rclpy.serialization import serialize_message
+    from rclpy.serialization import deserialize_message, serialize_message
 
-    from rmfc_ros.bag.mcap_io import BagWriter, qos_yaml
-    data = read_bag(short_bag)
+    from rmfc_ros.bag.mcap_io import BagWriter, bag_messages, message_class, qos_yaml
+    raw = bag_messages(short_bag)
     out = tmp_path / "nan"
-    topics = {t: (type(msgs[0][1]).__module__.split(".")[0] + "/msg/" + type(msgs[0][1]).__name__, qos_yaml(True))
-              for t, msgs in data.items()}
-    w = BagWriter(out, topics)
-    for t, msgs in data.items():
-        for i, (log, m) in enumerate(msgs):
-            if t == "/ground_truth/cmd_wrench" and i == 50:
+    w = BagWriter(out, {t: (name, qos_yaml(True)) for _, t, name, _ in raw})
+    seen = 0
+    for log, t, name, data in raw:
+        if t == "/ground_truth/cmd_wrench":
+            seen += 1
+            if seen == 51:
+                m = deserialize_message(data, message_class(name))
                 m.wrench.force.z = float("nan")
-            w.write(t, serialize_message(m), log)
+                data = serialize_message(m)
+        w.write(t, data, log)
     w.close()
     p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "score", str(out)], capture_output=True, text=True,
                        timeout=60)

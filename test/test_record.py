@@ -31,8 +31,8 @@ def cdr_stamp(ns: int, payload: bytes = b"\0" * 24) -> bytes:
 
 
 def test_samples_are_written_at_their_last_message_and_gaps_counted(tmp_path):
-    writer = BagWriter(tmp_path / "bag", {"/clock": ("rosgraph_msgs/msg/Clock", qos_yaml(True)),
-                                         "/last": ("rosgraph_msgs/msg/Clock", qos_yaml(True))})
+    clock = ("rosgraph_msgs/msg/Clock", qos_yaml(True))
+    writer = BagWriter(tmp_path / "bag", {"/clock": clock, "/last": clock})
     counts, errors = Counter(), []
     rec = Recording(writer, TS, ["/clock", "/last"], "/last", lambda r, n=1: counts.update({r: n}), errors.append)
     for done, k in enumerate((0, 1, 2, 5, 6)):      # samples 3 and 4 never came

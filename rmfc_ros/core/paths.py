@@ -36,7 +36,6 @@ def config_dir() -> Path:
 def read_mapping(path: Path, what: str) -> dict:
     """The mapping a YAML file holds (empty file: {}); ConfigError naming `what` (e.g.
     "scenario file") for unreadable, invalid or non-mapping content."""
-
     try:
         data = yaml.safe_load(Path(path).read_text()) or {}
     except OSError as e:

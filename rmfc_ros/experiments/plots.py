@@ -25,7 +25,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from rmfc_ros.bag.mcap_io import read_bag
+from rmfc_ros.bag.mcap_io import read_bag  # noqa: E402
 from rmfc_ros.experiments.score import bag_series  # noqa: E402
 
 AXES = ("x", "y", "z", "phi", "theta", "psi")

@@ -51,5 +51,5 @@ def fly_table_run(job) -> dict:
     series = bag_series(bag)
     s = score_series(series, bag)   # what `rmfc score` computes, from one read of the bag
     return row_of(spec, s["ise"], s["isci"], bag=str(bag), diverged=not info["done"], t_end=s["t_end"],
-                deadline_misses=info["deadline_misses"],
-                delta_f_rms=estimate_rms_error(series["estimate"], series["true_disturbance"]))
+                  deadline_misses=info["deadline_misses"],
+                  delta_f_rms=estimate_rms_error(series["estimate"], series["true_disturbance"]))

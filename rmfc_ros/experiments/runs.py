@@ -149,4 +149,4 @@ def fly_headless(spec: RunSpec) -> dict:
     """Fly one RunSpec headless and return its table row."""
     log = fly(spec.flight, spec.gains)
     return row_of(spec, log.ise(), log.isci(), diverged=log.diverged, t_end=float(log.t[-1]),
-                delta_f_rms=estimate_rms_error(log.estimate, log.true_disturbance))
+                  delta_f_rms=estimate_rms_error(log.estimate, log.true_disturbance))

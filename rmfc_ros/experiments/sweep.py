@@ -284,7 +284,6 @@ def assemble(out: Path, chunks: list[dict]):
 def summary(rows: list[dict], out: Path) -> list[dict]:
     """Median, IQR (25-75 %) of ISE and ISCI, the failure rate and the paired test against
     R-MFC per cell (rmfc_ros.experiments.stats) -> summary.csv."""
-
     res = summarize(rows, ("controller", "scenario", "trajectory", "vehicle"))
     for line in res:
         line["wilcoxon_p_vs_rmfc"] = line.pop("p_vs_rmfc")

@@ -27,11 +27,6 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import EXECUTORS, default_environment
 
-try:
-    from rclpy.experimental import EventsExecutor
-except ImportError:     # an rclpy before 7.1: make_executor falls back to single
-    EventsExecutor = None
-
 # After a node's own close() (bag closed, timing written) the middleware's teardown gets
 # this long [s]; Fast DDS was seen to spin in rmw_destroy_node for over 40 s after a
 # peer vanished, so a node that must exit does so without it (README "Shutdown").
@@ -56,9 +51,12 @@ def make_executor(context=None, kind: str | None = None):
     An rclpy without the EventsExecutor falls back to single, saying so on stderr.
     """
     if executor_kind(kind) == "events":
-        if EventsExecutor is not None:
+        try:
+            from rclpy.experimental import EventsExecutor  # optional: in rclpy from 7.1
+        except ImportError:
+            print("rmfc_ros: this rclpy has no EventsExecutor; using the SingleThreadedExecutor", file=sys.stderr)
+        else:
             return EventsExecutor(context=context)
-        print("rmfc_ros: this rclpy has no EventsExecutor; using the SingleThreadedExecutor", file=sys.stderr)
     return SingleThreadedExecutor(context=context)
 
 

@@ -137,6 +137,7 @@ def _default(cls, name: str):
 LIMIT_PARAMS = tuple(Param(f"limits.{f.name}", float(_default(Limits, f.name)), f"gate bound: {f.metadata['doc']}",
                            (1e-6, 1e12), live=True) for f in fields(Limits))
 
+
 def fixed(spec: tuple) -> tuple:
     """The same parameters, none of them live (a node that reads them once)."""
     return tuple(replace(p, live=False) for p in spec)

@@ -56,6 +56,7 @@ def _arrow(mid: int, frame: str, start, vec, rgba, ns_stamp: int, ns: str) -> Ma
     m.pose.orientation.w = 1.0
     return m
 
+
 PARAMS = (Param("arm", 0.18, "drawn arm length of the vehicle [m]", (0.01, 10.0), live=True), *FRAME_PARAMS)
 
 
