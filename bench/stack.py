@@ -327,8 +327,8 @@ def realtime(n: int, executor: str, processes: bool, tmp: Path) -> None:
     lat, sent, late = (floor_processes if processes else floor_run)(n, executor, realtime=True)
     report_realtime(f"[{executor}] realtime floor, {where}", lat, sent, n, late)
     run = run_processes if processes else run_stack
-    info = run(tmp / f"rt-{executor}-{'proc' if processes else 'one'}", "basic", "rmfc", duration=n * 0.01,
-               mode="realtime", executor=executor)
+    info = run(Flight(duration=n * 0.01, mode="realtime"), tmp / f"rt-{executor}-{'proc' if processes else 'one'}",
+               executor=executor)
     report_realtime(f"[{executor}] realtime stack, {where}", info["latencies"], info["publish_times"],
                     info["steps"], info["late_commands"])
 
