@@ -55,7 +55,7 @@ FAST_TESTS ?= test/test_layers.py test/test_closed_loop.py test/test_baselines.p
 	test/test_differentiator_estimator.py test/test_disturbances.py test/test_model_and_plant.py \
 	test/test_safety.py test/test_stats.py test/test_trajectory.py test/test_record.py test/test_flight.py
 test-fast: setup
-	$(PY) -m pytest -q -p no:cacheprovider $(FAST_TESTS)
+	$(PY) -m pytest -q -p no:cacheprovider -n 2 $(FAST_TESTS)
 
 # ruff (ruff.toml) and flake8 (what ament_flake8 checks) over the tree, and the generated
 # parameter files current
