@@ -53,7 +53,8 @@ test: ros2-tools
 # templates' headless flights, the bag bookkeeping), plain pytest
 FAST_TESTS ?= test/test_layers.py test/test_closed_loop.py test/test_baselines.py test/test_batch.py \
 	test/test_differentiator_estimator.py test/test_disturbances.py test/test_model_and_plant.py \
-	test/test_safety.py test/test_stats.py test/test_trajectory.py test/test_record.py test/test_flight.py
+	test/test_safety.py test/test_stats.py test/test_trajectory.py test/test_record.py test/test_flight.py \
+	test/test_supervisor.py
 test-fast: setup
 	$(PY) -m pytest -q -p no:cacheprovider -n 2 $(FAST_TESTS)
 

@@ -11,4 +11,7 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""The simulated vehicle: plant dynamics, scenario effects and the plant node."""
+"""The simulated vehicle: the true dynamics (dynamics, simulator, batch: numpy only) and
+the plant node, wired from a flight supervisor (supervisor), the sample loop and a
+stepper per time mode (stepping), a start gate (start_gate) and what it publishes
+(outputs). docs/architecture.md, "The plant"."""

@@ -206,6 +206,8 @@ class LockstepStepper:
         """The watchdog: a blocked sample's holds (gone: the flight ends), the failsafe's
         steps, and the deadline of the current sample's command."""
         loop, now = self.loop, self.clock()
+        if loop.sup.ended:
+            return
         if loop.blocked:
             self._check_holds(now)
         elif loop.sup.in_failsafe:
@@ -280,6 +282,8 @@ class RealtimeStepper:
         """One 100 Hz tick: the first command's wait, overruns, the command's validity, a step."""
         loop, now = self.loop, self.clock()
         sup = loop.sup
+        if sup.ended:
+            return
         if self.cmd_ns is None and not sup.in_failsafe:
             # like an offboard mode that needs a setpoint stream before it is entered:
             # sample 0 waits for the controller's first command (its first answer pays
