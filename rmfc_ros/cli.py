@@ -124,7 +124,7 @@ def cmd_table(args) -> int:
                      noise_runs=args.noise_runs, seed=args.seed, base=flight_of(args), gains=args.gains,
                      headless=args.headless)
     out = Path(args.out)
-    with tqdm(total=len(spec.flights()), desc="rmfc table", unit="run", file=sys.stderr) as bar:
+    with tqdm(total=len(spec.flights), desc="rmfc table", unit="run", file=sys.stderr) as bar:
         r = run_table(spec, out, args.workers, progress=lambda _: bar.update(1),
                       command="rmfc " + " ".join(sys.argv[1:]))
     print((out / "table.md").read_text())

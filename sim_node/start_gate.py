@@ -21,7 +21,8 @@ from __future__ import annotations
 
 import time
 
-from rmfc_ros.ros.health import READY, endpoint_name, full_name, reported_endpoints, statuses, topology_waiting
+from rmfc_ros.ros.decode import statuses
+from rmfc_ros.ros.health import READY, endpoint_name, full_name, reported_endpoints, topology_waiting
 from rmfc_ros.ros.qos import PROGRESS_TOPIC
 
 # Wall seconds a plant listens to the graph before its flight may start (two plants on
@@ -30,7 +31,7 @@ DISCOVERY_S = 1.0
 
 
 class StartGate:
-    """node: the PlantNode (its graph, health, odom publisher and cmd_wrench source);
+    """node: the PlantNode (its graph, health, outputs' odom publisher and cmd_wrench source);
     cfg: its parameter values (wait_for_subscribers, wait_for_nodes, wait_for_recorder,
     start_settle, start_timeout); followers: a fleet leader's follower namespaces;
     follows: a fleet follower (publishes no /clock); fail(reason): end the run."""
@@ -68,14 +69,14 @@ class StartGate:
 
     def own_topics(self) -> tuple:
         """The topics only this plant may publish: odom, and /clock unless it follows one."""
-        odom = self.node.odom_pub.topic_name
+        odom = self.node.out.odom_pub.topic_name
         return (odom,) if self.follows else ("/clock", odom)
 
     # ---- before the flight --------------------------------------------------------------------
     def waiting_for(self) -> str | None:
         """Why the flight cannot start yet, or None."""
         node, cfg = self.node, self.cfg
-        subs = node.odom_pub.get_subscription_count()
+        subs = node.out.odom_pub.get_subscription_count()
         if subs < cfg.wait_for_subscribers:
             return f"{subs} of {cfg.wait_for_subscribers} odom subscribers"
         if cfg.wait_for_subscribers and node.cmd_source.publisher_count() < 1:

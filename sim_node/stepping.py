@@ -183,12 +183,10 @@ class LeaderClock:
 class LockstepStepper:
     """Lockstep (module doc). controller_present() -> bool: has cmd_wrench a publisher?"""
 
-    def __init__(self, loop: PlantLoop, step_timeout: float, start_timeout: float, controller_present,
-                 clock=time.monotonic):
+    def __init__(self, loop: PlantLoop, step_timeout: float, start_timeout: float, controller_present):
         self.loop, self.step_timeout, self.start_timeout = loop, step_timeout, start_timeout
-        self.controller_present, self.clock = controller_present, clock
+        self.controller_present, self.clock = controller_present, loop.clock
         self.deadline_misses = 0
-        self.cmd_ns = None
 
     def start(self) -> None:
         self.loop.send()
@@ -198,7 +196,6 @@ class LockstepStepper:
         loop = self.loop
         if ns != loop.ns() or loop.blocked or loop.sup.in_failsafe:
             return "not for the current sample"
-        self.cmd_ns = ns
         loop.advance(cmd)
         return None
 
@@ -246,9 +243,9 @@ class FollowerStepper(LockstepStepper):
 class RealtimeStepper:
     """Realtime (module doc). warn(text): a log line."""
 
-    def __init__(self, loop: PlantLoop, step_timeout: float, command_timeout: float, warn, clock=time.monotonic):
+    def __init__(self, loop: PlantLoop, step_timeout: float, command_timeout: float, warn):
         self.loop, self.step_timeout, self.command_timeout = loop, step_timeout, command_timeout
-        self.warn, self.clock = warn, clock
+        self.warn, self.clock = warn, loop.clock
         self.cmd = loop.sim.last_cmd.copy()
         self.cmd_ns = None             # stamp of self.cmd, None before the first
         self.deadline_misses = 0

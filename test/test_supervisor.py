@@ -96,8 +96,7 @@ def test_a_diverged_state_is_a_vehicle_failure():
 def test_a_lockstep_flight_takes_only_the_command_of_each_sample_and_flies_to_the_end():
     loop, out = flight(n_steps=5)
     loop.sup.start()
-    step = LockstepStepper(loop, step_timeout=2.0, start_timeout=30.0, controller_present=lambda: True,
-                           clock=loop.clock)
+    step = LockstepStepper(loop, step_timeout=2.0, start_timeout=30.0, controller_present=lambda: True)
     step.start()
     hover = loop.sim.last_cmd.copy()
     for k in range(6):
@@ -114,7 +113,7 @@ def test_a_missing_command_is_the_laws_failure_unless_the_controller_left(presen
     flight; one that left the graph is the stack's failure, not the law's."""
     loop, out = flight(n_steps=200)
     loop.sup.start()
-    step = LockstepStepper(loop, 2.0, 30.0, lambda: present, clock=loop.clock)
+    step = LockstepStepper(loop, 2.0, 30.0, lambda: present)
     step.start()
     loop.clock.t += 1.0
     step.on_timer()
@@ -131,7 +130,7 @@ def test_the_recorder_window_holds_a_sample_and_a_gone_recorder_ends_the_flight(
     window = RecorderWindow(TS, lambda: present[0], window=3)
     loop, out = flight(n_steps=50, holds=[window])
     loop.sup.start()
-    step = LockstepStepper(loop, 2.0, 30.0, lambda: True, clock=loop.clock)
+    step = LockstepStepper(loop, 2.0, 30.0, lambda: True)
     step.start()
     hover = loop.sim.last_cmd.copy()
     for k in range(3):
@@ -168,7 +167,7 @@ def test_realtime_waits_for_the_first_command_then_steps_with_the_newest():
     loop, out = flight(n_steps=100)
     loop.sup.start()
     warnings = []
-    rt = RealtimeStepper(loop, step_timeout=2.0, command_timeout=0.2, warn=warnings.append, clock=loop.clock)
+    rt = RealtimeStepper(loop, step_timeout=2.0, command_timeout=0.2, warn=warnings.append)
     rt.start()
     for _ in range(3):                                         # no command yet: sample 0 waits
         loop.clock.t += TS

@@ -20,6 +20,7 @@ import multiprocessing as mp
 import os
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 from rmfc_ros.core.control.factory import controllers
@@ -65,7 +66,9 @@ class TableSpec:
         for s in self.scenarios:
             self.base.replace(scenario=s)      # each loads
 
+    @cached_property
     def flights(self) -> list:
+        """The RunSpecs, made once (1,806 checked Flights for the full table: 1.5 s)."""
         return table_runs(self.scenarios, self.controllers, runs=self.runs, profiles=self.profiles,
                           noise_levels=self.noise_levels, noise_runs=self.noise_runs, seed=self.seed,
                           vehicle=self.base.vehicle, trajectory=self.base.trajectory, gains=self.gains)
@@ -82,7 +85,7 @@ def _init_ros_worker(base_domain: int, counter) -> None:
 def run_table(spec: TableSpec, out: Path, workers: int, progress=None, command: str = "") -> dict:
     """Fly every flight of spec into out (bags through ROS), write the table and plots;
     progress(row) after each flight. Returns {"cells", "noise_curve", "meta"}."""
-    runs = spec.flights()
+    runs = spec.flights
     if not spec.headless and out.exists() and any(out.rglob("*.mcap")):
         raise ConfigError(f"{out} already holds bags: give a new --out directory")
     out.mkdir(parents=True, exist_ok=True)

@@ -44,9 +44,10 @@ CONTROL_PARAMS = (
     Param("scenario", "basic", "scenario whose model error the controller has"),
     Param("vehicle", DEFAULT_VEHICLE, "vehicle name or YAML whose nominal model the controller has"),
 )
-_OPTION = {"window_position": "window_position", "window_attitude": "window_attitude",
-           "feedforward": "feedforward", "command_filter_wn": "command_filter_wn", "max_tilt": "max_tilt",
-           "period": "Ts"}
+# parameter -> the ControlOptions field it sets (the same name, but the period's)
+_OPTION = {p.name: "Ts" if p.name == "period" else p.name for p in CONTROL_PARAMS
+           if p.name in ("window_position", "window_attitude", "feedforward", "command_filter_wn", "max_tilt",
+                         "period")}
 
 
 def control_params(node) -> tuple:
@@ -59,9 +60,8 @@ def control_params(node) -> tuple:
         raise ValueError(str(e)) from None
     v = declare_params(node, CONTROL_PARAMS[1:], {p: getattr(chosen, o) for p, o in _OPTION.items()})
     try:
-        opts = ControlOptions(controller=c, estimator_mode=v.estimator_mode, window_position=v.window_position,
-                              window_attitude=v.window_attitude, feedforward=v.feedforward,
-                              command_filter_wn=v.command_filter_wn, max_tilt=v.max_tilt, Ts=v.period)
+        opts = ControlOptions(controller=c, estimator_mode=v.estimator_mode,
+                              **{o: getattr(v, p) for p, o in _OPTION.items()})
         gains = load_gains(c, v.gains_file or None)
         body = load_vehicle(v.vehicle)
         design = body.model_params()

@@ -33,7 +33,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.decode import statuses  # noqa: F401  (the nodes read peers' statuses)
 from rmfc_ros.ros.qos import HEALTH_QOS
 
 IGNORED_TOPICS = ("/rosout", "/parameter_events")

@@ -22,7 +22,7 @@ setter, every other is refused), config/<node>.yaml and the README's parameter t
 """
 from __future__ import annotations
 
-from dataclasses import MISSING, dataclass, fields, replace
+from dataclasses import dataclass, fields, replace
 from types import SimpleNamespace
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
@@ -128,13 +128,8 @@ FRAME_PARAMS = (Param("frame_prefix", "", "prefix of the frame ids (odom, base_l
                       "the same on every node of a vehicle"),)
 
 
-def _default(cls, name: str):
-    f = next(f for f in fields(cls) if f.name == name)
-    return f.default if f.default is not MISSING else f.default_factory()
-
-
 # the input/output gates' bounds (rmfc_ros.core.safety.Limits), one live parameter per field
-LIMIT_PARAMS = tuple(Param(f"limits.{f.name}", float(_default(Limits, f.name)), f"gate bound: {f.metadata['doc']}",
+LIMIT_PARAMS = tuple(Param(f"limits.{f.name}", float(f.default), f"gate bound: {f.metadata['doc']}",
                            (1e-6, 1e12), live=True) for f in fields(Limits))
 
 

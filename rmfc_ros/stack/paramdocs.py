@@ -97,7 +97,8 @@ def outdated() -> list[str]:
     """The generated files that differ from what the specs give."""
     stale = [str(config_dir() / e.config) for n, e in NODES.items()
              if e.config and (config_dir() / e.config).read_text() != params_file(n)]
-    if README.read_text() != current_readme(README.read_text()):
+    text = README.read_text()
+    if text != current_readme(text):
         stale.append(str(README))
     return stale
 

@@ -44,7 +44,8 @@ from rmfc_ros.bag.mcap_io import BagWriter, message_class, qos_yaml
 from rmfc_ros.bag.record import Recording
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.health import Health, statuses
+from rmfc_ros.ros.decode import statuses
+from rmfc_ros.ros.health import Health
 from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import Param, declare_params, live_parameters
 from rmfc_ros.ros.qos import HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS, PROGRESS_TOPIC, TOPICS, overridable, view_topics
