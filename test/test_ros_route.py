@@ -240,7 +240,8 @@ def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(
     p = subprocess.run(["ros2", "launch", "rmfc_ros", "fleet.launch.py", "n:=3", "scenario:=payload",
                         "controller:=rmfc", "duration:=3.0", f"bag:={root}"],
                        env={**env, "ROS_DOMAIN_ID": str(domain)}, capture_output=True, text=True, timeout=300)
-    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    errors = [line for line in (p.stdout + p.stderr).splitlines() if "ERROR" in line]
+    assert p.returncode == 0, "\n".join(errors[:20]) + "\n...\n" + p.stdout[-2000:] + p.stderr[-2000:]
     solo = score_bag(_solo(tmp_path, "payload", 3.0))
     for k in (1, 2, 3):
         bag = root / f"uav{k}"

@@ -19,16 +19,18 @@ last sample); a plant that reports a failed run makes `ros2 launch` exit non-zer
 """
 from __future__ import annotations
 
+import threading
 import time
 
-from launch.actions import DeclareLaunchArgument, EmitEvent, LogInfo, RegisterEventHandler
+import launch.logging
+from launch.actions import DeclareLaunchArgument, EmitEvent, LogInfo, OpaqueFunction, RegisterEventHandler
 from launch.event_handlers import OnProcessExit, OnProcessStart
-from launch.events import Shutdown, matches_action
+from launch.events import Shutdown
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import LifecycleNode, Node
-from launch_ros.event_handlers import OnStateTransition
-from launch_ros.events.lifecycle import ChangeState
+from launch_ros.ros_adapters import get_ros_node
 from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetState
 
 from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER
 from rmfc_ros.core.flight import Flight
@@ -53,6 +55,12 @@ ARGUMENTS = {
                 "activates; false: they start themselves (autostart)"),
 }
 MANAGED = ("controller_node", "estimator_node")
+# [s] a lifecycle service call unanswered this long is asked again (after re-reading the
+# node's state): Fast DDS drops a service response whose client reader has not matched
+# within its 100 ms max_blocking_time (ros2/rmw_fastrtps#706), which on a busy machine
+# left a fleet's controller inactive until the plant's start timeout
+CALL_WAIT = 2.0
+BRING_UP = {"unconfigured": Transition.TRANSITION_CONFIGURE, "inactive": Transition.TRANSITION_ACTIVATE}
 
 
 class FlightFailed(RuntimeError):
@@ -119,14 +127,51 @@ def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None 
 
 
 def _drive(node) -> list:
-    """configure once the process is up, activate once inactive (launch_ros lifecycle events)."""
-    def change(t):
-        return EmitEvent(event=ChangeState(lifecycle_node_matcher=matches_action(node), transition_id=t))
-    configure = change(Transition.TRANSITION_CONFIGURE)
-    return [RegisterEventHandler(OnProcessStart(target_action=node, on_start=[configure])),
-            RegisterEventHandler(OnStateTransition(target_lifecycle_node=node, start_state="configuring",
-                                                   goal_state="inactive",
-                                                   entities=[change(Transition.TRANSITION_ACTIVATE)]))]
+    """Bring a LifecycleNode up (configure, then activate) once its process is up."""
+    def start(context):
+        ros, name = get_ros_node(context), node.node_name
+        clients = (ros.create_client(GetState, f"{name}/get_state"),
+                   ros.create_client(ChangeState, f"{name}/change_state"))
+        context.add_completion_future(context.asyncio_loop.run_in_executor(None, _bring_up, name, *clients,
+                                                                           context))
+    return [RegisterEventHandler(OnProcessStart(target_action=node, on_start=[OpaqueFunction(function=start)]))]
+
+
+def _bring_up(name: str, get_state, change_state, context) -> None:
+    """Read the node's state and ask for the next transition, until it is active; a call
+    unanswered within CALL_WAIT s is asked again, and a refused transition (a bad
+    parameter) is logged once and left to the plant's start gate, which names the node."""
+    log = launch.logging.get_logger("rmfc_ros.launch")
+    while not context.is_shutdown:
+        got = _call(get_state, GetState.Request(), context)
+        if got is None:
+            continue
+        label = got.current_state.label
+        if label == "active" or label == "finalized":
+            return
+        if label not in BRING_UP:         # a transition under way: read again
+            time.sleep(0.05)
+            continue
+        request = ChangeState.Request()
+        request.transition.id = BRING_UP[label]
+        done = _call(change_state, request, context)
+        if done is not None and not done.success:
+            log.error(f"{name} refused to leave {label}; see its log")
+            return
+
+
+def _call(client, request, context):
+    """The response to one call, or None if none came within CALL_WAIT s or at shutdown."""
+    while not client.wait_for_service(timeout_sec=1.0):
+        if context.is_shutdown:
+            return None
+    answered = threading.Event()
+    future = client.call_async(request)
+    future.add_done_callback(lambda _: answered.set())
+    if not answered.wait(CALL_WAIT) or future.exception() is not None:
+        client.remove_pending_request(future)
+        return None
+    return future.result()
 
 
 def flight_nodes(context, *args, **kwargs) -> list:

@@ -99,13 +99,12 @@ class RecorderNode(Node):
         if self.stop_with_plant:
             self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, HEALTH_QOS)
             self.create_timer(0.05, self.check_end, clock=WallClock(clock_type=ClockType.STEADY_TIME))
-        events = SubscriptionEventCallbacks(message_lost=self.on_lost)
         for t, tname in topics.items():
             # /clock takes qos_overrides (qos.clock_subscription): best effort in realtime
             qos = (overridable(LOOP_QOS) if t == "/clock" else
                    {"qos_profile": HEALTH_QOS if t in LATCHED_TOPICS else LOOP_QOS})
             self.create_subscription(message_class(tname), t, self._writer_for(names[t], tname in ARRAY_TYPES),
-                                     raw=True, event_callbacks=events, **qos)
+                                     raw=True, event_callbacks=self._lost_events(names[t]), **qos)
 
     def on_diagnostics(self, msg: DiagnosticArray) -> None:
         level, _, values = statuses(msg).get(self._plant, (None, None, {}))
@@ -123,9 +122,13 @@ class RecorderNode(Node):
             self.flush()
             self.done = True
 
-    def on_lost(self, status) -> None:
-        self.lost += status.total_count_change
-        self.health.count("messages lost (rmw)", status.total_count_change)
+    def _lost_events(self, topic: str) -> SubscriptionEventCallbacks:
+        """rmw message-lost events of one subscription, counted under its topic's name."""
+        def on_lost(status) -> None:
+            self.lost += status.total_count_change
+            self.health.count(f"messages lost (rmw) on {topic}", status.total_count_change)
+            self.get_logger().warn(f"rmw lost {status.total_count_change} message(s) on {topic}")
+        return SubscriptionEventCallbacks(message_lost=on_lost)
 
     def _writer_for(self, topic: str, array: bool = False):
         add, offset, progress, msg = self.recording.add, 8 if array else 4, self.progress, self._progress_msg

@@ -1,0 +1,115 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+"""The launch files' lifecycle bring-up (rmfc_ros.stack.launching._bring_up) against a
+real rclpy node serving get_state/change_state: a response that never arrives (what Fast
+DDS does when the client's reader has not matched yet) delays the flight, never strands
+the controller inactive."""
+import threading
+import time
+from types import SimpleNamespace
+
+import pytest
+
+rclpy = pytest.importorskip("rclpy")
+pytest.importorskip("launch_ros")
+from lifecycle_msgs.msg import State, Transition  # noqa: E402
+from lifecycle_msgs.srv import ChangeState, GetState  # noqa: E402
+from rclpy.callback_groups import ReentrantCallbackGroup  # noqa: E402
+from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor  # noqa: E402
+
+from rmfc_ros.stack import launching  # noqa: E402
+
+NEXT = {Transition.TRANSITION_CONFIGURE: ("unconfigured", "inactive"),
+        Transition.TRANSITION_ACTIVATE: ("inactive", "active")}
+
+
+class Managed:
+    """get_state and change_state of a node named /ctl; `silent` change_state calls make
+    their transition but answer only at close(); `refuse` transitions fail."""
+
+    def __init__(self, ctx, silent=0, refuse=()):
+        self.node = rclpy.create_node("ctl", context=ctx)
+        self.state, self.asked, self.answered = "unconfigured", [], []
+        self.silent, self.refuse = silent, refuse
+        self.release = threading.Event()
+        group = ReentrantCallbackGroup()
+        self.node.create_service(GetState, "/ctl/get_state", self.get, callback_group=group)
+        self.node.create_service(ChangeState, "/ctl/change_state", self.change, callback_group=group)
+
+    def get(self, request, response):
+        response.current_state = State(label=self.state)
+        return response
+
+    def change(self, request, response):
+        t = request.transition.id
+        self.asked.append(t)
+        start, goal = NEXT.get(t, (None, None))
+        response.success = self.state == start and t not in self.refuse
+        if response.success:
+            self.state = goal
+        if len(self.asked) <= self.silent:
+            self.release.wait()
+        self.answered.append(t)
+        return response
+
+
+@pytest.fixture
+def ros():
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    spun = []
+
+    def spin(node, executor):
+        executor.add_node(node)
+        threading.Thread(target=executor.spin, daemon=True).start()
+        spun.append((node, executor))
+        return node
+    yield ctx, spin
+    for node, executor in spun:
+        executor.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+    rclpy.shutdown(context=ctx)
+
+
+def _bring_up(ctx, spin, server, monkeypatch):
+    monkeypatch.setattr(launching, "CALL_WAIT", 0.5)
+    spin(server.node, MultiThreadedExecutor(num_threads=3, context=ctx))
+    client = spin(rclpy.create_node("launch", context=ctx), SingleThreadedExecutor(context=ctx))
+    context = SimpleNamespace(is_shutdown=False)
+    t0 = time.monotonic()
+    try:
+        launching._bring_up("/ctl", client.create_client(GetState, "/ctl/get_state"),
+                            client.create_client(ChangeState, "/ctl/change_state"), context)
+    finally:
+        server.release.set()
+        while len(server.answered) < len(server.asked) and time.monotonic() - t0 < 20.0:
+            time.sleep(0.01)      # a held answer goes out before the nodes are destroyed
+    return time.monotonic() - t0
+
+
+def test_a_lost_configure_response_still_ends_with_the_node_active(ros, monkeypatch):
+    ctx, spin = ros
+    server = Managed(ctx, silent=1)
+    took = _bring_up(ctx, spin, server, monkeypatch)
+    assert server.state == "active"
+    assert server.asked == [Transition.TRANSITION_CONFIGURE, Transition.TRANSITION_ACTIVATE]
+    assert took < 10.0
+
+
+def test_a_refused_configure_is_asked_once_and_left_unconfigured(ros, monkeypatch):
+    ctx, spin = ros
+    server = Managed(ctx, refuse=(Transition.TRANSITION_CONFIGURE,))
+    _bring_up(ctx, spin, server, monkeypatch)
+    assert server.state == "unconfigured"
+    assert server.asked == [Transition.TRANSITION_CONFIGURE]
