@@ -10,7 +10,7 @@
     mode: lockstep                       # time mode; lockstep | realtime
     duration: 0.0                        # flight time [s]; 0 = the trajectory's; [0.0, 3600.0]
     period: 0.01                         # control period [s]; [0.001, 0.1]
-    step_timeout: 2.0                    # lockstep: wall seconds to wait for a sample's command before the controller counts as lost; [0.001, 60.0]; live
+    step_timeout: 2.0                    # lockstep: wall seconds of waiting (for a command or the recorder) after which the plant warns, naming stopped peers, and again every as many; realtime: wall seconds sample 0 waits for the first command; [0.001, 60.0]; live
     command_timeout: 0.2                 # realtime: sim seconds a command stays valid after its stamp; [0.001, 10.0]; live
     failsafe_duration: 0.5               # sim seconds flown on the failsafe before the run ends; [0.0, 600.0]; live
     noise_seed: -1                       # noise seed, -1 = the scenario's; [-1, 2147483647]

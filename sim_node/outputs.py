@@ -49,15 +49,15 @@ class PlantOutputs:
                       "applied": WrenchStamped()}
         self._held = []            # (publisher, message) of the ground truth, see sample()
 
-    def sample(self, ns: int) -> None:
+    def sample(self, ns: int, odom, truth) -> None:
         """/clock and odom of sample k now; its ground truth once the command is in.
+        odom, truth: the sample's measured and true Odom (Simulator.measure()).
 
         On one executor every message published before the estimator's disturbance waits
         its turn in the odom -> cmd_wrench window, and the ground truth is only recorded:
         held, it goes out when the command arrives (measured, realtime, one process: two
         recorder callbacks fewer in the window). It is the same data with the same stamps.
         """
-        odom, truth = self.sim.measure()
         if self.clock_pub is not None:
             self.clock_pub.publish(M.clock_msg(ns, out=self._msgs["clock"]))
         truth_msg = M.odom_msg(truth, ns, out=self._msgs["truth"], frames=self.frames)

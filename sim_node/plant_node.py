@@ -37,7 +37,7 @@ from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.health import Health, endpoint_name, full_name
 from rmfc_ros.ros.inputs import wrench_input
 from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import (
@@ -52,6 +52,7 @@ from rmfc_ros.ros.params import (
 from rmfc_ros.ros.qos import HEALTH_QOS, LOOP_QOS, PROGRESS_TOPIC, clock_subscription
 from rmfc_ros.ros.source_lock import SingleSource
 from sim_node.outputs import PlantOutputs
+from sim_node.peers import Peers
 from sim_node.simulator import Simulator
 from sim_node.start_gate import StartGate
 from sim_node.stepping import (
@@ -75,8 +76,9 @@ PARAMS = (
     Param("mode", "lockstep", "time mode", choices=("lockstep", "realtime")),
     Param("duration", 0.0, "flight time [s]; 0 = the trajectory's", (0.0, 3600.0)),
     Param("period", 0.01, "control period [s]", (0.001, 0.1)),
-    Param("step_timeout", 2.0, "lockstep: wall seconds to wait for a sample's command before the "
-          "controller counts as lost", (0.001, 60.0), live=True),
+    Param("step_timeout", 2.0, "lockstep: wall seconds of waiting (for a command or the recorder) after "
+          "which the plant warns, naming stopped peers, and again every as many; realtime: wall seconds "
+          "sample 0 waits for the first command", (0.001, 60.0), live=True),
     # 0.2 s: a held wrench holds its torques too, so the tilt error grows with the square
     # of the hold (measured: held 0.5 s from t = 2 s of the square the vehicle reached
     # 2.2 m/s; 0.2 s stays below 1 m/s). PX4's 1 s (COM_OF_LOSS_T) is for setpoints.
@@ -122,8 +124,11 @@ class PlantNode(Node):
         self.cmd_source = SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)
         self.health.watch(self.cmd_source)
         self.loop = PlantLoop(self.sim, int(round(self.duration / cfg.period)), self.sup, self.out)
-        self.stepper = self._stepper(cfg, follows)
         self.gate = StartGate(self, cfg, self.followers, follows, self.fail)
+        self.peers = Peers(full_name(self), self.gate.peers,
+                           lambda: [f"{ns.rstrip('/')}/{n}" for n, ns in self.get_node_names_and_namespaces()],
+                           lambda t: [endpoint_name(i) for i in self.get_publishers_info_by_topic(t)])
+        self.stepper = self._stepper(cfg, follows)
         self.create_subscription(DiagnosticArray, "diagnostics", self.gate.on_status, HEALTH_QOS)
         setters.update({"step_timeout": lambda v: setattr(self.stepper, "step_timeout", v),
                         "command_timeout": lambda v: setattr(self.stepper, "command_timeout", v),
@@ -171,7 +176,18 @@ class PlantNode(Node):
             self.loop.holds.append(self.tick)
             clock_subscription(self, self.on_clock)
             kind = FollowerStepper
-        return kind(self.loop, cfg.step_timeout, cfg.start_timeout, lambda: self.cmd_source.publisher_count() >= 1)
+        return kind(self.loop, cfg.step_timeout, lambda: self.cmd_source.publisher_count() >= 1, self.peers,
+                    self.get_logger().warn)
+
+    def loop_topics(self) -> list[str]:
+        """The topics a lockstep sample goes round: what peers.Peers watches in flight."""
+        topics = [self.out.odom_pub.topic_name, self.cmd_source.doorbell.topic_name,
+                  self.resolve_topic_name("disturbance"), self.resolve_topic_name("reference")]
+        if self.cfg.clock == "publish":
+            topics.append("/clock")
+        if self.cfg.wait_for_recorder:
+            topics.append(self.resolve_topic_name(PROGRESS_TOPIC))
+        return topics
 
     def fail(self, why: str) -> None:
         """End the run as an infrastructure failure (start-up, a second plant)."""
@@ -184,6 +200,8 @@ class PlantNode(Node):
             return False
         got = wrench_input(msg, self.limits, self.frames)
         if isinstance(got, str):
+            if isinstance(self.stepper, LockstepStepper) and self.started:
+                self.stepper.on_invalid(M.to_ns(msg.header.stamp), got)
             return self.health.refuse("cmd_wrench", got)
         if not self.started:
             return self.health.refuse("cmd_wrench", "before the flight")
@@ -224,6 +242,7 @@ class PlantNode(Node):
 
     def start(self) -> None:
         self.sup.start()
+        self.peers.start(self.loop_topics())
         self.health.set("started_at", repr(self.gate.started_at))
         if isinstance(self.stepper, FollowerStepper):
             self.health.set("armed", "1")

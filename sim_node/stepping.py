@@ -16,13 +16,22 @@ stepper per time mode (docs/architecture.md, "Time").
 
 PlantLoop: publish sample k (out.sample), take its command, record it (out.applied),
   integrate to k+1, let the supervisor judge, publish k+1, unless a hold keeps it back.
+  Its odometry first passes the nodes' own odometry gate (rmfc_ros.core.safety.OdomGate,
+  the plant's limits): a vehicle no node would take the odometry of has diverged (a
+  vehicle failure at that sample), rather than a loop that waits for an answer that
+  cannot come.
 Holds (lockstep): the recorder window (sample k goes out once the recorder holds
   k - RECORD_WINDOW), the fleet (a leader's sample k+1 waits until every follower applied
   k), the leader's clock (a follower's sample k waits for tick k). Each names what it
   waits for and says when that is gone.
-LockstepStepper: a command counts only for the sample it is stamped for; none within
-  step_timeout wall seconds engages the failsafe (a vehicle failure while the controller
-  is in the graph, an infrastructure failure once it has left it).
+LockstepStepper: a command counts only for the sample it is stamped for, and the wall
+  clock decides nothing: a late command or a held sample is waited for as long as its
+  peers are there (a warning every step_timeout s names what it waits for and which peer
+  processes are stopped); a peer gone (sim_node/peers.py), or a new publisher on a loop
+  topic during a wait, ends the run as an infrastructure failure within WAIT_CHECK s or
+  so, naming it. A command the plant refuses (non-finite, out of limits) for the current
+  sample, or a law's node saying it will send nothing for it (its own output failed a
+  gate: Health.no_answer), is the law's failure: the failsafe engages then.
 RealtimeStepper: a 100 Hz wall timer steps with the newest valid command (ZOH), valid
   for command_timeout sim seconds after its stamp; sample 0 waits for the first command
   (step_timeout at most); a period over 1.5x nominal is an overrun (logged, counted).
@@ -31,12 +40,17 @@ from __future__ import annotations
 
 import time
 
+from rmfc_ros.core.odometry import generalized_from_odom
+from rmfc_ros.core.safety import OdomGate
 from rmfc_ros.core.timebase import step_ns
 from sim_node.supervisor import FLEW, INFRASTRUCTURE, VEHICLE, FlightSupervisor, Outcome
 
 # Samples the plant may run ahead of the recorder (lockstep): below LOOP_QOS's depth of
 # 100, so a reliable writer never overwrites a sample the recorder has not taken.
 RECORD_WINDOW = 50
+# [s wall] a lockstep wait this long looks at its peers (graph and /proc queries, made
+# only while waiting so that a flowing loop never pays for them)
+WAIT_CHECK = 0.25
 
 
 class PlantLoop:
@@ -47,6 +61,7 @@ class PlantLoop:
 
     def __init__(self, sim, n_steps: int, sup: FlightSupervisor, out, holds=(), clock=time.monotonic):
         self.sim, self.n_steps, self.sup, self.out = sim, n_steps, sup, out
+        self.gate = OdomGate(step_ns(1, sim.Ts), sup.limits)
         self.holds = list(holds)
         self.clock = clock
         self.publish_times = []       # wall time [s, monotonic] of each sample's odom
@@ -67,8 +82,25 @@ class PlantLoop:
         if self.held_by() is not None:
             self.blocked, self.blocked_at = True, self.clock()
             return
-        self.out.sample(self.ns())
+        ns = self.ns()
+        odom, truth = self.sim.measure()
+        why = self._refused(odom, ns)
+        if why is not None:
+            self.end(Outcome(VEHICLE, f"the vehicle diverged at t={self.sim.t:.2f} s: its odometry is beyond "
+                                      f"what a node takes ({why})"))
+            return
+        self.out.sample(ns, odom, truth)
         self.publish_times.append(self.clock())
+
+    def _refused(self, odom, ns: int) -> str | None:
+        try:
+            q, q_dot = generalized_from_odom(odom)
+        except ValueError:
+            return "non-finite or degenerate odometry"
+        why = self.gate.check(q, q_dot, ns, ns)
+        if why is None:
+            self.gate.accept(q, q_dot, ns)
+        return why
 
     def resume(self) -> None:
         """Send the sample that was waiting, once nothing holds it back."""
@@ -181,12 +213,14 @@ class LeaderClock:
 
 # ---- steppers ------------------------------------------------------------------------------
 class LockstepStepper:
-    """Lockstep (module doc). controller_present() -> bool: has cmd_wrench a publisher?"""
+    """Lockstep (module doc). controller_present() -> bool: has cmd_wrench a publisher?
+    peers: sim_node.peers.Peers (gone(), intruder(), stopped()); warn(text): a log line."""
 
-    def __init__(self, loop: PlantLoop, step_timeout: float, start_timeout: float, controller_present):
-        self.loop, self.step_timeout, self.start_timeout = loop, step_timeout, start_timeout
-        self.controller_present, self.clock = controller_present, loop.clock
-        self.deadline_misses = 0
+    def __init__(self, loop: PlantLoop, step_timeout: float, controller_present, peers, warn):
+        self.loop, self.step_timeout = loop, step_timeout
+        self.controller_present, self.peers, self.warn, self.clock = controller_present, peers, warn, loop.clock
+        self.deadline_misses = 0       # waits longer than step_timeout (each warned)
+        self._wait = (None, None)      # (wall time the current wait began, its last warning's length)
 
     def start(self) -> None:
         self.loop.send()
@@ -199,9 +233,17 @@ class LockstepStepper:
         loop.advance(cmd)
         return None
 
+    def on_invalid(self, ns: int, why: str) -> None:
+        """The source's command for sample ns [ns] was refused (why): the law failed it."""
+        loop = self.loop
+        if ns == loop.ns() and not loop.blocked and loop.sup.state == "flying":
+            t = loop.sim.t
+            loop.sup.engage_failsafe(t, f"the command for t={t:.2f} s was refused: {why}")
+            loop.out.failsafe_engaged(loop.sup)
+            loop.fly_failsafe()
+
     def on_timer(self) -> None:
-        """The watchdog: a blocked sample's holds (gone: the flight ends), the failsafe's
-        steps, and the deadline of the current sample's command."""
+        """The watchdog: a held sample's holds, the failsafe's steps, and a late command."""
         loop, now = self.loop, self.clock()
         if loop.sup.ended:
             return
@@ -209,16 +251,8 @@ class LockstepStepper:
             self._check_holds(now)
         elif loop.sup.in_failsafe:
             loop.fly_failsafe()
-        elif now - loop.publish_times[-1] > self.step_timeout:
-            self.deadline_misses += 1
-            t = loop.sim.t
-            if self.controller_present():
-                loop.sup.engage_failsafe(t, f"no valid cmd_wrench for t={t:.2f} s within {self.step_timeout} s")
-            else:
-                loop.sup.engage_failsafe(t, f"the controller (cmd_wrench's publisher) is gone at t={t:.2f} s",
-                                         INFRASTRUCTURE)
-            loop.out.failsafe_engaged(loop.sup)
-            loop.fly_failsafe()
+        else:
+            self._check_wait(now, loop.publish_times[-1], "cmd_wrench", controller=True)
 
     def _check_holds(self, now: float) -> None:
         loop = self.loop
@@ -228,8 +262,45 @@ class LockstepStepper:
                 loop.end(Outcome(INFRASTRUCTURE, gone))
                 return
         loop.resume()
-        if loop.blocked and now - loop.blocked_at > self.start_timeout:
-            loop.end(Outcome(INFRASTRUCTURE, f"waited {self.start_timeout} s at t={loop.sim.t:.2f} s for {why}"))
+        if loop.blocked:
+            self._check_wait(now, loop.blocked_at, loop.held_by() or why, controller=False)
+
+    def _check_wait(self, now: float, since: float, what: str, controller: bool) -> None:
+        """A wait for `what` since wall time `since` [s]: end it if a peer is gone (or an
+        intruder appeared), warn every step_timeout s while it lasts."""
+        waited = now - since
+        if waited < WAIT_CHECK:
+            return
+        loop, t = self.loop, self.loop.sim.t
+        said = self.peers.no_answer(loop.ns()) if controller else None
+        if said is not None:
+            loop.sup.engage_failsafe(t, f"no command for t={t:.2f} s: {said[0]}",
+                                     VEHICLE if said[1] else INFRASTRUCTURE)
+            loop.out.failsafe_engaged(loop.sup)
+            loop.fly_failsafe()
+            return
+        lost = self.peers.gone()
+        if lost is None and controller and not self.controller_present():
+            lost = "the controller (cmd_wrench's publisher) left the ROS graph"
+        if lost is None and waited >= self.step_timeout:
+            lost = self.peers.intruder()
+        if lost is not None:
+            reason = f"at t={t:.2f} s, waiting for {what}: {lost}"
+            if controller:     # the vehicle has no controller: it flies the failsafe
+                loop.sup.engage_failsafe(t, reason, INFRASTRUCTURE)
+                loop.out.failsafe_engaged(loop.sup)
+                loop.fly_failsafe()
+            else:
+                loop.end(Outcome(INFRASTRUCTURE, reason))
+            return
+        began, warned = self._wait if self._wait[0] == since else (since, None)
+        if waited >= self.step_timeout and (warned is None or waited - warned >= self.step_timeout):
+            self.deadline_misses += warned is None
+            warned = waited
+            stopped = self.peers.stopped()
+            self.warn(f"waiting {waited:.1f} s for {what} at t={t:.2f} s"
+                      + (f"; stopped: {', '.join(stopped)}" if stopped else "; every peer is running"))
+        self._wait = (began, warned)
 
 
 class FollowerStepper(LockstepStepper):

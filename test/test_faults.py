@@ -304,8 +304,9 @@ def test_a_flood_of_10000_messages_never_gives_a_false_success(tmp_path, topic):
     info, bag = fly(tmp_path, attack, duration=10.0)
     s = score_bag(bag)
     # The flood overflows the topic's queue (depth 100) in the nodes that read it, so a real
-    # message may be lost with it: then the loop waits, the plant fails safe after
-    # step_timeout and the run ends as failed, saying so. Never a false success.
+    # message may be lost with it: then the loop waits, and after step_timeout the plant
+    # names the new publisher on a loop topic, fails safe and ends the run as failed (the
+    # stack's failure, not the law's). Never a false success.
     if info["done"]:
         assert s["complete"], s["problems"]
         assert s["ise"] == pytest.approx(clean_ise(duration=10.0), rel=0.10)
@@ -363,6 +364,58 @@ def test_a_stopped_recorder_pauses_lockstep_and_loses_nothing(tmp_path):
     for topic in ("/clock", "/odom", "/ground_truth/odom", "/reference", "/disturbance", "/cmd_wrench",
                   "/ground_truth/disturbance", "/ground_truth/cmd_wrench"):
         assert counts[topic] == n, topic
+
+
+def cpu_hogs(n=2):
+    return [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(n)]
+
+
+def test_a_stopped_controller_is_waited_for_and_the_bag_equals_the_quiet_flight(tmp_path):
+    """Lockstep across processes, the controller SIGSTOPped for 5 s beside two CPU hogs:
+    the plant waits (a warning naming the stopped peer), and every sample equals the
+    quiet flight's (headless, which lockstep equals to 1e-9: test_stack)."""
+    hogs = []
+
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        hogs.extend(cpu_hogs())
+        procs["controller_node"].send_signal(signal.SIGSTOP)
+        time.sleep(5.0)
+        procs["controller_node"].send_signal(signal.SIGCONT)
+
+    try:
+        info, bag = fly(tmp_path, attack)
+    finally:
+        for h in hogs:
+            h.kill()
+            h.wait()
+    s = score_bag(bag)
+    assert info["done"] and s["complete"], s["problems"]
+    assert "stopped: /controller_node" in plant_log(bag)
+    series = bag_series(bag)
+    quiet = simulate(load_scenario("basic"), ControlOptions(controller="rmfc"), duration=DURATION)
+    assert len(series["cmd"]) == len(quiet.cmd) == round(DURATION / 0.01) + 1
+    assert np.abs(series["cmd"] - quiet.cmd).max() < 1e-9
+    assert s["ise"] == pytest.approx(quiet.ise(), rel=1e-9)
+
+
+def test_a_killed_controller_ends_a_lockstep_run_failed_within_2_s_naming_it(tmp_path):
+    marks = {}
+
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        procs["controller_node"].kill()
+        marks["kill"] = time.monotonic()
+        while procs["plant_node"].poll() is None:
+            time.sleep(0.01)
+        marks["exit"] = time.monotonic()
+
+    info, bag = fly(tmp_path, attack)
+    assert info["plant_rc"] == 1 and marks["exit"] - marks["kill"] <= 2.0
+    s = score_bag(bag)
+    assert s["outcome"] == "failed" and not s["complete"]
+    assert "/controller_node is gone: its process" in s["reason"], s["reason"]
+    assert s["outcome_kind"] == "infrastructure failure"
 
 
 def test_a_second_plant_is_refused_in_one_line(tmp_path):
@@ -432,8 +485,7 @@ def test_parameters_act_from_the_next_sample_or_are_refused(tmp_path):
 def test_a_huge_string_parameter_is_refused_and_never_gives_a_false_success(tmp_path):
     """64 MiB for a string parameter: refused by its length. rclpy turns the whole request
     into Python objects before any callback can refuse it (measured alone: 0.54 s for the
-    call, one 209 ms stall of the node's executor), so under load the lockstep step can
-    outwait step_timeout and the plant fails safe: then the run says so."""
+    call, one 209 ms stall of the node's executor): lockstep waits for it."""
     answers = {}
 
     def attack(atk, procs):
@@ -443,10 +495,8 @@ def test_a_huge_string_parameter_is_refused_and_never_gives_a_false_success(tmp_
     info, bag = fly(tmp_path, attack, duration=10.0)
     assert not answers["huge"].successful and "longer than" in answers["huge"].reason
     s = score_bag(bag)
-    if info["done"]:
-        assert s["complete"] and s["ise"] == pytest.approx(clean_ise(duration=10.0), rel=0.10)
-    else:
-        assert s["outcome"] == "failed" and "failsafe" in s["reason"] and not s["complete"]
+    assert info["done"] and s["complete"], s["problems"]
+    assert s["ise"] == pytest.approx(clean_ise(duration=10.0), rel=1e-9)
 
 
 @pytest.mark.parametrize("what", ["file", "readonly", "long"])

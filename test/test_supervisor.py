@@ -14,6 +14,11 @@
 """The plant's flight logic without ROS: the supervisor's states and outcome kinds, the
 sample loop with its holds, and the lockstep and realtime steppers, on the real simulator
 with a clock the test advances (sim_node.supervisor, sim_node.stepping)."""
+import signal
+import socket
+import subprocess
+import time
+
 import numpy as np
 import pytest
 
@@ -21,8 +26,17 @@ from rmfc_ros.core.safety import Limits
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.core.timebase import step_ns
 from rmfc_ros.core.vehicles import load_vehicle
+from sim_node.peers import GONE, RUNNING, STOPPED, Peers, process_state
 from sim_node.simulator import Simulator
-from sim_node.stepping import FleetHold, LeaderClock, LockstepStepper, PlantLoop, RealtimeStepper, RecorderWindow
+from sim_node.stepping import (
+    WAIT_CHECK,
+    FleetHold,
+    LeaderClock,
+    LockstepStepper,
+    PlantLoop,
+    RealtimeStepper,
+    RecorderWindow,
+)
 from sim_node.supervisor import ENDED, FAILSAFE, FLEW, FLYING, INFRASTRUCTURE, VEHICLE, FlightSupervisor, Outcome
 
 TS = 0.01
@@ -44,7 +58,7 @@ class Record:
     def __init__(self):
         self.samples, self.commands, self.outcomes, self.failsafes, self.released = [], [], [], 0, 0
 
-    def sample(self, ns):
+    def sample(self, ns, odom, truth):
         self.samples.append(ns)
 
     def applied(self, cmd, ns):
@@ -96,7 +110,8 @@ def test_a_diverged_state_is_a_vehicle_failure():
 def test_a_lockstep_flight_takes_only_the_command_of_each_sample_and_flies_to_the_end():
     loop, out = flight(n_steps=5)
     loop.sup.start()
-    step = LockstepStepper(loop, step_timeout=2.0, start_timeout=30.0, controller_present=lambda: True)
+    step = LockstepStepper(loop, step_timeout=2.0, controller_present=lambda: True,
+                           peers=Peers("/plant_node", {}, list, lambda t: []), warn=print)
     step.start()
     hover = loop.sim.last_cmd.copy()
     for k in range(6):
@@ -107,22 +122,115 @@ def test_a_lockstep_flight_takes_only_the_command_of_each_sample_and_flies_to_th
     assert out.outcomes == [Outcome(FLEW)] and loop.sup.ended
 
 
-@pytest.mark.parametrize("present, kind", [(True, VEHICLE), (False, INFRASTRUCTURE)])
-def test_a_missing_command_is_the_laws_failure_unless_the_controller_left(present, kind):
-    """A controller in the graph that does not answer (its own output refused) failed the
-    flight; one that left the graph is the stack's failure, not the law's."""
-    loop, out = flight(n_steps=200)
+@pytest.fixture
+def controller_process():
+    """A real process standing in for the controller's (a sleep the test stops or kills)."""
+    p = subprocess.Popen(["sleep", "60"])
+    yield p
+    p.kill()
+    p.wait()
+
+
+def wait_state(pid, state):
+    deadline = time.monotonic() + 5.0
+    while process_state(pid) != state:
+        assert time.monotonic() < deadline, process_state(pid)
+        time.sleep(0.01)
+
+
+def test_a_process_is_running_stopped_or_gone(controller_process):
+    pid = controller_process.pid
+    assert process_state(pid) == RUNNING
+    controller_process.send_signal(signal.SIGSTOP)
+    wait_state(pid, STOPPED)
+    controller_process.kill()            # not reaped yet: a zombie, which has exited
+    wait_state(pid, GONE)
+    controller_process.wait()
+    assert process_state(pid) == GONE
+
+
+class Graph:
+    """The ROS graph a Peers reads: node names and each topic's publishers (test-set)."""
+
+    def __init__(self):
+        self.nodes = ["/plant_node", "/controller_node"]
+        self.publishers = {"/odom": ["/plant_node"], "/cmd_wrench": ["/controller_node"]}
+
+
+def lockstep(pid, n_steps=200, host=None):
+    """A flying lockstep loop whose controller reported `pid` on `host` (this one by default)."""
+    graph, warnings = Graph(), []
+    statuses = {"/controller_node": (0, "links matched", {"pid": str(pid), "host": host or socket.gethostname()})}
+    peers = Peers("/plant_node", statuses, lambda: graph.nodes, lambda t: graph.publishers.get(t, []))
+    loop, out = flight(n_steps=n_steps)
     loop.sup.start()
-    step = LockstepStepper(loop, 2.0, 30.0, lambda: present)
+    peers.start(["/odom", "/cmd_wrench"])
+    step = LockstepStepper(loop, 2.0, lambda: "/controller_node" in graph.publishers["/cmd_wrench"], peers,
+                           warnings.append)
     step.start()
-    loop.clock.t += 1.0
-    step.on_timer()
-    assert not loop.sup.in_failsafe                            # within step_timeout: waited for
-    loop.clock.t += 1.5
-    step.on_timer()
-    assert out.failsafes == 1 and step.deadline_misses == 1
-    assert loop.sup.ended and out.outcomes[0].kind == kind     # the failsafe flown to its end
-    assert len(out.commands) == round(0.05 / TS)                # the failsafe flew samples 0-4
+    return loop, out, step, graph, warnings
+
+
+def wait(loop, step, seconds, dt=0.25):    # a binary fraction: exact sums
+    for _ in range(round(seconds / dt)):
+        loop.clock.t += dt
+        step.on_timer()
+
+
+def test_a_stopped_controller_is_waited_for_with_a_warning_every_step_timeout(controller_process):
+    """SIGSTOP for 10 wall seconds: no failsafe, a line every 2 s naming the stopped
+    peer, and the flight goes on where it was once the command comes."""
+    loop, out, step, graph, warnings = lockstep(controller_process.pid)
+    controller_process.send_signal(signal.SIGSTOP)
+    wait_state(controller_process.pid, STOPPED)
+    wait(loop, step, 10.0)
+    assert not loop.sup.in_failsafe and not loop.sup.ended and out.samples == [0]
+    assert len(warnings) == 5 and step.deadline_misses == 1
+    assert warnings[0].startswith("waiting 2.0 s for cmd_wrench at t=0.00 s; stopped: /controller_node")
+    assert step.on_command(0, loop.sim.last_cmd) is None and out.samples == [0, step_ns(1, TS)]
+    wait(loop, step, 3.0)                  # a second wait warns from its own start
+    assert len(warnings) == 6 and warnings[-1].startswith("waiting 2.0 s")
+
+
+@pytest.mark.parametrize("how", ["killed", "left the graph"])
+def test_a_gone_controller_ends_the_wait_as_an_infrastructure_failure_naming_it(controller_process, how):
+    loop, out, step, graph, _ = lockstep(controller_process.pid)
+    if how == "killed":                    # its endpoints stay in the graph (the DDS lease)
+        controller_process.kill()
+        wait_state(controller_process.pid, GONE)
+    else:
+        graph.nodes.remove("/controller_node")
+    wait(loop, step, WAIT_CHECK + 0.1)
+    assert out.failsafes == 1 and loop.sup.ended          # the failsafe flown to its end
+    o = out.outcomes[0]
+    assert o.kind == INFRASTRUCTURE and "waiting for cmd_wrench: /controller_node is gone" in o.reason
+    assert ("process" in o.reason) == (how == "killed")
+
+
+def test_a_peer_on_another_host_is_judged_by_the_graph_only(controller_process):
+    loop, out, step, graph, warnings = lockstep(controller_process.pid, host="elsewhere")
+    controller_process.kill()
+    wait_state(controller_process.pid, GONE)
+    wait(loop, step, 3.0)
+    assert not loop.sup.in_failsafe and warnings[0].endswith("every peer is running")
+
+
+def test_a_new_publisher_on_a_loop_topic_during_a_wait_ends_the_run(controller_process):
+    loop, out, step, graph, _ = lockstep(controller_process.pid)
+    graph.publishers["/odom"].append("/attacker")
+    wait(loop, step, 1.0)
+    assert not loop.sup.in_failsafe                       # before step_timeout: a wait like any
+    wait(loop, step, 1.5)
+    assert out.outcomes[0].kind == INFRASTRUCTURE and "/attacker also publishes /odom" in out.outcomes[0].reason
+
+
+def test_a_refused_command_for_the_current_sample_is_the_laws_failure_at_once(controller_process):
+    loop, out, step, _, _ = lockstep(controller_process.pid)
+    step.on_invalid(step_ns(5, TS), "non-finite command")            # another sample's: nothing
+    assert not loop.sup.in_failsafe
+    step.on_invalid(0, "non-finite command")
+    assert out.failsafes == 1 and out.outcomes[0].kind == VEHICLE
+    assert "the command for t=0.00 s was refused: non-finite command" in out.outcomes[0].reason
 
 
 def test_the_recorder_window_holds_a_sample_and_a_gone_recorder_ends_the_flight():
@@ -130,7 +238,7 @@ def test_the_recorder_window_holds_a_sample_and_a_gone_recorder_ends_the_flight(
     window = RecorderWindow(TS, lambda: present[0], window=3)
     loop, out = flight(n_steps=50, holds=[window])
     loop.sup.start()
-    step = LockstepStepper(loop, 2.0, 30.0, lambda: True)
+    step = LockstepStepper(loop, 2.0, lambda: True, Peers("/plant_node", {}, list, lambda t: []), print)
     step.start()
     hover = loop.sim.last_cmd.copy()
     for k in range(3):
@@ -186,3 +294,26 @@ def test_realtime_waits_for_the_first_command_then_steps_with_the_newest():
         loop.clock.t += TS
         rt.on_timer()
     assert out.failsafes == 1 and loop.sup.ended and out.outcomes[0].kind == VEHICLE
+
+
+def test_a_vehicle_whose_odometry_no_node_would_take_has_diverged_at_that_sample():
+    """The nodes refuse odometry beyond their limits and send nothing for it; the plant
+    applies the same gate to what it publishes, so lockstep ends the flight then."""
+    loop, out = flight()
+    loop.sup.start()
+    loop.send()
+    loop.sim.plant.state[3] = 40.0                 # beyond limits.max_speed (30 m/s)
+    loop.advance(loop.sim.last_cmd)
+    assert out.samples == [0]
+    o = out.outcomes[0]
+    assert o.kind == VEHICLE and "speed" in o.reason and "beyond what a node takes" in o.reason
+
+
+@pytest.mark.parametrize("law, kind", [(True, VEHICLE), (False, INFRASTRUCTURE)])
+def test_a_peer_that_says_it_sends_nothing_for_the_sample_ends_the_wait(controller_process, law, kind):
+    loop, out, step, graph, _ = lockstep(controller_process.pid)
+    statuses = step.peers.statuses
+    statuses["/controller_node"][2]["no_answer"] = f"0 {'law' if law else 'stack'} the law failed: singular"
+    wait(loop, step, WAIT_CHECK)
+    o = out.outcomes[0]
+    assert o.kind == kind and "/controller_node sends nothing for it: the law failed: singular" in o.reason

@@ -133,8 +133,8 @@ def audit(stamps, status: dict, custom: dict, truncated: bool, duplicates: dict,
         problems.append(f"the recorder could not write: {custom['rmfc.write_error']}")
     rejected = {name: {k: int(v) for k, v in vals.items() if ": " in k}
                 for name, (_, _, vals) in status.items()}
-    return {"outcome": outcome, "reason": plant.get("reason"), "failsafe_t": plant.get("failsafe_t"),
-            "expected_samples": expected, "coverage": coverage, "gaps": gaps,
+    return {"outcome": outcome, "outcome_kind": plant.get("outcome_kind"), "reason": plant.get("reason"),
+            "failsafe_t": plant.get("failsafe_t"), "expected_samples": expected, "coverage": coverage, "gaps": gaps,
             "duplicate_stamps": {k: v for k, v in duplicates.items() if v},
             "foreign_commands": int(plant.get("foreign_commands", 0)),
             "deadline_misses": int(plant.get("deadline_misses", 0)), "overruns": int(plant.get("overruns", 0)),

@@ -26,6 +26,8 @@ has at least that many matched publishers.
 """
 from __future__ import annotations
 
+import os
+import socket
 import time
 from collections import Counter
 
@@ -63,7 +65,9 @@ class Health:
         self.stamp = stamp or (lambda: node.get_clock().now().nanoseconds)
         self.required = dict(required or {})
         self.counts = Counter()
-        self.facts = {}
+        # where the node runs: a lockstep plant tells a stopped peer (waited for) from one
+        # whose process exited (the run fails) by these, at once (sim_node/peers.py)
+        self.facts = {"pid": os.getpid(), "host": socket.gethostname()}
         self.ready = False
         self.hold = None      # a reason the node is not ready whatever its links (lifecycle.py)
         self.level = DiagnosticStatus.OK
@@ -100,6 +104,13 @@ class Health:
 
     def set(self, key: str, value) -> None:
         self.facts[key] = value
+
+    def no_answer(self, ns: int, why: str, law: bool = True) -> None:
+        """This node will send nothing for sample ns [ns] (its own output failed a gate,
+        why): said at once, so that a lockstep plant ends the flight (the law's failure if
+        `law`, else the stack's) instead of waiting for the answer (sim_node/peers.py)."""
+        self.facts["no_answer"] = f"{ns} {'law' if law else 'stack'} {why}"
+        self.publish(force=True)
 
     def _loop_endpoints(self):
         """(kind, topic, endpoints, their fewest matched peers) of each of the node's

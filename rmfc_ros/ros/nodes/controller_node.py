@@ -127,12 +127,14 @@ class ControllerNode(ManagedNode):
             cmd = self.ctrl.compute(q, q_dot, ref, est)
         except ValueError as e:
             self.health.refuse("cmd_wrench (own output)", str(e))
+            self.health.no_answer(ns, f"the law failed: {e}")
             return
         why = check_command(cmd, self.limits)
         if why:
             if not np.isfinite(cmd).all():
                 self.health.refuse("cmd_wrench (own output)", why)
                 self.get_logger().warn(f"t={ns * 1e-9:.2f} s: the law gave a non-finite command; no command")
+                self.health.no_answer(ns, "the law gave a non-finite command")
                 return
             self.health.count(f"cmd_wrench saturated: {why}")
             cmd = saturate_command(cmd, self.limits)

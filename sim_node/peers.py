@@ -1,0 +1,109 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+"""What a lockstep plant waits on, without rclpy: the nodes that published the flight's
+loop topics when it started, and the processes behind them.
+
+A peer that is merely slow (descheduled, SIGSTOPped, paging) is waited for; one that is
+gone ends the run as an infrastructure failure, naming it. Gone means: its node left the
+ROS graph (a clean exit: ~0.2 s), or its process no longer exists. The second is read
+from /proc with the pid and host every rmfc node puts in its diagnostics status
+(rmfc_ros.ros.health), because the graph keeps a SIGKILLed process's endpoints until its
+DDS participant's lease expires (Fast DDS: 20 s), and a lease short enough to notice a
+kill within a second would also expire for a stopped process that is only slow. A peer
+on another host, or a node that reports no pid, is judged by the graph alone.
+"""
+from __future__ import annotations
+
+import socket
+from pathlib import Path
+
+RUNNING, STOPPED, GONE = "running", "stopped", "gone"
+
+
+def process_state(pid: int, proc: Path = Path("/proc")) -> str:
+    """RUNNING, STOPPED (SIGSTOP, a debugger) or GONE (no such process, or a zombie that
+    exited and was not yet reaped), from /proc/<pid>/stat's state field."""
+    try:
+        stat = (proc / str(pid) / "stat").read_text()
+    except OSError:
+        return GONE
+    state = stat.rsplit(")", 1)[1].split()[0]      # the name in parentheses may hold spaces
+    return GONE if state in "ZX" else STOPPED if state in "Tt" else RUNNING
+
+
+class Peers:
+    """The nodes a flight started with, by loop topic. statuses: {node name: (level,
+    message, values)} as heard on diagnostics (kept up to date by the caller);
+    nodes(): the node names in the ROS graph now; publishers(topic): the names of its
+    publishers now."""
+
+    def __init__(self, me: str, statuses: dict, nodes, publishers, host: str | None = None,
+                 proc: Path = Path("/proc")):
+        self.me, self.statuses, self.nodes, self.publishers = me, statuses, nodes, publishers
+        self.host = host or socket.gethostname()
+        self.proc = proc
+        self.loop = {}                 # topic -> the publishers it had at the start
+
+    def start(self, topics) -> None:
+        """Remember who publishes each loop topic as the flight starts."""
+        self.loop = {t: sorted(self.publishers(t)) for t in topics}
+
+    def state(self, name: str) -> str | None:
+        """The process state of node `name` if it runs on this host and said its pid, else None."""
+        values = self.statuses.get(name, (None, None, {}))[2]
+        if values.get("host") != self.host or not str(values.get("pid", "")).isdigit():
+            return None
+        return process_state(int(values["pid"]), self.proc)
+
+    def names(self) -> list[str]:
+        """The peers' full names (this node and any the graph had not named yet left out)."""
+        return sorted({n for names in self.loop.values() for n in names if n.startswith("/") and n != self.me})
+
+    def gone(self) -> str | None:
+        """Why a peer the flight started with is gone, or None."""
+        in_graph = set(self.nodes())
+        for name in self.names():
+            if self.state(name) == GONE:
+                pid = self.statuses[name][2]["pid"]
+                return f"{name} is gone: its process {pid} exited"
+            if name not in in_graph:
+                return f"{name} is gone: it left the ROS graph"
+        return None
+
+    def no_answer(self, ns: int) -> tuple[str, bool] | None:
+        """(why, the law's?) if a peer said it will send nothing for sample ns [ns]
+        (rmfc_ros.ros.health.Health.no_answer), else None."""
+        for name in self.names():
+            said = str(self.statuses.get(name, (None, None, {}))[2].get("no_answer", ""))
+            stamp, _, rest = said.partition(" ")
+            if stamp == str(ns):
+                kind, _, why = rest.partition(" ")
+                return f"{name} sends nothing for it: {why}", kind == "law"
+        return None
+
+    def intruder(self) -> str | None:
+        """A publisher on a loop topic that was not there at the start, or None: while the
+        loop waits, the message it waits for may have been crowded out of a queue."""
+        for topic, names in self.loop.items():
+            extra = list(self.publishers(topic))
+            for n in names:
+                if n in extra:
+                    extra.remove(n)
+            if extra:
+                return f"{', '.join(extra)} also publishes {topic}"
+        return None
+
+    def stopped(self) -> list[str]:
+        """Peers whose process is stopped (SIGSTOP): what a long wait is usually about."""
+        return [n for n in self.names() if self.state(n) == STOPPED]
