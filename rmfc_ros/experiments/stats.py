@@ -19,6 +19,11 @@ A flight is a dict with the keys that name its cell (e.g. controller, scenario),
 and interquartile range (25-75 %) of ISE and ISCI over the flights that did not diverge,
 the number that did, and the two-sided Wilcoxon signed-rank p-value of its ISEs against
 the reference law's on the same runs.
+
+A flight with `infrastructure` set (the stack failed it after its retries: a node lost,
+a disk error) is no result of its law: it is left out of the cell and out of every pair
+it is in, and counted (`infrastructure_failures`); `retries` adds up the flights flown
+again.
 """
 from __future__ import annotations
 
@@ -52,28 +57,39 @@ def paired_p(a: list[dict], b: list[dict]) -> float | None:
     def ise(rs):
         return {r["run"]: DIVERGED_RANK if r["diverged"] or not np.isfinite(r["ise"]) else r["ise"] for r in rs}
 
-    x, y = ise(a), ise(b)
-    if not x or set(x) != set(y):
+    if {r["run"] for r in a} != {r["run"] for r in b}:
         return None
-    xa, ya = np.array([x[k] for k in sorted(x)]), np.array([y[k] for k in sorted(x)])
+    x, y = ise(flown(a)), ise(flown(b))
+    common = sorted(set(x) & set(y))
+    if not common:
+        return None
+    xa, ya = np.array([x[k] for k in common]), np.array([y[k] for k in common])
     return float(wilcoxon(xa, ya).pvalue) if np.any(xa != ya) else None
 
 
+def flown(rows: list[dict]) -> list[dict]:
+    """The flights that are a law's result (no infrastructure failure)."""
+    return [r for r in rows if not r.get("infrastructure")]
+
+
 def summarize(rows: list[dict], keys: tuple, law: str = "controller") -> list[dict]:
-    """One line per cell: its keys, flights, diverged, failure_rate, ise_/isci_ median,
-    q1, q3, and p_vs_rmfc (paired_p against the cell with `law` = REFERENCE and the same
-    other keys; None for R-MFC itself or without such a cell)."""
+    """One line per cell: its keys, flights (the law's results), diverged, failure_rate,
+    infrastructure_failures, retries, ise_/isci_ median, q1, q3, and p_vs_rmfc (paired_p
+    against the cell with `law` = REFERENCE and the same other keys; None for R-MFC itself
+    or without such a cell)."""
     groups = cells(rows, keys)
     i = keys.index(law)
     res = []
-    for key, rs in groups.items():
+    for key, every in groups.items():
+        rs = flown(every)
         ok = [r for r in rs if not r["diverged"]]
         line = dict(zip(keys, key), flights=len(rs), diverged=len(rs) - len(ok),
-                    failure_rate=1 - len(ok) / len(rs))
+                    failure_rate=1 - len(ok) / len(rs) if rs else np.nan,
+                    infrastructure_failures=len(every) - len(rs), retries=sum(r.get("retries", 0) for r in every))
         for m in ("ise", "isci"):
             q1, med, q3 = quartiles([r[m] for r in ok])
             line.update({f"{m}_median": med, f"{m}_q1": q1, f"{m}_q3": q3})
         ref = key[:i] + (REFERENCE,) + key[i + 1:]
-        line["p_vs_rmfc"] = paired_p(groups[ref], rs) if key[i] != REFERENCE and ref in groups else None
+        line["p_vs_rmfc"] = paired_p(groups[ref], every) if key[i] != REFERENCE and ref in groups else None
         res.append(line)
     return res

@@ -73,10 +73,13 @@ def _g(v, nd=3) -> str:
 
 
 def _cell(c: dict) -> str:
-    """'median (q1-q3)', with 'k/N diverged' when any did."""
-    s = "all diverged" if c["diverged"] == c["flights"] else \
+    """'median (q1-q3)', with 'k/N diverged' when any did and the infrastructure failures
+    left out."""
+    lost = c.get("infrastructure_failures", 0)
+    s = "no flight" if not c["flights"] else "all diverged" if c["diverged"] == c["flights"] else \
         f"{_g(c['ise_median'])} ({_g(c['ise_q1'])}-{_g(c['ise_q3'])})"
-    return s + (f", {c['diverged']}/{c['flights']} diverged" if 0 < c["diverged"] < c["flights"] else "")
+    s += f", {c['diverged']}/{c['flights']} diverged" if 0 < c["diverged"] < c["flights"] else ""
+    return s + (f", {lost} left out (infrastructure)" if lost else "")
 
 
 def markdown(lines: list[dict], curve: list[dict], runs: list[dict], title: str) -> str:
@@ -85,6 +88,9 @@ def markdown(lines: list[dict], curve: list[dict], runs: list[dict], title: str)
            f"Each cell: median ISE [m² s] (interquartile range) of {n} paired flights, the flights that diverged "
            "left out and counted; p: two-sided Wilcoxon signed-rank test against R-MFC on the same flights "
            "(a diverged flight ranks worst); ratio: median / paper.", ""]
+    retried, lost = sum(r.get("retries", 0) for r in runs), sum(bool(r.get("infrastructure")) for r in runs)
+    out += [f"Infrastructure: {retried} flights flown again after the stack failed them (a node lost, a disk "
+            f"error), {lost} left out when every retry failed too; never counted against a law.", ""]
     for profile in dict.fromkeys(c["profile"] for c in lines):
         out += [f"## Profile: {profile}", "",
                 "| scenario | controller | ISE median (IQR) | p vs R-MFC | ISE (paper) | ratio "

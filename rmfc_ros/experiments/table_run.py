@@ -114,6 +114,8 @@ def run_table(spec: TableSpec, out: Path, workers: int, progress=None, command: 
     meta = {"mode": mode, "flights": len(runs), "runs_per_cell": spec.runs, "profiles": list(spec.profiles),
             "noise_levels": list(spec.noise_levels), "noise_runs": spec.noise_runs, "seed": spec.seed,
             "vehicle": spec.base.vehicle, "trajectory": spec.base.trajectory, "gains": spec.gains or "config/gains",
-            "wall_s": round(time.perf_counter() - t0, 2), "workers": workers, "command": command}
+            "wall_s": round(time.perf_counter() - t0, 2), "workers": workers, "command": command,
+            "retries": sum(r.get("retries", 0) for r in results),
+            "infrastructure_failures": sum(bool(r.get("infrastructure")) for r in results)}
     written = table.write(out, results, f"rmfc_ros table ({mode}) beside the paper's Table 3", meta)
     return {**written, "meta": meta}

@@ -1,0 +1,79 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+"""`rmfc table` through ROS against a real infrastructure failure: a foreign /clock
+publisher on the worker's domain makes the plant refuse to start (one plant, one clock);
+the flight is flown again once it is gone, counted as a retry, and scores as the same
+flight headless. A flight the stack failed on every attempt is left out of its cell and
+its pairs, never counted as diverged (rmfc_ros.experiments.stats)."""
+import math
+import threading
+
+import pytest
+
+from rmfc_ros.experiments.runs import fly_headless
+from rmfc_ros.experiments.stats import summarize
+from rmfc_ros.experiments.table_run import TableSpec, run_table
+
+
+def row(controller, run, ise, diverged=False, infrastructure=None, retries=0):
+    return {"controller": controller, "scenario": "basic", "run": run, "ise": ise, "isci": 1.0,
+            "diverged": diverged, "infrastructure": infrastructure, "retries": retries}
+
+
+def test_an_infrastructure_failure_is_left_out_of_its_cell_and_its_pairs():
+    rows = [row("rmfc", k, 1.0 + k) for k in range(6)] + [row("bs", k, 2.0 + k) for k in range(5)]
+    rows.append(row("bs", 5, math.nan, infrastructure="the recorder could not write: disk full", retries=2))
+    bs = next(c for c in summarize(rows, ("controller", "scenario")) if c["controller"] == "bs")
+    assert bs["flights"] == 5 and bs["diverged"] == 0 and bs["infrastructure_failures"] == 1
+    assert bs["retries"] == 2 and bs["ise_median"] == 4.0
+    assert bs["p_vs_rmfc"] is not None                       # paired on the 5 runs both flew
+
+
+def test_the_table_flies_again_a_flight_the_stack_failed(tmp_path, domain):
+    rclpy = pytest.importorskip("rclpy")
+    from rclpy.executors import SingleThreadedExecutor
+    from rosgraph_msgs.msg import Clock
+
+    from rmfc_ros.ros.lifetime import close_nodes
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=(domain + 1) % 101)   # the table's first worker's domain
+    node = rclpy.create_node("other_plant", context=ctx)
+    pub = node.create_publisher(Clock, "/clock", 10)
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    out = tmp_path / "table"
+    gone = threading.Event()
+
+    def other_stack():          # publishes /clock until the first attempt has failed
+        while not gone.is_set():
+            pub.publish(Clock())
+            ex.spin_once(timeout_sec=0.05)
+            if (out / "failed").exists() and any((out / "failed").iterdir()):
+                close_nodes(ex, [node], ctx)
+                gone.set()
+    t = threading.Thread(target=other_stack, daemon=True)
+    t.start()
+    try:
+        spec = TableSpec(scenarios=("basic",), controllers=("rmfc",), runs=1, profiles=("full",),
+                         noise_levels=(), noise_runs=1)
+        res = run_table(spec, out, workers=1)
+    finally:
+        gone.set()
+        t.join(timeout=10)
+    assert res["meta"]["retries"] == 1 and res["meta"]["infrastructure_failures"] == 0
+    (cell,) = res["cells"]
+    assert cell["flights"] == 1 and cell["diverged"] == 0 and cell["retries"] == 1
+    assert cell["ise_median"] == pytest.approx(fly_headless(spec.flights[0])["ise"], rel=1e-9)
+    assert "Infrastructure: 1 flights flown again" in (out / "table.md").read_text()
+    assert list((out / "failed").iterdir())[0].name.endswith(".attempt1")
