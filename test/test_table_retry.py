@@ -71,9 +71,13 @@ def test_the_table_flies_again_a_flight_the_stack_failed(tmp_path, domain):
     finally:
         gone.set()
         t.join(timeout=10)
-    assert res["meta"]["retries"] == 1 and res["meta"]["infrastructure_failures"] == 0
+    # the other stack leaves once the first attempt has failed; a retry that starts before
+    # its participant has left the plant's graph fails too (and is counted as such)
+    failed = sorted(p.name for p in (out / "failed").iterdir())
+    n = len(failed)
+    assert 1 <= n <= 2 and failed[0].endswith(".attempt1"), failed
+    assert res["meta"]["retries"] == n and res["meta"]["infrastructure_failures"] == 0, res["meta"]
     (cell,) = res["cells"]
-    assert cell["flights"] == 1 and cell["diverged"] == 0 and cell["retries"] == 1
+    assert cell["flights"] == 1 and cell["diverged"] == 0 and cell["retries"] == n
     assert cell["ise_median"] == pytest.approx(fly_headless(spec.flights[0])["ise"], rel=1e-9)
-    assert "Infrastructure: 1 flights flown again" in (out / "table.md").read_text()
-    assert list((out / "failed").iterdir())[0].name.endswith(".attempt1")
+    assert f"Infrastructure: {n} flights flown again" in (out / "table.md").read_text()
