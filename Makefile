@@ -26,7 +26,6 @@ $(STAMP): requirements.txt requirements-dev.txt setup.py package.xml
 # the full table through the ROS 2 nodes (lockstep, recorded), one bag per flight under $(OUT):
 # 20 paired flights per cell, both profiles, the noise curve; statistics and plots from the bags
 run: setup
-	rm -rf $(OUT)
 	$(VENV)/bin/rmfc table --gains $(GAINS) --out $(OUT)
 
 table-headless: setup

@@ -119,14 +119,24 @@ def cmd_score(args) -> int:
 
 
 def cmd_table(args) -> int:
+    if args.headless and args.ros_all:
+        raise ConfigError("--headless and --ros-all: choose one")
+    route = "headless" if args.headless else "ros" if args.ros_all else "protocol"
     spec = TableSpec(scenarios=tuple(args.scenarios), controllers=tuple(args.controllers), runs=args.runs,
                      profiles=tuple(args.profiles), noise_levels=tuple(args.noise_levels),
                      noise_runs=args.noise_runs, seed=args.seed, base=flight_of(args), gains=args.gains,
-                     headless=args.headless)
+                     route=route)
     out = Path(args.out)
-    with tqdm(total=len(spec.flights), desc="rmfc table", unit="run", file=sys.stderr) as bar:
-        r = run_table(spec, out, args.workers, progress=lambda _: bar.update(1),
-                      command="rmfc " + " ".join(sys.argv[1:]))
+    with tqdm(total=0, desc="rmfc table", unit="flight", file=sys.stderr) as bar:
+        def on_plan(todo):
+            n_h, n_r = len(todo["headless"]), len(todo["ros"])
+            done = len(spec.headless_flights) + len(spec.ros_flights) - n_h - n_r
+            print(f"rmfc table: {n_h} flights on the batched core, {n_r} through ROS (about "
+                  f"{todo['bag_mb']:.0f} MB of bags in {out})" + (f"; {done} done by an earlier run" if done else ""),
+                  file=sys.stderr)
+            bar.reset(total=n_h + n_r)
+        r = run_table(spec, out, args.workers, progress=bar.update, command="rmfc " + " ".join(sys.argv[1:]),
+                      on_plan=on_plan)
     print((out / "table.md").read_text())
     m = r["meta"]
     print(f"{m['flights']} flights in {m['wall_s']:.1f} s with {m['workers']} workers -> {out}/table.json, "
@@ -301,7 +311,9 @@ def _study_parsers(sub) -> None:
     tu.set_defaults(func=cmd_tune)
     t = sub.add_parser("table", help="every scenario x controller beside the paper's Table 3")
     t.add_argument("--out", required=True)
-    t.add_argument("--headless", action="store_true")
+    t.add_argument("--headless", action="store_true", help="the batched core alone: no bags")
+    t.add_argument("--ros-all", action="store_true", help="every flight through the ROS nodes (about 1.5 h); "
+                   "default: the statistics on the batched core, run 1 of every cell through ROS")
     t.add_argument("--runs", type=int, default=DEFAULT_RUNS,
                    help=f"paired flights per cell (noise seed, mass and inertia drawn; default {DEFAULT_RUNS})")
     t.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the drawn mass and inertia")

@@ -45,3 +45,10 @@ python3-rosbags-pip:
   ubuntu:
     pip:
       packages: [rosbags]
+python3-zstandard-pip:
+  debian:
+    pip:
+      packages: [zstandard]
+  ubuntu:
+    pip:
+      packages: [zstandard]

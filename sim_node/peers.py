@@ -67,7 +67,7 @@ class Peers:
         return process_state(int(values["pid"]), self.proc)
 
     def names(self) -> list[str]:
-        """The peers' full names (this node and any the graph had not named yet left out)."""
+        """Every peer by its full name, this node and any the graph had not named yet left out."""
         return sorted({n for names in self.loop.values() for n in names if n.startswith("/") and n != self.me})
 
     def gone(self) -> str | None:
@@ -105,5 +105,5 @@ class Peers:
         return None
 
     def stopped(self) -> list[str]:
-        """Peers whose process is stopped (SIGSTOP): what a long wait is usually about."""
+        """Which peers' processes are stopped by a signal: what a long wait is usually about."""
         return [n for n in self.names() if self.state(n) == STOPPED]

@@ -13,8 +13,10 @@
 # limitations under the License.
 """The `rmfc` command as a user runs it: output, files and errors."""
 import json
+import os
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -102,7 +104,7 @@ def test_ros_table_values_equal_rmfc_score_on_its_bags_and_the_headless_flight(t
     out = tmp_path / "t"
     args = ("--scenarios", "payload", "--controllers", "bs", "rmfc", "--runs", "2", "--profiles", "full",
             "--noise-levels")
-    p = rmfc("table", "--out", str(out), *args, "--workers", "2")
+    p = rmfc("table", "--ros-all", "--out", str(out), *args, "--workers", "2")
     assert p.returncode == 0, p.stderr
     t = json.loads((out / "table.json").read_text())
     runs = t["runs"]
@@ -124,8 +126,43 @@ def test_ros_table_values_equal_rmfc_score_on_its_bags_and_the_headless_flight(t
         assert (out / "plots" / "payload" / png).exists()
     assert (out / "plots" / "box_full.png").exists()
     assert "| payload | R-MFC |" in (out / "table.md").read_text()
-    again = rmfc("table", "--out", str(out), "--scenarios", "payload")
-    assert again.returncode == 2 and "already holds bags" in again.stderr
+    other = rmfc("table", "--out", str(out), "--scenarios", "payload")
+    assert other.returncode == 2 and "holds another table" in other.stderr
+
+
+def test_the_default_table_flies_the_statistics_headless_and_run_1_through_ros_and_resumes(tmp_path):
+    """`make run`'s route: every flight on the batched core, run 1 of each cell also through
+    the ROS nodes, compared with its twin; killed during a ROS flight and run again, it
+    flies only what is missing and keeps the cut bag."""
+    import signal
+    out = tmp_path / "t"
+    cmd = [sys.executable, "-m", "rmfc_ros.cli", "table", "--out", str(out), "--scenarios", "payload",
+           "--controllers", "bs", "rmfc", "--runs", "3", "--profiles", "full", "--noise-levels", "--workers", "1"]
+    first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                             start_new_session=True)
+    deadline = time.monotonic() + 120
+    while not list(out.glob("payload-*-run01/*.mcap")):
+        assert time.monotonic() < deadline and first.poll() is None, first.stderr.read()
+        time.sleep(0.05)
+    time.sleep(1.0)
+    os.killpg(first.pid, signal.SIGKILL)          # mid-flight: the table and its nodes
+    first.wait()
+    rows = (out / "rows.jsonl").read_text().splitlines()
+    assert len(rows) == 6                           # the headless statistics were done
+    p = rmfc("table", *cmd[4:])
+    assert p.returncode == 0, p.stderr
+    assert "0 flights on the batched core, 2 through ROS" in p.stderr and "done by an earlier run" in p.stderr
+    assert [f.name.endswith(".interrupted") for f in (out / "failed").iterdir()] == [True]
+    t = json.loads((out / "table.json").read_text())
+    assert len(t["runs"]) == 6 and len(t["ros_runs"]) == 2
+    for r in t["ros_runs"]:
+        assert r["run"] == 1 and r["equal_to_headless"], r
+        scored = json.loads(rmfc("score", "--json", r["bag"]).stdout)[0]
+        assert scored["ise"] == r["ise"]
+    assert "2 of 2 equal their headless twins" in (out / "table.md").read_text()
+    again = rmfc("table", *cmd[4:])              # nothing left: nothing flown, the table the same
+    assert again.returncode == 0 and "0 flights on the batched core, 0 through ROS" in again.stderr
+    assert json.loads((out / "table.json").read_text())["cells"] == t["cells"]
 
 
 def test_tune_writes_a_gains_file_that_loads_with_its_command_and_options(tmp_path):

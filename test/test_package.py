@@ -26,7 +26,8 @@ DISTRIBUTION_KEYS = {"numpy": "python3-numpy", "scipy": "python3-scipy", "PyYAML
                      "matplotlib": "python3-matplotlib", "tqdm": "python3-tqdm", "mcap": "python3-mcap-pip",
                      "mcap-ros2-support": "python3-mcap-ros2-support-pip", "deap": "python3-deap-pip",
                      "dask": "python3-dask-distributed-pip", "distributed": "python3-dask-distributed-pip",
-                     "pyarrow": "python3-pyarrow-pip", "rosbags": "python3-rosbags-pip", "pytest": "python3-pytest"}
+                     "pyarrow": "python3-pyarrow-pip", "rosbags": "python3-rosbags-pip", "pytest": "python3-pytest",
+                     "zstandard": "python3-zstandard-pip"}
 
 
 def _package():

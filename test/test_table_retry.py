@@ -11,8 +11,9 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""`rmfc table` through ROS against a real infrastructure failure: a foreign /clock
-publisher on the worker's domain makes the plant refuse to start (one plant, one clock);
+"""`rmfc table` through ROS against a real infrastructure failure: another plant on the
+worker's domain (its /clock, its status) makes the table's plant refuse to fly (one plant,
+one clock);
 the flight is flown again once it is gone, counted as a retry, and scores as the same
 flight headless. A flight the stack failed on every attempt is left out of its cell and
 its pairs, never counted as diverged (rmfc_ros.experiments.stats)."""
@@ -42,14 +43,21 @@ def test_an_infrastructure_failure_is_left_out_of_its_cell_and_its_pairs():
 
 def test_the_table_flies_again_a_flight_the_stack_failed(tmp_path, domain):
     rclpy = pytest.importorskip("rclpy")
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
     from rclpy.executors import SingleThreadedExecutor
     from rosgraph_msgs.msg import Clock
 
     from rmfc_ros.ros.lifetime import close_nodes
+    from rmfc_ros.ros.qos import HEALTH_QOS
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=(domain + 1) % 101)   # the table's first worker's domain
     node = rclpy.create_node("other_plant", context=ctx)
     pub = node.create_publisher(Clock, "/clock", 10)
+    # a plant whose flight started first: the table's plant refuses to start beside it, or
+    # yields to it in flight if discovery was slower than its start (a busy machine)
+    status = node.create_publisher(DiagnosticArray, "/diagnostics", HEALTH_QOS)
+    status.publish(DiagnosticArray(status=[DiagnosticStatus(name="/other_plant", message="flying", values=[
+        KeyValue(key="started_at", value="0.0")])]))
     ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
     out = tmp_path / "table"
@@ -66,7 +74,7 @@ def test_the_table_flies_again_a_flight_the_stack_failed(tmp_path, domain):
     t.start()
     try:
         spec = TableSpec(scenarios=("basic",), controllers=("rmfc",), runs=1, profiles=("full",),
-                         noise_levels=(), noise_runs=1)
+                         noise_levels=(), noise_runs=1, route="ros")
         res = run_table(spec, out, workers=1)
     finally:
         gone.set()

@@ -31,6 +31,7 @@ import sys
 from pathlib import Path
 
 import yaml
+import zstandard
 from mcap.exceptions import EndOfFile, InvalidMagic
 from mcap.records import Channel, DataEnd, Message, Schema
 from mcap.stream_reader import CRCValidationError, StreamReader
@@ -159,10 +160,12 @@ def check_new_bag(path) -> None:
 class BagWriter:
     """Writes one rosbag2 directory. topics: {name: (type like 'nav_msgs/msg/Odometry',
     offered QoS string from qos_yaml)}. write(topic, cdr_bytes, log_time_ns); close() finishes the
-    MCAP (summary, index, rosbag2 metadata record) and metadata.yaml."""
+    MCAP (summary, index, rosbag2 metadata record) and metadata.yaml. compress: zstd
+    chunks (else uncompressed, what `ros2 bag record -s mcap` writes without a preset)."""
 
-    def __init__(self, directory: str | Path, topics: dict[str, tuple[str, list]]):
+    def __init__(self, directory: str | Path, topics: dict[str, tuple[str, list]], compress: bool = True):
         self.dir = Path(directory)
+        self.compression = CompressionType.ZSTD if compress else CompressionType.NONE
         try:
             self._open(topics)
         except OSError as e:   # a file in the way, read-only, full, a name too long
@@ -173,11 +176,12 @@ class BagWriter:
         self.dir.mkdir(parents=True, exist_ok=True)
         self.file = self.dir / f"{self.dir.name}_0.mcap"
         self._fh = open(self.file, "wb")
-        # uncompressed chunks, as `ros2 bag record -s mcap` writes by default. 128 KiB, not
-        # 1 MiB: closing a chunk stalls the write that fills it (measured max 0.35 ms against
-        # 3.3 ms for 1 MiB, a missed realtime period's worth), and a recorder killed outright
-        # loses at most the open chunk (~0.6 s of a run).
-        self._w = Writer(self._fh, chunk_size=128 * 1024, compression=CompressionType.NONE)
+        # zstd chunks, as rosbag2's MCAP plugin writes them with its zstd presets (every
+        # reader here reads them: rosbags, the mcap library, this module). 128 KiB, not
+        # 1 MiB: closing a chunk stalls the write that fills it (measured uncompressed: max
+        # 0.35 ms against 3.3 ms for 1 MiB, a missed realtime period's worth), and a
+        # recorder killed outright loses at most the open chunk (~0.6 s of a run).
+        self._w = Writer(self._fh, chunk_size=128 * 1024, compression=self.compression)
         self._w.start(profile="ros2", library="rmfc_ros")
         self.topics = topics
         self.counts = {t: 0 for t in topics}
@@ -296,6 +300,8 @@ def _read_file(f: Path, topics) -> tuple[list, bool]:
                     break
         except CRCValidationError as e:
             raise ConfigError(f"{f}: corrupt: {e}") from None
+        except zstandard.ZstdError as e:   # a cut chunk ends the file; one that does not decompress is damaged
+            raise ConfigError(f"{f}: corrupt: a chunk does not decompress ({e})") from None
         except InvalidMagic:
             raise ConfigError(f"{f} is not a readable MCAP bag (no MCAP magic)") from None
         except ConfigError:

@@ -142,7 +142,7 @@ def estimate_rms_error(estimate, true) -> list[float] | None:
 def row_of(spec: RunSpec, ise: float, isci: float, **extra) -> dict:
     f = spec.flight
     return row(f.scenario, f.controller, ise, isci, spec.profile, run=spec.run, vehicle=f.vehicle,
-               trajectory=f.trajectory, **f.draws, **extra)
+               trajectory=f.trajectory, name=spec.name(), **f.draws, **extra)
 
 
 def fly_headless(spec: RunSpec) -> dict:

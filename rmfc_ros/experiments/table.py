@@ -82,15 +82,15 @@ def _cell(c: dict) -> str:
     return s + (f", {lost} left out (infrastructure)" if lost else "")
 
 
-def markdown(lines: list[dict], curve: list[dict], runs: list[dict], title: str) -> str:
+def markdown(lines: list[dict], curve: list[dict], runs: list[dict], title: str, ros: list[dict] = ()) -> str:
+    """table.md: the cells per profile, the profiles side by side, the noise curve, the
+    flights through ROS and R-MFC's estimate error."""
     n = max((c["flights"] for c in lines), default=0)
     out = [f"# {title}", "",
            f"Each cell: median ISE [m² s] (interquartile range) of {n} paired flights, the flights that diverged "
            "left out and counted; p: two-sided Wilcoxon signed-rank test against R-MFC on the same flights "
            "(a diverged flight ranks worst); ratio: median / paper.", ""]
-    retried, lost = sum(r.get("retries", 0) for r in runs), sum(bool(r.get("infrastructure")) for r in runs)
-    out += [f"Infrastructure: {retried} flights flown again after the stack failed them (a node lost, a disk "
-            f"error), {lost} left out when every retry failed too; never counted against a law.", ""]
+    out += _through_ros(ros)
     for profile in dict.fromkeys(c["profile"] for c in lines):
         out += [f"## Profile: {profile}", "",
                 "| scenario | controller | ISE median (IQR) | p vs R-MFC | ISE (paper) | ratio "
@@ -121,7 +121,8 @@ def markdown(lines: list[dict], curve: list[dict], runs: list[dict], title: str)
             out.append(f"| {label(law)} | " + " | ".join(_cell(by[(law, x)]) if (law, x) in by else "—"
                                                          for x in levels) + " |")
         out.append("")
-    est = cells([r for r in runs if r["controller"] == "rmfc" and r["profile"] == "full"
+    with_estimate = runs if any(r.get("delta_f_rms") for r in runs) else list(ros)
+    est = cells([r for r in with_estimate if r["controller"] == "rmfc" and r["profile"] == "full"
                  and r.get("delta_f_rms")], ("scenario",))
     if est:
         out += ["R-MFC's estimate dF^ against the disturbance the plant applied (median over the flights of "
@@ -132,6 +133,24 @@ def markdown(lines: list[dict], curve: list[dict], runs: list[dict], title: str)
             med = np.median([r["delta_f_rms"] for r in rs], axis=0)
             out.append(f"| {s} | " + " | ".join(f"{v:.4f}" for v in med) + " |")
     return "\n".join(out) + "\n"
+
+
+def _through_ros(ros: list[dict]) -> list[str]:
+    """The lines on the flights through ROS: retries, and agreement with their headless twins."""
+    if not ros:
+        return []
+    retried, lost = sum(r.get("retries", 0) for r in ros), sum(bool(r.get("infrastructure")) for r in ros)
+    out = [f"Through ROS: {len(ros)} flights through the nodes, each scored from its bag. Infrastructure: "
+           f"{retried} flights flown again after the stack failed them (a node lost, a disk error), {lost} left "
+           "out when every retry failed too; never counted against a law."]
+    compared = [r for r in ros if "equal_to_headless" in r]
+    if compared:
+        differ = [r for r in compared if not r["equal_to_headless"]]
+        out[-1] += (f" {len(compared) - len(differ)} of {len(compared)} equal their headless twins (the "
+                    "statistics' flights) to 1e-9" + (": these differ:" if differ else "."))
+        out += ["", "| flight | ISE through ROS | ISE headless |", "|---|---|---|"] if differ else []
+        out += [f"| {r['name']} | {_g(r['ise'], 6)} | {_g(r['headless_ise'], 6)} |" for r in differ]
+    return out + [""]
 
 
 def box_plots(runs: list[dict], out: Path) -> list[Path]:
@@ -210,14 +229,23 @@ def _finite(x):
     return x
 
 
-def write(out: Path, runs: list[dict], title: str, meta: dict) -> dict:
-    """table.json, table.md and the box and noise-curve plots in out; returns the cells."""
+def write_json(out: Path, runs: list[dict], meta: dict, ros: list[dict] = ()) -> dict:
+    """table.json: meta, cells, noise curve, every flight of the statistics, and the flights
+    through ROS (ros_runs; in the protocol route each with its headless twin's ISE)."""
     out.mkdir(parents=True, exist_ok=True)
     lines, curve = table_cells(runs), curve_cells(runs)
-    (out / "table.json").write_text(json.dumps(_finite({"meta": meta, "cells": lines, "noise_curve": curve,
-                                                        "runs": runs}), indent=1, allow_nan=False))
-    (out / "table.md").write_text(markdown(lines, curve, runs, title))
+    doc = {"meta": meta, "cells": lines, "noise_curve": curve, "runs": runs, "ros_runs": list(ros)}
+    tmp = out / "table.json.tmp"      # a reader never sees half a file
+    tmp.write_text(json.dumps(_finite(doc), indent=1, allow_nan=False))
+    tmp.replace(out / "table.json")
+    return {"cells": lines, "noise_curve": curve}
+
+
+def write(out: Path, runs: list[dict], title: str, meta: dict, ros: list[dict] = ()) -> dict:
+    """table.json, table.md and the box and noise-curve plots in out; returns the cells."""
+    written = write_json(out, runs, meta, ros)
+    (out / "table.md").write_text(markdown(written["cells"], written["noise_curve"], runs, title, ros))
     (out / "plots").mkdir(exist_ok=True)
     box_plots(runs, out / "plots")
-    noise_curve_plot(curve, out / "plots" / "noise_curve.png")
-    return {"cells": lines, "noise_curve": curve}
+    noise_curve_plot(written["noise_curve"], out / "plots" / "noise_curve.png")
+    return written

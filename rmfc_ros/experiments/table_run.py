@@ -12,10 +12,26 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """`rmfc table` as a job: its spec (TableSpec), the flights it makes (runs.table_runs),
-flown on a process pool headless or through ROS (each worker on its own ROS domain),
-then table.json, table.md and the plots (table.write, plots.plot_bags)."""
+flown on a process pool, then table.json, table.md and the plots (table.write,
+plots.plot_bags).
+
+Routes (TableSpec.route):
+- "protocol" (the default, `make run`): every flight on the batched core (the statistics),
+  and the protocol flight of every cell (run 1) also through the ROS nodes into a bag,
+  scored from it and compared with its headless twin (equal to 1e-9 or listed);
+- "ros" (`--ros-all`): every flight through ROS, the statistics from the bags;
+- "headless": the batched core alone.
+
+A table is resumable: each finished flight is a line of OUT/rows.jsonl, so a run killed
+and started again flies only what is missing (an unfinished flight's bag is moved to
+OUT/failed/), and table.json is rewritten as flights finish. OUT must hold the same table
+(OUT/spec.json) or be new; nothing in it is deleted.
+"""
 from __future__ import annotations
 
+import json
+import logging
+import math
 import multiprocessing as mp
 import os
 import time
@@ -27,6 +43,7 @@ from rmfc_ros.core.control.factory import controllers
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments import table
+from rmfc_ros.experiments.batch import fly_batch
 from rmfc_ros.experiments.plots import plot_bags
 from rmfc_ros.experiments.runs import (
     DEFAULT_RUNS,
@@ -35,16 +52,21 @@ from rmfc_ros.experiments.runs import (
     NOISE_RUNS,
     PROFILES,
     TABLE_SCENARIOS,
-    fly_headless,
+    row_of,
     table_runs,
 )
+
+ROUTES = ("protocol", "ros", "headless")
+BAG_MB_PER_S = 0.06     # [MB per s of flight] a bag with zstd chunks, measured (docs: README Results)
+EQUAL = 1e-9            # relative ISE difference within which a ROS flight equals its headless twin
+log = logging.getLogger("rmfc_ros.table")
 
 
 @dataclass(frozen=True)
 class TableSpec:
     """What `rmfc table` flies: scenarios x controllers x profiles, `runs` paired flights a
     cell, the noise curve (noise_levels x noise_runs), on base's vehicle and trajectory,
-    with gains from `gains` (a directory, None: config/gains); headless or through ROS."""
+    with gains from `gains` (a directory, None: config/gains), by `route` (module doc)."""
 
     scenarios: tuple = TABLE_SCENARIOS
     controllers: tuple = field(default_factory=lambda: tuple(controllers()))
@@ -55,9 +77,11 @@ class TableSpec:
     seed: int = DEFAULT_SEED
     base: Flight = field(default_factory=Flight)
     gains: str | None = None
-    headless: bool = False
+    route: str = "protocol"
 
     def __post_init__(self):
+        if self.route not in ROUTES:
+            raise ConfigError(f"route {self.route!r}: one of {', '.join(ROUTES)}")
         for k in ("runs", "noise_runs"):
             if getattr(self, k) < 1:
                 raise ConfigError(f"--{k.replace('_', '-')} must be at least 1, got {getattr(self, k)}")
@@ -73,6 +97,42 @@ class TableSpec:
                           noise_levels=self.noise_levels, noise_runs=self.noise_runs, seed=self.seed,
                           vehicle=self.base.vehicle, trajectory=self.base.trajectory, gains=self.gains)
 
+    @property
+    def ros_flights(self) -> list:
+        """The RunSpecs flown through ROS: every one, run 1 of each cell, or none."""
+        return {"ros": self.flights, "protocol": [r for r in self.flights if r.run == 1]}.get(self.route, [])
+
+    @property
+    def headless_flights(self) -> list:
+        return [] if self.route == "ros" else self.flights
+
+    def key(self) -> dict:
+        """What makes two tables the same (OUT/spec.json)."""
+        return {"scenarios": list(self.scenarios), "controllers": list(self.controllers), "runs": self.runs,
+                "profiles": list(self.profiles), "noise_levels": list(self.noise_levels),
+                "noise_runs": self.noise_runs, "seed": self.seed, "vehicle": self.base.vehicle,
+                "trajectory": self.base.trajectory, "gains": self.gains, "route": self.route}
+
+
+def batch_groups(specs: list) -> list[list]:
+    """RunSpecs in batches the batched core can fly together (one law, profile, scenario,
+    options and gains each: a cell, or a law's noise curve)."""
+    groups: dict = {}
+    for s in specs:
+        f = s.flight
+        gains = None if s.gains is None else repr(sorted(vars(s.gains).items()))
+        key = (f.scenario, f.controller, s.profile, tuple(sorted(f.options.items())), f.trajectory, f.seconds,
+               f.vehicle, gains)
+        groups.setdefault(key, []).append(s)
+    return list(groups.values())
+
+
+def fly_group(specs: list) -> list[dict]:
+    """The table rows of one batch (experiments.batch: each equals its scalar flight to 1e-9)."""
+    res = fly_batch([s.flight for s in specs], gains=[s.gains for s in specs])
+    return [row_of(s, float(res.ise[i]), float(res.isci[i]), diverged=bool(res.diverged[i]),
+                   t_end=float(res.t_end[i])) for i, s in enumerate(specs)]
+
 
 def _init_ros_worker(base_domain: int, counter) -> None:
     """Each table worker flies on its own DDS domain, so parallel runs cannot hear each other."""
@@ -82,40 +142,127 @@ def _init_ros_worker(base_domain: int, counter) -> None:
     os.environ["ROS_DOMAIN_ID"] = str((base_domain + 1 + i) % 101)
 
 
-def run_table(spec: TableSpec, out: Path, workers: int, progress=None, command: str = "") -> dict:
-    """Fly every flight of spec into out (bags through ROS), write the table and plots;
-    progress(row) after each flight. Returns {"cells", "noise_curve", "meta"}."""
-    runs = spec.flights
-    if not spec.headless and out.exists() and any(out.rglob("*.mcap")):
-        raise ConfigError(f"{out} already holds bags: give a new --out directory")
+class Rows:
+    """OUT/rows.jsonl: every finished flight's row, by route and name; add() appends one."""
+
+    def __init__(self, out: Path):
+        self.path = out / "rows.jsonl"
+        self.rows = {"headless": {}, "ros": {}}
+        if self.path.exists():
+            for line in self.path.read_text().splitlines():
+                try:
+                    r = json.loads(line)
+                except ValueError:      # the last line of a killed run may be cut
+                    continue
+                self.rows[r["route"]][r["name"]] = r
+
+    def add(self, route: str, r: dict) -> None:
+        r = {**r, "route": route}
+        self.rows[route][r["name"]] = r
+        with open(self.path, "a") as f:
+            f.write(json.dumps(r) + "\n")
+
+
+def _open(spec: TableSpec, out: Path) -> Rows:
+    """OUT for this table: new, or holding the same one (resumed); a flight's bag without a
+    row (the run was killed during it) is moved to OUT/failed/."""
     out.mkdir(parents=True, exist_ok=True)
+    key, saved = spec.key(), out / "spec.json"
+    if saved.exists() and json.loads(saved.read_text()) != key:
+        raise ConfigError(f"{out} holds another table ({saved}): give a new --out, or the same options to resume")
+    if not saved.exists() and any(out.rglob("*.mcap")):
+        raise ConfigError(f"{out} already holds bags of something else: give a new --out directory")
+    saved.write_text(json.dumps(key, indent=1))
+    rows = Rows(out)
+    for s in spec.ros_flights:
+        bag = out / s.name()
+        if bag.exists() and s.name() not in rows.rows["ros"]:
+            kept = out / "failed" / f"{s.name()}.interrupted"
+            kept.parent.mkdir(exist_ok=True)
+            bag.rename(kept)
+            log.warning(f"{s.name()}: its flight was cut short by the last run; bag kept in {kept}, flying it again")
+    return rows
+
+
+def plan(spec: TableSpec, rows: Rows) -> dict:
+    """What is left to fly of the table, per route, and the disk its bags will take [MB]."""
+    headless = [s for s in spec.headless_flights if s.name() not in rows.rows["headless"]]
+    ros = [s for s in spec.ros_flights if s.name() not in rows.rows["ros"]]
+    return {"headless": headless, "ros": ros, "bag_mb": sum(s.flight.seconds for s in ros) * BAG_MB_PER_S}
+
+
+def run_table(spec: TableSpec, out: Path, workers: int, progress=None, command: str = "", on_plan=None) -> dict:
+    """Fly what is left of spec's table into out, write the table and plots; on_plan(plan)
+    before the first flight, progress(n) after each n flights. Returns {"cells",
+    "noise_curve", "meta"}."""
+    rows = _open(spec, out)
+    todo = plan(spec, rows)
+    if on_plan:
+        on_plan(todo)
     t0 = time.perf_counter()
-    workers = max(1, min(workers, len(runs)))
     ctx = mp.get_context("spawn")
-    if spec.headless:
-        pool, fn, jobs = ctx.Pool(workers), fly_headless, runs
-    else:
+    last_write = [0.0]
+
+    def finished(route, new):
+        for r in new:
+            rows.add(route, r)
+        if progress:
+            progress(len(new))
+        if time.perf_counter() - last_write[0] > 5.0:      # table.json as flights finish
+            last_write[0] = time.perf_counter()
+            _write(spec, out, rows, t0, workers, command, json_only=True)
+
+    if todo["headless"]:
+        groups = batch_groups(todo["headless"])
+        with ctx.Pool(max(1, min(workers, len(groups)))) as pool:
+            for new in pool.imap_unordered(fly_group, groups):
+                finished("headless", new)
+    if todo["ros"]:
         from rmfc_ros.experiments.ros_route import fly_table_run  # deferred: `--headless` runs without ROS
         base = int(os.environ.get("ROS_DOMAIN_ID", "0"))
-        pool = ctx.Pool(workers, initializer=_init_ros_worker, initargs=(base, ctx.Value("i", 0)))
-        fn, jobs = fly_table_run, [(r, out) for r in runs]
-    results = []
-    with pool:
-        for r in pool.imap(fn, jobs):
-            results.append(r)
-            if progress:
-                progress(r)
-    if not spec.headless:
-        for scen in dict.fromkeys(r["scenario"] for r in results if r["profile"] == "full"):
-            first = [r for r in results if r["scenario"] == scen and r["profile"] == "full" and r["run"] == 1]
-            plot_bags([r["bag"] for r in first], out / "plots" / scen,
-                      labels=[table.label(r["controller"]) for r in first])
-    mode = "headless" if spec.headless else "ros-lockstep"
-    meta = {"mode": mode, "flights": len(runs), "runs_per_cell": spec.runs, "profiles": list(spec.profiles),
-            "noise_levels": list(spec.noise_levels), "noise_runs": spec.noise_runs, "seed": spec.seed,
-            "vehicle": spec.base.vehicle, "trajectory": spec.base.trajectory, "gains": spec.gains or "config/gains",
+        n = max(1, min(workers, len(todo["ros"])))
+        with ctx.Pool(n, initializer=_init_ros_worker, initargs=(base, ctx.Value("i", 0))) as pool:
+            for r in pool.imap(fly_table_run, [(s, out) for s in todo["ros"]]):
+                finished("ros", [r])
+    return _write(spec, out, rows, t0, workers, command)
+
+
+def _compared(ros: list[dict], headless: dict) -> list[dict]:
+    """ROS rows with their headless twin's ISE and whether they are equal (EQUAL)."""
+    out = []
+    for r in ros:
+        h = headless.get(r["name"])
+        if h is not None and not r.get("infrastructure"):
+            same = (r["diverged"] == h["diverged"] and math.isfinite(r["ise"])
+                    and abs(r["ise"] - h["ise"]) <= EQUAL * max(abs(h["ise"]), 1e-12))
+            r = {**r, "headless_ise": h["ise"], "equal_to_headless": bool(same)}
+        out.append(r)
+    return out
+
+
+def _write(spec: TableSpec, out: Path, rows: Rows, t0: float, workers: int, command: str,
+           json_only: bool = False) -> dict:
+    order = [s.name() for s in spec.flights]
+    stats_route = "ros" if spec.route == "ros" else "headless"
+    results = [rows.rows[stats_route][n] for n in order if n in rows.rows[stats_route]]
+    ros = [rows.rows["ros"][s.name()] for s in spec.ros_flights if s.name() in rows.rows["ros"]]
+    ros = _compared(ros, rows.rows["headless"]) if spec.route == "protocol" else ros
+    meta = {"mode": {"protocol": "headless statistics, protocol flights through ROS", "ros": "ros-lockstep",
+                     "headless": "headless"}[spec.route],
+            "flights": len(results), "planned": len(spec.flights), "ros_flights": len(ros),
+            "runs_per_cell": spec.runs, "profiles": list(spec.profiles), "noise_levels": list(spec.noise_levels),
+            "noise_runs": spec.noise_runs, "seed": spec.seed, "vehicle": spec.base.vehicle,
+            "trajectory": spec.base.trajectory, "gains": spec.gains or "config/gains",
             "wall_s": round(time.perf_counter() - t0, 2), "workers": workers, "command": command,
-            "retries": sum(r.get("retries", 0) for r in results),
-            "infrastructure_failures": sum(bool(r.get("infrastructure")) for r in results)}
-    written = table.write(out, results, f"rmfc_ros table ({mode}) beside the paper's Table 3", meta)
+            "retries": sum(r.get("retries", 0) for r in ros),
+            "infrastructure_failures": sum(bool(r.get("infrastructure")) for r in ros),
+            "equal_to_headless": sum(bool(r.get("equal_to_headless")) for r in ros)}
+    if json_only:
+        table.write_json(out, results, meta, ros)
+        return {}
+    for scen in dict.fromkeys(r["scenario"] for r in ros if r["profile"] == "full"):
+        first = [r for r in ros if r["scenario"] == scen and r["profile"] == "full" and r["run"] == 1
+                 and not r.get("infrastructure")]
+        plot_bags([r["bag"] for r in first], out / "plots" / scen, labels=[table.label(r["controller"]) for r in first])
+    written = table.write(out, results, f"rmfc_ros table ({meta['mode']}) beside the paper's Table 3", meta, ros)
     return {**written, "meta": meta}
