@@ -127,16 +127,32 @@ def cmd_table(args) -> int:
                      noise_runs=args.noise_runs, seed=args.seed, base=flight_of(args), gains=args.gains,
                      route=route)
     out = Path(args.out)
-    with tqdm(total=0, desc="rmfc table", unit="flight", file=sys.stderr) as bar:
-        def on_plan(todo):
-            n_h, n_r = len(todo["headless"]), len(todo["ros"])
-            done = len(spec.headless_flights) + len(spec.ros_flights) - n_h - n_r
-            print(f"rmfc table: {n_h} flights on the batched core, {n_r} through ROS (about "
-                  f"{todo['bag_mb']:.0f} MB of bags in {out})" + (f"; {done} done by an earlier run" if done else ""),
-                  file=sys.stderr)
-            bar.reset(total=n_h + n_r)
-        r = run_table(spec, out, args.workers, progress=bar.update, command="rmfc " + " ".join(sys.argv[1:]),
+    bars = {}
+
+    def on_plan(todo):
+        n_h, n_r = len(todo["headless"]), len(todo["ros"])
+        done = len(spec.headless_flights) + len(spec.ros_flights) - n_h - n_r
+        print(f"rmfc table: {n_h} flights on the batched core, {n_r} through ROS (about "
+              f"{todo['bag_mb']:.0f} MB of bags in {out})" + (f"; {done} done by an earlier run" if done else ""),
+              file=sys.stderr)
+        bars.update(totals={"headless": n_h, "ros": n_r})
+
+    def progress(route, n):
+        # a bar per route, from its first flight, with its own rate and ETA: a ROS flight
+        # takes about 1,000x a batched one
+        if route not in bars:
+            bars[route] = tqdm(total=bars["totals"][route], unit="flight", file=sys.stderr,
+                               desc="batched core" if route == "headless" else "through ROS")
+        bars[route].update(n)
+        if bars[route].n >= bars[route].total:
+            bars[route].close()
+    try:
+        r = run_table(spec, out, args.workers, progress=progress, command="rmfc " + " ".join(sys.argv[1:]),
                       on_plan=on_plan)
+    finally:
+        for route in ("headless", "ros"):
+            if route in bars:
+                bars[route].close()
     print((out / "table.md").read_text())
     m = r["meta"]
     print(f"{m['flights']} flights in {m['wall_s']:.1f} s with {m['workers']} workers -> {out}/table.json, "

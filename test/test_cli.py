@@ -159,7 +159,7 @@ def test_the_default_table_flies_the_statistics_headless_and_run_1_through_ros_a
         assert r["run"] == 1 and r["equal_to_headless"], r
         scored = json.loads(rmfc("score", "--json", r["bag"]).stdout)[0]
         assert scored["ise"] == r["ise"]
-    assert "2 of 2 equal their headless twins" in (out / "table.md").read_text()
+    assert "2 of 2 agree with their headless twins" in (out / "table.md").read_text()
     again = rmfc("table", *cmd[4:])              # nothing left: nothing flown, the table the same
     assert again.returncode == 0 and "0 flights on the batched core, 0 through ROS" in again.stderr
     assert json.loads((out / "table.json").read_text())["cells"] == t["cells"]

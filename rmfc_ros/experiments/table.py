@@ -146,10 +146,14 @@ def _through_ros(ros: list[dict]) -> list[str]:
     compared = [r for r in ros if "equal_to_headless" in r]
     if compared:
         differ = [r for r in compared if not r["equal_to_headless"]]
-        out[-1] += (f" {len(compared) - len(differ)} of {len(compared)} equal their headless twins (the "
-                    "statistics' flights) to 1e-9" + (": these differ:" if differ else "."))
+        both = sum(r["equal_to_headless"] and r["diverged"] for r in compared)
+        out[-1] += (f" {len(compared) - len(differ)} of {len(compared)} agree with their headless twins (the "
+                    f"statistics' flights): the same ISE to 1e-9, or diverged on both routes ({both}; the ISE of "
+                    "a diverged flight stops at the 50 m rule headless, at the first gate or failsafe through "
+                    "ROS)" + (". These differ:" if differ else "."))
         out += ["", "| flight | ISE through ROS | ISE headless |", "|---|---|---|"] if differ else []
-        out += [f"| {r['name']} | {_g(r['ise'], 6)} | {_g(r['headless_ise'], 6)} |" for r in differ]
+        out += [f"| {r['name']} | {_g(r['ise'], 6)}{' (diverged)' if r['diverged'] else ''} | "
+                f"{_g(r['headless_ise'], 6)}{' (diverged)' if r['headless_diverged'] else ''} |" for r in differ]
     return out + [""]
 
 

@@ -193,7 +193,9 @@ def plan(spec: TableSpec, rows: Rows) -> dict:
 
 def run_table(spec: TableSpec, out: Path, workers: int, progress=None, command: str = "", on_plan=None) -> dict:
     """Fly what is left of spec's table into out, write the table and plots; on_plan(plan)
-    before the first flight, progress(n) after each n flights. Returns {"cells",
+    before the first flight, progress(route, n) as a route's flights start (n = 0) and
+    after each n of them ("headless" first, then "ros": their flights take very different
+    times). Returns {"cells",
     "noise_curve", "meta"}."""
     rows = _open(spec, out)
     todo = plan(spec, rows)
@@ -207,18 +209,22 @@ def run_table(spec: TableSpec, out: Path, workers: int, progress=None, command: 
         for r in new:
             rows.add(route, r)
         if progress:
-            progress(len(new))
+            progress(route, len(new))
         if time.perf_counter() - last_write[0] > 5.0:      # table.json as flights finish
             last_write[0] = time.perf_counter()
             _write(spec, out, rows, t0, workers, command, json_only=True)
 
     if todo["headless"]:
+        if progress:
+            progress("headless", 0)
         groups = batch_groups(todo["headless"])
         with ctx.Pool(max(1, min(workers, len(groups)))) as pool:
             for new in pool.imap_unordered(fly_group, groups):
                 finished("headless", new)
     if todo["ros"]:
         from rmfc_ros.experiments.ros_route import fly_table_run  # deferred: `--headless` runs without ROS
+        if progress:
+            progress("ros", 0)
         base = int(os.environ.get("ROS_DOMAIN_ID", "0"))
         n = max(1, min(workers, len(todo["ros"])))
         with ctx.Pool(n, initializer=_init_ros_worker, initargs=(base, ctx.Value("i", 0))) as pool:
@@ -228,14 +234,18 @@ def run_table(spec: TableSpec, out: Path, workers: int, progress=None, command: 
 
 
 def _compared(ros: list[dict], headless: dict) -> list[dict]:
-    """ROS rows with their headless twin's ISE and whether they are equal (EQUAL)."""
+    """ROS rows with their headless twin's ISE and whether they agree: the same ISE to
+    EQUAL, or diverged on both routes."""
     out = []
     for r in ros:
         h = headless.get(r["name"])
         if h is not None and not r.get("infrastructure"):
-            same = (r["diverged"] == h["diverged"] and math.isfinite(r["ise"])
-                    and abs(r["ise"] - h["ise"]) <= EQUAL * max(abs(h["ise"]), 1e-12))
-            r = {**r, "headless_ise": h["ise"], "equal_to_headless": bool(same)}
+            # diverged on both routes is the same result (a diverged flight ranks worst): its
+            # ISE stops at different points, the 50 m rule headless, the first gate through ROS
+            same = (r["diverged"] and h["diverged"]) or (
+                r["diverged"] == h["diverged"] and math.isfinite(r["ise"])
+                and abs(r["ise"] - h["ise"]) <= EQUAL * max(abs(h["ise"]), 1e-12))
+            r = {**r, "headless_ise": h["ise"], "headless_diverged": h["diverged"], "equal_to_headless": bool(same)}
         out.append(r)
     return out
 

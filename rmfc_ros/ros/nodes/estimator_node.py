@@ -130,7 +130,7 @@ class EstimatorNode(ManagedNode):
         why = check_estimate(d, self.limits)
         if why:
             self.health.refuse("disturbance (own output)", why)
-            self.health.no_answer(ns, f"its estimate {why}")
+            self.health.no_answer(ns, why)
             return
         self.pub.publish(M.accel_msg(d, ns, frame=self.frames.odom, out=self.msg))
 

@@ -72,7 +72,7 @@ class TrajectoryNode(Node):
         ref = self.traj.sample(ns * 1e-9)
         why = check_reference(ref.position, self.limits)
         if why:
-            self.health.no_answer(ns, f"its reference {why}", law=False)
+            self.health.no_answer(ns, f"its reference: {why}", law=False)
             return self.health.refuse("reference (own output)", why)
         self.last_ns = ns
         self.pub.publish(M.reference_msg(ref, ns, out=self.msg, frames=self.frames))
