@@ -43,7 +43,7 @@ import time
 from rmfc_ros.core.odometry import generalized_from_odom
 from rmfc_ros.core.safety import OdomGate
 from rmfc_ros.core.timebase import step_ns
-from sim_node.supervisor import FLEW, INFRASTRUCTURE, VEHICLE, FlightSupervisor, Outcome
+from sim_node.supervisor import FLEW, FLYING, INFRASTRUCTURE, VEHICLE, FlightSupervisor, Outcome
 
 # Samples the plant may run ahead of the recorder (lockstep): below LOOP_QOS's depth of
 # 100, so a reliable writer never overwrites a sample the recorder has not taken.
@@ -236,7 +236,7 @@ class LockstepStepper:
     def on_invalid(self, ns: int, why: str) -> None:
         """The source's command for sample ns [ns] was refused (why): the law failed it."""
         loop = self.loop
-        if ns == loop.ns() and not loop.blocked and loop.sup.state == "flying":
+        if ns == loop.ns() and not loop.blocked and loop.sup.state == FLYING:
             t = loop.sim.t
             loop.sup.engage_failsafe(t, f"the command for t={t:.2f} s was refused: {why}")
             loop.out.failsafe_engaged(loop.sup)
