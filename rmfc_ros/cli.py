@@ -230,8 +230,9 @@ def cmd_sweep(args) -> int:
     done = len(list((out / "chunks").glob("*.parquet"))) if (out / "chunks").is_dir() else 0
     with tqdm(total=total, initial=min(done, total), desc="rmfc sweep", unit="chunk", file=sys.stderr) as bar:
         r = run_sweep(spec, out, args.workers, args.scheduler, progress=bar.update)
-    print(f"{r['flights']} flights in {r['chunks']} chunks ({r['run']} flown now, {r['skipped']} already on disk) "
-          f"in {r['wall_s']:.1f} s -> {out}/flights.parquet, {out}/summary.csv")
+    print(f"{r['flights']} flights in {r['chunks']} chunks ({r['run']} flown now, {r['skipped']} already on disk, "
+          f"{len(r['retried'])} flown again after an infrastructure failure) in {r['wall_s']:.1f} s -> "
+          f"{out}/flights.parquet, {out}/summary.csv")
     return 0
 
 

@@ -120,6 +120,17 @@ os.kill({procs[1].pid}, signal.SIGKILL)
     got = rows(out)
     assert len(got) == r["flights"] == 2 * 2 * 12
     assert len({(x["cell"], x["run"]) for x in got}) == len(got)
+    # every chunk the killed worker had started was flown again and is counted as such
+    marks = {m.stem: m.read_text().split() for m in (out / "chunks").glob("*.attempts")}
+    cut = {name for name, pids in marks.items() if str(procs[1].pid) in pids[:-1]}
+    assert set(r["retried"]) == {name for name, pids in marks.items() if len(pids) > 1} >= cut
+    assert r["retried"] or str(procs[1].pid) not in {p for pids in marks.values() for p in pids}
+    assert got == rows_of_a_clean_sweep(spec, tmp_path)
+
+
+def rows_of_a_clean_sweep(spec, tmp_path):
+    run_sweep(spec, tmp_path / "clean", workers=2)
+    return rows(tmp_path / "clean")
 
 
 def test_a_killed_sweep_resumes_without_redoing_or_losing_a_row(tmp_path):

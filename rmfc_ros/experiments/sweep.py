@@ -40,13 +40,16 @@ resumes from them), flights.parquet (one row per flight: the cell, the run, ever
 parameter, ise, isci, fitness, diverged, t_divergence), summary.csv (median, IQR and
 failure rate per cell), ecdf_ise.png, box_ise.png, and ise_vs_<parameter>.png for every
 drawn parameter (binned medians: with noise_amplitude drawn, the noise-robustness
-curve). `gains: DIR` flies every law with DIR/<controller>.yaml.
+curve). `gains: DIR` flies every law with DIR/<controller>.yaml. A chunk flown again
+(its worker lost, or an error) is named in the log and counted (`retried`); its rows are
+its last attempt's, the same as a first one's (a chunk's rows depend on it alone).
 """
 from __future__ import annotations
 
 import csv
 import itertools
 import json
+import logging
 import os
 import time
 from dataclasses import dataclass, field
@@ -64,6 +67,12 @@ from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle
 from rmfc_ros.experiments.batch import fly_batch
 from rmfc_ros.experiments.stats import summarize
+
+# Attempts of a chunk after an error in it (a worker's death is Dask's own count:
+# distributed.scheduler.allowed-failures, 3); every attempt is said in the log, and a
+# chunk that failed them all is missing (assemble: run the sweep again), never a result
+RETRIES = 2
+log = logging.getLogger("rmfc_ros.sweep")
 
 KEYS = ("controllers", "scenarios", "trajectories", "vehicles", "runs", "seed", "duration", "chunk",
         "distributions", "gains")
@@ -193,7 +202,12 @@ def plan(spec: SweepSpec) -> list[dict]:
 
 
 def run_chunk(chunk: dict) -> list[dict]:
-    """The rows of one chunk: its flights in one batch (a Dask task; pure)."""
+    """The rows of one chunk: its flights in one batch (a Dask task; its rows depend on
+    the chunk alone). With chunk["attempts"] (a file path), each attempt first appends a
+    line to it, so the sweep can count the chunks flown again after a worker was lost."""
+    if chunk.get("attempts"):
+        with open(chunk["attempts"], "a") as f:
+            f.write(f"{os.getpid()}\n")
     controller, scenario, trajectory, vehicle = chunk["cell"]
     gains = load_gains(controller, Path(chunk["gains"]) / f"{controller}.yaml") if chunk.get("gains") else None
     d = chunk["draws"]
@@ -245,25 +259,51 @@ def run_sweep(spec: SweepSpec, out: Path, workers: int = 2, scheduler: str | Non
     chunks = plan(spec)
     todo = [c for c in chunks if not (out / "chunks" / f"{c['name']}.parquet").exists()]
     t0 = time.perf_counter()
+    retried = []
     if todo:
+        marks = {c["name"]: out / "chunks" / f"{c['name']}.attempts" for c in todo}
+        for m in marks.values():
+            m.unlink(missing_ok=True)
         client, cluster = _client(workers, scheduler)
         try:
-            futures = [client.submit(run_chunk, c, key=f"rmfc-chunk-{c['name']}-{spec.seed}", pure=False, retries=2)
+            futures = [client.submit(run_chunk, {**c, "attempts": str(marks[c["name"]])},
+                                     key=f"rmfc-chunk-{c['name']}-{spec.seed}", pure=False, retries=RETRIES)
                        for c in todo]
             names = {f.key: c["name"] for f, c in zip(futures, todo)}
-            for fut in as_completed(futures):
-                _write_chunk(out / "chunks" / f"{names[fut.key]}.parquet", fut.result())
+            done = as_completed(futures)
+            futures.clear()
+            for fut in done:
+                name = names[fut.key]
+                try:
+                    _write_chunk(out / "chunks" / f"{name}.parquet", fut.result())
+                except Exception as e:     # every retry failed: its flights are missing, never a law's result
+                    log.error(f"chunk {name} failed after its retries ({type(e).__name__}: {e})")
+                # on disk now: a worker lost later must not make the scheduler fly it again
+                fut.release()
+                if _attempts(marks[name]) > 1:
+                    log.warning(f"chunk {name} was flown {_attempts(marks[name])} times (a worker lost or an "
+                                "error); its rows are the last attempt's, the same as a first one's")
                 if progress:
                     progress(1)
         finally:
             client.close()
             if cluster is not None:
                 cluster.close()
+        retried = [c["name"] for c in todo if _attempts(marks[c["name"]]) > 1]
     table = assemble(out, chunks)
     summary(table, out)
     plots(table, out)
     return {"flights": len(table), "chunks": len(chunks), "run": len(todo), "skipped": len(chunks) - len(todo),
-            "wall_s": time.perf_counter() - t0}
+            "retried": retried, "wall_s": time.perf_counter() - t0}
+
+
+def _attempts(mark: Path) -> int:
+    """Attempts a chunk's marker file counts (0 where it is not readable here: the workers of
+    a remote scheduler write it on their own disk)."""
+    try:
+        return len(mark.read_text().split())
+    except OSError:
+        return 0
 
 
 def assemble(out: Path, chunks: list[dict]):
