@@ -89,3 +89,16 @@ def test_the_table_flies_again_a_flight_the_stack_failed(tmp_path, domain):
     assert cell["flights"] == 1 and cell["diverged"] == 0 and cell["retries"] == n
     assert cell["ise_median"] == pytest.approx(fly_headless(spec.flights[0])["ise"], rel=1e-9)
     assert f"Infrastructure: {n} flights flown again" in (out / "table.md").read_text()
+
+
+def test_a_table_run_again_flies_the_flights_the_stack_failed_and_not_the_others(tmp_path):
+    from rmfc_ros.experiments.table_run import Rows, plan
+    spec = TableSpec(scenarios=("basic",), controllers=("rmfc", "bs"), runs=1, profiles=("full",),
+                     noise_levels=(), noise_runs=1, route="ros")
+    rows = Rows(tmp_path)
+    ok, failed = spec.flights
+    rows.add("ros", {**row("rmfc", 1, 0.001), "name": ok.name()})
+    rows.add("ros", {**row("bs", 1, math.nan, infrastructure="the recorder could not write", retries=2),
+                     "name": failed.name()})
+    todo = plan(spec, Rows(tmp_path))          # read back from rows.jsonl, as a new run does
+    assert [s.name() for s in todo["ros"]] == [failed.name()] and todo["headless"] == []

@@ -57,7 +57,7 @@ from rmfc_ros.experiments.runs import (
 )
 
 ROUTES = ("protocol", "ros", "headless")
-BAG_MB_PER_S = 0.06     # [MB per s of flight] a bag with zstd chunks, measured (docs: README Results)
+BAG_MB_PER_S = 0.04     # [MB per s of flight] a table bag (zstd chunks, no viz): 186 MB for 126 flights of 40 s
 EQUAL = 1e-9            # relative ISE difference within which a ROS flight equals its headless twin
 log = logging.getLogger("rmfc_ros.table")
 
@@ -185,9 +185,11 @@ def _open(spec: TableSpec, out: Path) -> Rows:
 
 
 def plan(spec: TableSpec, rows: Rows) -> dict:
-    """What is left to fly of the table, per route, and the disk its bags will take [MB]."""
+    """What is left to fly of the table, per route, and the disk its bags will take [MB]. A
+    flight the stack failed on every attempt of an earlier run is flown again."""
     headless = [s for s in spec.headless_flights if s.name() not in rows.rows["headless"]]
-    ros = [s for s in spec.ros_flights if s.name() not in rows.rows["ros"]]
+    ros = [s for s in spec.ros_flights
+           if s.name() not in rows.rows["ros"] or rows.rows["ros"][s.name()].get("infrastructure")]
     return {"headless": headless, "ros": ros, "bag_mb": sum(s.flight.seconds for s in ros) * BAG_MB_PER_S}
 
 
@@ -195,8 +197,7 @@ def run_table(spec: TableSpec, out: Path, workers: int, progress=None, command: 
     """Fly what is left of spec's table into out, write the table and plots; on_plan(plan)
     before the first flight, progress(route, n) as a route's flights start (n = 0) and
     after each n of them ("headless" first, then "ros": their flights take very different
-    times). Returns {"cells",
-    "noise_curve", "meta"}."""
+    times). Returns {"cells", "noise_curve", "meta"}."""
     rows = _open(spec, out)
     todo = plan(spec, rows)
     if on_plan:
