@@ -28,6 +28,8 @@ from __future__ import annotations
 import socket
 from pathlib import Path
 
+from rmfc_ros.ros.decode import no_answer_of
+
 RUNNING, STOPPED, GONE = "running", "stopped", "gone"
 
 
@@ -85,11 +87,9 @@ class Peers:
         """(why, the law's?) if a peer said it will send nothing for sample ns [ns]
         (rmfc_ros.ros.health.Health.no_answer), else None."""
         for name in self.names():
-            said = str(self.statuses.get(name, (None, None, {}))[2].get("no_answer", ""))
-            stamp, _, rest = said.partition(" ")
-            if stamp == str(ns):
-                kind, _, why = rest.partition(" ")
-                return f"{name} sends nothing for it: {why}", kind == "law"
+            said = no_answer_of(self.statuses.get(name, (None, None, {}))[2])
+            if said is not None and said[0] == ns:
+                return f"{name} sends nothing for it: {said[2]}", said[1]
         return None
 
     def intruder(self) -> str | None:

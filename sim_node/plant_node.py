@@ -37,7 +37,7 @@ from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.health import Health, endpoint_name, full_name
+from rmfc_ros.ros.health import Health, full_name
 from rmfc_ros.ros.inputs import wrench_input
 from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import (
@@ -127,7 +127,7 @@ class PlantNode(Node):
         self.gate = StartGate(self, cfg, self.followers, follows, self.fail)
         self.peers = Peers(full_name(self), self.gate.peers,
                            lambda: [f"{ns.rstrip('/')}/{n}" for n, ns in self.get_node_names_and_namespaces()],
-                           lambda t: [endpoint_name(i) for i in self.get_publishers_info_by_topic(t)])
+                           self.gate.publishers)
         self.stepper = self._stepper(cfg, follows)
         self.create_subscription(DiagnosticArray, "diagnostics", self.gate.on_status, HEALTH_QOS)
         setters.update({"step_timeout": lambda v: setattr(self.stepper, "step_timeout", v),
@@ -200,7 +200,7 @@ class PlantNode(Node):
             return False
         got = wrench_input(msg, self.limits, self.frames)
         if isinstance(got, str):
-            if isinstance(self.stepper, LockstepStepper) and self.started:
+            if self.started:
                 self.stepper.on_invalid(M.to_ns(msg.header.stamp), got)
             return self.health.refuse("cmd_wrench", got)
         if not self.started:

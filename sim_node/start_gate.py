@@ -59,10 +59,14 @@ class StartGate:
                 self.plants_started.add(float(values["started_at"]))
         return got
 
+    def publishers(self, topic: str) -> list[str]:
+        """The full names of the nodes publishing `topic`, this one included."""
+        return [endpoint_name(i) for i in self.node.get_publishers_info_by_topic(topic)]
+
     def other_publishers(self, topic: str) -> list[str]:
         """Nodes publishing `topic`, less this node's own publisher: by count, not by name,
         since a second plant is usually called plant_node too."""
-        names = [endpoint_name(i) for i in self.node.get_publishers_info_by_topic(topic)]
+        names = self.publishers(topic)
         if full_name(self.node) in names:
             names.remove(full_name(self.node))
         return names

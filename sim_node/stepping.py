@@ -330,6 +330,9 @@ class RealtimeStepper:
         self._last_tick = self.clock()
         self.loop.send()
 
+    def on_invalid(self, ns: int, why: str) -> None:
+        """A refused command is not applied: the newest valid one holds until command_timeout."""
+
     def on_command(self, ns: int, cmd) -> str | None:
         loop = self.loop
         if ns > loop.ns():

@@ -131,20 +131,24 @@ def all_values(msg) -> list[float]:
     return [tr.x, tr.y, tr.z, pt.velocities[0].linear.x, pt.accelerations[0].linear.x]
 
 
+def kill_controller_at(t: float, marks: dict):
+    """An attack: kill -9 the controller at sim time t [s], then wait for the plant to exit.
+    marks: kill_t (sim time), kill and exit (monotonic), exit_wall (epoch, as log stamps)."""
+    def attack(atk, procs):
+        atk.wait_for_time(t)
+        procs["controller_node"].kill()
+        marks["kill_t"], marks["kill"] = atk.sim_time(), time.monotonic()
+        while procs["plant_node"].poll() is None:
+            time.sleep(0.01)
+        marks["exit"], marks["exit_wall"] = time.monotonic(), time.time()
+    return attack
+
+
 def test_controller_killed_in_realtime_gives_a_failsafe_and_a_failed_run(tmp_path):
     """kill -9 of the controller: failsafe within command_timeout, the plant exits
     non-zero within 1 s after it, and the vehicle stays slow from then on."""
     marks = {}
-
-    def attack(atk, procs):
-        atk.wait_for_time(3.0)
-        procs["controller_node"].kill()
-        marks["kill_t"] = atk.sim_time()
-        while procs["plant_node"].poll() is None:
-            time.sleep(0.01)
-        marks["exit_wall"] = time.time()
-
-    info, bag = fly(tmp_path, attack, mode="realtime", duration=20.0)
+    info, bag = fly(tmp_path, kill_controller_at(3.0, marks), mode="realtime", duration=20.0)
     assert info["plant_rc"] not in (0, None)
     s = score_bag(bag)
     assert not s["complete"] and s["outcome"] == "failed" and "failsafe" in s["reason"]
@@ -401,16 +405,7 @@ def test_a_stopped_controller_is_waited_for_and_the_bag_equals_the_quiet_flight(
 
 def test_a_killed_controller_ends_a_lockstep_run_failed_within_2_s_naming_it(tmp_path):
     marks = {}
-
-    def attack(atk, procs):
-        atk.wait_for_time(1.0)
-        procs["controller_node"].kill()
-        marks["kill"] = time.monotonic()
-        while procs["plant_node"].poll() is None:
-            time.sleep(0.01)
-        marks["exit"] = time.monotonic()
-
-    info, bag = fly(tmp_path, attack)
+    info, bag = fly(tmp_path, kill_controller_at(1.0, marks))
     assert info["plant_rc"] == 1 and marks["exit"] - marks["kill"] <= 2.0
     s = score_bag(bag)
     assert s["outcome"] == "failed" and not s["complete"]

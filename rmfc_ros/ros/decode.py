@@ -78,3 +78,18 @@ def wrench_from_msg(m) -> np.ndarray:
 def statuses(msg) -> dict:
     """{node name: (level, message, {key: value})} of a DiagnosticArray."""
     return {s.name: (s.level, s.message, {kv.key: kv.value for kv in s.values}) for s in msg.status}
+
+
+def no_answer_value(ns: int, why: str, law: bool) -> str:
+    """A status's "no_answer" value: the node sends nothing for sample ns [ns], because
+    why; law: the control law's failure (else the stack's). Read by no_answer_of."""
+    return f"{ns} {'law' if law else 'stack'} {why}"
+
+
+def no_answer_of(values: dict) -> tuple[int, bool, str] | None:
+    """(ns, law, why) of a status's key-values with a "no_answer" (no_answer_value), else None."""
+    stamp, _, rest = str(values.get("no_answer", "")).partition(" ")
+    if not stamp.isdigit():
+        return None
+    kind, _, why = rest.partition(" ")
+    return int(stamp), kind == "law", why

@@ -35,6 +35,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 
 from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.decode import no_answer_value
 from rmfc_ros.ros.qos import HEALTH_QOS
 
 IGNORED_TOPICS = ("/rosout", "/parameter_events")
@@ -109,7 +110,7 @@ class Health:
         """This node will send nothing for sample ns [ns] (its own output failed a gate,
         why): said at once, so that a lockstep plant ends the flight (the law's failure if
         `law`, else the stack's) instead of waiting for the answer (sim_node/peers.py)."""
-        self.facts["no_answer"] = f"{ns} {'law' if law else 'stack'} {why}"
+        self.facts["no_answer"] = no_answer_value(ns, why, law)
         self.publish(force=True)
 
     def _loop_endpoints(self):
