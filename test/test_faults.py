@@ -245,7 +245,7 @@ def test_spoofed_odometry_at_the_next_stamp_is_ignored(tmp_path):
     def attack(atk, procs):
         atk.wait_for_time(1.0)
         pub = atk.node.create_publisher(Odometry, "odom", LOOP_QOS)
-        time.sleep(0.5)
+        atk.matched(pub)      # every spoof reaches both nodes (a fixed sleep did not on a loaded machine)
         for _ in range(5):
             m = atk.odom[-1][1]
             M.set_stamp(m.header.stamp, M.to_ns(m.header.stamp) + 10_000_000)
@@ -259,7 +259,8 @@ def test_spoofed_odometry_at_the_next_stamp_is_ignored(tmp_path):
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
     refused = sum(n for node in ("/estimator_node", "/controller_node") for reason, n in s["rejected"][node].items()
                   if reason in ("odom: position jump", "odom: stamp not newer than the last accepted"))
-    assert refused == 2 * 5      # each spoof refused by both nodes: a jump, or a stamp already taken
+    # each spoof refused by both nodes: a jump, or a stamp already taken
+    assert refused == 2 * 5, {n: s["rejected"][n] for n in ("/estimator_node", "/controller_node")}
 
 
 def test_a_stopped_estimator_in_realtime_gives_a_failsafe(tmp_path):

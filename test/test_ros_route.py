@@ -122,6 +122,10 @@ def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_pat
     controller handing the vehicle to the plant's failsafe: the launch then fails."""
     _, env = colcon_install
     bag = tmp_path / "rt"
+    # each ros2 CLI start-up takes most of a core for a second: on 2 cores that can starve the
+    # realtime controller past the plant's 0.2 s command timeout, so this flight allows 1 s
+    params = tmp_path / "plant.yaml"
+    params.write_text("plant_node:\n  ros__parameters:\n    command_timeout: 1.0\n")
     # the /tf listener is up before the flight is: its first transform is sample 0's
     echo = subprocess.Popen(["ros2", "topic", "echo", "--once", "--timeout", "90", "/tf", "tf2_msgs/msg/TFMessage"],
                             env={**env, "ROS_DOMAIN_ID": os.environ["ROS_DOMAIN_ID"]}, stdout=subprocess.PIPE,
@@ -129,20 +133,21 @@ def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_pat
     time.sleep(3.0)
     with open(tmp_path / "launch.log", "w") as log:
         launch = start(env, "ros2", "launch", "rmfc_ros", "sim.launch.py", "scenario:=basic", "mode:=realtime",
-                       "duration:=20.0", f"bag:={bag}", log=log)
+                       "duration:=30.0", f"bag:={bag}", f"params_file:={params}", log=log)
         try:
             tf, _ = echo.communicate(timeout=100)   # the flight is on
             on = time.monotonic()
             assert "child_frame_id: base_link" in tf and "frame_id: odom" in tf, tf
-            ok = ros2(env, "param", "set", "/controller_node", "max_tilt", "0.1")
+            ok = ros2(env, "param", "set", "--timeout", "10", "/controller_node", "max_tilt", "0.1")
             assert "Set parameter successful" in ok.stdout
             # realtime: sim time runs at most as fast as wall time and the first transform
             # was sample 0's, so this bounds the sim time the bound applied from
             t_set = time.monotonic() - on + 1.0
-            no = ros2(env, "param", "set", "/controller_node", "controller", "bs", check=False)
+            no = ros2(env, "param", "set", "--timeout", "10", "/controller_node", "controller", "bs", check=False)
             assert "Setting parameter failed" in no.stdout + no.stderr and "fixed for the run" in no.stdout + no.stderr
-            assert ros2(env, "param", "get", "/controller_node", "controller").stdout.split()[-1] == "rmfc"
-            hz = run_for(env, 5.0, "ros2", "topic", "hz", "/odom", "--window", "100")
+            got = ros2(env, "param", "get", "--timeout", "10", "/controller_node", "controller")
+            assert got.stdout.split()[-1] == "rmfc"
+            hz = run_for(env, 7.0, "ros2", "topic", "hz", "/odom", "--window", "100")
             rates = [float(r) for r in re.findall(r"average rate: ([0-9.]+)", hz)]
             assert rates and 90.0 <= rates[-1] <= 110.0, hz
             assert t_set < 9.0, f"the parameter came too late to test it (t = {t_set:.1f} s)"
@@ -154,7 +159,7 @@ def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_pat
                 interrupt(launch)
     assert rc != 0, (tmp_path / "launch.log").read_text()
     s = score_bag(bag)
-    assert s["outcome"] == "failed" and "failsafe" in s["reason"]
+    assert s["outcome"] == "failed" and "failsafe" in s["reason"] and "for 1.0 s" in s["reason"]   # the params file
     series = bag_series(bag)
     t, q = series["t"], series["q_true"]
     tilt = np.hypot(q[:, 3], q[:, 4])
@@ -184,7 +189,7 @@ def test_ros2_lifecycle_drives_the_controller(colcon_install, domain, tmp_path):
             ros2(env, "param", "set", "/controller_node", "controller", "indi")   # unconfigured: allowed
             assert "successful" in ros2(env, "lifecycle", "set", "/controller_node", "configure").stdout
             assert ros2(env, "lifecycle", "get", "/controller_node").stdout.startswith("inactive")
-            refused = ros2(env, "param", "set", "/controller_node", "controller", "bs", check=False)
+            refused = ros2(env, "param", "set", "--timeout", "10", "/controller_node", "controller", "bs", check=False)
             assert "fixed for the run" in refused.stdout + refused.stderr       # configured: refused
             for transition, state in (("activate", "active"), ("deactivate", "inactive"), ("cleanup", "unconfigured")):
                 assert "successful" in ros2(env, "lifecycle", "set", "/controller_node", transition).stdout

@@ -36,7 +36,7 @@ from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
-from rmfc_ros.stack.params import node_params
+from rmfc_ros.stack.params import checked_params_files, node_params
 
 # launch argument -> (default, description)
 ARGUMENTS = {
@@ -51,6 +51,8 @@ ARGUMENTS = {
     "gains_file": ("", "gains YAML; empty = config/gains/<controller>.yaml"),
     "noise_seed": ("-1", "noise seed; -1 = the scenario's"),
     "viz": ("true", "with viz_node: /tf, paths, markers, tracking_error"),
+    "params_file": ("", "a ROS params file every node reads after the flight's parameters (keys /** or "
+                    "/<namespace>/<node>)"),
     "managed": ("true", "controller and estimator as lifecycle nodes that this launch configures and "
                 "activates; false: they start themselves (autostart)"),
 }
@@ -91,6 +93,7 @@ def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None 
     bag = v["bag"] or f"bags/{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
     prefix = f"{v['namespace'].strip('/')}/" if fleet is not None else ""
     specs = node_params(flight_of(v), bag, frame_prefix=prefix, fleet=fleet)
+    files = checked_params_files([v["params_file"]] if v["params_file"] else [])
     ns = v["namespace"]
     managed = v["managed"].lower() in ("true", "1", "yes")
     nodes, driving = {}, []
@@ -100,10 +103,10 @@ def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None 
         kw = dict(package="rmfc_ros", executable=name, name=name, namespace=ns, output="screen",
                   sigterm_timeout="3", sigkill_timeout="2")
         if managed and name in MANAGED:
-            nodes[name] = LifecycleNode(parameters=[{**params, "autostart": False}], **kw)
+            nodes[name] = LifecycleNode(parameters=[{**params, "autostart": False}, *files], **kw)
             driving += _drive(nodes[name])
         else:
-            nodes[name] = Node(parameters=[params], **kw)
+            nodes[name] = Node(parameters=[params, *files], **kw)
     where = f"{ns}/" if ns else ""
     ended = {} if ended is None else ended
 

@@ -75,13 +75,19 @@ def flight_files(flight: Flight, where: Path, name: str, gains=None) -> Flight:
                           gains_file=str(paths.get("gains", flight.gains_file)))
 
 
-def params_file_args(files) -> list[str]:
-    """--ros-args --params-file F ... for existing files; a missing one is a ConfigError."""
-    out = ["--ros-args"]
+def checked_params_files(files) -> list[str]:
+    """The paths of ROS params files; a missing one is a ConfigError."""
     for f in files:
         if not Path(f).is_file():
             raise ConfigError(f"params file {f} does not exist")
-        out += ["--params-file", str(f)]
+    return [str(f) for f in files]
+
+
+def params_file_args(files) -> list[str]:
+    """--ros-args --params-file F ... for existing files; a missing one is a ConfigError."""
+    out = ["--ros-args"]
+    for f in checked_params_files(files):
+        out += ["--params-file", f]
     return out
 
 
