@@ -15,3 +15,4 @@
     limits.max_thrust: 60.0              # gate bound: u1 [N]; [1.0e-06, 1000000000000.0]; live
     limits.max_torque: 5.0               # gate bound: |u2|, |u3|, |u4| [N m]; [1.0e-06, 1000000000000.0]; live
     limits.max_disturbance: 500.0        # gate bound: each generalized acceleration of dF^ [m/s^2, rad/s^2]; [1.0e-06, 1000000000000.0]; live
+    limits.quaternion_norm: 0.01         # gate bound: how far an orientation quaternion's norm may be from 1 [-]; [1.0e-06, 1000000000000.0]; live

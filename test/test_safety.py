@@ -17,6 +17,7 @@ import math
 import numpy as np
 import pytest
 
+from rmfc_ros.core.odometry import odom_from_state
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
 from rmfc_ros.core.safety import (
     FailsafeParams,
@@ -30,8 +31,11 @@ from rmfc_ros.core.safety import (
     failsafe_command,
     saturate_command,
 )
+from rmfc_ros.core.trajectories.base import Reference
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle
+from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.inputs import odom_input, reference_input
 from sim_node.dynamics import Quadrotor
 
 TS = 10_000_000   # 10 ms in ns
@@ -106,3 +110,21 @@ def test_failsafe_brakes_levels_and_descends_the_true_plant(v0, tilt):
     assert abs(x[3]) < 0.05 and abs(x[4]) < 0.05                  # horizontal speed gone
     assert x[5] == pytest.approx(-FailsafeParams().descent_rate, abs=0.05)
     assert abs(x[6]) < 0.02 and abs(x[7]) < 0.02                  # level
+
+
+@pytest.mark.parametrize("scale, refused", [(1e6, True), (1e-3, True), (1.02, True), (1 + 1e-7, False)])
+def test_a_scaled_quaternion_is_refused_before_anything_normalises_it(scale, refused):
+    """A quaternion scaled 1e6 on a pose at the origin used to pass, silently normalised;
+    float32 rounding (1e-7) passes. The same holds for a reference's yaw rotation."""
+    lim = Limits()
+    odom = M.odom_msg(odom_from_state(0.0, [0.0, 0.0, 0.0], [0.1, -0.05, 0.3], [0.0] * 3, [0.0] * 3), TS)
+    o = odom.pose.pose.orientation
+    o.x, o.y, o.z, o.w = o.x * scale, o.y * scale, o.z * scale, o.w * scale
+    got = odom_input(odom, OdomGate(TS, lim), TS)
+    assert (got == "quaternion not of unit norm") == refused, got
+    z3 = np.zeros(3)
+    ref = M.reference_msg(Reference(0.01, z3, z3, z3, 0.4, 0.0, 0.0), TS)
+    r = ref.points[0].transforms[0].rotation
+    r.z, r.w = r.z * scale, r.w * scale
+    got = reference_input(ref, StampGate(TS), lim, TS)
+    assert (got == "quaternion not of unit norm") == refused, got

@@ -53,6 +53,8 @@ class Limits:
     max_torque: float = field(default=5.0, metadata={"doc": "|u2|, |u3|, |u4| [N m]"})
     max_disturbance: float = field(default=500.0, metadata={"doc": "each generalized acceleration of dF^ "
                                                                    "[m/s^2, rad/s^2]"})
+    quaternion_norm: float = field(default=0.01, metadata={"doc": "how far an orientation quaternion's norm "
+                                                                  "may be from 1 [-]"})
 
     def __post_init__(self):
         for f in fields(self):
@@ -74,6 +76,18 @@ def check_state(q, q_dot, lim: Limits) -> str | None:
         return "attitude out of bounds"
     if max(abs(q_dot[3]), abs(q_dot[4]), abs(q_dot[5])) > lim.max_rate:
         return "rate out of bounds"
+    return None
+
+
+def check_quaternion(x: float, y: float, z: float, w: float, lim: Limits) -> str | None:
+    """None if (x, y, z, w) is a unit quaternion to within lim.quaternion_norm. Checked
+    before anything normalises it: a quaternion scaled 1e6 (or near zero) is a broken
+    message, not a rotation (float32 sources are off 1 by about 1e-7)."""
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    if not math.isfinite(n):
+        return "non-finite quaternion"
+    if abs(n - 1.0) > lim.quaternion_norm:
+        return "quaternion not of unit norm"
     return None
 
 

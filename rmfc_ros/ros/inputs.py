@@ -19,7 +19,14 @@ child base_link, references and estimates in odom, wrenches in base_link.
 """
 from __future__ import annotations
 
-from rmfc_ros.core.safety import OdomGate, StampGate, check_command, check_estimate, check_reference
+from rmfc_ros.core.safety import (
+    OdomGate,
+    StampGate,
+    check_command,
+    check_estimate,
+    check_quaternion,
+    check_reference,
+)
 from rmfc_ros.ros import messages as M
 
 
@@ -34,6 +41,10 @@ def odom_input(msg, gate: OdomGate, now_ns: int, frames: M.Frames = M.FRAMES):
     why = _frame(msg, frames.odom)
     if why is None and msg.child_frame_id != frames.base:
         why = f"child frame {msg.child_frame_id!r} is not {frames.base!r}"
+    if why:
+        return why
+    o = msg.pose.pose.orientation
+    why = check_quaternion(o.x, o.y, o.z, o.w, gate.lim)
     if why:
         return why
     try:
@@ -67,7 +78,13 @@ def _stamped_input(msg, decode, check, gate: StampGate, now_ns: int, frames: M.F
 
 
 def reference_input(msg, gate: StampGate, lim, now_ns: int, frames: M.Frames = M.FRAMES):
-    """(ns, Reference) of a MultiDOFJointTrajectory that passes, else a reason."""
+    """(ns, Reference) of a MultiDOFJointTrajectory that passes, else a reason; its yaw
+    rotation must be a unit quaternion like an odometry's."""
+    if msg.points and msg.points[0].transforms:
+        r = msg.points[0].transforms[0].rotation
+        why = check_quaternion(r.x, r.y, r.z, r.w, lim)
+        if why:
+            return why
     return _stamped_input(msg, M.reference_from_msg, lambda r: check_reference(r.position, lim), gate, now_ns,
                           frames)
 
