@@ -14,6 +14,9 @@
 """One parameter spec per node (its PARAMS): the declarations, the set_parameters policy,
 config/<node>.yaml and the README's tables all come from it, and the generated files are
 current (`make params`)."""
+import subprocess
+import sys
+
 import pytest
 import rclpy
 import yaml
@@ -27,7 +30,7 @@ from rmfc_ros.ros.params import Param, declare_params, live_parameters
 from rmfc_ros.ros.qos import CLOCK_RELIABILITY_PARAMETER
 from rmfc_ros.stack import paramdocs
 from rmfc_ros.stack.nodes import NODES, node_class, node_spec
-from rmfc_ros.stack.params import node_params
+from rmfc_ros.stack.params import checked_params_files, node_params
 
 KINDS = {bool: ParameterType.PARAMETER_BOOL, int: ParameterType.PARAMETER_INTEGER,
          float: ParameterType.PARAMETER_DOUBLE, str: ParameterType.PARAMETER_STRING}
@@ -146,3 +149,45 @@ def test_every_route_starts_the_nodes_with_the_flights_parameters(tmp_path):
         assert set(params) <= spec, name
     with pytest.raises(ConfigError, match="drawn parameters"):
         node_params(flight.replace(draws={"mass_factor": 1.2}), tmp_path / "bag")
+
+
+BAD_PARAMS_FILES = {
+    "a string": ('"hello"\n', "must map node names"),
+    "an array": ("[1, 2]\n", "must map node names"),
+    "empty": ("", "an empty file"),
+    "malformed YAML": ("plant_node:\n  ros__parameters: {period: [\n", "not YAML"),
+    "NaN": ("/**:\n  ros__parameters:\n    limits:\n      jump: .nan\n", "limits.jump must be in"),
+    "1e400": ("plant_node:\n  ros__parameters:\n    period: 1.0e400\n", "period must be in [0.001, 0.1], got inf"),
+    "out of range": ("plant_node:\n  ros__parameters:\n    period: 5.0\n", "period must be in"),
+    "an integer for a float": ("plant_node:\n  ros__parameters:\n    period: 1\n", "write 20.0, not 20"),
+    "not a choice": ("plant_node:\n  ros__parameters:\n    mode: fast\n", "must be one of"),
+    "an unknown name": ("plant_node:\n  ros__parameters:\n    perod: 0.01\n", "perod is not a parameter of plant_node"),
+    "an unknown name for every node": ("/**:\n  ros__parameters:\n    perod: 0.01\n",
+                                       "perod is not a parameter of any"),
+    "no such node": ("plantnode:\n  ros__parameters:\n    period: 0.01\n", "'plantnode' names no node"),
+    "no ros__parameters": ("plant_node:\n  period: 0.01\n", "expected one mapping, ros__parameters"),
+}
+
+
+@pytest.mark.parametrize("what", list(BAD_PARAMS_FILES))
+def test_a_bad_params_file_is_one_line_naming_file_and_key_and_exit_2(what, tmp_path):
+    """rmfc run --params-file: refused before any node starts (the nodes would fail with a
+    traceback, or silently ignore an unknown name or a file that is not a mapping)."""
+    text, expected = BAD_PARAMS_FILES[what]
+    f = tmp_path / "bad.yaml"
+    f.write_text(text)
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "run", "--params-file", str(f), "--bag",
+                        str(tmp_path / "bag")], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2, p.stdout + p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"rmfc: error: params file {f}") and expected in lines[0], p.stderr
+    assert not (tmp_path / "bag").exists()      # nothing flew
+
+
+def test_the_shipped_params_files_and_a_namespaced_key_pass_the_check(tmp_path):
+    files = sorted(config_dir().glob("*.yaml"))
+    assert len(files) == len([e for e in NODES.values() if e.config])
+    f = tmp_path / "ok.yaml"
+    f.write_text("/uav1/plant_node:\n  ros__parameters:\n    command_timeout: 1.0\n    limits: {jump: 0.3}\n"
+                 "/**:\n  ros__parameters:\n    use_sim_time: true\n")
+    assert checked_params_files([*files, f]) == [*map(str, files), str(f)]

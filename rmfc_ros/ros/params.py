@@ -59,6 +59,19 @@ class Param:
                 d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
         return d
 
+    def refuse(self, value) -> str | None:
+        """Why `value` cannot be this parameter's (type, range, choices, length), or None:
+        what rclpy's declaration and check() together refuse, for a params file read
+        before any node starts."""
+        kind = type(self.default)
+        if type(value) is not kind:
+            return f"{self.name} must be {_KINDS[kind]}, got {value!r}"
+        if self.range is not None and kind in (int, float):
+            lo, hi = self.range
+            if not lo <= value <= hi:       # NaN fails both comparisons
+                return f"{self.name} must be in [{lo}, {hi}], got {value!r}"
+        return self.check(value)
+
     def check(self, value) -> str | None:
         """Why `value` is refused (choices, length), or None; rclpy checks type and range."""
         if self.choices is not None and value not in self.choices:

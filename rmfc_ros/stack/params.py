@@ -26,6 +26,7 @@ from rmfc_ros.core.scenario import scenario_to_dict
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle, vehicle_to_dict
 from rmfc_ros.ros.qos import CLOCK_RELIABILITY_PARAMETER
+from rmfc_ros.stack.nodes import NODES, node_spec
 
 
 def node_params(flight: Flight, bag, frame_prefix: str = "", fleet: dict | None = None) -> list[tuple[str, dict]]:
@@ -75,11 +76,81 @@ def flight_files(flight: Flight, where: Path, name: str, gains=None) -> Flight:
                           gains_file=str(paths.get("gains", flight.gains_file)))
 
 
+# parameters rclpy declares on every node itself
+RCLPY_PARAMS = ("use_sim_time",)
+
+
+def _flat(d: dict, prefix: str = ""):
+    """(name, value) of a ros__parameters mapping; nested mappings are dotted names
+    (limits: {jump: 0.3} is limits.jump), as rcl reads them."""
+    for k, v in d.items():
+        if isinstance(v, dict):
+            yield from _flat(v, f"{prefix}{k}.")
+        else:
+            yield f"{prefix}{k}", v
+
+
+def _nodes_of(key: str) -> list[str]:
+    """The registry's nodes a params file key applies to: /** (or *) all, else the node
+    its last segment names (/uav1/plant_node, plant_node)."""
+    last = str(key).rstrip("/").rsplit("/", 1)[-1]
+    return list(NODES) if last in ("**", "*") else [last] if last in NODES else []
+
+
+def _as_rcl_reads(value, default):
+    """rcl's YAML reads 1e400 or 1.0e400 as a double (PyYAML, YAML 1.1: a string)."""
+    if isinstance(default, float) and isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
+
+
+def check_params_file(path) -> None:
+    """Refuse, in one ConfigError line naming the file and the key, a ROS params file the
+    nodes could not take as meant: not YAML, not a mapping of node keys to
+    {ros__parameters: {...}}, a key naming no node, a parameter no node it names has, or
+    a value of the wrong type, out of range or not a choice (the nodes would fail with a
+    traceback, or silently ignore the name)."""
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except yaml.YAMLError as e:
+        where = f" at line {e.problem_mark.line + 1}" if getattr(e, "problem_mark", None) else ""
+        raise ConfigError(f"params file {path}: not YAML ({getattr(e, 'problem', None) or e}{where})") from None
+    if not isinstance(data, dict) or not data:
+        got = "an empty file" if data is None else f"a {type(data).__name__}" if data != {} else "{}"
+        raise ConfigError(f"params file {path}: must map node names (or /**) to ros__parameters, got {got}")
+    for key, body in data.items():
+        nodes = _nodes_of(key)
+        if not nodes:
+            raise ConfigError(f"params file {path}: {key!r} names no node of the stack ({', '.join(NODES)})")
+        if not isinstance(body, dict) or not isinstance(body.get("ros__parameters"), dict) or len(body) != 1:
+            raise ConfigError(f"params file {path}: {key}: expected one mapping, ros__parameters")
+        specs = {n: {p.name: p for p in node_spec(n)} for n in nodes}
+        items = list(_flat(body["ros__parameters"]))
+        if not items:
+            raise ConfigError(f"params file {path}: {key}: no parameter")
+        for name, value in items:
+            if name in RCLPY_PARAMS or name.startswith("qos_overrides."):
+                continue
+            having = [spec[name] for spec in specs.values() if name in spec]
+            if not having:
+                raise ConfigError(f"params file {path}: {key}: {name} is not a parameter of "
+                                  f"{', '.join(nodes) if len(nodes) < len(NODES) else 'any node'}")
+            for p in having:
+                why = p.refuse(_as_rcl_reads(value, p.default))
+                if why:
+                    raise ConfigError(f"params file {path}: {key}: {why}")
+
+
 def checked_params_files(files) -> list[str]:
-    """The paths of ROS params files; a missing one is a ConfigError."""
+    """The paths of ROS params files, each checked (check_params_file); a missing or bad
+    one is a ConfigError."""
     for f in files:
         if not Path(f).is_file():
             raise ConfigError(f"params file {f} does not exist")
+        check_params_file(f)
     return [str(f) for f in files]
 
 
