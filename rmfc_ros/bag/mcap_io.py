@@ -35,6 +35,7 @@ import zstandard
 from mcap.exceptions import EndOfFile, InvalidMagic
 from mcap.records import Channel, DataEnd, Message, Schema
 from mcap.stream_reader import CRCValidationError, StreamReader
+from mcap.writer import MCAP0_MAGIC as MCAP_MAGIC
 from mcap.writer import CompressionType, Writer
 from mcap_ros2.decoder import DecoderFactory
 
@@ -306,12 +307,23 @@ def _read_file(f: Path, topics) -> tuple[list, bool]:
             raise ConfigError(f"{f} is not a readable MCAP bag (no MCAP magic)") from None
         except ConfigError:
             raise
-        except EndOfFile:
-            pass
         except Exception as e:   # a record cut or mangled mid-file: keep what came before
-            if not out:
+            if _finished(f):     # the writer closed it: not cut, damaged
+                raise ConfigError(f"{f}: corrupt: a record that is not MCAP ({type(e).__name__})") from None
+            if not out and not isinstance(e, EndOfFile):
                 raise ConfigError(f"{f} is not a readable MCAP bag ({type(e).__name__})") from None
     return out, complete
+
+
+def _finished(f: Path) -> bool:
+    """Does the file end with the MCAP magic, as one its writer closed does (a file cut
+    short, by a kill or a full disk, does not)?"""
+    with open(f, "rb") as fh:
+        fh.seek(0, 2)
+        if fh.tell() < 2 * len(MCAP_MAGIC):
+            return False
+        fh.seek(-len(MCAP_MAGIC), 2)
+        return fh.read() == MCAP_MAGIC
 
 
 def _records(path, topics=None, truncated: list | None = None) -> list:
