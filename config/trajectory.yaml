@@ -5,6 +5,7 @@
 /**:
   ros__parameters:
     trajectory: square                   # trajectory kind, preset, or YAML/CSV file
+    period: 0.01                         # the flight's control period [s]: a /clock tick further past the last one is refused; [0.001, 0.1]
     frame_prefix: ''                     # prefix of the frame ids (odom, base_link), e.g. uav1/ in a fleet; the same on every node of a vehicle
     limits.max_position: 1000.0          # gate bound: |p| from the odom origin [m]; [1.0e-06, 1000000000000.0]; live
     limits.max_speed: 30.0               # gate bound: |v| [m/s]; [1.0e-06, 1000000000000.0]; live

@@ -20,6 +20,7 @@ import pytest
 from rmfc_ros.core.odometry import odom_from_state
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
 from rmfc_ros.core.safety import (
+    ClockGate,
     FailsafeParams,
     JumpGate,
     Limits,
@@ -128,3 +129,21 @@ def test_a_scaled_quaternion_is_refused_before_anything_normalises_it(scale, ref
     r.z, r.w = r.z * scale, r.w * scale
     got = reference_input(ref, StampGate(TS), lim, TS)
     assert (got == "quaternion not of unit norm") == refused, got
+
+
+def test_clock_gate_refuses_a_jump_and_follows_a_clock_that_moved_on():
+    g = ClockGate(TS)
+    for k in range(3):
+        assert g.check(k * TS) is None
+        g.accept(k * TS)
+    assert g.check(2 * TS) == "not newer than the last tick"
+    assert g.check(1000 * 10 ** 9) == "a jump ahead of the last tick"     # one forged tick: refused
+    assert g.check(3 * TS) is None                                        # the real next one is taken
+    g.accept(3 * TS)
+    assert g.check(5 * TS) == "a jump ahead of the last tick"            # a lost tick, reliable: refused
+    lossy = ClockGate(TS, ticks=10)                                       # best effort may lose some
+    lossy.accept(3 * TS)
+    assert lossy.check(5 * TS) is None and lossy.check(13 * TS) is None and lossy.check(13 * TS + 1) is not None
+    # a clock that did move on: RESYNC ticks in a row one period apart
+    moved = [g.check(500 * TS + k * TS) for k in range(ClockGate.RESYNC)]
+    assert moved[:-1] == ["a jump ahead of the last tick"] * (ClockGate.RESYNC - 1) and moved[-1] is None

@@ -150,6 +150,40 @@ class StampGate:
         self.last = ns
 
 
+class ClockGate:
+    """/clock ticks [ns] a node takes: newer than the last taken, and at most `ticks`
+    periods past it (1 where every tick arrives, a reliable clock; a few more where a
+    best-effort one may lose some). A tick further ahead is refused, never latched: one
+    message at +1000 s cannot move a node's time. RESYNC refused ticks in a row, each one
+    period after the one before, are a clock that did move on (a replay that skipped):
+    the gate takes the last of them. The first tick is taken as it comes."""
+
+    RESYNC = 3
+
+    def __init__(self, period_ns: int, ticks: int = 1):
+        self.period_ns, self.ticks = int(period_ns), int(ticks)
+        self.last = None
+        self._ahead = []        # the refused ticks in a row, one period apart
+
+    def check(self, ns: int) -> str | None:
+        if self.last is None:
+            return None
+        if ns <= self.last:
+            return "not newer than the last tick"
+        if ns <= self.last + self.ticks * self.period_ns:
+            return None
+        if not (self._ahead and ns == self._ahead[-1] + self.period_ns):
+            self._ahead = []
+        self._ahead.append(ns)
+        if len(self._ahead) >= self.RESYNC:
+            return None
+        return "a jump ahead of the last tick"
+
+    def accept(self, ns: int) -> None:
+        self.last = ns
+        self._ahead = []
+
+
 class JumpGate:
     """Innovation gate on position (see Limits): check(q, q_dot, ns) against the last
     accepted sample; accept() after the other gates passed too."""

@@ -38,6 +38,7 @@ from rmfc_ros.ros.lifecycle import AUTOSTART, ManagedNode
 from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import FRAME_PARAMS, LIMIT_PARAMS, frames_from_params, limits_from_params, live_parameters
 from rmfc_ros.ros.qos import LOOP_QOS
+from rmfc_ros.ros.sim_clock import SimClock
 
 PARAMS = (*CONTROL_PARAMS, AUTOSTART, *FRAME_PARAMS, *LIMIT_PARAMS)
 
@@ -64,6 +65,8 @@ class ControllerNode(ManagedNode):
             raise ValueError(str(e)) from None
         self.needs_estimate = opts.estimator_mode is not None
         Ts_ns = M.step_ns(1, opts.Ts)
+        self.clock = SimClock(self, Ts_ns, self.health)
+        self.health.stamp = self.clock.now_ns
         self.gates = {"odom": OdomGate(Ts_ns, self.limits), "reference": StampGate(Ts_ns),
                       "disturbance": StampGate(Ts_ns)}
         self.inputs = {"odom": {}, "reference": {}, "disturbance": {}}
@@ -82,6 +85,8 @@ class ControllerNode(ManagedNode):
             self.subs.append(self.create_subscription(AccelStamped, "disturbance", self.on_disturbance, LOOP_QOS))
 
     def release_core(self) -> None:
+        if self.clock.sub is not None:
+            self.destroy_subscription(self.clock.sub)
         for sub in self.subs:
             self.destroy_subscription(sub)
         self.destroy_lifecycle_publisher(self.pub)
@@ -92,7 +97,7 @@ class ControllerNode(ManagedNode):
         return sum(self.health.counts.values())
 
     def now(self) -> int:
-        return self.get_clock().now().nanoseconds
+        return self.clock.now_ns()
 
     def on_odom(self, msg) -> bool:
         got = odom_input(msg, self.gates["odom"], self.now(), self.frames)

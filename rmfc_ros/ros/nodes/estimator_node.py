@@ -44,6 +44,7 @@ from rmfc_ros.ros.params import (
     live_parameters,
 )
 from rmfc_ros.ros.qos import LOOP_QOS
+from rmfc_ros.ros.sim_clock import SimClock
 from rmfc_ros.ros.source_lock import SingleSource
 
 # the controller's parameters (the estimator runs the mode that goes with the law), read once
@@ -72,6 +73,8 @@ class EstimatorNode(ManagedNode):
             self.get_logger().info(f"{opts.controller} needs no estimate: publishing nothing")
         self.Ts_ns = M.step_ns(1, opts.Ts)
         self.gate = OdomGate(self.Ts_ns, self.limits)
+        self.clock = SimClock(self, self.Ts_ns, self.health)
+        self.health.stamp = self.clock.now_ns
         self.cmds = {}          # stamp ns -> wrench
         self.pending = None     # (ns, q, q_dot) of an odom waiting for its previous command
         self.last_ns = None     # newest odom estimated
@@ -83,6 +86,8 @@ class EstimatorNode(ManagedNode):
         self.health.watch(self.cmd_source)
 
     def release_core(self) -> None:
+        if self.clock.sub is not None:
+            self.destroy_subscription(self.clock.sub)
         self.destroy_subscription(self.odom_sub)
         self.destroy_subscription(self.cmd_source.doorbell)
         self.cmd_source.destroy()
@@ -105,7 +110,7 @@ class EstimatorNode(ManagedNode):
     def on_odom(self, msg: Odometry) -> bool:
         if self.est is None:
             return True
-        got = odom_input(msg, self.gate, self.get_clock().now().nanoseconds, self.frames)
+        got = odom_input(msg, self.gate, self.clock.now_ns(), self.frames)
         if isinstance(got, str):
             return self.health.refuse("odom", got)
         if self.pending is not None:      # a newer sample: estimate the old one, command held
