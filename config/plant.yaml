@@ -22,6 +22,7 @@
     start_timeout: 30.0                  # wall time to wait for them [s]; [0.1, 3600.0]
     abort_distance: 100.0                # distance from the origin that ends the run as diverged [m]; [1.0, 1000000.0]; live
     start_settle: 0.5                    # wait after every link is matched [s]; [0.0, 60.0]
+    foreign_publishers: stop             # a publisher on a loop topic (odom, ground truth, /clock, cmd_wrench, reference, disturbance, recorder progress, diagnostics) that the flight did not start with: stop ends the run as an infrastructure failure naming it (realtime: after the failsafe), and the flight starts only with one publisher per loop topic; warn logs it once and leaves it to the gates; stop | warn
     timing_file: ''                      # JSON file to write the wall times of samples and command latencies to at exit; empty = none
     frame_prefix: ''                     # prefix of the frame ids (odom, base_link), e.g. uav1/ in a fleet; the same on every node of a vehicle
     limits.max_position: 1000.0          # gate bound: |p| from the odom origin [m]; [1.0e-06, 1000000000000.0]; live

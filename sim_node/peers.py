@@ -55,11 +55,14 @@ class Peers:
         self.me, self.statuses, self.nodes, self.publishers = me, statuses, nodes, publishers
         self.host = host or socket.gethostname()
         self.proc = proc
-        self.loop = {}                 # topic -> the publishers it had at the start
+        self.loop = {}                 # loop topic -> the publishers it had at the start
+        self.sources = {}              # every watched topic -> the publishers it had at the start
 
-    def start(self, topics) -> None:
-        """Remember who publishes each loop topic as the flight starts."""
+    def start(self, topics, watched=()) -> None:
+        """Remember who publishes each loop topic, and each of `watched` (the ground truth,
+        diagnostics), as the flight starts."""
         self.loop = {t: sorted(self.publishers(t)) for t in topics}
+        self.sources = {**self.loop, **{t: sorted(self.publishers(t)) for t in watched if t not in self.loop}}
 
     def state(self, name: str) -> str | None:
         """The process state of node `name` if it runs on this host and said its pid, else None."""
@@ -92,17 +95,26 @@ class Peers:
                 return f"{name} sends nothing for it: {said[2]}", said[1]
         return None
 
-    def intruder(self) -> str | None:
-        """A publisher on a loop topic that was not there at the start, or None: while the
-        loop waits, the message it waits for may have been crowded out of a queue."""
-        for topic, names in self.loop.items():
+    def intruders(self) -> list[tuple[str, str]]:
+        """(topic, node) of every publisher on a watched topic that was not there at the
+        start, by count (a second plant is usually called plant_node too)."""
+        found = []
+        for topic, names in self.sources.items():
             extra = list(self.publishers(topic))
             for n in names:
                 if n in extra:
                     extra.remove(n)
-            if extra:
-                return f"{', '.join(extra)} also publishes {topic}"
-        return None
+            found += [(topic, n) for n in extra]
+        return found
+
+    def intruder(self) -> str | None:
+        """The intruders as one line, or None: while the loop waits, the message it waits
+        for may have been crowded out of a queue by one."""
+        found = self.intruders()
+        if not found:
+            return None
+        topic = found[0][0]
+        return f"{', '.join(n for t, n in found if t == topic)} also publishes {topic}"
 
     def stopped(self) -> list[str]:
         """Which peers' processes are stopped by a signal: what a long wait is usually about."""

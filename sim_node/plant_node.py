@@ -67,6 +67,9 @@ from sim_node.stepping import (
 from sim_node.supervisor import INFRASTRUCTURE, FlightSupervisor, Outcome
 
 CLOSE_WAIT = 0.15
+# realtime: the graph is read for foreign publishers every this many ticks (lockstep: on
+# the watchdog timer, every 0.1 s wall at most); about 10 graph queries, 0.1 ms each
+WATCH_EVERY = 10
 
 PARAMS = (
     Param("scenario", "basic", "scenario name or YAML path"),
@@ -100,6 +103,11 @@ PARAMS = (
     Param("abort_distance", 100.0, "distance from the origin that ends the run as diverged [m]", (1.0, 1e6),
           live=True),
     Param("start_settle", 0.5, "wait after every link is matched [s]", (0.0, 60.0)),
+    Param("foreign_publishers", "stop", "a publisher on a loop topic (odom, ground truth, /clock, cmd_wrench, "
+          "reference, disturbance, recorder progress, diagnostics) that the flight did not start with: stop "
+          "ends the run as an infrastructure failure naming it (realtime: after the failsafe), and the flight "
+          "starts only with one publisher per loop topic; warn logs it once and leaves it to the gates",
+          choices=("stop", "warn")),
     Param("timing_file", "", "JSON file to write the wall times of samples and command latencies to at "
           "exit; empty = none"),
     *FRAME_PARAMS, *LIMIT_PARAMS)
@@ -129,6 +137,7 @@ class PlantNode(Node):
                            lambda: [f"{ns.rstrip('/')}/{n}" for n, ns in self.get_node_names_and_namespaces()],
                            self.gate.publishers)
         self.stepper = self._stepper(cfg, follows)
+        self._warned = set()           # (topic, node) of foreign publishers warned about
         self.create_subscription(DiagnosticArray, "diagnostics", self.gate.on_status, HEALTH_QOS)
         setters.update({"step_timeout": lambda v: setattr(self.stepper, "step_timeout", v),
                         "command_timeout": lambda v: setattr(self.stepper, "command_timeout", v),
@@ -189,6 +198,14 @@ class PlantNode(Node):
             topics.append(self.resolve_topic_name(PROGRESS_TOPIC))
         return topics
 
+    def watched_topics(self) -> list[str]:
+        """The loop topics and the rest of what the plant's flight is judged by: the ground
+        truth and diagnostics (where the outcome goes)."""
+        out = self.out
+        clock = ["/clock"] if self.cfg.clock == "follow" else []     # a follower's: the leader's alone
+        return [*self.loop_topics(), *clock, out.truth_pub.topic_name, out.dist_pub.topic_name,
+                out.applied_pub.topic_name, self.health.topic]
+
     def fail(self, why: str) -> None:
         """End the run as an infrastructure failure (start-up, a second plant)."""
         self.loop.end(Outcome(INFRASTRUCTURE, why))
@@ -242,21 +259,37 @@ class PlantNode(Node):
 
     def start(self) -> None:
         self.sup.start()
-        self.peers.start(self.loop_topics())
+        self.peers.start(self.loop_topics(), self.watched_topics())
         self.health.set("started_at", repr(self.gate.started_at))
         if isinstance(self.stepper, FollowerStepper):
             self.health.set("armed", "1")
             self.health.publish(force=True)
         self.stepper.start()
 
+    def watch(self) -> bool:
+        """In flight, every WATCH_EVERY: a second plant (the start gate), then the sources of
+        the watched topics. False if the run ended."""
+        if not self.gate.watch():
+            return False
+        for topic, name in self.peers.intruders():
+            if self.cfg.foreign_publishers == "stop":
+                self.stepper.on_incident(f"at t={self.sim.t:.2f} s {name} also publishes {topic}: one publisher "
+                                         "per loop topic (foreign_publishers)")
+                return not self.sup.ended
+            if (topic, name) not in self._warned:
+                self._warned.add((topic, name))
+                self.health.count(f"second publisher on {topic}")
+                self.get_logger().warn(f"{name} also publishes {topic}")
+        return True
+
     def on_watchdog(self) -> None:
-        if self.in_flight() and self.gate.watch() and not self.sup.ended:
+        if self.in_flight() and self.watch() and not self.sup.ended:
             self.stepper.on_timer()
 
     def on_tick(self) -> None:
         if not self.in_flight():
             return
-        if self.sim.k % 100 == 0 and not self.gate.watch():
+        if self.sim.k % WATCH_EVERY == 0 and not self.watch():
             return
         self.stepper.on_timer()
 
@@ -309,6 +342,12 @@ class PlantNode(Node):
                 "outcome_kind": o.kind if o else None, "failsafe_t": self.sup.failsafe_at,
                 "rejected": dict(self.health.counts), "publish_times": self.publish_times,
                 "latencies": self.latencies, "duration": self.duration, **self._counters()}
+
+    def interrupted(self, signal_name: str) -> None:
+        """SIGINT or SIGTERM (run_node): the run ends here as an infrastructure failure,
+        with its outcome in the last status and the timing file, as any other ending."""
+        when = f"at t={self.sim.t:.2f} s" if self.started else "before the flight"
+        self.loop.end(Outcome(INFRASTRUCTURE, f"interrupted by {signal_name} {when}"))
 
     def close(self) -> None:
         """Flush the last status and ground truth to their readers (CLOSE_WAIT s in all, so a

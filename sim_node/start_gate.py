@@ -15,8 +15,8 @@
 (rmfc_ros.ros.health) and has stayed so for start_settle s, never before DISCOVERY_S
 after the node was created (a second plant must have seen the first), never with two
 cmd_wrench publishers, and never beside another plant (one plant per namespace and one
-clock). In flight it keeps watching for a second plant (the later one yields) and warns
-once for each other publisher of /clock or odom."""
+clock), and (foreign_publishers stop) never with two publishers on any loop topic. In
+flight it keeps watching for a second plant (the later one yields)."""
 from __future__ import annotations
 
 import time
@@ -47,7 +47,6 @@ class StartGate:
         self.peers = {}                # node name -> (level, message, values) from diagnostics
         self.plants_started = set()    # wall time [s] each plant heard of started its flight
         self.started_at = None
-        self._warned = set()
 
     # ---- what the plant hears ---------------------------------------------------------------
     def on_status(self, msg) -> dict:
@@ -124,6 +123,13 @@ class StartGate:
             self.fail(f"{len(sources)} publishers on cmd_wrench ({', '.join(map(endpoint_name, sources))}): "
                       "exactly one controller may command the vehicle")
             return False
+        if self.cfg.foreign_publishers == "stop":
+            for topic in self.node.watched_topics():
+                names = self.publishers(topic)
+                if topic != self.node.health.topic and len(names) > 1:
+                    self.fail(f"{len(names)} publishers on {topic} ({', '.join(names)}): one publisher per "
+                              "loop topic (foreign_publishers)")
+                    return False
         if sources:
             self.node.cmd_source.source = bytes(sources[0].endpoint_gid)
         self.started_at = time.time()
@@ -148,14 +154,6 @@ class StartGate:
         return False
 
     def watch(self) -> bool:
-        """In flight: yield to an earlier plant (False: the run ended); warn once for each
-        other publisher of /clock or odom (any node can publish)."""
-        if self.refuse_second_plant(started=True):
-            return False
-        for topic in self.own_topics():
-            for name in self.other_publishers(topic):
-                if (topic, name) not in self._warned:
-                    self._warned.add((topic, name))
-                    self.node.health.count(f"second publisher on {topic}")
-                    self.node.get_logger().warn(f"{name} also publishes {topic}")
-        return True
+        """In flight: yield to an earlier plant (False: the run ended). Other publishers are
+        the plant's to judge (PlantNode.watch)."""
+        return not self.refuse_second_plant(started=True)

@@ -35,6 +35,8 @@ LockstepStepper: a command counts only for the sample it is stamped for, and the
 RealtimeStepper: a 100 Hz wall timer steps with the newest valid command (ZOH), valid
   for command_timeout sim seconds after its stamp; sample 0 waits for the first command
   (step_timeout at most); a period over 1.5x nominal is an overrun (logged, counted).
+Incidents (a second publisher on a loop topic, found by the plant node): lockstep ends the
+  run, realtime flies the failsafe; both are infrastructure failures.
 """
 from __future__ import annotations
 
@@ -242,6 +244,11 @@ class LockstepStepper:
             loop.out.failsafe_engaged(loop.sup)
             loop.fly_failsafe()
 
+    def on_incident(self, why: str) -> None:
+        """The stack broke a rule of the run (a second publisher on a loop topic): lockstep
+        ends the run at once as an infrastructure failure; what was flown is kept."""
+        self.loop.end(Outcome(INFRASTRUCTURE, why))
+
     def on_timer(self) -> None:
         """The watchdog: a held sample's holds, the failsafe's steps, and a late command."""
         loop, now = self.loop, self.clock()
@@ -332,6 +339,14 @@ class RealtimeStepper:
 
     def on_invalid(self, ns: int, why: str) -> None:
         """A refused command is not applied: the newest valid one holds until command_timeout."""
+
+    def on_incident(self, why: str) -> None:
+        """The stack broke a rule of the run: the vehicle is in the air on a wall clock, so
+        it flies the failsafe, and the run ends as an infrastructure failure."""
+        loop = self.loop
+        if loop.sup.state == FLYING:
+            loop.sup.engage_failsafe(loop.sim.t, why, INFRASTRUCTURE)
+            loop.out.failsafe_engaged(loop.sup)
 
     def on_command(self, ns: int, cmd) -> str | None:
         loop = self.loop

@@ -28,11 +28,14 @@ import rclpy
 from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
+from rosgraph_msgs.msg import Clock
+from trajectory_msgs.msg import MultiDOFJointTrajectory
 
 from rmfc_ros.bag.mcap_io import read_bag
 from rmfc_ros.core.control.factory import ControlOptions
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments.closed_loop import simulate
 from rmfc_ros.experiments.score import bag_series, score_bag
 from rmfc_ros.ros import messages as M
@@ -41,6 +44,9 @@ from rmfc_ros.ros.qos import LOOP_QOS
 from rmfc_ros.stack.processes import run_processes
 
 DURATION = 6.0
+# the gate tests: what the gates and the command source lock hold with the deny policy off
+# (by default a foreign publisher on a loop topic ends the run: test_deny_*)
+WARN = {"foreign_publishers": "warn"}
 
 
 def clean_ise(scenario="basic", controller="rmfc", duration=DURATION):
@@ -179,12 +185,34 @@ def test_a_future_stamped_odom_is_ignored(tmp_path):
         M.set_stamp(m.header.stamp, ns)
         pub.publish(m)
 
-    info, bag = fly(tmp_path, attack)
+    info, bag = fly(tmp_path, attack, plant_params=WARN)
     s = score_bag(bag)
     assert info["done"] and s["complete"], s["problems"]
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
     for node in ("/estimator_node", "/controller_node"):
         assert s["rejected"].get(node, {}).get("odom: stamp ahead of the clock") == 1, s["rejected"]
+
+
+def test_one_clock_tick_far_ahead_is_refused_by_every_node_and_never_latched(tmp_path):
+    """One /clock at t + 1000 s: rclpy's time source took it, the trajectory node latched
+    it and refused every real tick after it, and the flight failed safe. Gates only (warn):
+    by default the second /clock publisher ends the run as well."""
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        pub = atk.node.create_publisher(Clock, "/clock", LOOP_QOS)
+        atk.matched(pub)
+        atk.wait_for_time(2.0)
+        pub.publish(M.clock_msg(M.to_ns(atk.odom[-1][1].header.stamp) + 1000 * 10 ** 9))
+
+    info, bag = fly(tmp_path, attack, plant_params=WARN)
+    s = score_bag(bag)
+    assert info["done"] and s["complete"], s["problems"]
+    assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
+    jumps = {n: s["rejected"].get(n, {}).get("/clock: a jump ahead of the last tick", 0)
+             for n in ("/trajectory_node", "/controller_node", "/estimator_node")}
+    # the controller's and estimator's clock is best effort, depth 1 (as rclpy's time
+    # source): a real tick may overwrite the forged one before it is read
+    assert jumps["/trajectory_node"] == 1 and max(jumps.values()) == 1, s["rejected"]
 
 
 def test_huge_and_nan_values_anywhere_are_never_published_by_a_node(tmp_path):
@@ -210,7 +238,7 @@ def test_huge_and_nan_values_anywhere_are_never_published_by_a_node(tmp_path):
             for t in pubs:
                 injected[t] = injected.get(t, 0) + 1
 
-    info, bag = fly(tmp_path, attack)
+    info, bag = fly(tmp_path, attack, plant_params=WARN)
     s = score_bag(bag)
     assert info["done"] and s["complete"], s["problems"]
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
@@ -229,7 +257,7 @@ def test_a_rogue_second_command_publisher_is_ignored_and_warned(tmp_path):
         atk.node.create_subscription(Odometry, "odom", lambda m: pub.publish(
             M.wrench_msg([0.0, 0.0, 0.0, 0.0], M.to_ns(m.header.stamp))), LOOP_QOS)
 
-    info, bag = fly(tmp_path, attack)
+    info, bag = fly(tmp_path, attack, plant_params=WARN)
     s = score_bag(bag)
     assert info["done"] and s["complete"], s["problems"]
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
@@ -253,14 +281,126 @@ def test_spoofed_odometry_at_the_next_stamp_is_ignored(tmp_path):
             pub.publish(m)
             time.sleep(0.05)
 
-    info, bag = fly(tmp_path, attack)
+    info, bag = fly(tmp_path, attack, plant_params=WARN)
     s = score_bag(bag)
     assert info["done"] and s["complete"], s["problems"]
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
     refused = sum(n for node in ("/estimator_node", "/controller_node") for reason, n in s["rejected"][node].items()
-                  if reason in ("odom: position jump", "odom: stamp not newer than the last accepted"))
-    # each spoof refused by both nodes: a jump, or a stamp already taken
+                  if reason.startswith("odom: "))
+    # each spoof refused by both nodes: a jump when it comes first, a stamp already taken
+    # when the real one did, or ahead of the clock when the node is a sample behind
     assert refused == 2 * 5, {n: s["rejected"][n] for n in ("/estimator_node", "/controller_node")}
+
+
+def score_cli(bag) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "score", str(bag)], capture_output=True, text=True,
+                          timeout=60)
+
+
+def test_deny_odometry_drift_inside_every_gate_ends_the_run_naming_its_publisher(tmp_path):
+    """For each real odom(k) a foreign odom(k+1) with the true attitude and velocity and a
+    position offset growing 5 mm a sample: it passes every gate and, with the gates alone,
+    wins every lockstep race and drives the vehicle off its reference. By default the
+    plant ends the run as an infrastructure failure naming the publisher."""
+    marker = 1.2345          # the attacker's own spoofs come back to it: not spoofed again
+
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        pub = atk.node.create_publisher(Odometry, "odom", LOOP_QOS)
+        n = [0]
+
+        def spoof(m):
+            if m.pose.covariance[35] == marker:
+                return
+            n[0] += 1
+            M.set_stamp(m.header.stamp, M.to_ns(m.header.stamp) + 10_000_000)
+            m.pose.pose.position.x += 0.005 * n[0]
+            m.pose.covariance[35] = marker
+            pub.publish(m)
+        atk.node.create_subscription(Odometry, "odom", spoof, LOOP_QOS)
+
+    info, bag = fly(tmp_path, attack)
+    s = score_bag(bag)
+    assert info["plant_rc"] == 1 and s["outcome"] == "failed", s
+    assert s["outcome_kind"] == "infrastructure failure" and "/attacker also publishes /odom" in s["reason"], s
+    p = score_cli(bag)
+    assert p.returncode == 1 and "INCOMPLETE" in p.stdout and "/attacker also publishes /odom" in p.stdout
+    series = bag_series(bag)
+    assert np.abs(series["position"] - series["reference"]).max() < 0.3      # the drift never took the vehicle
+
+
+def test_deny_a_second_command_publisher_in_realtime_flies_the_failsafe_and_fails_the_run(tmp_path):
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        pub = atk.node.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS)
+        atk.node.create_subscription(Odometry, "odom", lambda m: pub.publish(
+            M.wrench_msg([0.0, 0.0, 0.0, 0.0], M.to_ns(m.header.stamp))), LOOP_QOS)
+
+    info, bag = fly(tmp_path, attack, mode="realtime")
+    s = score_bag(bag)
+    assert info["plant_rc"] == 1 and s["outcome"] == "failed", s
+    assert s["outcome_kind"] == "infrastructure failure", s
+    assert "failsafe" in s["reason"] and "/attacker also publishes /cmd_wrench" in s["reason"], s
+    assert "/attacker also publishes /cmd_wrench" in plant_log(bag)
+
+
+def test_deny_a_second_reference_publisher_before_the_flight_keeps_it_on_the_ground(tmp_path):
+    """A zombie trajectory from an earlier run (here: a publisher on reference that sends
+    nothing): the flight does not start, and the plant says why."""
+    def attack(atk, procs):
+        pub = atk.node.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS)
+        while "plant_node" not in procs or procs["plant_node"].poll() is None:
+            time.sleep(0.05)
+        del pub
+
+    info, bag = fly(tmp_path, attack)
+    assert info["plant_rc"] == 1 and not info["done"], info
+    log = plant_log(bag)
+    assert "2 publishers on /reference" in log and "/attacker" in log and "/trajectory_node" in log, log
+    assert "Traceback" not in log
+
+
+@pytest.mark.parametrize("node, sig, when, times", [
+    ("plant_node", signal.SIGTERM, 1.0, 1), ("plant_node", signal.SIGINT, 1.0, 2),
+    ("plant_node", signal.SIGTERM, None, 1), ("controller_node", signal.SIGINT, 1.0, 1),
+    ("viz_node", signal.SIGINT, 1.0, 1), ("recorder_node", signal.SIGTERM, 1.0, 1)])
+def test_a_signal_to_a_node_ends_it_within_1_s_with_its_outcome_and_no_traceback(tmp_path, node, sig, when, times):
+    """SIGTERM or SIGINT (once or twice; mid-flight, or before sample 0: when None) to one
+    node. The plant's run then ends as an infrastructure failure that says so, with its
+    outcome in the bag and its timing file; another node's exit is the plant's to judge
+    (a peer gone: the run fails)."""
+    marks = {}
+
+    def attack(atk, procs):
+        if when is None:      # constructed (a signal during its imports is Python's), held by start_settle
+            while "plant_node" not in atk.node.get_node_names():
+                time.sleep(0.01)
+            time.sleep(0.2)
+        else:
+            atk.wait_for_time(when)
+        p = procs[node]
+        marks["t0"] = time.monotonic()
+        for _ in range(times):
+            p.send_signal(sig)
+            time.sleep(0.05)
+        p.wait(timeout=10)
+        marks["exit_s"] = time.monotonic() - marks["t0"]
+
+    info, bag = fly(tmp_path, attack, plant_params={"start_settle": 5.0} if when is None else None)
+    log = (bag.parent / (bag.name + ".logs") / f"{node}.log").read_text()
+    assert marks["exit_s"] <= 1.0 and "Traceback" not in log, log
+    name = signal.Signals(sig).name
+    s = score_bag(bag) if when is not None else None
+    if node == "plant_node":
+        why = f"interrupted by {name} " + ("before the flight" if when is None else "at t=")
+        assert info["plant_rc"] == 1 and why in info["error"] and info["outcome_kind"] == "infrastructure failure"
+        if s is not None:
+            assert s["outcome"] == "failed" and why in s["reason"], s
+    elif node == "viz_node":        # not in the loop: the flight goes on
+        assert info["plant_rc"] == 0 and s["complete"], s["problems"]
+    else:
+        assert info["plant_rc"] == 1 and info["outcome_kind"] == "infrastructure failure", info
+        assert "gone" in info["error"], info
 
 
 def test_a_stopped_estimator_in_realtime_gives_a_failsafe(tmp_path):
@@ -306,7 +446,7 @@ def test_a_flood_of_10000_messages_never_gives_a_false_success(tmp_path, topic):
         for _ in range(10_000):
             pub.publish(make())
 
-    info, bag = fly(tmp_path, attack, duration=10.0)
+    info, bag = fly(tmp_path, attack, duration=10.0, plant_params=WARN)
     s = score_bag(bag)
     # The flood overflows the topic's queue (depth 100) in the nodes that read it, so a real
     # message may be lost with it: then the loop waits, and after step_timeout the plant
@@ -341,7 +481,7 @@ def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
         replay.append(rep.play(rate=1.0))
 
     replay = []
-    info, bag = fly(tmp_path, attack, mode="realtime", duration=20.0)
+    info, bag = fly(tmp_path, attack, mode="realtime", duration=20.0, plant_params=WARN)
     assert replay[0] >= 600          # 6 s of commands and the replay's own /clock
     s = score_bag(bag)
     # on 2 cores the replay's work can starve the live controller past command_timeout:
@@ -414,7 +554,7 @@ def test_a_killed_controller_ends_a_lockstep_run_failed_within_2_s_naming_it(tmp
     assert s["outcome_kind"] == "infrastructure failure"
 
 
-def test_a_second_plant_is_refused_in_one_line(tmp_path):
+def test_a_second_plant_is_refused_in_one_line_and_ends_the_first_run(tmp_path):
     procs_of_attack = {}
 
     def attack(atk, procs):
@@ -426,7 +566,9 @@ def test_a_second_plant_is_refused_in_one_line(tmp_path):
 
     info, bag = fly(tmp_path, attack, duration=40.0)
     s = score_bag(bag)
-    assert info["done"] and s["complete"], s["problems"]
+    # deny by default: the flight the second plant joined ends too, as the stack's failure
+    assert info["plant_rc"] == 1 and s["outcome_kind"] == "infrastructure failure", s
+    assert "/plant_node also publishes" in s["reason"], s
     second = procs_of_attack["second"]
     assert second.returncode == 1 and "Traceback" not in second.stderr
     # the first plant by name, or before its name reaches the graph as an unnamed node
@@ -566,6 +708,29 @@ def test_a_corrupted_bag_is_one_line_and_exit_2(short_bag, tmp_path, how):
                            capture_output=True, text=True, timeout=60)
         assert p.returncode == 2, (cmd, p.stderr)
         assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_bitflips_anywhere_in_a_closed_bag_are_corrupt_never_a_cut_file(short_bag, tmp_path):
+    """A record mangled mid-file (a chunk's length, an opcode) was read as the end of a
+    cut file: exit 1 "cut short" for a damaged bag, depending on where the flips fell (9 of
+    48 offsets). A file its writer closed ends with the MCAP magic: then it is corrupt."""
+    import shutil
+    raw = next(short_bag.glob("*.mcap")).read_bytes()
+    kinds = []
+    for k, start in enumerate(range(100, int(0.6 * len(raw)), len(raw) // 40)):
+        bag = tmp_path / f"flip{k}"
+        shutil.copytree(short_bag, bag)
+        data = bytearray(raw)
+        for i in range(start, min(len(data), start + 4000), 97):
+            data[i] ^= 0x10
+        next(bag.glob("*.mcap")).write_bytes(bytes(data))
+        truncated = []
+        try:
+            read_bag(bag, truncated=truncated)
+            kinds.append("cut" if truncated else "read")
+        except ConfigError as e:
+            kinds.append("corrupt" if "corrupt" in str(e) or "not a readable" in str(e) else str(e))
+    assert set(kinds) <= {"corrupt", "read"} and kinds.count("corrupt") > len(kinds) // 2, kinds
 
 
 def test_a_bag_cut_at_its_end_keeps_every_chunk(short_bag, tmp_path):
