@@ -14,6 +14,7 @@
 """The `rmfc` command as a user runs it: output, files and errors."""
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -203,3 +204,15 @@ def test_a_terminated_tune_takes_its_workers_with_it(tmp_path):
     gone, alive = psutil.wait_procs(workers, timeout=2)
     assert not alive, [w.pid for w in alive]
     assert not (tmp_path / "g.yaml").exists()
+
+
+@pytest.mark.parametrize("after", [0.3, 1.5])
+def test_ctrl_c_while_rmfc_starts_is_one_line_and_exit_130(after, tmp_path):
+    """During its imports (numpy, matplotlib, rclpy) or its nodes' start: never a traceback."""
+    p = subprocess.Popen([sys.executable, "-m", "rmfc_ros.cli", "run", "--bag", str(tmp_path / "bag")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(after)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=30)
+    assert p.returncode == 130 and err.strip().splitlines()[-1] == "rmfc: interrupted", err
+    assert "Traceback" not in out + err

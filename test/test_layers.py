@@ -157,7 +157,7 @@ def test_the_check_finds_an_upward_import_a_cycle_and_an_inner_import(tmp_path):
                                     "rmfc_ros.experiments.score", "rmfc_ros.experiments.closed_loop",
                                     "rmfc_ros.experiments.batch", "rmfc_ros.experiments.runs",
                                     "rmfc_ros.experiments.table_run", "rmfc_ros.experiments.tuning",
-                                    "rmfc_ros.experiments.sweep", "rmfc_ros.experiments.plots", "rmfc_ros.cli",
+                                    "rmfc_ros.experiments.sweep", "rmfc_ros.experiments.plots", "rmfc_ros.cli.commands",
                                     "sim_node.supervisor", "sim_node.stepping", "rmfc_ros.stack.nodes"])
 def test_the_core_the_bag_tools_and_the_headless_route_import_no_rclpy(module):
     """A user without ROS flies, tunes, sweeps and scores (only the ROS route needs rclpy)."""

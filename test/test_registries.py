@@ -100,7 +100,7 @@ def test_the_core_and_the_headless_route_import_without_rclpy(tmp_path):
 
 
 def test_cli_choices_and_table_labels_come_from_the_registry():
-    from rmfc_ros.cli import build_parser
+    from rmfc_ros.cli.commands import build_parser
     from rmfc_ros.experiments.runs import table_runs
     from rmfc_ros.experiments.table import label
     run = next(a for a in build_parser()._subparsers._group_actions[0].choices["run"]._actions

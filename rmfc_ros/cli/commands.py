@@ -371,7 +371,3 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("rmfc: interrupted", file=sys.stderr)
         return 130
-
-
-if __name__ == "__main__":
-    sys.exit(main())

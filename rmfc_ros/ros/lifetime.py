@@ -17,12 +17,14 @@ from __future__ import annotations
 
 import gc
 import os
+import signal
 import sys
 import threading
 from contextlib import contextmanager
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
 
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import EXECUTORS, default_environment
@@ -117,17 +119,41 @@ def _bounded_teardown(ex, node, rc: int, name: str) -> None:
     t.cancel()
 
 
+class Interrupts:
+    """SIGINT and SIGTERM for run_node: the first is noted (`got`, its name) and ends the
+    spin within one spin_once (0.1 s) with the context still up, so the node can still
+    publish how it ended (the plant its outcome) and close. The ending is bounded
+    (TEARDOWN_TIMEOUT), so a second signal (a double Ctrl-C, a launch's SIGTERM after its
+    SIGINT) is let it finish; a third exits at once. rclpy's own handlers shut the context
+    down first: every publish after it failed with an RCLError traceback, and a plant
+    stopped mid-flight left no outcome and no timing."""
+
+    def __init__(self):
+        self.got = None
+        self.count = 0
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, self._on_signal)
+
+    def _on_signal(self, signum, frame) -> None:
+        self.count += 1
+        if self.count >= 3:
+            os._exit(128 + signum)
+        self.got = self.got or signal.Signals(signum).name
+
+
 def run_node(cls, args=None) -> int:
     """main() of a node: init, spin, destroy, shutdown; a bad parameter exits 2 in one line.
     A node with a `done` attribute (the plant at the end of its flight) ends the spin.
-    SIGINT or SIGTERM (rclpy's handlers) end it the same way, within TEARDOWN_TIMEOUT of
-    its close()."""
+    SIGINT or SIGTERM (Interrupts) end it the same way: the node's interrupted(signal
+    name), if it has one, says how it ended (the plant: its run failed, exit 1), then its
+    close() and the teardown, within TEARDOWN_TIMEOUT."""
     default_environment()
     try:
-        rclpy.init(args=args)
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as e:  # noqa: BLE001 -- a malformed --ros-args: rcl's message, no traceback
         print(f"{cls.__name__}: error: {str(e).splitlines()[0]}", file=sys.stderr)
         return 2
+    interrupts = Interrupts()
     node = ex = None
     rc = 0
     try:
@@ -136,19 +162,18 @@ def run_node(cls, args=None) -> int:
         ex = make_executor(kind=kind)
         ex.add_node(node)
         with startup_objects_frozen():
-            while rclpy.ok() and not getattr(node, "done", False):
+            while rclpy.ok() and not getattr(node, "done", False) and interrupts.got is None:
                 ex.spin_once(timeout_sec=0.1)
+        if interrupts.got is not None and hasattr(node, "interrupted"):
+            node.interrupted(interrupts.got)
         if getattr(node, "failed", None):
             print(f"{cls.__name__}: error: {node.failed}", file=sys.stderr)
             rc = 1
     except (ValueError, ConfigError) as e:
         print(f"{cls.__name__}: error: {e}", file=sys.stderr)
         rc = 2
-    except (KeyboardInterrupt, ExternalShutdownException):
+    except ExternalShutdownException:
         pass
     finally:
-        try:
-            _bounded_teardown(ex, node, rc, cls.__name__)
-        except (KeyboardInterrupt, ExternalShutdownException):
-            os._exit(rc)        # a second Ctrl-C during the teardown: out now
+        _bounded_teardown(ex, node, rc, cls.__name__)
     return rc

@@ -1,0 +1,32 @@
+# Copyright 2026 rmfc_ros maintainers
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+"""The `rmfc` command: its commands are in commands.py. main() is the console script:
+Ctrl-C during its imports (numpy, matplotlib, rclpy: a second or two) prints one line and
+exits 130, as it does once a command runs; Python would print a traceback."""
+from __future__ import annotations
+
+import os
+import signal
+
+
+def _interrupted_at_start(signum, frame) -> None:
+    os.write(2, b"rmfc: interrupted\n")
+    os._exit(130)
+
+
+def main(argv=None) -> int:
+    previous = signal.signal(signal.SIGINT, _interrupted_at_start)
+    from rmfc_ros.cli import commands  # deferred: what the handler above covers
+    signal.signal(signal.SIGINT, previous)
+    return commands.main(argv)
