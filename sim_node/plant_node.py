@@ -267,10 +267,15 @@ class PlantNode(Node):
         self.stepper.start()
 
     def watch(self) -> bool:
-        """In flight, every WATCH_EVERY: a second plant (the start gate), then the sources of
-        the watched topics. False if the run ended."""
+        """In flight, every WATCH_EVERY: a second plant (the start gate), a peer gone
+        (realtime; lockstep asks while it waits), then the sources of the watched topics.
+        False if the run ended."""
         if not self.gate.watch():
             return False
+        lost = self.peers.gone() if self.cfg.mode == "realtime" else None   # lockstep: in its waits
+        if lost is not None:
+            self.stepper.on_incident(f"at t={self.sim.t:.2f} s {lost}")
+            return not self.sup.ended
         for topic, name in self.peers.intruders():
             if self.cfg.foreign_publishers == "stop":
                 self.stepper.on_incident(f"at t={self.sim.t:.2f} s {name} also publishes {topic}: one publisher "

@@ -35,6 +35,7 @@ from rmfc_ros.bag.mcap_io import read_bag
 from rmfc_ros.core.control.factory import ControlOptions
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.core.trajectories import load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments.closed_loop import simulate
 from rmfc_ros.experiments.score import bag_series, score_bag
@@ -360,15 +361,17 @@ def test_deny_a_second_reference_publisher_before_the_flight_keeps_it_on_the_gro
     assert "Traceback" not in log
 
 
-@pytest.mark.parametrize("node, sig, when, times", [
-    ("plant_node", signal.SIGTERM, 1.0, 1), ("plant_node", signal.SIGINT, 1.0, 2),
-    ("plant_node", signal.SIGTERM, None, 1), ("controller_node", signal.SIGINT, 1.0, 1),
-    ("viz_node", signal.SIGINT, 1.0, 1), ("recorder_node", signal.SIGTERM, 1.0, 1)])
-def test_a_signal_to_a_node_ends_it_within_1_s_with_its_outcome_and_no_traceback(tmp_path, node, sig, when, times):
+@pytest.mark.parametrize("node, sig, when, times, mode", [
+    ("plant_node", signal.SIGTERM, 1.0, 1, "lockstep"), ("plant_node", signal.SIGINT, 1.0, 2, "lockstep"),
+    ("plant_node", signal.SIGTERM, None, 1, "lockstep"), ("controller_node", signal.SIGINT, 1.0, 1, "lockstep"),
+    ("viz_node", signal.SIGINT, 1.0, 1, "lockstep"), ("recorder_node", signal.SIGTERM, 2.0, 1, "realtime")])
+def test_a_signal_to_a_node_ends_it_within_1_s_with_its_outcome_and_no_traceback(tmp_path, node, sig, when, times,
+                                                                                 mode):
     """SIGTERM or SIGINT (once or twice; mid-flight, or before sample 0: when None) to one
     node. The plant's run then ends as an infrastructure failure that says so, with its
     outcome in the bag and its timing file; another node's exit is the plant's to judge
-    (a peer gone: the run fails)."""
+    (a peer gone: the run fails; realtime: after the failsafe, where a lost recorder used
+    to leave a run that scored complete with a third of it recorded)."""
     marks = {}
 
     def attack(atk, procs):
@@ -386,7 +389,7 @@ def test_a_signal_to_a_node_ends_it_within_1_s_with_its_outcome_and_no_traceback
         p.wait(timeout=10)
         marks["exit_s"] = time.monotonic() - marks["t0"]
 
-    info, bag = fly(tmp_path, attack, plant_params={"start_settle": 5.0} if when is None else None)
+    info, bag = fly(tmp_path, attack, mode=mode, plant_params={"start_settle": 5.0} if when is None else None)
     log = (bag.parent / (bag.name + ".logs") / f"{node}.log").read_text()
     assert marks["exit_s"] <= 1.0 and "Traceback" not in log, log
     name = signal.Signals(sig).name
@@ -401,6 +404,64 @@ def test_a_signal_to_a_node_ends_it_within_1_s_with_its_outcome_and_no_traceback
     else:
         assert info["plant_rc"] == 1 and info["outcome_kind"] == "infrastructure failure", info
         assert "gone" in info["error"], info
+
+
+def forged_status(outcome: str = "completed"):
+    """A DiagnosticArray saying /plant_node's run ended with `outcome`."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    values = [KeyValue(key="outcome", value=outcome), KeyValue(key="outcome_kind", value="flew")]
+    return DiagnosticArray(status=[DiagnosticStatus(level=DiagnosticStatus.OK, name="/plant_node",
+                                                    message="ok", values=values)])
+
+
+def test_a_forged_plant_status_never_makes_a_run_complete(tmp_path):
+    """"completed" statuses named /plant_node from another node, from t = 1 s on: the plant
+    ends the run (a publisher on diagnostics it did not start with), and the bag, which
+    names every publisher of each topic, is INCOMPLETE whatever status came last."""
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    from rmfc_ros.ros.qos import HEALTH_QOS
+    stop = threading.Event()
+
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        pub = atk.node.create_publisher(DiagnosticArray, "diagnostics", HEALTH_QOS)
+        while not stop.is_set() and procs["recorder_node"].poll() is None:
+            pub.publish(forged_status())
+            time.sleep(0.02)
+
+    info, bag = fly(tmp_path, attack)
+    stop.set()
+    assert info["plant_rc"] == 1 and "/attacker also publishes /diagnostics" in info["error"], info
+    p = score_cli(bag)
+    assert p.returncode == 1 and "INCOMPLETE" in p.stdout, p.stdout + p.stderr
+    assert "/attacker published diagnostics with no status of its own" in p.stdout, p.stdout
+
+
+@pytest.mark.parametrize("bad", ["1e308", "nan", "no points"])
+def test_a_foreign_reference_that_cannot_be_scored_is_incomplete_not_corrupt_or_inf(tmp_path, bad):
+    """One reference at the next stamp from a second publisher (gates: the run flies on):
+    `rmfc score` used to give ISE = inf (1e308) or exit 2 "corrupt" (NaN, no points) for a
+    flight that was fine. Now: INCOMPLETE, naming the second publisher, and a finite ISE."""
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        pub = atk.node.create_publisher(MultiDOFJointTrajectory, "reference", LOOP_QOS)
+        atk.matched(pub)
+        atk.wait_for_time(2.0)
+        m = M.reference_msg(load_trajectory("square").sample(0.0), M.to_ns(atk.odom[-1][1].header.stamp) + 10**7)
+        if bad == "no points":
+            m.points = []
+        else:
+            m.points[0].transforms[0].translation.x = float(bad)
+        pub.publish(m)
+        time.sleep(0.5)
+
+    info, bag = fly(tmp_path, attack, plant_params=WARN)
+    assert info["done"], info
+    p = score_cli(bag)
+    assert p.returncode == 1 and "INCOMPLETE" in p.stdout and "/reference had 2 publishers at once" in p.stdout, \
+        p.stdout + p.stderr
+    assert "Traceback" not in p.stderr and "ISE=inf" not in p.stdout and "ISE=nan" not in p.stdout
 
 
 def test_a_stopped_estimator_in_realtime_gives_a_failsafe(tmp_path):
@@ -568,7 +629,8 @@ def test_a_second_plant_is_refused_in_one_line_and_ends_the_first_run(tmp_path):
     s = score_bag(bag)
     # deny by default: the flight the second plant joined ends too, as the stack's failure
     assert info["plant_rc"] == 1 and s["outcome_kind"] == "infrastructure failure", s
-    assert "/plant_node also publishes" in s["reason"], s
+    # by name, or before its name reaches the graph as an unnamed node
+    assert "also publishes /clock" in s["reason"] or "also publishes /odom" in s["reason"], s
     second = procs_of_attack["second"]
     assert second.returncode == 1 and "Traceback" not in second.stderr
     # the first plant by name, or before its name reaches the graph as an unnamed node

@@ -78,3 +78,26 @@ def test_messages_without_a_sample_end_are_written_in_batches():
     assert disk.written == []
     rec.add("/odom", cdr_stamp(FLUSH_AT * TS))
     assert len(disk.written) == FLUSH_AT and stamp_of(cdr_stamp(7 * TS)) == 7 * TS
+
+
+def test_the_audit_judges_sources_and_the_realtime_budget():
+    """What `rmfc score` makes of the recorder's list of publishers and the plant's counters."""
+    import json
+
+    from rmfc_ros.experiments.score import audit
+    stamps = [k * 10_000_000 for k in range(600)]
+    plant = {"outcome": "completed", "samples": "600", "period": "0.01"}
+    status = {"/plant_node": (0, "ok", plant), "/controller_node": (0, "ok", {})}
+    clean = {"rmfc.publishers": json.dumps({"/cmd_wrench": {"at_once": 1, "nodes": ["/controller_node"]},
+                                            "/diagnostics": {"at_once": 2, "nodes": ["/controller_node",
+                                                                                     "/plant_node"]}})}
+    assert audit(stamps, status, clean, False, {})["complete"]
+    two = {"rmfc.publishers": json.dumps({"/cmd_wrench": {"at_once": 2, "nodes": ["/attacker", "/controller_node"]}})}
+    assert audit(stamps, status, two, False, {})["problems"] == [
+        "/cmd_wrench had 2 publishers at once (/attacker, /controller_node): whose samples these are is not known"]
+    forger = {"rmfc.publishers": json.dumps({"/diagnostics": {"at_once": 3, "nodes": ["/attacker", "/plant_node"]}})}
+    assert "/attacker published diagnostics with no status of its own" in audit(stamps, status, forger, False,
+                                                                               {})["problems"][0]
+    late = {**status, "/plant_node": (0, "ok", {**plant, "late_commands": "590", "overruns": "3"})}
+    assert audit(stamps, late, clean, False, {})["problems"] == [
+        "590 of 600 commands came after the next tick (realtime budget 5%)"]

@@ -21,6 +21,7 @@ was not cut and the recorder lost nothing. Anything else makes the score INCOMPL
 """
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -28,9 +29,16 @@ import yaml
 
 from rmfc_ros.bag.mcap_io import read_bag
 from rmfc_ros.core import metrics
+from rmfc_ros.core.safety import Limits, check_reference
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import decode as M
 from rmfc_ros.ros.decode import statuses
+
+LIMITS = Limits()     # what no node would have sent: the gates' bounds
+# realtime: a run with more late commands or overrun periods than this share of its
+# samples did not fly the law it names at its rate (a controller relayed 60 ms late was
+# 590 of 600 late); a quiet 2-core machine stays under 1 %
+REALTIME_BUDGET = 0.05
 
 
 def _first_per_stamp(msgs) -> tuple[dict, int]:
@@ -74,15 +82,22 @@ def bag_series(path, namespace: str = "") -> dict:
     if missing:
         raise ConfigError(f"{path}: bag has no messages on {missing}")
     (truth, d_truth), (ref, d_ref), (cmd, d_cmd) = (_first_per_stamp(data[t]) for t in need)
-    stamps = sorted(set(truth) & set(ref) & set(cmd))
+    stamps, rows, unscorable = [], [], 0
+    for s in sorted(set(truth) & set(ref) & set(cmd)):
+        try:
+            row = (M.generalized_from_msg(truth[s])[0], M.wrench_from_msg(cmd[s]),
+                   M.reference_from_msg(ref[s]).position)
+        except ValueError:
+            unscorable += 1      # a message that does not decode, or holds NaN: never scored
+            continue
+        if check_reference(row[2], LIMITS):
+            unscorable += 1      # a reference no trajectory node sends (1e308): never an ISE of inf
+            continue
+        stamps.append(s)
+        rows.append(row)
     if len(stamps) < 2:
-        raise ConfigError(f"{path}: fewer than two samples with odometry, reference and command")
-    try:
-        q_true = np.array([M.generalized_from_msg(truth[s])[0] for s in stamps])
-        cmds = np.array([M.wrench_from_msg(cmd[s]) for s in stamps])
-        refs = np.array([M.reference_from_msg(ref[s]).position for s in stamps])
-    except ValueError as e:
-        raise ConfigError(f"{path}: {e} in a recorded sample") from None
+        raise ConfigError(f"{path}: fewer than two scorable samples with odometry, reference and command")
+    q_true, cmds, refs = (np.array(col) for col in zip(*rows))
     out = {"t": np.array(stamps) * 1e-9, "q_true": q_true, "position": q_true[:, :3],
            "reference": refs, "u1": cmds[:, 0], "cmd": cmds}
     for key, topic in (("estimate", f"{ns}/disturbance"), ("true_disturbance", f"{ns}/ground_truth/disturbance")):
@@ -98,6 +113,10 @@ def bag_series(path, namespace: str = "") -> dict:
                          {"ground_truth/odom": d_truth, "reference": d_ref, "cmd_wrench": d_cmd,
                           "cmd_wrench (on the wire)": _first_per_stamp(data.get(f"{ns}/cmd_wrench", []))[1]},
                          ns)
+    if unscorable:
+        out["audit"]["problems"].append(f"{unscorable} samples could not be scored (a message that does not "
+                                        "decode, holds NaN, or a reference out of bounds)")
+        out["audit"]["complete"] = False
     return out
 
 
@@ -131,6 +150,11 @@ def audit(stamps, status: dict, custom: dict, truncated: bool, duplicates: dict,
         problems.append(f"the recorder lost {lost} messages")
     if custom.get("rmfc.write_error"):
         problems.append(f"the recorder could not write: {custom['rmfc.write_error']}")
+    problems += source_problems(custom, status, ns)
+    for key, what in (("late_commands", "commands came after the next tick"), ("overruns", "periods overran")):
+        n = int(plant.get(key, 0))
+        if expected and n > REALTIME_BUDGET * expected:
+            problems.append(f"{n} of {expected} {what} (realtime budget {REALTIME_BUDGET:.0%})")
     rejected = {name: {k: int(v) for k, v in vals.items() if ": " in k}
                 for name, (_, _, vals) in status.items()}
     return {"outcome": outcome, "outcome_kind": plant.get("outcome_kind"), "reason": plant.get("reason"),
@@ -141,6 +165,40 @@ def audit(stamps, status: dict, custom: dict, truncated: bool, duplicates: dict,
             "rejected": {n: r for n, r in rejected.items() if r}, "lost_messages": lost,
             "sample_gaps_recorder": int(custom.get("rmfc.sample_gaps", "0") or 0),
             "complete": not problems, "problems": problems}
+
+
+# topics a run's samples come from, each written by one node (docs/architecture.md)
+ONE_SOURCE = ("/clock", "odom", "ground_truth/odom", "reference", "disturbance", "cmd_wrench",
+              "ground_truth/disturbance", "ground_truth/cmd_wrench")
+
+
+def source_problems(custom: dict, status: dict, ns: str = "") -> list[str]:
+    """Why the bag's samples or outcome may not be its stack's, from the publishers the
+    recorder saw on each topic (metadata.yaml custom_data rmfc.publishers): two at once on
+    a one-source topic, or on diagnostics a node with no status of its own, or more
+    publishers at once than nodes with a status (a forged plant status; the count holds
+    for one that left before the graph named it). A bag from before the recorder kept
+    them has none to judge by."""
+    try:
+        seen = json.loads(custom.get("rmfc.publishers", "") or "{}")
+    except ValueError:
+        return ["the recorder's list of publishers is unreadable"]
+    out = []
+    for t in ONE_SOURCE:
+        topic = t if t.startswith("/") else f"{ns}/{t}"
+        got = seen.get(topic, {})
+        if got.get("at_once", 0) > 1:
+            out.append(f"{topic} had {got['at_once']} publishers at once ({', '.join(got.get('nodes', []))}): "
+                       "whose samples these are is not known")
+    diag = seen.get(f"{ns}/diagnostics", {})
+    strangers = sorted(set(diag.get("nodes", [])) - set(status))
+    if strangers:
+        out.append(f"{', '.join(strangers)} published diagnostics with no status of its own: the run's outcome may "
+                   "not be the plant's")
+    elif diag.get("at_once", 0) > len(status):
+        out.append(f"{diag['at_once']} publishers on diagnostics at once, {len(status)} nodes with a status: the run's "
+                   "outcome may not be the plant's")
+    return out
 
 
 def score_series(s: dict, path="") -> dict:

@@ -116,6 +116,9 @@ def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None 
             if name == "plant_node" and event.returncode != 0:
                 raise FlightFailed(f"{where}plant_node ended the run as failed (exit {event.returncode}); "
                                    f"{bag} holds what was recorded")
+            if name == "recorder_node" and event.returncode != 0:
+                raise FlightFailed(f"{where}recorder_node exited {event.returncode}: {bag} is not the whole "
+                                   "flight (its log says why)")
             if len(ended) < 2 * vehicles:
                 return None
             done = [LogInfo(msg=f"flight complete: {bag}" if vehicles == 1 else f"fleet of {vehicles} complete")]

@@ -31,6 +31,7 @@ Nothing is lost silently:
 """
 from __future__ import annotations
 
+import json
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -45,7 +46,7 @@ from rmfc_ros.bag.record import Recording
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.decode import statuses
-from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.health import Health, endpoint_name
 from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import Param, declare_params, live_parameters
 from rmfc_ros.ros.qos import HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS, PROGRESS_TOPIC, TOPICS, overridable, view_topics
@@ -84,6 +85,11 @@ class RecorderNode(Node):
             raise ValueError(str(e)) from None
         self.Ts_ns = M.step_ns(1, Ts)
         self.lost = 0                       # rmw message-lost events (realtime overflow)
+        # topic -> [the most publishers matched at once, the node names seen publishing it,
+        # how many are matched now], from the subscriptions' matched events: what `rmfc
+        # score` judges sources by
+        self.seen_publishers = {}
+        self._unnamed = set()     # topics with a publisher the graph had not named yet
         self._flush_topic = names["ground_truth/cmd_wrench"]
         # stamped with the newest sample recorded: the bag's time axis is the flight's, and
         # the recorder (no use_sim_time) would otherwise stamp its status with wall time
@@ -96,15 +102,17 @@ class RecorderNode(Node):
         self._outcome_at = None        # wall time the plant's outcome was heard
         self._plant_samples = None
         self._plant = f"{ns}/plant_node"
+        wall = WallClock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.25, self.name_publishers, clock=wall)
         if self.stop_with_plant:
             self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, HEALTH_QOS)
-            self.create_timer(0.05, self.check_end, clock=WallClock(clock_type=ClockType.STEADY_TIME))
+            self.create_timer(0.05, self.check_end, clock=wall)
         for t, tname in topics.items():
             # /clock takes qos_overrides (qos.clock_subscription): best effort in realtime
             qos = (overridable(LOOP_QOS) if t == "/clock" else
                    {"qos_profile": HEALTH_QOS if t in LATCHED_TOPICS else LOOP_QOS})
             self.create_subscription(message_class(tname), t, self._writer_for(names[t], tname in ARRAY_TYPES),
-                                     raw=True, event_callbacks=self._lost_events(names[t]), **qos)
+                                     raw=True, event_callbacks=self._events(names[t]), **qos)
 
     def on_diagnostics(self, msg: DiagnosticArray) -> None:
         level, _, values = statuses(msg).get(self._plant, (None, None, {}))
@@ -122,13 +130,35 @@ class RecorderNode(Node):
             self.flush()
             self.done = True
 
-    def _lost_events(self, topic: str) -> SubscriptionEventCallbacks:
-        """rmw message-lost events of one subscription, counted under its topic's name."""
+    def _events(self, topic: str) -> SubscriptionEventCallbacks:
+        """One subscription's rmw events: messages lost, counted under its topic's name, and
+        publishers matched: how many at once at most, and their node names (the graph's, at
+        each match: a publisher's endpoint is in it before its first message can come)."""
         def on_lost(status) -> None:
             self.lost += status.total_count_change
             self.health.count(f"messages lost (rmw) on {topic}", status.total_count_change)
             self.get_logger().warn(f"rmw lost {status.total_count_change} message(s) on {topic}")
-        return SubscriptionEventCallbacks(message_lost=on_lost)
+
+        def on_matched(status) -> None:
+            seen = self.seen_publishers.setdefault(topic, [0, set(), 0])
+            seen[0] = max(seen[0], status.current_count)
+            seen[2] = status.current_count
+            if status.current_count > 0:      # (a match made as the subscription was created comes
+                self._unnamed.add(topic)      # with no change counted)
+                self.name_publishers()
+        return SubscriptionEventCallbacks(message_lost=on_lost, matched=on_matched)
+
+    def name_publishers(self) -> None:
+        """Add the graph's node names of the publishers of each topic that matched one not
+        yet named (the graph learns an endpoint's node name after the endpoint); on the
+        wall timer until every one is named, and at close. The counts are what score
+        judges by; the names say who."""
+        for topic in list(self._unnamed):
+            names = [endpoint_name(i) for i in self.get_publishers_info_by_topic(topic)]
+            known = [n for n in names if n.startswith("/")]
+            self.seen_publishers[topic][1].update(known)
+            if len(known) == len(names) >= self.seen_publishers[topic][2]:
+                self._unnamed.discard(topic)
 
     def _writer_for(self, topic: str, array: bool = False):
         add, offset, progress, msg = self.recording.add, 8 if array else 4, self.progress, self._progress_msg
@@ -145,6 +175,15 @@ class RecorderNode(Node):
         self.get_logger().error(f"bag write failed ({why}): the flight goes on unrecorded; what was written "
                                 "stays readable")
         self.health.set("write_error", why)
+
+    @property
+    def failed(self) -> str | None:
+        """Why the record is not the whole flight (run_node exits 1 with it), or None."""
+        gaps = sum(self.gaps.values())
+        if self.write_error or self.lost or gaps:
+            return (f"the bag is not the whole flight: {self.lost} messages lost, {gaps} samples missing"
+                    + (f", write error: {self.write_error}" if self.write_error else ""))
+        return None
 
     @property
     def write_error(self) -> str | None:
@@ -167,10 +206,13 @@ class RecorderNode(Node):
 
     def close(self) -> None:
         self.flush()
+        self.name_publishers()
         s = self.summary()
         custom = {"rmfc.lost_messages": str(s["lost_messages"]),
                   "rmfc.sample_gaps": str(sum(s["sample_gaps"].values())),
-                  "rmfc.write_error": s["write_error"] or ""}
+                  "rmfc.write_error": s["write_error"] or "",
+                  "rmfc.publishers": json.dumps({t: {"at_once": n, "nodes": sorted(names)}
+                                                 for t, (n, names, _) in sorted(self.seen_publishers.items())})}
         try:
             self.writer.close(custom)
         except OSError as e:
