@@ -96,8 +96,8 @@ def test_the_audit_judges_sources_and_the_realtime_budget():
     assert audit(stamps, status, two, False, {})["problems"] == [
         "/cmd_wrench had 2 publishers at once (/attacker, /controller_node): whose samples these are is not known"]
     forger = {"rmfc.publishers": json.dumps({"/diagnostics": {"at_once": 3, "nodes": ["/attacker", "/plant_node"]}})}
-    assert "/attacker published diagnostics with no status of its own" in audit(stamps, status, forger, False,
-                                                                               {})["problems"][0]
+    problems = audit(stamps, status, forger, False, {})["problems"]
+    assert "/attacker published diagnostics with no status of its own" in problems[0]
     late = {**status, "/plant_node": (0, "ok", {**plant, "late_commands": "590", "overruns": "3"})}
     assert audit(stamps, late, clean, False, {})["problems"] == [
         "590 of 600 commands came after the next tick (realtime budget 5%)"]
