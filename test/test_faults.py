@@ -117,6 +117,13 @@ def fly(tmp_path, attack, mode="lockstep", scenario="basic", controller="rmfc", 
     return result, bag
 
 
+def gates_held(s: dict) -> None:
+    """A gate test's run (foreign_publishers warn) flew to its end, and its bag is INCOMPLETE
+    only because it names the attacker's publisher beside the stack's (rmfc score)."""
+    others = [p for p in s["problems"] if "publishers at once" not in p and "no status of its own" not in p]
+    assert s["outcome"] == "completed" and not others and not s["complete"], s["problems"]
+
+
 def plant_log(bag) -> str:
     return (bag.parent / (bag.name + ".logs") / "plant_node.log").read_text()
 
@@ -188,7 +195,8 @@ def test_a_future_stamped_odom_is_ignored(tmp_path):
 
     info, bag = fly(tmp_path, attack, plant_params=WARN)
     s = score_bag(bag)
-    assert info["done"] and s["complete"], s["problems"]
+    assert info["done"]
+    gates_held(s)
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
     for node in ("/estimator_node", "/controller_node"):
         assert s["rejected"].get(node, {}).get("odom: stamp ahead of the clock") == 1, s["rejected"]
@@ -207,7 +215,8 @@ def test_one_clock_tick_far_ahead_is_refused_by_every_node_and_never_latched(tmp
 
     info, bag = fly(tmp_path, attack, plant_params=WARN)
     s = score_bag(bag)
-    assert info["done"] and s["complete"], s["problems"]
+    assert info["done"]
+    gates_held(s)
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
     jumps = {n: s["rejected"].get(n, {}).get("/clock: a jump ahead of the last tick", 0)
              for n in ("/trajectory_node", "/controller_node", "/estimator_node")}
@@ -241,7 +250,8 @@ def test_huge_and_nan_values_anywhere_are_never_published_by_a_node(tmp_path):
 
     info, bag = fly(tmp_path, attack, plant_params=WARN)
     s = score_bag(bag)
-    assert info["done"] and s["complete"], s["problems"]
+    assert info["done"]
+    gates_held(s)
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
     data = read_bag(bag)
     for topic in ("/odom", "/cmd_wrench", "/disturbance", "/reference", "/ground_truth/cmd_wrench",
@@ -260,7 +270,8 @@ def test_a_rogue_second_command_publisher_is_ignored_and_warned(tmp_path):
 
     info, bag = fly(tmp_path, attack, plant_params=WARN)
     s = score_bag(bag)
-    assert info["done"] and s["complete"], s["problems"]
+    assert info["done"]
+    gates_held(s)
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
     assert s["foreign_commands"] > 100
     assert "ignoring messages of a second publisher (/attacker)" in plant_log(bag)
@@ -284,7 +295,8 @@ def test_spoofed_odometry_at_the_next_stamp_is_ignored(tmp_path):
 
     info, bag = fly(tmp_path, attack, plant_params=WARN)
     s = score_bag(bag)
-    assert info["done"] and s["complete"], s["problems"]
+    assert info["done"]
+    gates_held(s)
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
     refused = sum(n for node in ("/estimator_node", "/controller_node") for reason, n in s["rejected"][node].items()
                   if reason.startswith("odom: "))
@@ -415,7 +427,7 @@ def forged_status(outcome: str = "completed"):
 
 
 def test_a_forged_plant_status_never_makes_a_run_complete(tmp_path):
-    """"completed" statuses named /plant_node from another node, from t = 1 s on: the plant
+    """Statuses saying "completed" named /plant_node from another node, from t = 1 s: the plant
     ends the run (a publisher on diagnostics it did not start with), and the bag, which
     names every publisher of each topic, is INCOMPLETE whatever status came last."""
     from diagnostic_msgs.msg import DiagnosticArray
@@ -514,7 +526,7 @@ def test_a_flood_of_10000_messages_never_gives_a_false_success(tmp_path, topic):
     # names the new publisher on a loop topic, fails safe and ends the run as failed (the
     # stack's failure, not the law's). Never a false success.
     if info["done"]:
-        assert s["complete"], s["problems"]
+        gates_held(s)
         assert s["ise"] == pytest.approx(clean_ise(duration=10.0), rel=0.10)
     else:
         assert info["plant_rc"] == 1 and s["outcome"] == "failed" and "failsafe" in s["reason"]
@@ -548,8 +560,8 @@ def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
     # on 2 cores the replay's work can starve the live controller past command_timeout:
     # then the failsafe ends the run, and the run says so, with the old commands seen so far
     if info["done"]:
-        assert s["complete"] and s["ise"] < 1e-3, s["problems"]
-        assert s["foreign_commands"] >= 600
+        gates_held(s)
+        assert s["ise"] < 1e-3 and s["foreign_commands"] >= 600
     else:
         assert s["outcome"] == "failed" and "failsafe" in s["reason"] and not s["complete"]
         assert s["foreign_commands"] >= 1
@@ -818,7 +830,7 @@ def test_a_stray_mcap_beside_the_bag_is_not_merged(short_bag, tmp_path):
 
 
 def test_a_nan_command_in_a_bag_is_one_line(short_bag, tmp_path):
-    """A bag whose applied commands hold a NaN (written with our writer) is refused."""
+    """A bag whose applied commands hold a NaN (written with our writer): INCOMPLETE."""
     from rclpy.serialization import deserialize_message, serialize_message
 
     from rmfc_ros.bag.mcap_io import BagWriter, bag_messages, message_class, qos_yaml
@@ -837,4 +849,6 @@ def test_a_nan_command_in_a_bag_is_one_line(short_bag, tmp_path):
     w.close()
     p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "score", str(out)], capture_output=True, text=True,
                        timeout=60)
-    assert p.returncode == 2 and "Traceback" not in p.stderr and "NaN" in p.stderr
+    # the sample cannot be scored: left out and said, never a NaN score or "corrupt"
+    assert p.returncode == 1 and "Traceback" not in p.stderr and "1 samples could not be scored" in p.stdout
+    assert "ISE=nan" not in p.stdout

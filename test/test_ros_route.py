@@ -247,6 +247,11 @@ def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(
                        env={**env, "ROS_DOMAIN_ID": str(domain)}, capture_output=True, text=True, timeout=300)
     errors = [line for line in (p.stdout + p.stderr).splitlines() if "ERROR" in line]
     assert p.returncode == 0, "\n".join(errors[:20]) + "\n...\n" + p.stdout[-2000:] + p.stderr[-2000:]
+    # at the end every node exits by itself on the launch's SIGINT: none escalated to
+    # SIGTERM or SIGKILL, none died
+    out = p.stdout + p.stderr
+    assert "sending signal 'SIGTERM'" not in out and "sending signal 'SIGKILL'" not in out, out[-3000:]
+    assert "process has died" not in out, out[-3000:]
     solo = score_bag(_solo(tmp_path, "payload", 3.0))
     for k in (1, 2, 3):
         bag = root / f"uav{k}"

@@ -225,7 +225,9 @@ def test_recorder_on_odometry_alone_holds_a_bounded_few_and_loses_none_at_close(
         ex = SingleThreadedExecutor(context=ctx)
         ex.add_node(node)
         ex.add_node(feeder)
-        assert _spin_until(ex, lambda: pub.get_subscription_count() >= 1)
+        # matched on both sides: a reliable volatile reader gets nothing sent before its match
+        assert _spin_until(ex, lambda: pub.get_subscription_count() >= 1
+                           and node.seen_publishers.get("/odom", [0, set(), 0])[2] >= 1)
         n = 2 * FLUSH_AT + 5
         for k in range(n):
             ns = k * 10_000_000
