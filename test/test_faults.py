@@ -476,6 +476,49 @@ def test_a_foreign_reference_that_cannot_be_scored_is_incomplete_not_corrupt_or_
     assert "Traceback" not in p.stderr and "ISE=inf" not in p.stdout and "ISE=nan" not in p.stdout
 
 
+def test_a_scaled_quaternion_on_odom_is_refused_by_every_node(tmp_path):
+    """The true odometry of the next stamp with its quaternion scaled 1e6 (gates): every
+    node used to normalise it silently; now each refuses it, and the flight flies on."""
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        pub = atk.node.create_publisher(Odometry, "odom", LOOP_QOS)
+        atk.matched(pub)
+        m = atk.odom[-1][1]
+        M.set_stamp(m.header.stamp, M.to_ns(m.header.stamp) + 10_000_000)
+        o = m.pose.pose.orientation
+        o.x, o.y, o.z, o.w = o.x * 1e6, o.y * 1e6, o.z * 1e6, o.w * 1e6
+        pub.publish(m)
+        time.sleep(0.3)
+
+    info, bag = fly(tmp_path, attack, plant_params=WARN)
+    s = score_bag(bag)
+    assert info["done"]
+    gates_held(s)
+    for node in ("/estimator_node", "/controller_node"):
+        assert s["rejected"].get(node, {}).get("odom: quaternion not of unit norm") == 1, s["rejected"]
+
+
+def test_realtime_commands_late_beyond_the_budget_make_the_bag_incomplete(tmp_path):
+    """The controller stopped 30 ms of every 40 (SIGSTOP, SIGCONT) for 3 s of a realtime
+    flight: its commands come after the next tick, but within command_timeout. The run
+    used to score complete; beyond 5 % of the samples late it is INCOMPLETE, saying so."""
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        ctrl = procs["controller_node"]
+        end = time.monotonic() + 3.0
+        while time.monotonic() < end:
+            ctrl.send_signal(signal.SIGSTOP)
+            time.sleep(0.03)
+            ctrl.send_signal(signal.SIGCONT)
+            time.sleep(0.01)
+
+    info, bag = fly(tmp_path, attack, mode="realtime")
+    p = score_cli(bag)
+    assert p.returncode == 1 and "INCOMPLETE" in p.stdout, p.stdout
+    # a failsafe (a stall past command_timeout on a loaded machine) is INCOMPLETE too
+    assert "commands came after the next tick (realtime budget 5%)" in p.stdout or "failsafe" in p.stdout, p.stdout
+
+
 def test_a_stopped_estimator_in_realtime_gives_a_failsafe(tmp_path):
     """SIGSTOP of the estimator for 3 s: no disturbance, no command, failsafe; the commands
     that come once it runs again are stale and never applied."""
