@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 # DDS stays on this machine in every test run; each test session gets its own domain, so
 # that concurrent runs (a developer's and CI's) cannot hear each other, and each test a
@@ -78,3 +79,15 @@ def domain():
     os.environ["ROS_DOMAIN_ID"] = str(d)
     yield d
     os.environ["ROS_DOMAIN_ID"] = old
+
+
+@pytest.fixture
+def gains_file_with():
+    """write(path, options): config/gains/rmfc.yaml's gains with `options` (None: none) at path."""
+    def write(path, options):
+        data = yaml.safe_load((REPO / "config" / "gains" / "rmfc.yaml").read_text())
+        data.pop("options", None)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(yaml.safe_dump({**data, **({"options": options} if options else {})}))
+        return path
+    return write

@@ -20,12 +20,15 @@ import pickle
 import numpy as np
 import pytest
 
-from rmfc_ros.core.control.factory import ControlOptions
+from rmfc_ros.core.control.factory import BUILTIN_OPTIONS, ControlOptions
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments.batch import fly_batch
 from rmfc_ros.experiments.closed_loop import fly, simulate
+from rmfc_ros.experiments.runs import table_runs
+
+OWN_OPTIONS = {"window_position": 15, "window_attitude": 7, "command_filter_wn": 20.0}
 
 
 @pytest.mark.parametrize("bad, says", [
@@ -79,3 +82,26 @@ def test_fly_is_simulate_of_the_flights_models():
 def test_a_batch_refuses_flights_that_do_not_share_a_law_and_a_trajectory():
     with pytest.raises(ConfigError, match="share controller"):
         fly_batch([Flight(duration=1.0), Flight(controller="bs", duration=1.0)])
+
+
+def test_the_options_of_a_given_gains_file_are_flown(tmp_path, gains_file_with):
+    """`options:` of a gains file given with --gains FILE (or DIR, for the table and the
+    sweeps) used to be ignored: only config/gains/<law>.yaml's were read."""
+    own = str(gains_file_with(tmp_path / "own.yaml", OWN_OPTIONS))
+    bare = str(gains_file_with(tmp_path / "bare.yaml", None))
+    pick = ("window_position", "window_attitude", "command_filter_wn")
+    o = Flight(gains_file=own).control_options()
+    assert {k: getattr(o, k) for k in pick} == OWN_OPTIONS
+    b = Flight(gains_file=bare).control_options()   # a given file without options: the built-in values
+    assert {k: getattr(b, k) for k in pick} == {k: BUILTIN_OPTIONS[k] for k in pick}
+    assert Flight(gains_file=own, options={"window_position": 9}).control_options().window_position == 9
+    flown, plain = Flight(gains_file=own, duration=4.0), Flight(gains_file=bare, duration=4.0)
+    ise = fly(flown).ise()
+    assert ise != pytest.approx(fly(plain).ise(), rel=1e-3)
+    assert float(fly_batch([flown]).ise[0]) == pytest.approx(ise, rel=1e-9)
+    with pytest.raises(ConfigError, match="share controller, options"):
+        fly_batch([flown, plain])
+    gains_file_with(tmp_path / "dir" / "rmfc.yaml", OWN_OPTIONS)
+    spec, = table_runs(["basic"], ["rmfc"], runs=1, profiles=("full",), noise_levels=(), gains=tmp_path / "dir")
+    o = spec.flight.control_options()
+    assert {k: getattr(o, k) for k in pick} == OWN_OPTIONS

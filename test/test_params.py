@@ -26,6 +26,7 @@ from rclpy.parameter import Parameter
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.paths import config_dir
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.ros.control_params import control_params
 from rmfc_ros.ros.params import Param, declare_params, live_parameters
 from rmfc_ros.ros.qos import CLOCK_RELIABILITY_PARAMETER
 from rmfc_ros.stack import paramdocs
@@ -191,3 +192,17 @@ def test_the_shipped_params_files_and_a_namespaced_key_pass_the_check(tmp_path):
     f.write_text("/uav1/plant_node:\n  ros__parameters:\n    command_timeout: 1.0\n    limits: {jump: 0.3}\n"
                  "/**:\n  ros__parameters:\n    use_sim_time: true\n")
     assert checked_params_files([*files, f]) == [*map(str, files), str(f)]
+
+
+def test_a_controller_node_takes_its_gains_files_options(ctx, tmp_path, gains_file_with):
+    """control_params (controller_node, estimator_node): the windows and the filter a
+    gains_file parameter's file sets are the parameters' defaults and what the law gets."""
+    options = {"window_position": 15, "window_attitude": 7, "command_filter_wn": 20.0}
+    own = str(gains_file_with(tmp_path / "own.yaml", options))
+    node = rclpy.create_node("controller_node", context=ctx, parameter_overrides=[Parameter("gains_file", value=own)])
+    try:
+        opts, _, _ = control_params(node)
+        assert (opts.window_position, opts.window_attitude, opts.command_filter_wn) == (15, 7, 20.0)
+        assert node.get_parameter("window_position").value == 15
+    finally:
+        node.destroy_node()

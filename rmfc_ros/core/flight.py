@@ -24,7 +24,7 @@ one line, before anything flies.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 
 from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER, ControlOptions, controllers, load_gains
 from rmfc_ros.core.scenario import DRAWN, Scenario, load_scenario, with_draws
@@ -33,7 +33,7 @@ from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, Vehicle, load_vehicle
 
 MODES = ("lockstep", "realtime")
-OPTIONS = tuple(f for f in ControlOptions.__dataclass_fields__ if f != "controller")
+OPTIONS = tuple(f.name for f in fields(ControlOptions) if f.name != "controller")
 MAX_DURATION = 3600.0      # [s], plant_node's `duration` range
 
 
@@ -101,7 +101,9 @@ class Flight:
         return replace(self, **changes)
 
     def control_options(self) -> ControlOptions:
-        return ControlOptions(controller=self.controller, **self.options)
+        """The options this flight flies with: its own, else its gains file's (or the
+        default file's), else the built-in values (control.factory.ControlOptions)."""
+        return ControlOptions(controller=self.controller, gains_file=self.gains_file or None, **self.options)
 
     def gains(self):
         """The gains of gains_file, or the controller's default file."""

@@ -192,9 +192,11 @@ def fly_batch(flights: list[Flight], gains: list | None = None, log: bool = Fals
     (else ConfigError); gains: one gains object per flight (None: each flight's file)."""
     if not flights:
         raise ConfigError("a batch needs at least one flight")
-    shared = {(f.controller, tuple(sorted(f.options.items())), f.trajectory, f.seconds) for f in flights}
+    shared = {(f.controller, tuple(sorted(vars(f.control_options()).items())), f.trajectory, f.seconds)
+              for f in flights}
     if len(shared) != 1:
-        raise ConfigError("a batch's flights share controller, options, trajectory and duration")
+        raise ConfigError("a batch's flights share controller, options (their own or their gains file's), "
+                          "trajectory and duration")
     gains = gains or [f.gains() if f.gains_file else None for f in flights]
     first = flights[0]
     return simulate_batch([Case.of(f, g) for f, g in zip(flights, gains)], first.control_options(),

@@ -114,7 +114,8 @@ def table_runs(scenarios=TABLE_SCENARIOS, controllers=None, runs: int = DEFAULT_
     paired flights each, then the noise curve (module docstring). gains: a directory of
     <controller>.yaml files (None: config/gains)."""
     controllers = list(controllers or controllers_registered())
-    given = {c: load_gains(c, Path(gains) / f"{c}.yaml") if gains else None for c in controllers}
+    files = {c: str(Path(gains) / f"{c}.yaml") if gains else "" for c in controllers}
+    given = {c: load_gains(c, files[c]) if gains else None for c in controllers}
     out = []
     base = {"vehicle": vehicle, "trajectory": trajectory}
     for s in scenarios:
@@ -122,11 +123,13 @@ def table_runs(scenarios=TABLE_SCENARIOS, controllers=None, runs: int = DEFAULT_
             for profile in profiles:
                 for c in controllers:
                     opts, g = as_printed(c, given[c]) if profile == "as printed" else ({}, given[c])
-                    out.append(RunSpec(Flight(scenario=s, controller=c, options=opts, draws=d, **base), profile, i, g))
+                    out.append(RunSpec(Flight(scenario=s, controller=c, options=opts, draws=d, gains_file=files[c],
+                                              **base), profile, i, g))
     for nc in noise_levels:
         for i, d in enumerate(model_draws(f"noise {nc:g}", noise_runs, seed), start=1):
             for c in controllers:
-                flight = Flight(scenario="basic", controller=c, draws={**d, "noise_amplitude": float(nc)}, **base)
+                flight = Flight(scenario="basic", controller=c, draws={**d, "noise_amplitude": float(nc)},
+                                gains_file=files[c], **base)
                 out.append(RunSpec(flight, CURVE, i, given[c]))
     return out
 

@@ -209,12 +209,13 @@ def run_chunk(chunk: dict) -> list[dict]:
         with open(chunk["attempts"], "a") as f:
             f.write(f"{os.getpid()}\n")
     controller, scenario, trajectory, vehicle = chunk["cell"]
-    gains = load_gains(controller, Path(chunk["gains"]) / f"{controller}.yaml") if chunk.get("gains") else None
+    gains_file = str(Path(chunk["gains"]) / f"{controller}.yaml") if chunk.get("gains") else ""
+    gains = load_gains(controller, gains_file) if gains_file else None
     d = chunk["draws"]
     n = len(d["noise_seed"])
     params = [{k: d[k][i] for k in d} for i in range(n)]
     flights = [Flight(scenario=scenario, controller=controller, vehicle=vehicle, trajectory=trajectory,
-                      duration=float(chunk["duration"] or 0.0), draws=p) for p in params]
+                      duration=float(chunk["duration"] or 0.0), draws=p, gains_file=gains_file) for p in params]
     out = fly_batch(flights, [gains] * n)
     rows = []
     for i, p in enumerate(params):

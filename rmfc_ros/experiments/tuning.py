@@ -226,7 +226,7 @@ def gains_document(flight: Flight, result: dict, argv: list, scenarios, seeds: i
         rel = [abs(a / b - 1) for a, b in zip(list(gains.K_ES) + list(gains.K_DI), TABLE2_K_ES + TABLE2_K_DI)]
         header.append(f"# distance from Table 2: mean |relative difference| {np.mean(rel):.1%}, max {max(rel):.1%}")
     doc = {controller: gains_to_dict(gains)}
-    options = dict(file_options(controller))      # the law's own settings stay with its gains
+    options = dict(file_options(controller, flight.gains_file or None))     # they stay with its gains
     if options:
         doc["options"] = options
     return "\n".join(header) + "\n" + yaml.safe_dump(doc, default_flow_style=None, sort_keys=False)

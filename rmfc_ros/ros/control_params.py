@@ -44,6 +44,9 @@ CONTROL_PARAMS = (
     Param("scenario", "basic", "scenario whose model error the controller has"),
     Param("vehicle", DEFAULT_VEHICLE, "vehicle name or YAML whose nominal model the controller has"),
 )
+# the gains file is read before the windows and the filter, whose defaults it may set
+_GAINS_FILE = next(p for p in CONTROL_PARAMS if p.name == "gains_file")
+_REST = tuple(p for p in CONTROL_PARAMS[1:] if p is not _GAINS_FILE)
 # parameter -> the ControlOptions field it sets (the same name, but the period's)
 _OPTION = {p.name: "Ts" if p.name == "period" else p.name for p in CONTROL_PARAMS
            if p.name in ("window_position", "window_attitude", "feedforward", "command_filter_wn", "max_tilt",
@@ -54,15 +57,16 @@ def control_params(node) -> tuple:
     """(ControlOptions, gains, NominalModel) from CONTROL_PARAMS; a window or filter not set
     takes the chosen law's default (its gains file's options, else ControlOptions')."""
     c = declare(node, CONTROL_PARAMS[0])
+    gains_file = declare(node, _GAINS_FILE) or None
     try:
-        chosen = ControlOptions(controller=c)
+        chosen = ControlOptions(controller=c, gains_file=gains_file)
     except ConfigError as e:
         raise ValueError(str(e)) from None
-    v = declare_params(node, CONTROL_PARAMS[1:], {p: getattr(chosen, o) for p, o in _OPTION.items()})
+    v = declare_params(node, _REST, {p: getattr(chosen, o) for p, o in _OPTION.items()})
     try:
-        opts = ControlOptions(controller=c, estimator_mode=v.estimator_mode,
+        opts = ControlOptions(controller=c, gains_file=gains_file, estimator_mode=v.estimator_mode,
                               **{o: getattr(v, p) for p, o in _OPTION.items()})
-        gains = load_gains(c, v.gains_file or None)
+        gains = load_gains(c, gains_file)
         body = load_vehicle(v.vehicle)
         design = body.model_params()
         model = NominalModel(load_scenario(v.scenario).controller_model(design), design, body.actuators())

@@ -20,7 +20,7 @@ from pathlib import Path
 import yaml
 
 from rmfc_ros.core.control.base import gains_to_dict
-from rmfc_ros.core.control.factory import controller_spec
+from rmfc_ros.core.control.factory import controller_spec, file_options
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.scenario import scenario_to_dict
 from rmfc_ros.core.validation import ConfigError
@@ -67,7 +67,9 @@ def flight_files(flight: Flight, where: Path, name: str, gains=None) -> Flight:
     scenario, vehicle = flight.models()
     files = {"scenario": scenario_to_dict(scenario), "vehicle": vehicle_to_dict(vehicle)}
     if gains is not None:
-        files["gains"] = {flight.controller: gains_to_dict(gains)}
+        # the options go with the gains they came with (control.factory.file_options)
+        options = dict(file_options(flight.controller, flight.gains_file or None))
+        files["gains"] = {flight.controller: gains_to_dict(gains), **({"options": options} if options else {})}
     paths = {}
     for kind, data in files.items():
         paths[kind] = where / f"{name}-{kind}.yaml"

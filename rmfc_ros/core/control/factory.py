@@ -23,7 +23,7 @@ from __future__ import annotations
 import importlib
 import math
 import pkgutil
-from dataclasses import dataclass, fields
+from dataclasses import InitVar, dataclass, fields
 from functools import lru_cache
 from pathlib import Path
 
@@ -55,18 +55,28 @@ def controller_spec(name: str) -> ControllerSpec:
     return reg[name]
 
 
-# Every controller-side setting and its built-in value; a controller's gains file may set
-# its own under `options:` (the command filter, the estimator windows ... belong to the
-# law they were chosen for), and an explicit value overrides both.
+# Every controller-side setting and its built-in value; the gains file a flight uses (the
+# one given, else config/gains/<controller>.yaml) may set its own under `options:` (the
+# command filter, the estimator windows ... belong to the gains they were chosen with), and
+# an explicit value overrides both. A given file without `options` takes the built-in
+# values, not the default file's.
 BUILTIN_OPTIONS = {"window_position": 31, "window_attitude": 11, "feedforward": True,
                    "command_filter_wn": 60.0, "max_tilt": math.radians(60.0), "Ts": 0.01}
 
 
-@lru_cache(maxsize=32)
-def file_options(controller: str) -> tuple:
-    """(key, value) pairs of config/gains/<controller>.yaml's `options` mapping, checked."""
-    p = gains_path(controller)
-    if not p.is_file():
+def file_options(controller: str, path: str | Path | None = None) -> tuple:
+    """(key, value) pairs of a gains file's `options` mapping, checked: the file at `path`,
+    else config/gains/<controller>.yaml (a missing default file has none)."""
+    p = Path(path) if path else gains_path(controller)
+    return _file_options(str(p), p.is_file() and p.stat().st_mtime_ns, bool(path))
+
+
+@lru_cache(maxsize=64)
+def _file_options(path: str, mtime, given: bool) -> tuple:
+    p = Path(path)
+    if mtime is False:
+        if given:
+            raise ConfigError(f"gains file {p} does not exist")
         return ()
     opts = read_mapping(p, "gains file").get("options") or {}
     if not isinstance(opts, dict):
@@ -83,10 +93,11 @@ class ControlOptions:
     controller's default (its spec's first mode), none for a law without one.
     window_position, window_attitude: differentiator samples (odd) for the two row
     groups of the estimator. command_filter_wn: [rad/s] of the reference-angle filter,
-    0 = finite differences. max_tilt [rad]. Ts [s]. A None: the controller's gains file
-    `options`, else BUILTIN_OPTIONS."""
+    0 = finite differences. max_tilt [rad]. Ts [s]. A None: the `options` of gains_file
+    (init only; None = config/gains/<controller>.yaml), else BUILTIN_OPTIONS."""
 
     controller: str = DEFAULT_CONTROLLER
+    gains_file: InitVar[str | None] = None
     estimator_mode: str | None = None
     window_position: int | None = None
     window_attitude: int | None = None
@@ -95,9 +106,9 @@ class ControlOptions:
     max_tilt: float | None = None
     Ts: float | None = None
 
-    def __post_init__(self):
+    def __post_init__(self, gains_file):
         modes = controller_spec(self.controller).estimator_modes
-        chosen = dict(file_options(self.controller))
+        chosen = dict(file_options(self.controller, gains_file))
         for k, v in BUILTIN_OPTIONS.items():
             if getattr(self, k) is None:
                 setattr(self, k, type(v)(chosen.get(k, v)))
