@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from rmfc_ros.core.timebase import substep_times
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import Vehicle
 
@@ -118,14 +119,12 @@ class BatchPlant:
         terms = self._rotor_terms(rot)
         n = self.substeps
         h = dt / n
-        t_ns, half_ns = round(t * 1e9), dt * 1e9 / (2 * n)
-        at = lambda j: round(t_ns + j * half_ns) * 1e-9   # noqa: E731
         x, f = self.x, self.derivative
-        for i in range(n):
-            k1 = f(x, at(2 * i), terms)
-            k2 = f(x + 0.5 * h * k1, at(2 * i + 1), terms)
-            k3 = f(x + 0.5 * h * k2, at(2 * i + 1), terms)
-            k4 = f(x + h * k3, at(2 * i + 2), terms)
+        for t1, tm, t4 in substep_times(t, dt, n):
+            k1 = f(x, t1, terms)
+            k2 = f(x + 0.5 * h * k1, tm, terms)
+            k3 = f(x + 0.5 * h * k2, tm, terms)
+            k4 = f(x + h * k3, t4, terms)
             x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         x[12:16] = rot
         self.x = x

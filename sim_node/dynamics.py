@@ -33,6 +33,7 @@ import math
 import numpy as np
 
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
+from rmfc_ros.core.timebase import just_after, substep_times
 from rmfc_ros.core.validation import require_positive, require_vector
 from rmfc_ros.core.vehicles import Vehicle, load_vehicle
 
@@ -90,7 +91,7 @@ class Quadrotor:
         key = (t, cmd.tobytes(), self.state.tobytes())
         if self._rates is None or self._rates[0] != key:
             rotor_cmd = self.rotor_command(cmd)
-            self._rates = (key, rotor_cmd, self.derivative(self.state, t, rotor_cmd))
+            self._rates = (key, rotor_cmd, self.derivative(self.state, just_after(t), rotor_cmd))
         return self._rates[1], self._rates[2]
 
     def derivative(self, x: np.ndarray, t: float, rotor_cmd: np.ndarray) -> np.ndarray:
@@ -149,16 +150,12 @@ class Quadrotor:
         h = dt / n
         x = self.state
         f = self.derivative
-        # stage times from integer nanoseconds (timebase.py): 9.99 + 0.005 + 0.005 in floats
-        # is 10.000000000000002, which started eq. 38's gust (10 < t) one stage early
-        t_ns, half_ns = round(t * 1e9), dt * 1e9 / (2 * n)
-        at = lambda j: round(t_ns + j * half_ns) * 1e-9   # noqa: E731
-        for i in range(n):
+        for i, (t1, tm, t4) in enumerate(substep_times(t, dt, n)):
             if i:
-                k1 = f(x, at(2 * i), rotor_cmd)
-            k2 = f(x + 0.5 * h * k1, at(2 * i + 1), rotor_cmd)
-            k3 = f(x + 0.5 * h * k2, at(2 * i + 1), rotor_cmd)
-            k4 = f(x + h * k3, at(2 * i + 2), rotor_cmd)
+                k1 = f(x, t1, rotor_cmd)
+            k2 = f(x + 0.5 * h * k1, tm, rotor_cmd)
+            k3 = f(x + 0.5 * h * k2, tm, rotor_cmd)
+            k4 = f(x + h * k3, t4, rotor_cmd)
             x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         if self.p.motor_time_constant == 0.0:
             x[12:16] = rotor_cmd

@@ -14,13 +14,17 @@
 """Disturbances beyond the paper and vehicles as data."""
 import numpy as np
 import pytest
+from scipy.integrate import quad
 
 from rmfc_ros.core.disturbances.delay import MeasurementDelay
+from rmfc_ros.core.disturbances.gust import GustBatch, WindGust
 from rmfc_ros.core.disturbances.noise import SensorNoise
 from rmfc_ros.core.disturbances.turbulence import DrydenTurbulence, dryden_scales
 from rmfc_ros.core.scenario import scenario_from_dict
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle, vehicle_from_dict
+from sim_node.batch import BatchPlant
+from sim_node.dynamics import Quadrotor
 from sim_node.simulator import Simulator
 
 
@@ -92,3 +96,26 @@ def test_a_vehicle_file_with_an_unknown_key_is_refused():
     with pytest.raises(ConfigError, match="mass"):
         vehicle_from_dict({"name": "v", "mass": 1.0, "m": 1.0, "Ix": 1, "Iy": 1, "Iz": 1,
                            "thrust_coeff": 1e-6, "drag_coeff": 1e-8, "arm": 0.2})
+
+
+@pytest.mark.parametrize("batched", [False, True])
+def test_a_gust_is_integrated_over_every_step_it_covers_and_no_other(batched):
+    """Eq. 38's gust acts for t_start < t <= t_end. Over the step [10, 10.01] it adds its
+    integral to the velocity; sampled at 10 s exactly, RK4's first stage saw none of it (a
+    sixth of a substep lost). Over [20, 20.01], after a t_end of 20 s, it adds nothing."""
+    gust = WindGust(t_end=20.0)
+    vehicle = load_vehicle()
+    hover = np.array([vehicle.m * vehicle.g, 0.0, 0.0, 0.0])
+
+    def dv(accel, t):
+        if batched:
+            plant = BatchPlant([vehicle], [vehicle.m], accel=accel and GustBatch([gust]).accel)
+            plant.step(hover[None, :], t, 0.01)
+            return plant.state[0, 3:6]
+        plant = Quadrotor(vehicle, accel=accel)
+        plant.step(hover, t, 0.01)
+        return plant.state[3:6]
+
+    exact = quad(gust.magnitude, 10.0, 10.01, epsabs=1e-14)[0] * np.asarray(gust.sign)
+    assert np.allclose(dv(gust.accel, 10.0) - dv(None, 10.0), exact, rtol=1e-5, atol=1e-12)
+    assert np.allclose(dv(gust.accel, 20.0) - dv(None, 20.0), 0.0, atol=1e-12)

@@ -28,3 +28,28 @@ def n_samples(duration: float, Ts: float) -> int:
     """Samples of a flight of `duration` [s] at period Ts [s], both ends included: the
     plant publishes t_0 .. t_n, n = round(duration / Ts)."""
     return int(round(duration / Ts)) + 1
+
+
+# [s] how far inside a substep its ends are taken for the forcing (substep_times)
+ONE_SIDED = 1e-9
+
+
+def just_after(t: float) -> float:
+    """t [s] on the nanosecond grid plus ONE_SIDED: where a substep starting at t samples
+    the forcing (its right-hand limit)."""
+    return round(t * 1e9) * 1e-9 + ONE_SIDED
+
+
+def substep_times(t: float, dt: float, n: int) -> list[tuple[float, float, float]]:
+    """(start, middle, end) [s] of each of the n RK4 substeps of [t, t + dt], from integer
+    nanoseconds (9.99 + 0.005 + 0.005 in floats is 10.000000000000002), the ends taken
+    ONE_SIDED inside the substep. A forcing that jumps at a stage time (eq. 38's gust at
+    t = 10 s, 10 < t <= 30) is then integrated with its one-sided limits: the first substep
+    of the gust sees it at its start (sampled at 10 s exactly it was 0: a sixth of that
+    substep's gust was lost), the last still-air one does not at its end. A continuous
+    forcing moves by its rate times 1 ns."""
+    t_ns, half_ns = round(t * 1e9), dt * 1e9 / (2 * n)
+
+    def at(j):
+        return round(t_ns + j * half_ns) * 1e-9
+    return [(at(2 * i) + ONE_SIDED, at(2 * i + 1), at(2 * i + 2) - ONE_SIDED) for i in range(n)]
