@@ -39,6 +39,27 @@ def test_dryden_field_has_its_standard_deviations_and_is_seeded():
     assert not np.array_equal(other.gust(12.345), d.gust(12.345))
 
 
+def test_the_dryden_filters_are_mil_f_8785cs_and_mil_hdbk_1797s_alike():
+    """turbulence.py cited MIL-HDBK-1797's scales (L_w = h / 2, L_v = L_u / 2) and used
+    MIL-F-8785C's (L_w = h, L_v = L_u): the two write the same spectra, and the field's
+    filters have 8785C's time constants L / V."""
+    V, step = 3.0, 0.0025
+    s8, L8 = dryden_scales(7.7, 20.0)
+    s7, L7 = dryden_scales(7.7, 20.0, standard="1797")
+    assert np.allclose(L7, [L8[0], L8[1] / 2, L8[2] / 2]) and np.array_equal(s7, s8)
+    s = 1j * np.logspace(-2, 2, 60)
+    for i in (1, 2):
+        tau8, tau7 = L8[i] / V, 2 * L7[i] / V
+        h8785 = s8[i] * np.sqrt(L8[i] / (np.pi * V)) * (1 + np.sqrt(3) * tau8 * s) / (1 + tau8 * s) ** 2
+        h1797 = s7[i] * np.sqrt(2 * L7[i] / (np.pi * V)) * (1 + np.sqrt(3) * tau7 * s) / (1 + tau7 * s) ** 2
+        np.testing.assert_allclose(abs(h1797), abs(h8785), rtol=1e-12)
+    d = DrydenTurbulence(w20=7.7, altitude=20.0, airspeed=V, step=step)
+    for (Ad, _, _, _), L in zip(d.filters, L8):
+        np.testing.assert_allclose(np.linalg.eigvals(Ad), np.exp(-step * V / L), rtol=1e-6)
+    with pytest.raises(ConfigError, match="8785C"):
+        dryden_scales(7.7, 20.0, standard="1797b")
+
+
 def test_a_steady_wind_pushes_through_the_vehicles_drag():
     sc = scenario_from_dict({"name": "w", "air_wind": {"velocity": [5.0, 0.0, 0.0], "ramp": 0.01}})
     sim = Simulator(sc, load_vehicle("f450"))

@@ -11,9 +11,8 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""Dryden turbulence (scenario key `turbulence`), MIL-F-8785C with the low-altitude
-scales of MIL-HDBK-1797, as air velocity: the vehicle's friction acts on the velocity
-relative to it.
+"""Dryden turbulence (scenario key `turbulence`), MIL-F-8785C's spectra and low-altitude
+scales, as air velocity: the vehicle's friction acts on the velocity relative to it.
 
 Spectra (tau = L / V, V the airspeed that convects the frozen turbulence field):
     H_u(s) = sigma_u sqrt(2 L_u / (pi V)) / (1 + tau_u s)
@@ -21,6 +20,9 @@ Spectra (tau = L / V, V the airspeed that convects the frozen turbulence field):
 Low altitude, h in ft (10 <= h <= 1000; below 10 ft the 10 ft values, a choice: a
 quadrotor at 2 m is under the model's floor): L_w = h, L_u = L_v = h / (0.177 +
 0.000823 h)^1.2, sigma_w = 0.1 W20, sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4.
+MIL-HDBK-1797 writes the same spectra with L_v = L_u / 2 and L_w = h / 2 and 2 L in place
+of L in H_v and H_w: dryden_scales(..., standard="1797") gives its lengths, which give
+the same filters.
 Each filter is realised in state space and discretised exactly (Van Loan) on a grid of
 `step` seconds, its gain set so that the stationary standard deviation is sigma; the
 state starts from its stationary distribution. Between grid points the velocity is
@@ -42,13 +44,18 @@ FT = 0.3048   # m
 CHUNK = 4096  # grid points generated at a time
 
 
-def dryden_scales(w20: float, altitude: float) -> tuple[np.ndarray, np.ndarray]:
-    """(sigma_uvw [m/s], L_uvw [m]) for the wind speed at 20 ft w20 [m/s], altitude [m]."""
+def dryden_scales(w20: float, altitude: float, standard: str = "8785c") -> tuple[np.ndarray, np.ndarray]:
+    """(sigma_uvw [m/s], L_uvw [m]) for the wind speed at 20 ft w20 [m/s], altitude [m], in
+    the convention of MIL-F-8785C (what the filters here take) or of MIL-HDBK-1797."""
+    if standard not in ("8785c", "1797"):
+        raise ConfigError(f"Dryden scales are MIL-F-8785C's ('8785c') or MIL-HDBK-1797's ('1797'), got {standard!r}")
     h = min(max(altitude / FT, 10.0), 1000.0)
     k = 0.177 + 0.000823 * h
     sw = 0.1 * w20
     su = sw / k ** 0.4
     Lu = h / k ** 1.2 * FT
+    if standard == "1797":
+        return np.array([su, su, sw]), np.array([Lu, Lu / 2, h * FT / 2])
     return np.array([su, su, sw]), np.array([Lu, Lu, h * FT])
 
 
