@@ -33,6 +33,25 @@ def test_run_headless_prints_ise_and_isci():
     assert "ISE=" in p.stdout and "ISCI=" in p.stdout
 
 
+def test_run_flies_its_duration_and_compares_with_the_paper_only_over_the_whole_square():
+    p = rmfc("run", "--headless", "--duration", "2.5", "--controller", "bs")
+    assert p.returncode == 0, p.stderr
+    full = rmfc("run", "--headless", "--controller", "bs")
+    isci = lambda out: float(out.split("ISCI=")[1].split()[0])      # noqa: E731
+    assert 0 < isci(p.stdout) < 0.1 * isci(full.stdout)
+    assert "paper:" not in p.stdout and "paper: ISE=0.152" in full.stdout
+    bad = rmfc("run", "--headless", "--duration", "-1")
+    assert bad.returncode == 2 and "duration must be" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_every_option_of_every_command_says_what_it_is():
+    from rmfc_ros.cli.commands import build_parser
+    missing = []
+    for name, sub in build_parser()._subparsers._group_actions[0].choices.items():
+        missing += [f"{name} {a.dest}" for a in sub._actions if not a.help and a.dest != "help"]
+    assert missing == []
+
+
 def test_unknown_scenario_is_a_clear_error():
     p = rmfc("run", "--headless", "--scenario", "windy")
     assert p.returncode == 2
@@ -179,6 +198,16 @@ def test_tune_writes_a_gains_file_that_loads_with_its_command_and_options(tmp_pa
     assert "# command: rmfc tune --controller indi" in text and "robust protocol" in text
     assert yaml.safe_load(text)["options"] == dict(file_options("indi"))
     assert load_gains("indi", out).k_p.shape == (6,)
+    # without --out: tuned/indi.yaml, never the shipped config/gains/indi.yaml; an existing
+    # file is refused before anything flies
+    args = [sys.executable, "-m", "rmfc_ros.cli", "tune", "--controller", "indi", "--generations", "1",
+            "--population", "4", "--workers", "1", "--duration", "1"]
+    first = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert first.returncode == 0 and (tmp_path / "tuned" / "indi.yaml").is_file(), first.stderr
+    before = (tmp_path / "tuned" / "indi.yaml").read_text()
+    again = subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert again.returncode == 2 and "exists: give another --out, or --overwrite" in again.stderr
+    assert (tmp_path / "tuned" / "indi.yaml").read_text() == before and "Traceback" not in again.stderr
 
 
 def test_a_terminated_tune_takes_its_workers_with_it(tmp_path):

@@ -32,7 +32,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from rmfc_ros.core import disturbances
-from rmfc_ros.core.control.factory import controllers, gains_path
+from rmfc_ros.core.control.factory import controllers
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.scenario import available_scenarios
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, available_trajectories
@@ -62,7 +62,7 @@ def flight_of(args, **extra) -> Flight:
 
 
 def cmd_run(args) -> int:
-    flight = flight_of(args, gains_file=args.gains or "")
+    flight = flight_of(args, gains_file=args.gains or "", duration=args.duration)
     if args.gains:
         flight.gains()      # a bad file is refused before anything flies
     where = f"scenario={flight.scenario} controller={flight.controller} vehicle={flight.vehicle} " \
@@ -70,8 +70,9 @@ def cmd_run(args) -> int:
     if args.headless:
         r = single.headless_run(flight)
         status = f" DIVERGED at t={r['t_end']:.2f} s" if r["diverged"] else ""
-        print(f"{where} ISE={r['ise']:.6f} m^2 s ISCI={r['isci']:.3f} N^2 s (paper: ISE={r['paper_ise']}, "
-              f"ISCI={r['paper_isci']}){status} [{r['wall_s']:.2f} s wall, headless]")
+        paper = f" (paper: ISE={r['paper_ise']}, ISCI={r['paper_isci']})" if r["paper_ise"] is not None else ""
+        print(f"{where} ISE={r['ise']:.6f} m^2 s ISCI={r['isci']:.3f} N^2 s{paper}{status} "
+              f"[{r['wall_s']:.2f} s wall, headless]")
         return 1 if r["diverged"] else 0
     from rmfc_ros.experiments import ros_route  # deferred: `run --headless` runs without ROS
     bag = Path(args.bag) if args.bag else ros_route.default_bag(flight)
@@ -200,19 +201,20 @@ def cmd_tune(args) -> int:
     flight = flight_of(args, duration=args.duration or 0.0)
     for s in args.scenarios:
         flight.replace(scenario=s)
+    out = Path(args.out) if args.out else Path("tuned") / f"{args.controller}.yaml"
+    if out.exists() and not args.overwrite:     # hours of tuning must not replace a file by surprise
+        raise ConfigError(f"{out} exists: give another --out, or --overwrite to replace it")
     bar = tqdm(total=args.generations, desc=f"tune {args.controller}", unit="gen", file=sys.stderr)
 
-    def progress(gen, best):
+    def progress(gen, best):        # the bar is the log: a line beside it would print each generation twice
+        bar.set_postfix(best=f"{best:.3g}", refresh=False)
         bar.update(1)
-        bar.set_postfix(best=f"{best:.5f}")
-        print(f"generation {gen}: best fitness {best:.6f}", file=sys.stderr)
 
     t0 = time.perf_counter()
     r = tune(flight, args.generations, args.population, args.seed, args.workers, progress=progress,
              scenarios=tuple(args.scenarios), seeds=tuple(range(1, args.seeds + 1)))
     bar.close()
     wall = time.perf_counter() - t0
-    out = Path(args.out) if args.out else gains_path(args.controller)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(gains_document(flight, r, sys.argv[1:], args.scenarios, args.seeds, args.generations,
                                   args.population, args.seed, args.workers, wall))
@@ -251,6 +253,8 @@ def cmd_list(args) -> int:
     return 0
 
 
+SCENARIO_HELP = f"{' | '.join(available_scenarios())} or a scenario YAML (default basic)"
+WORKERS_HELP = "worker processes (default: the number of CPUs)"
 EXECUTOR_HELP = ("rclpy executor of the nodes: events (EventsExecutor, the default) or single "
                  "(SingleThreadedExecutor); sets RMFC_EXECUTOR. Results are the same, speed is not")
 
@@ -258,7 +262,8 @@ EXECUTOR_HELP = ("rclpy executor of the nodes: events (EventsExecutor, the defau
 def _flight_args(p, controller_default: str | None = "rmfc") -> None:
     """--controller, --vehicle, --trajectory, each with the registry's names."""
     if controller_default is not None:
-        p.add_argument("--controller", default=controller_default, choices=list(controllers()))
+        p.add_argument("--controller", default=controller_default, choices=list(controllers()),
+                       help=f"the control law (default {controller_default})")
     p.add_argument("--vehicle", default=DEFAULT_VEHICLE,
                    help=f"{' | '.join(available_vehicles())} or a vehicle YAML (default {DEFAULT_VEHICLE})")
     p.add_argument("--trajectory", default=DEFAULT_TRAJECTORY,
@@ -268,8 +273,10 @@ def _flight_args(p, controller_default: str | None = "rmfc") -> None:
 
 def _run_parser(sub) -> None:
     r = sub.add_parser("run", help="fly one scenario with one controller and print ISE/ISCI")
-    r.add_argument("--scenario", default="basic")
+    r.add_argument("--scenario", default="basic", help=SCENARIO_HELP)
     _flight_args(r)
+    r.add_argument("--duration", type=float, default=0.0,
+                   help="flight length [s] (default 0: the trajectory's own, 40 s for the square)")
     r.add_argument("--headless", action="store_true", help="the core loop without ROS (no bag)")
     r.add_argument("--processes", action="store_true", help="each node its own OS process")
     r.add_argument("--bag", default=None, help="output bag directory (default bags/<scenario>-<controller>-<time>)")
@@ -287,22 +294,22 @@ def _run_parser(sub) -> None:
 def _offline_parsers(sub) -> None:
     ls = sub.add_parser("list", help="the registered controllers, trajectories, vehicles, disturbances, scenarios")
     ls.add_argument("kind", nargs="?", choices=("controllers", "trajectories", "vehicles", "disturbances",
-                                                "scenarios"))
+                                                "scenarios"), help="only this registry (default: all)")
     ls.set_defaults(func=cmd_list)
     sc = sub.add_parser("score", help="ISE/ISCI from bags alone")
-    sc.add_argument("bags", nargs="+")
-    sc.add_argument("--json", action="store_true")
+    sc.add_argument("bags", nargs="+", help="bag directories (or .mcap files) recorded by recorder_node")
+    sc.add_argument("--json", action="store_true", help="one JSON object per bag instead of a line")
     sc.add_argument("--namespace", default="", help="vehicle namespace of the topics")
     sc.set_defaults(func=cmd_score)
     rp = sub.add_parser("replay", help="republish a bag on its topics (sim-time clock)")
-    rp.add_argument("bag")
+    rp.add_argument("bag", help="a bag directory (or .mcap file)")
     rp.add_argument("--rate", type=float, default=1.0, help="sim time / wall time; 0 = as fast as acknowledged")
     rp.add_argument("--topics", nargs="*", help="only these topics (default: all)")
     rp.add_argument("--wait", type=float, default=2.0, help="wall time to wait for subscribers [s]")
     rp.set_defaults(func=cmd_replay)
     pl = sub.add_parser("plot", help="Figure 3/4 style PNGs from bags alone")
-    pl.add_argument("bags", nargs="+")
-    pl.add_argument("--out", required=True)
+    pl.add_argument("bags", nargs="+", help="bag directories (or .mcap files)")
+    pl.add_argument("--out", required=True, help="directory for the PNGs")
     pl.set_defaults(func=cmd_plot)
 
 
@@ -314,27 +321,30 @@ def _study_parsers(sub) -> None:
     sw.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of a running Dask scheduler")
     sw.set_defaults(func=cmd_sweep)
     tu = sub.add_parser("tune", help="genetic-algorithm tuning on the basic scenario (eq. 35)")
-    tu.add_argument("--controller", required=True, choices=list(controllers()))
+    tu.add_argument("--controller", required=True, choices=list(controllers()), help="the law whose gains to tune")
     _flight_args(tu, None)
-    tu.add_argument("--generations", type=int, default=12)
-    tu.add_argument("--population", type=int, default=24)
-    tu.add_argument("--seed", type=int, default=1)
-    tu.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    tu.add_argument("--generations", type=int, default=12, help="GA generations (default 12)")
+    tu.add_argument("--population", type=int, default=24, help="individuals per generation (default 24)")
+    tu.add_argument("--seed", type=int, default=1, help="seed of the GA's random draws (default 1)")
+    tu.add_argument("--workers", type=int, default=os.cpu_count() or 1, help=WORKERS_HELP)
     tu.add_argument("--duration", type=float, default=None, help="flight horizon [s] (default: the trajectory's)")
     tu.add_argument("--scenarios", nargs="+", default=["basic"], help="the fitness is the mean over these "
                     "(default basic, the paper's protocol)")
     tu.add_argument("--seeds", type=int, default=1, help="noise seeds 1..N of each random scenario")
-    tu.add_argument("--out", default=None, help="gains YAML (default config/gains/<controller>.yaml)")
+    tu.add_argument("--out", default=None, help="gains YAML to write (default tuned/<controller>.yaml); "
+                    "an existing file is kept unless --overwrite")
+    tu.add_argument("--overwrite", action="store_true", help="replace --out if it exists (config/gains/ "
+                    "holds the shipped gains)")
     tu.set_defaults(func=cmd_tune)
     t = sub.add_parser("table", help="every scenario x controller beside the paper's Table 3")
-    t.add_argument("--out", required=True)
+    t.add_argument("--out", required=True, help="output directory (a killed table resumes from it)")
     t.add_argument("--headless", action="store_true", help="the batched core alone: no bags")
     t.add_argument("--ros-all", action="store_true", help="every flight through the ROS nodes (about 1.5 h); "
                    "default: the statistics on the batched core, run 1 of every cell through ROS")
     t.add_argument("--runs", type=int, default=DEFAULT_RUNS,
                    help=f"paired flights per cell (noise seed, mass and inertia drawn; default {DEFAULT_RUNS})")
     t.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of the drawn mass and inertia")
-    t.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    t.add_argument("--workers", type=int, default=os.cpu_count() or 1, help=WORKERS_HELP)
     t.add_argument("--profiles", nargs="+", default=list(PROFILES), choices=PROFILES,
                    help="full: chi_r'' feed-forward; as printed: eq. 31 without it, R-MFC with literal eq. 8")
     t.add_argument("--noise-levels", nargs="*", type=float, default=list(NOISE_LEVELS),
@@ -342,15 +352,19 @@ def _study_parsers(sub) -> None:
     t.add_argument("--noise-runs", type=int, default=NOISE_RUNS, help="flights per controller and Nc")
     t.add_argument("--gains", default=None, help="a directory of <controller>.yaml gains files, e.g. "
                    "config/gains/robust (default: config/gains, the paper's protocol)")
-    t.add_argument("--scenarios", nargs="+", default=list(TABLE_SCENARIOS))
-    t.add_argument("--controllers", nargs="+", default=list(controllers()), choices=list(controllers()))
+    t.add_argument("--scenarios", nargs="+", default=list(TABLE_SCENARIOS),
+                   help=f"the table's rows (default {' '.join(TABLE_SCENARIOS)})")
+    t.add_argument("--controllers", nargs="+", default=list(controllers()), choices=list(controllers()),
+                   help="the laws flown (default: every registered one)")
     _flight_args(t, None)
     t.add_argument("--executor", choices=EXECUTORS, default=None, help=EXECUTOR_HELP)
     t.set_defaults(func=cmd_table)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="rmfc", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="rmfc", description="Fly, record, score and compare quadrotor control laws "
+                                "(R-MFC of Bouzid et al. 2017, MFC, backstepping, ...) headless or through the ROS 2 "
+                                "nodes. `rmfc COMMAND --help` says more.")
     sub = p.add_subparsers(dest="command", required=True)
     _run_parser(sub)
     _offline_parsers(sub)

@@ -29,7 +29,8 @@ def headless_run(flight: Flight, gains=None) -> dict:
     cell: the square on the AR.Drone)."""
     t0 = time.perf_counter()
     log = fly(flight, gains)
-    papers = (flight.vehicle, flight.trajectory) == (DEFAULT_VEHICLE, DEFAULT_TRAJECTORY)
+    papers = (flight.vehicle, flight.trajectory) == (DEFAULT_VEHICLE, DEFAULT_TRAJECTORY) and \
+        flight.seconds == flight.load_trajectory().duration     # Table 3's ISE is over the whole square
     p_ise, p_isci = paper_value(flight.scenario, flight.controller) if papers else (None, None)
     return {"ise": log.ise(), "isci": log.isci(), "diverged": log.diverged, "t_end": float(log.t[-1]),
             "wall_s": time.perf_counter() - t0, "paper_ise": p_ise, "paper_isci": p_isci}
