@@ -13,11 +13,13 @@
 # limitations under the License.
 """The ROS 2 user's route through the real tools, on a colcon build of the package:
 `ros2 launch`, `ros2 run`, `ros2 topic`, `ros2 param`, `ros2 lifecycle`, Ctrl-C."""
+import json
 import math
 import os
 import re
 import signal
 import subprocess
+import sys
 import time
 
 import numpy as np
@@ -262,6 +264,13 @@ def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(
         assert [len(msgs[t]) for t in msgs] == [301, 301, 301]     # one clock, one reference each
         odom = msgs[f"/uav{k}/odom"][0][1]
         assert (odom.header.frame_id, odom.child_frame_id) == (f"uav{k}/odom", f"uav{k}/base_link")
+    # rmfc score finds the vehicles by itself: a fleet's root or one vehicle's bag, no --namespace
+    for where, found in ((root, ["/uav1", "/uav2", "/uav3"]), (root / "uav2", ["/uav2"])):
+        p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "score", "--json", str(where)],
+                           capture_output=True, text=True, timeout=120)
+        assert p.returncode == 0, p.stderr
+        rows = json.loads(p.stdout)
+        assert [r["namespace"] for r in rows] == found and all(r["ise"] == solo["ise"] for r in rows)
     # one /tf tree holds every vehicle's frames, each under its prefix (read with rosbags)
     from rosbags.highlevel import AnyReader
     with AnyReader([root / "uav2"]) as reader:

@@ -276,6 +276,22 @@ def _mcap_files(path) -> list[Path]:
     return files
 
 
+def _is_bag_dir(d: Path) -> bool:
+    return (d / "metadata.yaml").is_file() or any(d.glob("*.mcap"))
+
+
+def bags_under(path) -> list[Path]:
+    """[path] if it is a bag; else the bags directly under it (a fleet's root holds one per
+    vehicle: uav1/, uav2/, ...), in name order; else the ConfigError _mcap_files gives."""
+    p = Path(path)
+    if p.is_dir() and not _is_bag_dir(p):
+        found = sorted(d for d in p.iterdir() if d.is_dir() and _is_bag_dir(d))
+        if found:
+            return found
+    _mcap_files(p)
+    return [p]
+
+
 def _read_file(f: Path, topics) -> tuple[list, bool]:
     """(messages, complete) of one MCAP file, read front to back with every chunk's CRC
     checked: a CRC mismatch or a record that is not MCAP raises ConfigError; a file cut

@@ -31,6 +31,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from rmfc_ros.bag.mcap_io import bags_under
 from rmfc_ros.core import disturbances
 from rmfc_ros.core.control.factory import controllers
 from rmfc_ros.core.flight import Flight
@@ -41,7 +42,7 @@ from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, available_vehicles, load_veh
 from rmfc_ros.experiments import single
 from rmfc_ros.experiments.plots import plot_bags
 from rmfc_ros.experiments.runs import DEFAULT_RUNS, DEFAULT_SEED, NOISE_LEVELS, NOISE_RUNS, PROFILES, TABLE_SCENARIOS
-from rmfc_ros.experiments.score import score_bag
+from rmfc_ros.experiments.score import score_bag, score_vehicles
 from rmfc_ros.experiments.sweep import load_spec, plan, run_sweep
 from rmfc_ros.experiments.table_run import TableSpec, run_table
 from rmfc_ros.experiments.tuning import gains_document, tune
@@ -92,7 +93,8 @@ def cmd_run(args) -> int:
 
 def _score_line(r: dict) -> str:
     """One bag's score and, if it is not a complete run, INCOMPLETE with why."""
-    line = (f"{r['bag']}: ISE={r['ise']:.6f} m^2 s ISCI={r['isci']:.3f} N^2 s "
+    who = f" {r['namespace']}" if r.get("namespace") else ""
+    line = (f"{r['bag']}{who}: ISE={r['ise']:.6f} m^2 s ISCI={r['isci']:.3f} N^2 s "
             f"({r['samples']} samples, {r['t_end']:.2f} s)")
     extras = []
     if r["foreign_commands"]:
@@ -110,7 +112,9 @@ def _score_line(r: dict) -> str:
 
 def cmd_score(args) -> int:
     """Exit 0 only if every bag holds a complete run; 1 if any is INCOMPLETE."""
-    rows = [score_bag(b, args.namespace) for b in args.bags]
+    bags = [b for path in args.bags for b in bags_under(path)]
+    rows = ([{**score_bag(b, args.namespace), "namespace": args.namespace} for b in bags] if args.namespace
+            else [r for b in bags for r in score_vehicles(b)])
     if args.json:
         print(json.dumps(rows, indent=2))
     else:
@@ -297,9 +301,10 @@ def _offline_parsers(sub) -> None:
                                                 "scenarios"), help="only this registry (default: all)")
     ls.set_defaults(func=cmd_list)
     sc = sub.add_parser("score", help="ISE/ISCI from bags alone")
-    sc.add_argument("bags", nargs="+", help="bag directories (or .mcap files) recorded by recorder_node")
+    sc.add_argument("bags", nargs="+", help="bag directories (or .mcap files) recorded by recorder_node, or a "
+                    "fleet's directory of them; every vehicle in a bag is scored")
     sc.add_argument("--json", action="store_true", help="one JSON object per bag instead of a line")
-    sc.add_argument("--namespace", default="", help="vehicle namespace of the topics")
+    sc.add_argument("--namespace", default="", help="only this vehicle's topics (default: every vehicle found)")
     sc.set_defaults(func=cmd_score)
     rp = sub.add_parser("replay", help="republish a bag on its topics (sim-time clock)")
     rp.add_argument("bag", help="a bag directory (or .mcap file)")

@@ -69,13 +69,35 @@ def _statuses(data, topic) -> dict:
     return out
 
 
+GROUND_TRUTH = "/ground_truth/odom"
+
+
+def vehicles(data: dict) -> list[str]:
+    """The namespaces of the vehicles whose ground truth a bag holds ("" for one flown
+    without a namespace), in name order."""
+    return sorted(t[:-len(GROUND_TRUTH)] for t in data if t.endswith(GROUND_TRUTH))
+
+
 def bag_series(path, namespace: str = "") -> dict:
     """Time-aligned arrays of a run: t (n,), position and reference (n, 3), u1 (n,),
     cmd (n, 4), q_true (n, 6), estimate and true_disturbance (n, 6) where recorded (else
     None), and `audit` (see audit())."""
-    ns = namespace.rstrip("/")
+    truncated = []
+    return _series(path, read_bag(path, truncated=truncated), truncated, namespace)
+
+
+def vehicle_series(path) -> list[tuple[str, dict]]:
+    """(namespace, bag_series) of every vehicle in a bag, the bag read once."""
     truncated = []
     data = read_bag(path, truncated=truncated)
+    found = vehicles(data)
+    if not found:
+        raise ConfigError(f"{path}: no vehicle in the bag (no topic ending in {GROUND_TRUTH} has messages)")
+    return [(ns, _series(path, data, truncated, ns)) for ns in found]
+
+
+def _series(path, data: dict, truncated: list, namespace: str) -> dict:
+    ns = namespace.rstrip("/")
     applied = f"{ns}/ground_truth/cmd_wrench" if data.get(f"{ns}/ground_truth/cmd_wrench") else f"{ns}/cmd_wrench"
     need = [f"{ns}/ground_truth/odom", f"{ns}/reference", applied]
     missing = [t for t in need if not data.get(t)]
@@ -210,3 +232,8 @@ def score_series(s: dict, path="") -> dict:
 
 def score_bag(path, namespace: str = "") -> dict:
     return score_series(bag_series(path, namespace), path)
+
+
+def score_vehicles(path) -> list[dict]:
+    """score_bag of every vehicle a bag holds, each with its `namespace`."""
+    return [{**score_series(s, path), "namespace": ns} for ns, s in vehicle_series(path)]
