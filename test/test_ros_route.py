@@ -271,6 +271,11 @@ def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(
         assert p.returncode == 0, p.stderr
         rows = json.loads(p.stdout)
         assert [r["namespace"] for r in rows] == found and all(r["ise"] == solo["ise"] for r in rows)
+    # and rmfc plot draws each of them
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "plot", str(root), "--out", str(tmp_path / "plots")],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert {f"disturbance_uav{k}.png" for k in (1, 2, 3)} <= {f.name for f in (tmp_path / "plots").iterdir()}
     # one /tf tree holds every vehicle's frames, each under its prefix (read with rosbags)
     from rosbags.highlevel import AnyReader
     with AnyReader([root / "uav2"]) as reader:

@@ -191,7 +191,7 @@ def cmd_replay(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    drawn = plot_bags(args.bags, args.out)
+    drawn = plot_bags([b for path in args.bags for b in bags_under(path)], args.out)
     print(f"wrote {', '.join(sorted(drawn))} to {args.out}")
     return 0
 
@@ -313,7 +313,8 @@ def _offline_parsers(sub) -> None:
     rp.add_argument("--wait", type=float, default=2.0, help="wall time to wait for subscribers [s]")
     rp.set_defaults(func=cmd_replay)
     pl = sub.add_parser("plot", help="Figure 3/4 style PNGs from bags alone")
-    pl.add_argument("bags", nargs="+", help="bag directories (or .mcap files)")
+    pl.add_argument("bags", nargs="+", help="bag directories (or .mcap files), or a fleet's directory of them; "
+                    "a line per vehicle")
     pl.add_argument("--out", required=True, help="directory for the PNGs")
     pl.set_defaults(func=cmd_plot)
 

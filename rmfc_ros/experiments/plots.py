@@ -26,7 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from rmfc_ros.bag.mcap_io import read_bag  # noqa: E402
-from rmfc_ros.experiments.score import bag_series  # noqa: E402
+from rmfc_ros.experiments.score import bag_series, vehicle_series  # noqa: E402
 
 AXES = ("x", "y", "z", "phi", "theta", "psi")
 
@@ -51,11 +51,25 @@ def _save_time_panels(fig, axes, ylabels, title, path) -> dict:
     return drawn
 
 
+def _vehicle_label(bag, ns: str) -> str:
+    """A vehicle's name in legends and file names: its bag's, with the namespace where the
+    bag's name does not already say it (uav2/ holds /uav2)."""
+    name = Path(bag).name
+    return name if ns.strip("/") in ("", name) else f"{name}{ns}".replace("/", "_")
+
+
 def plot_bags(bags, out, labels=None) -> dict:
+    """The figures of `bags`, one line per vehicle (every vehicle of a fleet's bags), or
+    one per bag with `labels` (single-vehicle bags). Returns {file: what it drew}."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    labels = labels or [Path(b).name for b in bags]
-    series = [bag_series(b) for b in bags]
+    bag_labels = labels or [Path(b).name for b in bags]
+    if labels:
+        series = [bag_series(b) for b in bags]
+    else:
+        found = [(b, ns, s) for b in bags for ns, s in vehicle_series(b)]
+        labels = [_vehicle_label(b, ns) for b, ns, _ in found]
+        series = [s for _, _, s in found]
     drawn = {}
 
     fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
@@ -104,7 +118,7 @@ def plot_bags(bags, out, labels=None) -> dict:
         fig.savefig(out / name, dpi=110)
         drawn[name] = _lines(fig)
         plt.close(fig)
-    for b, lab in zip(bags, labels):       # what the Foxglove layout shows, where the bag has it
+    for b, lab in zip(bags, bag_labels):   # what the Foxglove layout shows, where the bag has it
         name = f"flight_view_{lab}.png" if len(bags) > 1 else "flight_view.png"
         if flight_view(b, out / name) is not None:
             drawn[name] = {}
