@@ -26,6 +26,7 @@ the last diagnostics status (so the bag) and the exit status (1 for a failed run
 from __future__ import annotations
 
 import json
+import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
@@ -37,7 +38,7 @@ from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.health import Health, full_name
+from rmfc_ros.ros.health import UNNAMED, Health, full_name
 from rmfc_ros.ros.inputs import wrench_input
 from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import (
@@ -70,6 +71,7 @@ CLOSE_WAIT = 0.15
 # realtime: the graph is read for foreign publishers every this many ticks (lockstep: on
 # the watchdog timer, every 0.1 s wall at most); about 10 graph queries, 0.1 ms each
 WATCH_EVERY = 10
+NAME_WAIT = 1.0      # [s] wall: how long lockstep waits for the graph to name an intruder
 
 PARAMS = (
     Param("scenario", "basic", "scenario name or YAML path"),
@@ -278,6 +280,10 @@ class PlantNode(Node):
             return not self.sup.ended
         for topic, name in self.peers.intruders():
             if self.cfg.foreign_publishers == "stop":
+                if name == UNNAMED:
+                    name = self._name_of(topic)
+                if name != UNNAMED:
+                    self.sup.amend_reason(UNNAMED, name)    # realtime: named after its failsafe engaged
                 self.stepper.on_incident(f"at t={self.sim.t:.2f} s {name} also publishes {topic}: one publisher "
                                          "per loop topic (foreign_publishers)")
                 return not self.sup.ended
@@ -286,6 +292,18 @@ class PlantNode(Node):
                 self.health.count(f"second publisher on {topic}")
                 self.get_logger().warn(f"{name} also publishes {topic}")
         return True
+
+    def _name_of(self, topic: str) -> str:
+        """The name of a new publisher on `topic`: the graph learns it a moment after the
+        endpoint. Lockstep, where nothing moves meanwhile, gives it NAME_WAIT s (wall) so
+        that the run's end names whom it ends for; realtime flies the failsafe at once and
+        names the node when the graph can (FlightSupervisor.amend_reason)."""
+        end = time.monotonic() + (NAME_WAIT if self.cfg.mode == "lockstep" else 0.0)
+        while True:
+            named = [n for t, n in self.peers.intruders() if t == topic and n != UNNAMED]
+            if named or time.monotonic() >= end:
+                return named[0] if named else UNNAMED
+            time.sleep(0.01)
 
     def on_watchdog(self) -> None:
         if self.in_flight() and self.watch() and not self.sup.ended:

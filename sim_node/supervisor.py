@@ -88,6 +88,12 @@ class FlightSupervisor:
         if self.state == FLYING:
             self.state, self.failsafe_at, self.failsafe_reason, self._failsafe_kind = FAILSAFE, t, reason, kind
 
+    def amend_reason(self, old: str, new: str) -> None:
+        """In the failsafe: replace `old` by `new` in the reason it will end with (a node the
+        ROS graph named only after the failsafe engaged). An outcome given is never changed."""
+        if self.state == FAILSAFE and self.failsafe_reason:
+            self.failsafe_reason = self.failsafe_reason.replace(old, new)
+
     def end(self, outcome: Outcome) -> Outcome:
         """End the flight (once: a later call keeps the first outcome)."""
         if self.state != ENDED:

@@ -26,6 +26,7 @@ from rmfc_ros.core.safety import Limits
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.core.timebase import step_ns
 from rmfc_ros.core.vehicles import load_vehicle
+from rmfc_ros.ros.health import UNNAMED
 from sim_node.peers import GONE, RUNNING, STOPPED, Peers, process_state
 from sim_node.simulator import Simulator
 from sim_node.stepping import (
@@ -94,6 +95,19 @@ def test_the_supervisor_goes_waiting_flying_failsafe_ended_once():
     o = sup.judge(2.5, np.zeros(16))
     assert o == Outcome(INFRASTRUCTURE, "failsafe at t = 2.00 s: the controller is gone") and sup.state == ENDED
     assert sup.end(Outcome(FLEW)) == o            # the first ending stays
+
+
+def test_a_failsafe_names_a_node_the_graph_named_late_but_an_outcome_stays():
+    """Realtime flies the failsafe the moment a second publisher appears, often before the
+    graph has its node's name ("a node not yet named in the graph" in a CI run's reason)."""
+    sup = FlightSupervisor(0.5, 100.0, Limits())
+    sup.start()
+    sup.engage_failsafe(1.0, f"{UNNAMED} also publishes /cmd_wrench", INFRASTRUCTURE)
+    sup.amend_reason(UNNAMED, "/attacker")
+    o = sup.judge(1.5, np.zeros(16))
+    assert o.reason == "failsafe at t = 1.00 s: /attacker also publishes /cmd_wrench"
+    sup.amend_reason("/attacker", "/someone_else")
+    assert sup.outcome.reason == o.reason
 
 
 def test_a_diverged_state_is_a_vehicle_failure():

@@ -39,6 +39,7 @@ from rmfc_ros.ros.decode import no_answer_value
 from rmfc_ros.ros.qos import HEALTH_QOS
 
 IGNORED_TOPICS = ("/rosout", "/parameter_events")
+UNNAMED = "a node not yet named in the graph"
 READY = "links matched"
 
 
@@ -51,7 +52,7 @@ def endpoint_name(info) -> str:
     endpoint's node name after the endpoint itself, so a new node may be unnamed for a
     moment: it still counts everywhere (a second plant too)."""
     if info.node_name == "_NODE_NAME_UNKNOWN_":
-        return "a node not yet named in the graph"
+        return UNNAMED
     return f"{info.node_namespace.rstrip('/')}/{info.node_name}"
 
 
