@@ -12,7 +12,7 @@ ROS2_TOOLS ?= ../shared/ros2-tools
 # DDS stays on this machine unless the caller says otherwise.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
-.PHONY: setup ros2-tools run table-headless test test-fast lint params bench clean
+.PHONY: setup first ros2-tools run table-headless test test-fast lint params bench clean
 
 setup: $(STAMP)
 
@@ -22,6 +22,16 @@ $(STAMP): requirements.txt requirements-dev.txt setup.py package.xml
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt -r requirements-dev.txt
 	$(PY) -m pip install -q --disable-pip-version-check --no-deps -e .
 	touch $(STAMP)
+
+# a first result: one 40 s flight (R-MFC under eq. 38's gust) through the ROS 2 nodes, recorded,
+# scored from its bag and plotted
+FIRST ?= bags/first/$(shell date +%Y%m%d-%H%M%S)
+first: setup
+	$(VENV)/bin/rmfc run --scenario wind --controller rmfc --bag $(FIRST)
+	$(VENV)/bin/rmfc score $(FIRST)
+	$(VENV)/bin/rmfc plot $(FIRST) --out $(FIRST)-plots
+	@echo "next: the same against backstepping (rmfc run --scenario wind --controller bs), the nodes in"
+	@echo "      their own processes (--processes), the paper's Table 3 (make run), README.md for the rest"
 
 # the full table through the ROS 2 nodes (lockstep, recorded), one bag per flight under $(OUT):
 # 20 paired flights per cell, both profiles, the noise curve; statistics and plots from the bags

@@ -18,6 +18,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -50,6 +51,20 @@ def test_every_option_of_every_command_says_what_it_is():
     for name, sub in build_parser()._subparsers._group_actions[0].choices.items():
         missing += [f"{name} {a.dest}" for a in sub._actions if not a.help and a.dest != "help"]
     assert missing == []
+
+
+def test_make_first_flies_through_ros_records_scores_plots_and_says_what_next(tmp_path):
+    """The README's first command: one flight through the nodes, its bag, its score from
+    the bag, its plots, and what to run next."""
+    repo = Path(__file__).resolve().parent.parent
+    if not (repo / ".venv" / "bin" / "rmfc").exists():
+        pytest.skip("make first uses the Makefile's .venv, which this checkout does not have")
+    bag = tmp_path / "first"
+    p = subprocess.run(["make", "-s", "-C", str(repo), "first", f"FIRST={bag}"], capture_output=True, text=True,
+                       timeout=300)
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    assert f"{bag}: ISE=" in p.stdout and "(4001 samples, 40.00 s)" in p.stdout and "next:" in p.stdout
+    assert (bag / "metadata.yaml").is_file() and (tmp_path / "first-plots" / "figure3_errors.png").is_file()
 
 
 def test_unknown_scenario_is_a_clear_error():
