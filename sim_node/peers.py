@@ -26,9 +26,10 @@ on another host, or a node that reports no pid, is judged by the graph alone.
 from __future__ import annotations
 
 import socket
+import time
 from pathlib import Path
 
-from rmfc_ros.ros.decode import no_answer_of
+from rmfc_ros.ros.decode import UNNAMED, no_answer_of
 
 RUNNING, STOPPED, GONE = "running", "stopped", "gone"
 
@@ -106,6 +107,19 @@ class Peers:
                     extra.remove(n)
             found += [(topic, n) for n in extra]
         return found
+
+    def name_of(self, topic: str, wait: float) -> str:
+        """The name of a new publisher on `topic`, UNNAMED if the graph has none after
+        `wait` s (wall): the graph learns a node's name a moment after its endpoints.
+        Lockstep, where nothing moves meanwhile, waits so that the run's end names whom it
+        ends for; realtime flies its failsafe at once and names the node when the graph can
+        (FlightSupervisor.amend_reason)."""
+        end = time.monotonic() + wait
+        while True:
+            named = [n for t, n in self.intruders() if t == topic and n != UNNAMED]
+            if named or time.monotonic() >= end:
+                return named[0] if named else UNNAMED
+            time.sleep(0.01)
 
     def intruder(self) -> str | None:
         """The intruders as one line, or None: while the loop waits, the message it waits

@@ -26,7 +26,6 @@ the last diagnostics status (so the bag) and the exit status (1 for a failed run
 from __future__ import annotations
 
 import json
-import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
@@ -38,7 +37,8 @@ from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.health import UNNAMED, Health, full_name
+from rmfc_ros.ros.decode import UNNAMED
+from rmfc_ros.ros.health import Health, full_name
 from rmfc_ros.ros.inputs import wrench_input
 from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import (
@@ -134,7 +134,8 @@ class PlantNode(Node):
         self.cmd_source = SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)
         self.health.watch(self.cmd_source)
         self.loop = PlantLoop(self.sim, int(round(self.duration / cfg.period)), self.sup, self.out)
-        self.gate = StartGate(self, cfg, self.followers, follows, self.fail)
+        self.gate = StartGate(self, cfg, self.followers, follows,      # a failed start, a second plant:
+                              lambda why: self.loop.end(Outcome(INFRASTRUCTURE, why)))     # the stack's failure
         self.peers = Peers(full_name(self), self.gate.peers,
                            lambda: [f"{ns.rstrip('/')}/{n}" for n, ns in self.get_node_names_and_namespaces()],
                            self.gate.publishers)
@@ -208,10 +209,6 @@ class PlantNode(Node):
         return [*self.loop_topics(), *clock, out.truth_pub.topic_name, out.dist_pub.topic_name,
                 out.applied_pub.topic_name, self.health.topic]
 
-    def fail(self, why: str) -> None:
-        """End the run as an infrastructure failure (start-up, a second plant)."""
-        self.loop.end(Outcome(INFRASTRUCTURE, why))
-
     # ---- inputs ----------------------------------------------------------------------------
     def on_cmd(self, msg: WrenchStamped) -> bool:
         """A cmd_wrench from the source (SingleSource); True if it was taken."""
@@ -280,10 +277,8 @@ class PlantNode(Node):
             return not self.sup.ended
         for topic, name in self.peers.intruders():
             if self.cfg.foreign_publishers == "stop":
-                if name == UNNAMED:
-                    name = self._name_of(topic)
-                if name != UNNAMED:
-                    self.sup.amend_reason(UNNAMED, name)    # realtime: named after its failsafe engaged
+                name = self.peers.name_of(topic, NAME_WAIT if self.cfg.mode == "lockstep" else 0.0)
+                self.sup.amend_reason(UNNAMED, name)    # realtime: a node named after its failsafe engaged
                 self.stepper.on_incident(f"at t={self.sim.t:.2f} s {name} also publishes {topic}: one publisher "
                                          "per loop topic (foreign_publishers)")
                 return not self.sup.ended
@@ -292,18 +287,6 @@ class PlantNode(Node):
                 self.health.count(f"second publisher on {topic}")
                 self.get_logger().warn(f"{name} also publishes {topic}")
         return True
-
-    def _name_of(self, topic: str) -> str:
-        """The name of a new publisher on `topic`: the graph learns it a moment after the
-        endpoint. Lockstep, where nothing moves meanwhile, gives it NAME_WAIT s (wall) so
-        that the run's end names whom it ends for; realtime flies the failsafe at once and
-        names the node when the graph can (FlightSupervisor.amend_reason)."""
-        end = time.monotonic() + (NAME_WAIT if self.cfg.mode == "lockstep" else 0.0)
-        while True:
-            named = [n for t, n in self.peers.intruders() if t == topic and n != UNNAMED]
-            if named or time.monotonic() >= end:
-                return named[0] if named else UNNAMED
-            time.sleep(0.01)
 
     def on_watchdog(self) -> None:
         if self.in_flight() and self.watch() and not self.sup.ended:

@@ -26,7 +26,7 @@ from rmfc_ros.core.safety import Limits
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.core.timebase import step_ns
 from rmfc_ros.core.vehicles import load_vehicle
-from rmfc_ros.ros.health import UNNAMED
+from rmfc_ros.ros.decode import UNNAMED
 from sim_node.peers import GONE, RUNNING, STOPPED, Peers, process_state
 from sim_node.simulator import Simulator
 from sim_node.stepping import (

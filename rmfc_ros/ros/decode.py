@@ -75,6 +75,11 @@ def wrench_from_msg(m) -> np.ndarray:
     return np.array(vals)
 
 
+# who a graph endpoint belongs to before the graph has learnt its node's name
+# (rmfc_ros.ros.health.endpoint_name)
+UNNAMED = "a node not yet named in the graph"
+
+
 def statuses(msg) -> dict:
     """{node name: (level, message, {key: value})} of a DiagnosticArray."""
     return {s.name: (s.level, s.message, {kv.key: kv.value for kv in s.values}) for s in msg.status}

@@ -35,11 +35,10 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.decode import no_answer_value
+from rmfc_ros.ros.decode import UNNAMED, no_answer_value
 from rmfc_ros.ros.qos import HEALTH_QOS
 
 IGNORED_TOPICS = ("/rosout", "/parameter_events")
-UNNAMED = "a node not yet named in the graph"
 READY = "links matched"
 
 
