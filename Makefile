@@ -46,17 +46,23 @@ ros2-tools: setup
 	else echo "make: no $(ROS2_TOOLS)/install.sh: the tests use the ROS 2 tools on PATH, or skip saying which is missing"; fi
 
 # the suite as a ROS user runs it: colcon build, then colcon test, in a temporary workspace
-# (plain pytest where no ROS 2 command line exists)
+# (plain pytest where no ROS 2 command line exists): two tests at a time (each on its own
+# DDS domains), then the wall-clock ones (realtime flights, exit-time bounds) alone
+TEST_JOBS ?= 2
 test: ros2-tools
 	@set -e; \
 	if [ -f $(VENV)/ros2-tools/setup.sh ]; then . $(VENV)/ros2-tools/setup.sh; fi; \
-	if ! command -v ros2 >/dev/null; then $(PY) -m pytest -q test; exit; fi; \
+	if ! command -v ros2 >/dev/null; then \
+	  $(PY) -m pytest -q -n $(TEST_JOBS) -m "not wallclock" test && $(PY) -m pytest -q -m wallclock test; exit; fi; \
 	ws=$$(mktemp -d /tmp/rmfc_ros-colcon.XXXXXX); cd $$ws; \
 	colcon build --base-paths $(CURDIR) --packages-select rmfc_ros >build.log 2>&1 || { tail -30 build.log; exit 1; }; \
-	. install/setup.sh; \
+	. install/setup.sh; rc=0; \
 	colcon test --base-paths $(CURDIR) --packages-select rmfc_ros --return-code-on-test-failure \
-	  --event-handlers console_direct+ --pytest-args -q --durations=12; \
-	colcon test-result --all --verbose; rm -rf $$ws
+	  --event-handlers console_direct+ --pytest-args -q --durations=25 -n $(TEST_JOBS) -m "not wallclock" || rc=1; \
+	colcon test-result --all --verbose || rc=1; \
+	colcon test --base-paths $(CURDIR) --packages-select rmfc_ros --return-code-on-test-failure \
+	  --event-handlers console_direct+ --pytest-args -q --durations=6 -m wallclock || rc=1; \
+	colcon test-result --all --verbose || rc=1; rm -rf $$ws; exit $$rc
 
 # the inner loop: the tests that start no ROS node (core, batch, statistics, layers,
 # templates' headless flights, the bag bookkeeping), plain pytest

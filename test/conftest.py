@@ -21,11 +21,16 @@ from pathlib import Path
 import pytest
 import yaml
 
-# DDS stays on this machine in every test run; each test session gets its own domain, so
-# that concurrent runs (a developer's and CI's) cannot hear each other, and each test a
-# domain of its own within it (`domain`, autouse).
+# DDS stays on this machine in every test run; each test session starts at a domain of its
+# own, so that concurrent runs (a developer's and CI's) are unlikely to hear each other, and
+# each test takes a domain of its own (`domain`, autouse). Under pytest-xdist each worker
+# draws from its own share of the domains, so that no two tests running at once share one.
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", str(60 + os.getpid() % 40))
+DOMAINS = 101       # Fast DDS's ports are valid for domains 0-101
+_WORKERS = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+_WORKER = int(os.environ.get("PYTEST_XDIST_WORKER", "gw0")[2:] or 0)
+_SHARE = DOMAINS // _WORKERS
 
 REPO = Path(__file__).resolve().parent.parent
 ROS2_TOOLS_SETUP = Path(sys.prefix) / "ros2-tools" / "setup.sh"    # ../shared/ros2-tools/install.sh .venv
@@ -74,7 +79,7 @@ def domain():
     """A ROS_DOMAIN_ID of this test's own (set in os.environ for the nodes and processes it
     starts), so that nothing a test leaves behind talks to the next."""
     base = int(os.environ["ROS_DOMAIN_ID"])
-    d = (base + next(_domains)) % 101    # Fast DDS's ports are valid for domains 0-101
+    d = _WORKER * _SHARE + (base + next(_domains)) % _SHARE
     old = os.environ["ROS_DOMAIN_ID"]
     os.environ["ROS_DOMAIN_ID"] = str(d)
     yield d

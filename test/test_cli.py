@@ -250,6 +250,7 @@ def test_a_terminated_tune_takes_its_workers_with_it(tmp_path):
     assert not (tmp_path / "g.yaml").exists()
 
 
+@pytest.mark.wallclock
 @pytest.mark.parametrize("after", [0.3, 1.5])
 def test_ctrl_c_while_rmfc_starts_is_one_line_and_exit_130(after, tmp_path):
     """During its imports (numpy, matplotlib, rclpy) or its nodes' start: never a traceback."""

@@ -162,6 +162,7 @@ def kill_controller_at(t: float, marks: dict):
     return attack
 
 
+@pytest.mark.wallclock
 def test_controller_killed_in_realtime_gives_a_failsafe_and_a_failed_run(tmp_path):
     """kill -9 of the controller: failsafe within command_timeout, the plant exits
     non-zero within 1 s after it, and the vehicle stays slow from then on."""
@@ -346,6 +347,7 @@ def test_deny_odometry_drift_inside_every_gate_ends_the_run_naming_its_publisher
     assert np.abs(series["position"] - series["reference"]).max() < 0.3      # the drift never took the vehicle
 
 
+@pytest.mark.wallclock
 def test_deny_a_second_command_publisher_in_realtime_flies_the_failsafe_and_fails_the_run(tmp_path):
     def attack(atk, procs):
         atk.wait_for_time(1.0)
@@ -377,6 +379,7 @@ def test_deny_a_second_reference_publisher_before_the_flight_keeps_it_on_the_gro
     assert "Traceback" not in log
 
 
+@pytest.mark.wallclock
 @pytest.mark.parametrize("node, sig, when, times, mode", [
     ("plant_node", signal.SIGTERM, 1.0, 1, "lockstep"), ("plant_node", signal.SIGINT, 1.0, 2, "lockstep"),
     ("plant_node", signal.SIGTERM, None, 1, "lockstep"), ("controller_node", signal.SIGINT, 1.0, 1, "lockstep"),
@@ -504,6 +507,7 @@ def test_a_scaled_quaternion_on_odom_is_refused_by_every_node(tmp_path):
         assert s["rejected"].get(node, {}).get("odom: quaternion not of unit norm") == 1, s["rejected"]
 
 
+@pytest.mark.wallclock
 def test_realtime_commands_late_beyond_the_budget_make_the_bag_incomplete(tmp_path):
     """The controller stopped 30 ms of every 40 (SIGSTOP, SIGCONT) for 3 s of a realtime
     flight: its commands come after the next tick, but within command_timeout. The run
@@ -525,6 +529,7 @@ def test_realtime_commands_late_beyond_the_budget_make_the_bag_incomplete(tmp_pa
     assert "commands came after the next tick (realtime budget 5%)" in p.stdout or "failsafe" in p.stdout, p.stdout
 
 
+@pytest.mark.wallclock
 def test_a_stopped_estimator_in_realtime_gives_a_failsafe(tmp_path):
     """SIGSTOP of the estimator for 3 s: no disturbance, no command, failsafe; the commands
     that come once it runs again are stale and never applied."""
@@ -587,6 +592,7 @@ def test_a_flood_of_10000_messages_never_gives_a_false_success(tmp_path, topic):
         assert s["foreign_commands"] > 1000
 
 
+@pytest.mark.wallclock
 def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
     old = tmp_path / "old"      # 6 s of old commands: the replay's discovery of the plant may take a while
     assert run_processes(Flight(controller="bs", duration=6.0), old)["done"]

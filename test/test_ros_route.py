@@ -23,6 +23,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.experiments.score import bag_series, score_bag
@@ -91,6 +92,7 @@ def test_ros2_launch_exits_1_when_the_flight_fails(colcon_install, domain, tmp_p
     assert "plant_node ended the run as failed" in p.stdout + p.stderr
 
 
+@pytest.mark.wallclock
 def test_ros2_run_of_every_node_flies_and_ctrl_c_ends_them_within_5_s(colcon_install, domain, tmp_path):
     _, env = colcon_install
     bag = tmp_path / "run"
@@ -118,6 +120,7 @@ def _solo(tmp_path, scenario, duration):
     return bag
 
 
+@pytest.mark.wallclock
 def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_path):
     """ros2 topic hz near 100 Hz, /tf in a second process, a parameter that acts
     (max_tilt bounds the tilt from then on) and one that is refused, and a deactivated
@@ -171,6 +174,7 @@ def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_pat
     assert after.sum() > 50 and tilt[after & (t > 5.0)].max() < 0.2
 
 
+@pytest.mark.wallclock
 def test_ros2_lifecycle_drives_the_controller(colcon_install, domain, tmp_path):
     _, env = colcon_install
     with open(tmp_path / "ctrl.log", "w") as log:
@@ -203,6 +207,7 @@ def test_ros2_lifecycle_drives_the_controller(colcon_install, domain, tmp_path):
     assert "configure failed: gains file /no/such/gains.yaml does not exist" in (tmp_path / "ctrl.log").read_text()
 
 
+@pytest.mark.wallclock
 def test_a_best_effort_clock_drives_the_reference(colcon_install, domain, tmp_path):
     """What `ros2 bag play --clock` publishes (best effort, rclcpp's ClockQoS) runs the
     trajectory node started with the QoS override for it; its reliable default does not

@@ -286,6 +286,7 @@ def test_run_across_processes_gives_the_same_ise(rmfc_bag, tmp_path):
     assert score_bag(bag)["samples"] == 4001
 
 
+@pytest.mark.wallclock
 @pytest.mark.parametrize("processes", [False, True], ids=["one-process", "processes"])
 def test_realtime_mode_steps_on_the_wall_clock_and_every_sample_is_answered(tmp_path, processes):
     from rmfc_ros.stack.processes import run_processes
@@ -310,6 +311,7 @@ def test_realtime_mode_steps_on_the_wall_clock_and_every_sample_is_answered(tmp_
     assert score_bag(tmp_path / "rt")["ise"] < 1e-3
 
 
+@pytest.mark.wallclock
 def test_realtime_latency_counts_a_command_that_comes_after_the_next_tick():
     """A late command is still charged to the sample it answers, and counted as late."""
     from geometry_msgs.msg import WrenchStamped
@@ -404,6 +406,7 @@ def test_a_bag_cut_short_reads_up_to_its_last_chunk(rmfc_bag, tmp_path):
     assert s["truncated"] and s["t_end"] < 40.0
 
 
+@pytest.mark.wallclock
 def test_a_node_that_ignores_sigint_is_killed_after_the_shutdown_timeout(capfd):
     from rmfc_ros.stack.processes import stop_processes
     stubborn = subprocess.Popen([sys.executable, "-c", "import signal, time\n"
