@@ -106,9 +106,10 @@ def fly(tmp_path, attack, mode="lockstep", scenario="basic", controller="rmfc", 
     """run_processes in a thread, attack(attacker, procs) in this one; (info, bag)."""
     bag = tmp_path / "bag"
     procs, result = {}, {}
+    # realtime without viz_node: its sixth process on two cores makes commands late (README)
+    flight = Flight(scenario=scenario, controller=controller, duration=duration, mode=mode, viz=mode != "realtime")
     t = threading.Thread(target=lambda: result.update(run_processes(
-        Flight(scenario=scenario, controller=controller, duration=duration, mode=mode), bag, wall_timeout=120,
-        plant_params=plant_params, procs=procs)))
+        flight, bag, wall_timeout=120, plant_params=plant_params, procs=procs)))
     atk = Attacker()
     atk.flight, atk.flight_over = result, lambda: not t.is_alive()
     try:
@@ -121,10 +122,12 @@ def fly(tmp_path, attack, mode="lockstep", scenario="basic", controller="rmfc", 
     return result, bag
 
 
-def gates_held(s: dict) -> None:
+def gates_held(s: dict, also=()) -> None:
     """A gate test's run (foreign_publishers warn) flew to its end, and its bag is INCOMPLETE
-    only because it names the attacker's publisher beside the stack's (rmfc score)."""
-    others = [p for p in s["problems"] if "publishers at once" not in p and "no status of its own" not in p]
+    only because it names the attacker's publisher beside the stack's (rmfc score), or for
+    a problem the attack itself brings (`also`: words of the problem)."""
+    allowed = ("publishers at once", "no status of its own", *also)
+    others = [p for p in s["problems"] if not any(a in p for a in allowed)]
     assert s["outcome"] == "completed" and not others and not s["complete"], s["problems"]
 
 
@@ -615,7 +618,7 @@ def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
     # on 2 cores the replay's work can starve the live controller past command_timeout:
     # then the failsafe ends the run, and the run says so, with the old commands seen so far
     if info["done"]:
-        gates_held(s)
+        gates_held(s, also=("came after the next tick",))     # the starving, within command_timeout
         assert s["ise"] < 1e-3 and s["foreign_commands"] >= 600
     else:
         assert s["outcome"] == "failed" and "failsafe" in s["reason"] and not s["complete"]
@@ -637,6 +640,26 @@ def test_a_stopped_recorder_pauses_lockstep_and_loses_nothing(tmp_path):
     for topic in ("/clock", "/odom", "/ground_truth/odom", "/reference", "/disturbance", "/cmd_wrench",
                   "/ground_truth/disturbance", "/ground_truth/cmd_wrench"):
         assert counts[topic] == n, topic
+
+
+@pytest.mark.wallclock
+def test_a_recorder_stalled_in_realtime_fails_the_record_and_says_what_is_missing(tmp_path):
+    """A recorder that stops writing for 2 s of a realtime flight (SIGSTOP: from outside the
+    process, what a disk that stalls its write() looks like): the flight flies on, as a
+    vehicle in the air must, but the bag is not the whole flight, and neither the recorder
+    nor `rmfc score` says otherwise (the rmw reports no keep-last overflow: 276 samples
+    lost with lost_messages 0 and exit 0 before the recorder counted stamp gaps)."""
+    def attack(atk, procs):
+        atk.wait_for_time(1.0)
+        procs["recorder_node"].send_signal(signal.SIGSTOP)
+        time.sleep(2.0)
+        procs["recorder_node"].send_signal(signal.SIGCONT)
+
+    info, bag = fly(tmp_path, attack, mode="realtime", duration=6.0)
+    log = (bag.parent / (bag.name + ".logs") / "recorder_node.log").read_text()
+    assert info["plant_rc"] == 0 and "the bag is not the whole flight" in log, log[-2000:]
+    p = score_cli(bag)
+    assert p.returncode == 1 and "INCOMPLETE" in p.stdout and "samples missing" in p.stdout, p.stdout
 
 
 def cpu_hogs(n=2):

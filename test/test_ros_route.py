@@ -84,12 +84,25 @@ def test_ros2_launch_flies_a_lockstep_flight_that_scores_as_rmfc_run(colcon_inst
 
 
 def test_ros2_launch_exits_1_when_the_flight_fails(colcon_install, domain, tmp_path):
+    """A flight that fails (eq. 8's literal estimator with kappa = 0 diverges: the gates
+    refuse what it makes, the failsafe ends the run) makes the launch exit 1 saying so; a
+    gains file that does not exist is refused before any node starts."""
+    import yaml
     _, env = colcon_install
+    env = {**env, "ROS_DOMAIN_ID": str(domain)}
+    gains, params = tmp_path / "g.yaml", tmp_path / "p.yaml"
+    gains.write_text(yaml.safe_dump({"rmfc": {"kappa": [0.0] * 6}}))
+    params.write_text(yaml.safe_dump({n: {"ros__parameters": {"estimator_mode": "literal"}}
+                                      for n in ("controller_node", "estimator_node")}))
     p = subprocess.run(["ros2", "launch", "rmfc_ros", "sim.launch.py", "scenario:=payload", "controller:=rmfc",
-                        "duration:=5.0", f"bag:={tmp_path / 'b'}", "gains_file:=/no/such/gains.yaml"],
-                       env={**env, "ROS_DOMAIN_ID": str(domain)}, capture_output=True, text=True, timeout=180)
+                        "duration:=20.0", f"bag:={tmp_path / 'b'}", f"gains_file:={gains}", f"params_file:={params}"],
+                       env=env, capture_output=True, text=True, timeout=180)
     assert p.returncode != 0
-    assert "plant_node ended the run as failed" in p.stdout + p.stderr
+    assert "plant_node ended the run as failed" in p.stdout + p.stderr, p.stdout[-3000:]
+    p = subprocess.run(["ros2", "launch", "rmfc_ros", "sim.launch.py", f"bag:={tmp_path / 'c'}",
+                        "gains_file:=/no/such/gains.yaml"], env=env, capture_output=True, text=True, timeout=180)
+    assert p.returncode != 0 and "gains file /no/such/gains.yaml does not exist" in p.stdout + p.stderr
+    assert "process started" not in p.stdout + p.stderr and not (tmp_path / "c").exists()
 
 
 @pytest.mark.wallclock
