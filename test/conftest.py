@@ -35,6 +35,7 @@ _SHARE = DOMAINS // _WORKERS
 REPO = Path(__file__).resolve().parent.parent
 ROS2_TOOLS_SETUP = Path(sys.prefix) / "ros2-tools" / "setup.sh"    # ../shared/ros2-tools/install.sh .venv
 _domains = itertools.count(1)
+_used = set()       # the domains this session's tests took
 
 
 def _sourced(script: Path, env: dict | None = None) -> dict:
@@ -80,6 +81,7 @@ def domain():
     starts), so that nothing a test leaves behind talks to the next."""
     base = int(os.environ["ROS_DOMAIN_ID"])
     d = _WORKER * _SHARE + (base + next(_domains)) % _SHARE
+    _used.add(d)
     old = os.environ["ROS_DOMAIN_ID"]
     os.environ["ROS_DOMAIN_ID"] = str(d)
     yield d
@@ -96,3 +98,17 @@ def gains_file_with():
         path.write_text(yaml.safe_dump({**data, **({"options": options} if options else {})}))
         return path
     return write
+
+
+@pytest.fixture(scope="session", autouse=True)
+def no_ros2_daemon_left():
+    """`ros2 topic`, `ros2 param`, ... start a daemon per domain that outlives the run: at
+    the end the session stops those on the domains its tests took."""
+    yield
+    import psutil
+    for p in psutil.process_iter(["cmdline"]):
+        cmd = p.info["cmdline"] or []
+        if "ros2cli.daemon.daemonize" in " ".join(cmd) and "--ros-domain-id" in cmd:
+            i = cmd.index("--ros-domain-id")
+            if i + 1 < len(cmd) and cmd[i + 1].isdigit() and int(cmd[i + 1]) in _used:
+                p.terminate()
