@@ -70,6 +70,25 @@ def test_the_gust_starts_after_t_10_not_one_rk4_stage_before():
     assert not np.array_equal(wind.plant.state, calm.plant.state)
 
 
+def test_a_signal_after_a_node_ended_cannot_kill_its_exit():
+    """A second Ctrl-C that came while a node was exiting killed it (exit -2, not its own
+    exit code): CPython's finalization puts SIG_DFL back where a Python handler was. Once
+    run_node has ended, the node ignores SIGINT and SIGTERM, so its exit code stands."""
+    code = ("import os, signal, sys\n"
+            "from rclpy.node import Node\n"
+            "from rmfc_ros.ros.lifetime import run_node\n"
+            "class Done(Node):\n"
+            "    done, failed = True, 'the flight failed'\n"
+            "    def __init__(self):\n"
+            "        super().__init__('done_node')\n"
+            "rc = run_node(Done)\n"
+            "print(*(signal.getsignal(s) is signal.SIG_IGN for s in (signal.SIGINT, signal.SIGTERM)))\n"
+            "os.kill(os.getpid(), signal.SIGINT)\n"
+            "sys.exit(rc)\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 1 and p.stdout.split() == ["True", "True"], p.stdout + p.stderr
+
+
 def test_a_misspelt_scenario_key_is_one_line_naming_it(tmp_path):
     f = tmp_path / "windy.yaml"
     f.write_text("name: windy\nwind:\n  t_strat: 10.0\n")

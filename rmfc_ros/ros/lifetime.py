@@ -176,4 +176,9 @@ def run_node(cls, args=None) -> int:
         pass
     finally:
         _bounded_teardown(ex, node, rc, cls.__name__)
+        # the node has ended: CPython's exit puts SIG_DFL back where a Python handler was,
+        # so a signal that came late (a double Ctrl-C) killed the process (exit -2, not its
+        # rc); an ignored signal stays ignored
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, signal.SIG_IGN)
     return rc
