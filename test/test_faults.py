@@ -122,6 +122,13 @@ def fly(tmp_path, attack, mode="lockstep", scenario="basic", controller="rmfc", 
     return result, bag
 
 
+# realtime attacks that are not about the command timeout: on two cores the controller of
+# a realtime flight across processes now and then misses 0.2 s (a fresh-clone run failed
+# safe at t = 0.24 s and 0.67 s, alone, before any attack); 1 s keeps the failsafe for a
+# stall the test makes, as test_ros_route's realtime flight does
+RT_TOLERANT = {"command_timeout": 1.0}
+
+
 def gates_held(s: dict, also=()) -> None:
     """A gate test's run (foreign_publishers warn) flew to its end, and its bag is INCOMPLETE
     only because it names the attacker's publisher beside the stack's (rmfc score), or for
@@ -358,7 +365,7 @@ def test_deny_a_second_command_publisher_in_realtime_flies_the_failsafe_and_fail
         atk.node.create_subscription(Odometry, "odom", lambda m: pub.publish(
             M.wrench_msg([0.0, 0.0, 0.0, 0.0], M.to_ns(m.header.stamp))), LOOP_QOS)
 
-    info, bag = fly(tmp_path, attack, mode="realtime")
+    info, bag = fly(tmp_path, attack, mode="realtime", plant_params=RT_TOLERANT)
     s = score_bag(bag)
     assert info["plant_rc"] == 1 and s["outcome"] == "failed", s
     assert s["outcome_kind"] == "infrastructure failure", s
@@ -411,7 +418,8 @@ def test_a_signal_to_a_node_ends_it_promptly_with_its_outcome_and_no_traceback(t
         p.wait(timeout=10)
         marks["exit_s"] = time.monotonic() - marks["t0"]
 
-    info, bag = fly(tmp_path, attack, mode=mode, plant_params={"start_settle": 5.0} if when is None else None)
+    info, bag = fly(tmp_path, attack, mode=mode, plant_params={"start_settle": 5.0} if when is None else
+                    RT_TOLERANT if mode == "realtime" else None)
     log = (bag.parent / (bag.name + ".logs") / f"{node}.log").read_text()
     # within 1 s on a quiet machine (README); the bound is for a hang or a kill's escalation
     # (5 s), with room for a loaded machine, where a plant took 2.8 s
@@ -525,7 +533,7 @@ def test_realtime_commands_late_beyond_the_budget_make_the_bag_incomplete(tmp_pa
             ctrl.send_signal(signal.SIGCONT)
             time.sleep(0.01)
 
-    info, bag = fly(tmp_path, attack, mode="realtime")
+    info, bag = fly(tmp_path, attack, mode="realtime", plant_params=RT_TOLERANT)
     p = score_cli(bag)
     assert p.returncode == 1 and "INCOMPLETE" in p.stdout, p.stdout
     # a failsafe (a stall past command_timeout on a loaded machine) is INCOMPLETE too
@@ -612,7 +620,7 @@ def test_a_replayed_old_bag_on_cmd_wrench_is_ignored_in_realtime(tmp_path):
         replay.append(rep.play(rate=1.0))
 
     replay = []
-    info, bag = fly(tmp_path, attack, mode="realtime", duration=20.0, plant_params=WARN)
+    info, bag = fly(tmp_path, attack, mode="realtime", duration=20.0, plant_params={**WARN, **RT_TOLERANT})
     assert replay[0] >= 600          # 6 s of commands and the replay's own /clock
     s = score_bag(bag)
     # on 2 cores the replay's work can starve the live controller past command_timeout:
@@ -655,7 +663,7 @@ def test_a_recorder_stalled_in_realtime_fails_the_record_and_says_what_is_missin
         time.sleep(2.0)
         procs["recorder_node"].send_signal(signal.SIGCONT)
 
-    info, bag = fly(tmp_path, attack, mode="realtime", duration=6.0)
+    info, bag = fly(tmp_path, attack, mode="realtime", duration=6.0, plant_params=RT_TOLERANT)
     log = (bag.parent / (bag.name + ".logs") / "recorder_node.log").read_text()
     assert info["plant_rc"] == 0 and "the bag is not the whole flight" in log, log[-2000:]
     p = score_cli(bag)
