@@ -31,11 +31,14 @@ DOMAINS = 101       # Fast DDS's ports are valid for domains 0-101
 _WORKERS = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
 _WORKER = int(os.environ.get("PYTEST_XDIST_WORKER", "gw0")[2:] or 0)
 _SHARE = DOMAINS // _WORKERS
+# the session's own domain (what a module- or session-scoped fixture's nodes use, before a
+# test's `domain`) is in this worker's share too: two workers' fixtures met on one domain
+os.environ["ROS_DOMAIN_ID"] = str(_WORKER * _SHARE + int(os.environ["ROS_DOMAIN_ID"]) % _SHARE)
 
 REPO = Path(__file__).resolve().parent.parent
 ROS2_TOOLS_SETUP = Path(sys.prefix) / "ros2-tools" / "setup.sh"    # ../shared/ros2-tools/install.sh .venv
 _domains = itertools.count(1)
-_used = set()       # the domains this session's tests took
+_used = {int(os.environ["ROS_DOMAIN_ID"])}       # the domains this session's tests took
 
 
 def _sourced(script: Path, env: dict | None = None) -> dict:
