@@ -16,6 +16,7 @@ test's domain against the node executables started as `rmfc run --processes` sta
 them, real signals to real processes, bags read back from disk."""
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -514,8 +515,13 @@ def test_a_scaled_quaternion_on_odom_is_refused_by_every_node(tmp_path):
     s = score_bag(bag)
     assert info["done"]
     gates_held(s)
-    for node in ("/estimator_node", "/controller_node"):
-        assert s["rejected"].get(node, {}).get("odom: quaternion not of unit norm") == 1, s["rejected"]
+    # each node refused it; at least one for its quaternion: the other may have taken the real
+    # odometry of that stamp first (the first valid message of a stamp wins) and refused the
+    # spoof as a stamp already taken
+    why = {node: {r: n for r, n in s["rejected"].get(node, {}).items() if r.startswith("odom: ")}
+           for node in ("/estimator_node", "/controller_node")}
+    assert all(sum(w.values()) == 1 for w in why.values()), why
+    assert any("odom: quaternion not of unit norm" in w for w in why.values()), why
 
 
 @pytest.mark.wallclock
@@ -728,7 +734,8 @@ def test_a_second_plant_is_refused_in_one_line_and_ends_the_first_run(tmp_path):
     # deny by default: the flight the second plant joined ends too, as the stack's failure
     assert info["plant_rc"] == 1 and s["outcome_kind"] == "infrastructure failure", s
     # by name, or before its name reaches the graph as an unnamed node
-    assert "also publishes /clock" in s["reason"] or "also publishes /odom" in s["reason"], s
+    # whichever of the second plant's publishers the graph shows first: /clock, /odom, diagnostics, ...
+    assert re.search(r"/plant_node also publishes /\S+", s["reason"]), s
     second = procs_of_attack["second"]
     assert second.returncode == 1 and "Traceback" not in second.stderr
     # the first plant by name, or before its name reaches the graph as an unnamed node
