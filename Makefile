@@ -46,9 +46,11 @@ ros2-tools: setup
 	else echo "make: no $(ROS2_TOOLS)/install.sh: the tests use the ROS 2 tools on PATH, or skip saying which is missing"; fi
 
 # the suite as a ROS user runs it: colcon build, then colcon test, in a temporary workspace
-# (plain pytest where no ROS 2 command line exists): two tests at a time (each on its own
-# DDS domains), then the wall-clock ones (realtime flights, exit-time bounds) alone
-TEST_JOBS ?= 2
+# (plain pytest where no ROS 2 command line exists): TEST_JOBS tests at a time (each on its own
+# DDS domains), then the wall-clock ones (realtime flights, exit-time bounds) alone.
+# TEST_JOBS=2 takes 15 min instead of about 23 here, but its fresh-clone runs still found
+# a test racing the other worker now and then, so CI runs one at a time.
+TEST_JOBS ?= 1
 test: ros2-tools
 	@set -e; \
 	if [ -f $(VENV)/ros2-tools/setup.sh ]; then . $(VENV)/ros2-tools/setup.sh; fi; \
