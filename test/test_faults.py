@@ -139,6 +139,21 @@ def gates_held(s: dict, also=()) -> None:
     assert s["outcome"] == "completed" and not others and not s["complete"], s["problems"]
 
 
+def spoof_next_odom(atk, change, times: int, gap: float) -> None:
+    """From t = 1 s, `times` times: the last odom heard, stamped for the next sample and
+    changed by change(msg), published on odom `gap` s apart. The publisher is matched
+    first, so every spoof reaches both nodes (a fixed sleep did not on a loaded machine)."""
+    atk.wait_for_time(1.0)
+    pub = atk.node.create_publisher(Odometry, "odom", LOOP_QOS)
+    atk.matched(pub)
+    for _ in range(times):
+        m = atk.odom[-1][1]
+        M.set_stamp(m.header.stamp, M.to_ns(m.header.stamp) + 10_000_000)
+        change(m)
+        pub.publish(m)
+        time.sleep(gap)
+
+
 def plant_log(bag) -> str:
     return (bag.parent / (bag.name + ".logs") / "plant_node.log").read_text()
 
@@ -298,16 +313,11 @@ def test_a_rogue_second_command_publisher_is_ignored_and_warned(tmp_path):
 
 def test_spoofed_odometry_at_the_next_stamp_is_ignored(tmp_path):
     """Five odom messages with the true pose + 0.5 m, stamped for the next sample."""
+    def shift(m):
+        m.pose.pose.position.x += 0.5
+
     def attack(atk, procs):
-        atk.wait_for_time(1.0)
-        pub = atk.node.create_publisher(Odometry, "odom", LOOP_QOS)
-        atk.matched(pub)      # every spoof reaches both nodes (a fixed sleep did not on a loaded machine)
-        for _ in range(5):
-            m = atk.odom[-1][1]
-            M.set_stamp(m.header.stamp, M.to_ns(m.header.stamp) + 10_000_000)
-            m.pose.pose.position.x += 0.5
-            pub.publish(m)
-            time.sleep(0.05)
+        spoof_next_odom(atk, shift, times=5, gap=0.05)
 
     info, bag = fly(tmp_path, attack, plant_params=WARN)
     s = score_bag(bag)
@@ -500,16 +510,12 @@ def test_a_foreign_reference_that_cannot_be_scored_is_incomplete_not_corrupt_or_
 def test_a_scaled_quaternion_on_odom_is_refused_by_every_node(tmp_path):
     """The true odometry of the next stamp with its quaternion scaled 1e6 (gates): every
     node used to normalise it silently; now each refuses it, and the flight flies on."""
-    def attack(atk, procs):
-        atk.wait_for_time(1.0)
-        pub = atk.node.create_publisher(Odometry, "odom", LOOP_QOS)
-        atk.matched(pub)
-        m = atk.odom[-1][1]
-        M.set_stamp(m.header.stamp, M.to_ns(m.header.stamp) + 10_000_000)
+    def scale(m):
         o = m.pose.pose.orientation
         o.x, o.y, o.z, o.w = o.x * 1e6, o.y * 1e6, o.z * 1e6, o.w * 1e6
-        pub.publish(m)
-        time.sleep(0.3)
+
+    def attack(atk, procs):
+        spoof_next_odom(atk, scale, times=1, gap=0.3)
 
     info, bag = fly(tmp_path, attack, plant_params=WARN)
     s = score_bag(bag)

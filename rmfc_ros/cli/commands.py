@@ -110,9 +110,14 @@ def _score_line(r: dict) -> str:
     return line
 
 
+def _bags(paths) -> list:
+    """The bags the paths name: each a bag, or a fleet's directory of them (bags_under)."""
+    return [b for path in paths for b in bags_under(path)]
+
+
 def cmd_score(args) -> int:
     """Exit 0 only if every bag holds a complete run; 1 if any is INCOMPLETE."""
-    bags = [b for path in args.bags for b in bags_under(path)]
+    bags = _bags(args.bags)
     rows = ([{**score_bag(b, args.namespace), "namespace": args.namespace} for b in bags] if args.namespace
             else [r for b in bags for r in score_vehicles(b)])
     if args.json:
@@ -191,7 +196,7 @@ def cmd_replay(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    drawn = plot_bags([b for path in args.bags for b in bags_under(path)], args.out)
+    drawn = plot_bags(_bags(args.bags), args.out)
     print(f"wrote {', '.join(sorted(drawn))} to {args.out}")
     return 0
 
