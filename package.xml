@@ -25,21 +25,23 @@
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
-  <!-- Python packages: rosdistro keys, and rosdep/rmfc_ros.yaml's (-pip) for those it lacks -->
+  <!-- Python packages (rmfc_ros/stack/dependencies.py): rosdistro keys, and rosdep/rmfc_ros.yaml's
+       (-pip) for those it lacks; the experiment tools' (rmfc table, tune, sweep, plot) only with
+       RMFC_EXPERIMENTS=1, as pip's rmfc_ros[experiments] -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
-  <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-mcap-pip</exec_depend>
+  <exec_depend>python3-mcap-ros2-support-pip</exec_depend>
   <exec_depend>python3-zstandard-pip</exec_depend>
-  <exec_depend>python3-deap-pip</exec_depend>
-  <exec_depend>python3-dask-distributed-pip</exec_depend>
-  <exec_depend>python3-pyarrow-pip</exec_depend>
+  <exec_depend condition="$RMFC_EXPERIMENTS == 1">python3-matplotlib</exec_depend>
+  <exec_depend condition="$RMFC_EXPERIMENTS == 1">python3-tqdm</exec_depend>
+  <exec_depend condition="$RMFC_EXPERIMENTS == 1">python3-deap-pip</exec_depend>
+  <exec_depend condition="$RMFC_EXPERIMENTS == 1">python3-dask-distributed-pip</exec_depend>
+  <exec_depend condition="$RMFC_EXPERIMENTS == 1">python3-pyarrow-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-rosbags-pip</test_depend>
-  <test_depend>python3-mcap-ros2-support-pip</test_depend>
   <test_depend>ament_copyright</test_depend>
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -20,6 +20,8 @@ from setuptools import find_packages, setup
 
 # the node registry names every node's console script once (standard library only)
 NODES = runpy.run_path("rmfc_ros/stack/nodes.py")
+# what the nodes need, and the experiment tools' extra (standard library only)
+DEPS = runpy.run_path("rmfc_ros/stack/dependencies.py")
 
 package_name = "rmfc_ros"
 
@@ -40,9 +42,10 @@ setup(
         ("share/" + package_name + "/config/trajectories", glob("config/trajectories/*")),
         ("share/" + package_name + "/config/sweeps", glob("config/sweeps/*.yaml")),
         ("share/" + package_name + "/config/foxglove", glob("config/foxglove/*.json")),
+        ("share/" + package_name + "/config/rviz", glob("config/rviz/*.rviz")),
     ],
-    install_requires=["setuptools"],
-    extras_require={"test": ["pytest"]},
+    install_requires=["setuptools", *DEPS["pip_names"](DEPS["CORE"])],
+    extras_require={"experiments": DEPS["pip_names"](DEPS["EXPERIMENTS"]), "test": ["pytest", "rosbags"]},
     zip_safe=True,
     maintainer="rmfc_ros maintainers",
     maintainer_email="rmfc-ros@users.noreply.github.com",

@@ -29,8 +29,6 @@ import sys
 import time
 from pathlib import Path
 
-from tqdm import tqdm
-
 from rmfc_ros.bag.mcap_io import bags_under
 from rmfc_ros.core import disturbances
 from rmfc_ros.core.control.factory import controllers
@@ -40,13 +38,18 @@ from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, available_trajectorie
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, available_vehicles, load_vehicle
 from rmfc_ros.experiments import single
-from rmfc_ros.experiments.plots import plot_bags
 from rmfc_ros.experiments.runs import DEFAULT_RUNS, DEFAULT_SEED, NOISE_LEVELS, NOISE_RUNS, PROFILES, TABLE_SCENARIOS
 from rmfc_ros.experiments.score import score_bag, score_vehicles
-from rmfc_ros.experiments.sweep import load_spec, plan, run_sweep
-from rmfc_ros.experiments.table_run import TableSpec, run_table
-from rmfc_ros.experiments.tuning import gains_document, tune
 from rmfc_ros.ros import EXECUTORS, default_environment
+from rmfc_ros.stack.dependencies import missing_experiments
+
+
+def _experiments(command: str) -> None:
+    """The study and plot commands need the experiments extra; without it, one line."""
+    missing = missing_experiments()
+    if missing:
+        raise ConfigError(f"rmfc {command} needs {', '.join(missing)}: pip install 'rmfc_ros[experiments]' "
+                          "(the nodes and rmfc run/score/replay/list do not)")
 
 
 def flight_of(args, **extra) -> Flight:
@@ -129,6 +132,10 @@ def cmd_score(args) -> int:
 
 
 def cmd_table(args) -> int:
+    _experiments("table")
+    from tqdm import tqdm
+
+    from rmfc_ros.experiments.table_run import TableSpec, run_table
     if args.headless and args.ros_all:
         raise ConfigError("--headless and --ros-all: choose one")
     route = "headless" if args.headless else "ros" if args.ros_all else "protocol"
@@ -196,12 +203,18 @@ def cmd_replay(args) -> int:
 
 
 def cmd_plot(args) -> int:
+    _experiments("plot")
+    from rmfc_ros.experiments.plots import plot_bags
     drawn = plot_bags(_bags(args.bags), args.out)
     print(f"wrote {', '.join(sorted(drawn))} to {args.out}")
     return 0
 
 
 def cmd_tune(args) -> int:
+    _experiments("tune")
+    from tqdm import tqdm
+
+    from rmfc_ros.experiments.tuning import gains_document, tune
     for name in ("generations", "population", "workers", "seeds"):
         if getattr(args, name) < 1:
             raise ConfigError(f"--{name} must be >= 1")
@@ -233,6 +246,10 @@ def cmd_tune(args) -> int:
 
 def cmd_sweep(args) -> int:
     """A Monte Carlo sweep on the batched core, chunks as Dask tasks; resumes from DIR."""
+    _experiments("sweep")
+    from tqdm import tqdm
+
+    from rmfc_ros.experiments.sweep import load_spec, plan, run_sweep
     spec = load_spec(args.spec)
     if args.workers < 1:
         raise ConfigError("--workers must be >= 1")
