@@ -25,22 +25,22 @@ from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock
 
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.qos import CLOCK_QOS, LOOP_QOS
+from rmfc_ros.ros.qos import LOOP_QOS
 from sim_node.supervisor import Outcome
 
 
 class PlantOutputs:
-    """node: the PlantNode (publishers, health, logger); sim: its Simulator; mode:
-    lockstep or realtime; follows: a fleet follower (no /clock); summary() -> dict: the
-    counters the last status carries beside the outcome."""
+    """node: the PlantNode (publishers, health, logger); sim: its Simulator; follows: a
+    fleet follower (no /clock); summary() -> dict: the counters the last status carries
+    beside the outcome."""
 
-    def __init__(self, node, sim, frames, mode: str, follows: bool, summary):
+    def __init__(self, node, sim, frames, follows: bool, summary):
         self.sim, self.frames, self.summary = sim, frames, summary
         self.health, self.log = node.health, node.get_logger()
-        # realtime: best effort, as rclcpp's ClockQoS and `ros2 bag play --clock` publish it
-        # (a late tick is superseded by the next); lockstep: every tick is a sample
-        self.clock_pub = None if follows else \
-            node.create_publisher(Clock, "/clock", CLOCK_QOS if mode == "realtime" else LOOP_QOS)
+        # reliable in both modes: a reliable publisher matches reliable subscribers (the
+        # nodes' default, lockstep's every-tick-is-a-sample) and best-effort ones (rclcpp's
+        # ClockQoS, the qos_overrides the stack gives its realtime nodes) alike
+        self.clock_pub = None if follows else node.create_publisher(Clock, "/clock", LOOP_QOS)
         self.odom_pub = node.create_publisher(Odometry, "odom", LOOP_QOS)
         self.truth_pub = node.create_publisher(Odometry, "ground_truth/odom", LOOP_QOS)
         self.dist_pub = node.create_publisher(AccelStamped, "ground_truth/disturbance", LOOP_QOS)

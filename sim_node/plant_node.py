@@ -130,7 +130,7 @@ class PlantNode(Node):
         self.sim, self.duration = self._simulator(cfg)
         self.sup = FlightSupervisor(cfg.failsafe_duration, cfg.abort_distance, self.limits)
         self.health = Health(self, stamp=lambda: self.loop.ns())
-        self.out = PlantOutputs(self, self.sim, self.frames, cfg.mode, follows, self.summary)
+        self.out = PlantOutputs(self, self.sim, self.frames, follows, self.summary)
         self.cmd_source = SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)
         self.health.watch(self.cmd_source)
         self.loop = PlantLoop(self.sim, int(round(self.duration / cfg.period)), self.sup, self.out)

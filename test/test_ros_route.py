@@ -258,6 +258,29 @@ def test_a_best_effort_clock_drives_the_reference(colcon_install, domain, tmp_pa
     assert got["best_effort"] >= 20 and got["reliable"] == 0, got
 
 
+@pytest.mark.wallclock
+@pytest.mark.parametrize("mode", ["realtime", "lockstep"])
+def test_nodes_started_by_hand_with_their_defaults_fly_in_both_time_modes(colcon_install, domain, tmp_path, mode):
+    """`ros2 run` of each node with no QoS override: the plant's /clock reaches the
+    trajectory node's default subscription in realtime as in lockstep, and the flight
+    completes."""
+    _, env = colcon_install
+    others = ["trajectory_node", "estimator_node", "controller_node"]
+    with open(tmp_path / "nodes.log", "w") as log:
+        procs = [start(env, "ros2", "run", "rmfc_ros", n, "--ros-args", "-p", "use_sim_time:=true", log=log)
+                 for n in others]
+        try:
+            plant = subprocess.run(["ros2", "run", "rmfc_ros", "plant_node", "--ros-args", "-p", f"mode:={mode}",
+                                    "-p", "duration:=2.0", "-p", f"wait_for_nodes:={','.join(others)}"],
+                                   env={**env, "ROS_DOMAIN_ID": os.environ["ROS_DOMAIN_ID"]}, capture_output=True,
+                                   text=True, timeout=120)
+        finally:
+            for p in procs:
+                interrupt(p)
+    assert plant.returncode == 0, plant.stdout[-2000:] + plant.stderr[-2000:] + (tmp_path / "nodes.log").read_text()
+    assert "200 steps in" in plant.stdout + plant.stderr and "FAILSAFE" not in plant.stdout + plant.stderr
+
+
 def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(colcon_install, domain, tmp_path):
     from rmfc_ros.bag.mcap_io import read_bag
     _, env = colcon_install

@@ -47,8 +47,8 @@ VIEW_TOPICS = {
 }
 LATCHED_TOPICS = ("reference_path",)
 # /clock as rclcpp's ClockQoS publishes it (best effort, keep last 1): what `ros2 bag play
-# --clock` and a realtime plant send. A subscriber takes it with
-# qos_overrides./clock.subscription.reliability:=best_effort (clock_subscription).
+# --clock` sends (the plant publishes /clock reliable, which any subscriber matches). A
+# subscriber takes it with qos_overrides./clock.subscription.reliability:=best_effort.
 CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.BEST_EFFORT,
                        durability=DurabilityPolicy.VOLATILE)
 CLOCK_RELIABILITY_PARAMETER = "qos_overrides./clock.subscription.reliability"
