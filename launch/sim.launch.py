@@ -14,11 +14,12 @@
 """One flight: the five rmfc_ros nodes with consistent parameters, ending with the plant.
 
     ros2 launch rmfc_ros sim.launch.py scenario:=wind controller:=rmfc [mode:=realtime]
-        [bag:=DIR] [duration:=S] [namespace:=uav1] [trajectory:=T] [vehicle:=V]
+        [bag:=DIR] [duration:=S] [namespace:=uav1] [trajectory:=T] [vehicle:=V] [record:=false]
 
 The parameters are rmfc_ros.stack.params.node_params's, the ones `rmfc run --processes`
 gives. The recorder closes its bag once the plant's samples are in (stop_with_plant);
-the launch ends when it has, and fails (exit 1) if the plant reported a failed run.
+the launch ends when it has, prints the bag's ISE and ISCI, and fails (exit 1) if the
+plant reported a failed run. A bad argument: one line, exit 2, before any node starts.
 """
 from launch.actions import OpaqueFunction
 

@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 
 from rmfc_ros.core.flight import Flight
-from rmfc_ros.experiments.score import bag_series, score_bag
+from rmfc_ros.experiments.score import bag_series, score_bag, score_line, score_vehicles
 from rmfc_ros.stack.inprocess import run_stack
 from rmfc_ros.stack.params import node_params, ros_args
 
@@ -81,6 +81,39 @@ def test_ros2_launch_flies_a_lockstep_flight_that_scores_as_rmfc_run(colcon_inst
     launched, solo = score_bag(bag), score_bag(tmp_path / "alone")
     assert launched["complete"] and launched["samples"] == 501
     assert launched["ise"] == solo["ise"] and launched["isci"] == solo["isci"]
+    # the launch ends by printing the bag's score, as `rmfc score` does
+    assert f"[launch.user]: {score_line(score_vehicles(bag)[0])}" in p.stdout + p.stderr
+
+
+def test_ros2_launch_refuses_bad_arguments_in_one_line_before_any_node_starts(colcon_install, domain, tmp_path):
+    _, env = colcon_install
+    env = {**env, "ROS_DOMAIN_ID": str(domain)}
+    used = tmp_path / "used"
+    used.mkdir()
+    (used / "x").write_text("")
+    cases = {("sim.launch.py", "controller:=foo"): "unknown controller 'foo'",
+             ("sim.launch.py", "duration:=ten"): "duration:=ten is not a number",
+             ("sim.launch.py", "record:=maybe"): "record:=maybe must be true or false",
+             ("sim.launch.py", f"bag:={used}"): f"bag directory {used} exists and is not empty",
+             ("fleet.launch.py", "n:=0"): "n:=0: a fleet has 1 to 50 vehicles",
+             ("fleet.launch.py", "n:=two"): "n:=two is not an integer"}
+    for (launch, arg), why in cases.items():
+        p = subprocess.run(["ros2", "launch", "rmfc_ros", launch, arg], env=env, capture_output=True, text=True,
+                           timeout=60, cwd=tmp_path)
+        assert p.returncode == 2 and p.stderr.startswith(f"ros2 launch rmfc_ros: error: {why}"), (arg, p.stderr)
+        assert p.stderr.count("\n") == 1, p.stderr
+        assert "process started" not in p.stdout and "Traceback" not in p.stdout + p.stderr
+    assert sorted(f.name for f in tmp_path.iterdir()) == ["used"]      # no bag directory left behind
+
+
+def test_ros2_launch_with_record_false_flies_without_a_bag(colcon_install, domain, tmp_path):
+    _, env = colcon_install
+    p = subprocess.run(["ros2", "launch", "rmfc_ros", "sim.launch.py", "duration:=2.0", "record:=false"],
+                       env={**env, "ROS_DOMAIN_ID": str(domain)}, capture_output=True, text=True, timeout=120,
+                       cwd=tmp_path)
+    out = p.stdout + p.stderr
+    assert p.returncode == 0 and "flight complete (not recorded)" in out, out[-3000:]
+    assert "recorder_node" not in out and list(tmp_path.iterdir()) == []
 
 
 def test_ros2_launch_exits_1_when_the_flight_fails(colcon_install, domain, tmp_path):
@@ -101,7 +134,7 @@ def test_ros2_launch_exits_1_when_the_flight_fails(colcon_install, domain, tmp_p
     assert "plant_node ended the run as failed" in p.stdout + p.stderr, p.stdout[-3000:]
     p = subprocess.run(["ros2", "launch", "rmfc_ros", "sim.launch.py", f"bag:={tmp_path / 'c'}",
                         "gains_file:=/no/such/gains.yaml"], env=env, capture_output=True, text=True, timeout=180)
-    assert p.returncode != 0 and "gains file /no/such/gains.yaml does not exist" in p.stdout + p.stderr
+    assert p.returncode == 2 and "gains file /no/such/gains.yaml does not exist" in p.stdout + p.stderr
     assert "process started" not in p.stdout + p.stderr and not (tmp_path / "c").exists()
 
 
@@ -305,6 +338,7 @@ def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(
         assert [len(msgs[t]) for t in msgs] == [301, 301, 301]     # one clock, one reference each
         odom = msgs[f"/uav{k}/odom"][0][1]
         assert (odom.header.frame_id, odom.child_frame_id) == (f"uav{k}/odom", f"uav{k}/base_link")
+        assert f"[launch.user]: {score_line(score_vehicles(bag)[0])}" in out     # its score, printed at the end
     # rmfc score finds the vehicles by itself: a fleet's root or one vehicle's bag, no --namespace
     for where, found in ((root, ["/uav1", "/uav2", "/uav3"]), (root / "uav2", ["/uav2"])):
         p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "score", "--json", str(where)],

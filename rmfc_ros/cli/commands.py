@@ -39,7 +39,7 @@ from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, available_vehicles, load_vehicle
 from rmfc_ros.experiments import single
 from rmfc_ros.experiments.runs import DEFAULT_RUNS, DEFAULT_SEED, NOISE_LEVELS, NOISE_RUNS, PROFILES, TABLE_SCENARIOS
-from rmfc_ros.experiments.score import score_bag, score_vehicles
+from rmfc_ros.experiments.score import score_bag, score_line, score_vehicles
 from rmfc_ros.ros import EXECUTORS, default_environment
 from rmfc_ros.stack.dependencies import missing_experiments
 
@@ -94,25 +94,6 @@ def cmd_run(args) -> int:
     return 0
 
 
-def _score_line(r: dict) -> str:
-    """One bag's score and, if it is not a complete run, INCOMPLETE with why."""
-    who = f" {r['namespace']}" if r.get("namespace") else ""
-    line = (f"{r['bag']}{who}: ISE={r['ise']:.6f} m^2 s ISCI={r['isci']:.3f} N^2 s "
-            f"({r['samples']} samples, {r['t_end']:.2f} s)")
-    extras = []
-    if r["foreign_commands"]:
-        extras.append(f"{r['foreign_commands']} foreign commands ignored")
-    for name, counts in r["rejected"].items():
-        extras.append(f"{name} rejected {sum(counts.values())}")
-    if r["duplicate_stamps"]:
-        extras.append("duplicate stamps " + ", ".join(f"{k} {v}" for k, v in r["duplicate_stamps"].items()))
-    if extras:
-        line += " [" + "; ".join(extras) + "]"
-    if not r["complete"]:
-        line += " -- INCOMPLETE: " + "; ".join(r["problems"])
-    return line
-
-
 def _bags(paths) -> list:
     """The bags the paths name: each a bag, or a fleet's directory of them (bags_under)."""
     return [b for path in paths for b in bags_under(path)]
@@ -127,7 +108,7 @@ def cmd_score(args) -> int:
         print(json.dumps(rows, indent=2))
     else:
         for r in rows:
-            print(_score_line(r))
+            print(score_line(r))
     return 0 if all(r["complete"] for r in rows) else 1
 
 

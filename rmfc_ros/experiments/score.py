@@ -237,3 +237,22 @@ def score_bag(path, namespace: str = "") -> dict:
 def score_vehicles(path) -> list[dict]:
     """score_bag of every vehicle a bag holds, each with its `namespace`."""
     return [{**score_series(s, path), "namespace": ns} for ns, s in vehicle_series(path)]
+
+
+def score_line(r: dict) -> str:
+    """One bag's score and, if it is not a complete run, INCOMPLETE with why."""
+    who = f" {r['namespace']}" if r.get("namespace") else ""
+    line = (f"{r['bag']}{who}: ISE={r['ise']:.6f} m^2 s ISCI={r['isci']:.3f} N^2 s "
+            f"({r['samples']} samples, {r['t_end']:.2f} s)")
+    extras = []
+    if r["foreign_commands"]:
+        extras.append(f"{r['foreign_commands']} foreign commands ignored")
+    for name, counts in r["rejected"].items():
+        extras.append(f"{name} rejected {sum(counts.values())}")
+    if r["duplicate_stamps"]:
+        extras.append("duplicate stamps " + ", ".join(f"{k} {v}" for k, v in r["duplicate_stamps"].items()))
+    if extras:
+        line += " [" + "; ".join(extras) + "]"
+    if not r["complete"]:
+        line += " -- INCOMPLETE: " + "; ".join(r["problems"])
+    return line

@@ -15,12 +15,18 @@
 parameters of rmfc_ros.stack.params.node_params, as launch_ros actions.
 
 A flight ends when its recorder has closed the bag (stop_with_plant: after the plant's
-last sample); a plant that reports a failed run makes `ros2 launch` exit non-zero.
+last sample), or with its plant under record:=false; the launch then prints each bag's
+ISE and ISCI as `rmfc score` does. A plant that reports a failed run, or a recorder that
+could not record it all, makes `ros2 launch` exit 1. A user mistake in the arguments (a
+name, a number, a bag path in use) is one line and exit 2 before any node starts.
 """
 from __future__ import annotations
 
+import os
+import sys
 import threading
 import time
+from dataclasses import dataclass, field
 
 import launch.logging
 from launch.actions import DeclareLaunchArgument, EmitEvent, LogInfo, OpaqueFunction, RegisterEventHandler
@@ -32,10 +38,13 @@ from launch_ros.ros_adapters import get_ros_node
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 
+from rmfc_ros.bag.mcap_io import check_new_bag
 from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
+from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
+from rmfc_ros.experiments.score import score_line, score_vehicles
 from rmfc_ros.stack.params import checked_params_files, node_params
 
 # launch argument -> (default, description)
@@ -43,7 +52,8 @@ ARGUMENTS = {
     "scenario": ("basic", "scenario name or YAML (config/scenarios)"),
     "controller": (DEFAULT_CONTROLLER, "control law (rmfc list controllers)"),
     "mode": ("lockstep", "lockstep (every sample waits for its command) or realtime (100 Hz wall timer)"),
-    "bag": ("", "output bag directory; empty = bags/<scenario>-<controller>-<time>"),
+    "bag": ("", "output bag directory (absent or empty); empty = bags/<scenario>-<controller>-<time>"),
+    "record": ("true", "record the flight into its bag; false: no recorder, no bag"),
     "duration": ("0.0", "flight time [s]; 0 = the trajectory's"),
     "namespace": ("", "vehicle namespace, e.g. uav1"),
     "trajectory": (DEFAULT_TRAJECTORY, "trajectory name or file (config/trajectories)"),
@@ -65,6 +75,17 @@ CALL_WAIT = 2.0
 BRING_UP = {"unconfigured": Transition.TRANSITION_CONFIGURE, "inactive": Transition.TRANSITION_ACTIVATE}
 
 
+@dataclass
+class Ending:
+    """What a launch waits for before it ends, shared by a fleet's flights: `expected`
+    exits (each flight's plant, and its recorder if recorded), those seen, the bags to
+    score then."""
+
+    expected: int = 0
+    exits: dict = field(default_factory=dict)
+    bags: list = field(default_factory=list)
+
+
 class FlightFailed(RuntimeError):
     """The plant ended the run as failed: `ros2 launch` reports it and exits 1."""
 
@@ -78,24 +99,69 @@ def _values(context, without=()) -> dict:
     return {k: "" if k in without else LaunchConfiguration(k).perform(context) for k in ARGUMENTS}
 
 
+def _number(v: dict, name: str, kind):
+    try:
+        return kind(v[name])
+    except ValueError:
+        raise ConfigError(f"{name}:={v[name]} is not {'an integer' if kind is int else 'a number'}") from None
+
+
+def _flag(v: dict, name: str) -> bool:
+    value = v[name].lower()
+    if value not in ("true", "false", "1", "0", "yes", "no"):
+        raise ConfigError(f"{name}:={v[name]} must be true or false")
+    return value in ("true", "1", "yes")
+
+
 def flight_of(v: dict) -> Flight:
     """The Flight of the ARGUMENTS' values (strings); a bad one is a ConfigError."""
     return Flight(scenario=v["scenario"], controller=v["controller"], vehicle=v["vehicle"],
-                  trajectory=v["trajectory"], duration=float(v["duration"]), noise_seed=int(v["noise_seed"]),
-                  gains_file=v["gains_file"], mode=v["mode"], viz=v["viz"].lower() in ("true", "1", "yes"))
+                  trajectory=v["trajectory"], duration=_number(v, "duration", float),
+                  noise_seed=_number(v, "noise_seed", int), gains_file=v["gains_file"], mode=v["mode"],
+                  viz=_flag(v, "viz"))
 
 
-def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None = None, ended: dict | None = None,
-                   vehicles: int = 1) -> list:
+def checked(build):
+    """An OpaqueFunction body whose user mistakes (ConfigError) end the launch before any
+    node starts, in one line with exit 2 as every rmfc_ros command does: launch turns any
+    exception into "Caught exception in launch" and exit 1 (LaunchService.run), and nothing
+    is running yet that an immediate exit could leave behind."""
+    def run(context, *args, **kwargs):
+        try:
+            return build(context)
+        except ConfigError as e:
+            print(f"ros2 launch rmfc_ros: error: {e}", file=sys.stderr, flush=True)
+            os._exit(2)
+    return run
+
+
+def _scores(bags: list) -> list:
+    """LogInfo of each recorded vehicle's ISE and ISCI, as `rmfc score` prints them."""
+    lines = []
+    for bag in bags:
+        try:
+            lines += [score_line(r) for r in score_vehicles(bag)]
+        except ConfigError as e:
+            lines.append(f"{bag}: not scored ({e})")
+    return [LogInfo(msg=line) for line in lines]
+
+
+def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None = None,
+                   ending: Ending | None = None, vehicles: int = 1) -> list:
     """launch_ros Nodes of one flight (v: the ARGUMENTS' values as strings) and the event
-    handlers that end it: a shutdown once `vehicles` plants and recorders have exited
-    (`ended`, shared by a fleet's flights). fleet: the plant's fleet parameters."""
-    bag = v["bag"] or f"bags/{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
+    handlers that end it: the scores and a shutdown once every plant and recorder of the
+    launch has exited (`ending`, shared by a fleet's `vehicles` flights). fleet: the
+    plant's fleet parameters."""
+    recorded = _flag(v, "record")
+    bag = (v["bag"] or f"bags/{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}") \
+        if recorded else None
+    if recorded:
+        check_new_bag(bag)
     prefix = f"{v['namespace'].strip('/')}/" if fleet is not None else ""
     specs = node_params(flight_of(v), bag, frame_prefix=prefix, fleet=fleet)
     files = checked_params_files([v["params_file"]] if v["params_file"] else [])
     ns = v["namespace"]
-    managed = v["managed"].lower() in ("true", "1", "yes")
+    managed = _flag(v, "managed")
     nodes, driving = {}, []
     for name, params in specs:
         if name == "recorder_node":
@@ -108,27 +174,31 @@ def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None 
         else:
             nodes[name] = Node(parameters=[params, *files], **kw)
     where = f"{ns}/" if ns else ""
-    ended = {} if ended is None else ended
+    ending = Ending() if ending is None else ending
+    enders = ("plant_node", "recorder_node") if recorded else ("plant_node",)
+    ending.expected += len(enders)
+    ending.bags += [bag] if recorded else []
 
     def on_exit(name):
         def cb(event, context):
-            ended[where + name] = event.returncode
+            ending.exits[where + name] = event.returncode
+            kept = f"; {bag} holds what was recorded" if recorded else ""
             if name == "plant_node" and event.returncode != 0:
-                raise FlightFailed(f"{where}plant_node ended the run as failed (exit {event.returncode}); "
-                                   f"{bag} holds what was recorded")
+                raise FlightFailed(f"{where}plant_node ended the run as failed (exit {event.returncode}){kept}")
             if name == "recorder_node" and event.returncode != 0:
                 raise FlightFailed(f"{where}recorder_node exited {event.returncode}: {bag} is not the whole "
                                    "flight (its log says why)")
-            if len(ended) < 2 * vehicles:
+            if len(ending.exits) < ending.expected:
                 return None
-            done = [LogInfo(msg=f"flight complete: {bag}" if vehicles == 1 else f"fleet of {vehicles} complete")]
+            what = (f"flight complete: {bag}" if recorded else "flight complete (not recorded)") if vehicles == 1 \
+                else f"fleet of {vehicles} complete"
+            done = [LogInfo(msg=what), *_scores(ending.bags)]
             if shutdown_when_done:
-                done.append(EmitEvent(event=Shutdown(reason="every recorder closed its bag")))
+                done.append(EmitEvent(event=Shutdown(reason="the flight is over")))
             return done
         return cb
 
-    handlers = [RegisterEventHandler(OnProcessExit(target_action=nodes[n], on_exit=on_exit(n)))
-                for n in ("plant_node", "recorder_node")]
+    handlers = [RegisterEventHandler(OnProcessExit(target_action=nodes[n], on_exit=on_exit(n))) for n in enders]
     return [*nodes.values(), *driving, *handlers]
 
 
@@ -180,7 +250,8 @@ def _call(client, request, context):
     return future.result()
 
 
-def flight_nodes(context, *args, **kwargs) -> list:
+@checked
+def flight_nodes(context) -> list:
     """OpaqueFunction of sim.launch.py."""
     return flight_actions(_values(context))
 
@@ -190,18 +261,19 @@ def fleet_arguments() -> list:
             *(a for a in flight_arguments() if a.name not in ("namespace",))]
 
 
-def fleet_nodes(context, *args, **kwargs) -> list:
+@checked
+def fleet_nodes(context) -> list:
     """OpaqueFunction of fleet.launch.py: n flights in namespaces uav1..uavn on one clock
     (uav1's plant leads, plant_node's fleet), each with its own bag <bag>/uavK and frame
     ids uavK/odom, uavK/base_link."""
-    n = int(LaunchConfiguration("n").perform(context))
-    if not 1 <= n <= 50:
-        raise ValueError(f"n:={n}: a fleet has 1 to 50 vehicles")
     v = _values(context, without=("namespace",))
+    n = _number({"n": LaunchConfiguration("n").perform(context)}, "n", int)
+    if not 1 <= n <= 50:
+        raise ConfigError(f"n:={n}: a fleet has 1 to 50 vehicles")
     root = v["bag"] or f"bags/fleet-{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
-    ended, actions = {}, []
+    ending, actions = Ending(), []
     for k in range(1, n + 1):
         role = ({"fleet": ",".join(f"/uav{j}" for j in range(2, n + 1))} if k == 1 else {"clock": "follow"})
         actions += flight_actions({**v, "namespace": f"uav{k}", "bag": f"{root}/uav{k}"}, fleet=role,
-                                  ended=ended, vehicles=n)
+                                  ending=ending, vehicles=n)
     return actions

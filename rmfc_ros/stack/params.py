@@ -31,9 +31,10 @@ from rmfc_ros.stack.nodes import NODES, node_spec
 
 def node_params(flight: Flight, bag, frame_prefix: str = "", fleet: dict | None = None) -> list[tuple[str, dict]]:
     """(node name, parameters) of every node of a flight, in start order (the plant last).
-    frame_prefix: the vehicle's frame ids' prefix (a fleet's uav1/); fleet: the plant's
-    `clock` and `fleet` parameters in a fleet (plant_node). A flight with draws flies from
-    files (flight_files)."""
+    bag: the recorder's directory, None = no recorder (nothing waits for one); frame_prefix:
+    the vehicle's frame ids' prefix (a fleet's uav1/); fleet: the plant's `clock` and
+    `fleet` parameters in a fleet (plant_node). A flight with draws flies from files
+    (flight_files)."""
     if flight.draws:
         raise ConfigError("a flight with drawn parameters flies through ROS from files: "
                           "rmfc_ros.stack.params.flight_files writes them")
@@ -41,11 +42,12 @@ def node_params(flight: Flight, bag, frame_prefix: str = "", fleet: dict | None 
     ctrl = {"controller": flight.controller, "scenario": flight.scenario, "gains_file": flight.gains_file,
             "vehicle": flight.vehicle, **flight.options, **frames}
     sim = {"use_sim_time": True, **frames}
-    # a realtime plant's /clock is best effort (plant_node), and so is what takes it
+    # realtime: /clock taken best effort (a late tick is superseded by the next one)
     clock = {CLOCK_RELIABILITY_PARAMETER: "best_effort"} if flight.mode == "realtime" else {}
-    nodes = [("recorder_node", {"bag": str(bag), **clock}),
-             ("trajectory_node", {"trajectory": flight.trajectory, **sim, **clock}),
-             ("controller_node", {**ctrl, **sim})]
+    recorded = bag is not None
+    nodes = [("recorder_node", {"bag": str(bag), **clock})] if recorded else []
+    nodes += [("trajectory_node", {"trajectory": flight.trajectory, **sim, **clock}),
+              ("controller_node", {**ctrl, **sim})]
     if flight.viz:
         nodes.insert(1, ("viz_node", {**sim, "arm": load_vehicle(flight.vehicle).arm or 0.18}))
     estimated = bool(controller_spec(flight.controller).estimator_modes)
@@ -53,10 +55,10 @@ def node_params(flight: Flight, bag, frame_prefix: str = "", fleet: dict | None 
         nodes.append(("estimator_node", {**ctrl, **sim}))
     nodes.append(("plant_node", {"scenario": flight.scenario, "vehicle": flight.vehicle,
                                  "trajectory": flight.trajectory, **frames, "duration": float(flight.duration),
-                                 "noise_seed": flight.noise_seed, "mode": flight.mode, "wait_for_recorder": True,
+                                 "noise_seed": flight.noise_seed, "mode": flight.mode, "wait_for_recorder": recorded,
                                  "wait_for_nodes": ",".join(name for name, _ in nodes if name != "viz_node"),
-                                 # odom subscribers: recorder, controller and the estimator if any
-                                 "wait_for_subscribers": 3 if estimated else 2, **(fleet or {})}))
+                                 # odom subscribers: the recorder if any, the controller, the estimator if any
+                                 "wait_for_subscribers": 1 + recorded + estimated, **(fleet or {})}))
     return nodes
 
 
