@@ -42,6 +42,7 @@ setup(
         ("share/" + package_name + "/config/trajectories", glob("config/trajectories/*")),
         ("share/" + package_name + "/config/sweeps", glob("config/sweeps/*.yaml")),
         ("share/" + package_name + "/config/foxglove", glob("config/foxglove/*.json")),
+        ("share/" + package_name + "/config/fleets", glob("config/fleets/*.yaml")),
         ("share/" + package_name + "/config/rviz", glob("config/rviz/*.rviz")),
     ],
     install_requires=["setuptools", *DEPS["pip_names"](DEPS["CORE"])],

@@ -14,10 +14,12 @@
 """Several vehicles on one domain and one clock, each in its namespace uavK.
 
     ros2 launch rmfc_ros fleet.launch.py n:=3 scenario:=wind controller:=rmfc [bag:=DIR]
+    ros2 launch rmfc_ros fleet.launch.py fleet:=mixed [bag:=DIR]    # config/fleets/mixed.yaml
 
-uav1's plant publishes /clock and keeps the others in step (lockstep); each vehicle has
-its own nodes, reference, frame ids (uavK/odom, uavK/base_link) and bag DIR/uavK, which
-scores as that flight alone would.
+The first vehicle's plant publishes /clock and keeps the others in step (lockstep); each
+vehicle has its own nodes, reference, frame ids (uavK/odom, uavK/base_link) and bag
+DIR/uavK, which scores as that flight alone would. A fleet file (stack.launching.fleet_file)
+gives each vehicle its own vehicle, controller, trajectory and initial position.
 """
 from launch.actions import OpaqueFunction
 

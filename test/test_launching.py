@@ -113,3 +113,38 @@ def test_a_refused_configure_is_asked_once_and_left_unconfigured(ros, monkeypatc
     _bring_up(ctx, spin, server, monkeypatch)
     assert server.state == "unconfigured"
     assert server.asked == [Transition.TRANSITION_CONFIGURE]
+
+
+def _fleet(tmp_path, text):
+    f = tmp_path / "fleet.yaml"
+    f.write_text(text)
+    args = {k: d for k, (d, _) in launching.ARGUMENTS.items()}
+    return f, lambda: launching.fleet_file(str(f), args)
+
+
+def test_a_fleet_file_gives_each_enabled_vehicle_its_flight_placement_and_one_duration(tmp_path):
+    _, read = _fleet(tmp_path, "vehicles:\n  a: {vehicle: crazyflie, controller: indi, trajectory: figure8,"
+                     " initial_position: [1, 2, 0]}\n  b: {enabled: false}\n  c: {trajectory: square}\n")
+    got = read()
+    assert [name for name, _, _ in got] == ["a", "c"]
+    (_, a, view), (_, c, _) = got
+    assert (a["vehicle"], a["controller"], a["trajectory"], a["namespace"]) == ("crazyflie", "indi", "figure8", "a")
+    assert view == {"world_frame": "world", "origin.x": 1.0, "origin.y": 2.0, "origin.z": 0.0}
+    assert a["duration"] == c["duration"] == "40.0"      # the longest trajectory's: the square's
+
+
+@pytest.mark.parametrize("text, why", [
+    ("vehicles:\n  a: {colour: red}\n", "vehicle a: unknown key 'colour'"),
+    ("vehicles:\n  a: {controller: rmfcc}\n", "vehicle a: unknown controller 'rmfcc'"),
+    ("vehicles:\n  a: {initial_position: [0, 1]}\n", "vehicle a: initial_position must be [x, y, z]"),
+    ("vehicles:\n  a: {enabled: false}\n", "no vehicle is enabled"),
+    ("vehicles:\n  1a: {}\n", "vehicle 1a: a vehicle is a name"),
+    ("robots: {}\n", "unknown key 'robots'"),
+    ("vehicles: [a, b]\n", "expected a mapping 'vehicles:'"),
+    ("vehicles: {a: {}\n", "is not valid YAML"),
+])
+def test_a_bad_fleet_file_is_one_line_naming_the_file_and_the_vehicle(tmp_path, text, why):
+    f, read = _fleet(tmp_path, text)
+    with pytest.raises(launching.ConfigError) as e:
+        read()
+    assert why in str(e.value) and str(f) in str(e.value) and "\n" not in str(e.value)

@@ -358,3 +358,46 @@ def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(
         frames = {(m.transforms[0].header.frame_id, m.transforms[0].child_frame_id)
                   for m in (reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(connections=conns))}
     assert frames == {(f"uav{k}/odom", f"uav{k}/base_link") for k in (1, 2, 3)}
+
+
+@pytest.mark.wallclock
+def test_a_fleet_file_flies_three_different_vehicles_each_as_alone_and_replays_as_one(
+        colcon_install, domain, tmp_path):
+    """config/fleets/mixed.yaml: an AR.Drone on the square under R-MFC, a Crazyflie on the
+    figure-eight under INDI, an F450 on the circle under BS (a fourth disabled), on one
+    clock; each bag scores as that flight alone, /tf_static places each odom frame at its
+    initial position, and `rmfc replay` sends the fleet's directory as one flight."""
+    from rosbags.highlevel import AnyReader
+
+    from rmfc_ros.ros.replay import raw_messages
+    _, env = colcon_install
+    root = tmp_path / "fleet"
+    p = subprocess.run(["ros2", "launch", "rmfc_ros", "fleet.launch.py", "fleet:=mixed", "scenario:=wind",
+                        "duration:=3.0", f"bag:={root}"],
+                       env={**env, "ROS_DOMAIN_ID": str(domain)}, capture_output=True, text=True, timeout=300)
+    out = p.stdout + p.stderr
+    assert p.returncode == 0 and "fleet of 3 complete" in out, out[-3000:]
+    assert sorted(d.name for d in root.iterdir()) == ["uav1", "uav2", "uav3"]
+    members = {"uav1": ("ardrone", "rmfc", "square", (0, 0, 0)), "uav2": ("crazyflie", "indi", "figure8", (3, 0, 0)),
+               "uav3": ("f450", "bs", "circle", (0, 3, 0))}
+    for name, (vehicle, law, trajectory, _) in members.items():
+        alone = tmp_path / f"alone-{name}"
+        assert run_stack(Flight(scenario="wind", controller=law, vehicle=vehicle, trajectory=trajectory,
+                                duration=3.0), alone)["done"]
+        s, solo = score_bag(root / name, namespace=f"/{name}"), score_bag(alone)
+        assert s["complete"] and s["samples"] == 301 and (s["ise"], s["isci"]) == (solo["ise"], solo["isci"]), name
+    with AnyReader([root / "uav2"]) as reader:
+        conns = [c for c in reader.connections if c.topic == "/tf_static"]
+        placed = {t.child_frame_id: (t.header.frame_id, (t.transform.translation.x, t.transform.translation.y,
+                                                         t.transform.translation.z))
+                  for c, _, raw in reader.messages(connections=conns)
+                  for t in reader.deserialize(raw, c.msgtype).transforms}
+    assert placed == {f"{n}/odom": ("world", m[3]) for n, m in members.items()}
+    # the fleet's directory replays as one flight: each vehicle's topics, /clock once
+    msgs = raw_messages([root / n for n in members])
+    topics = [t for _, t, _, _ in msgs]
+    assert topics.count("/clock") == 301 and all(topics.count(f"/{n}/odom") == 301 for n in members)
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "replay", str(root), "--rate", "0", "--wait", "0"],
+                       capture_output=True, text=True, timeout=120, env={**os.environ, "ROS_DOMAIN_ID": str(domain)})
+    assert p.returncode == 0 and f"replayed {len(msgs)} messages" in p.stdout and "of 3 vehicles' bags" in p.stdout, \
+        p.stdout + p.stderr

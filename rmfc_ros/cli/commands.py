@@ -167,13 +167,15 @@ def cmd_replay(args) -> int:
     rclpy.init()
     node = rclpy.create_node("rmfc_replay")
     try:
-        rep = Replayer(node, args.bag, args.topics or None)
+        bags = _bags([args.bag])
+        rep = Replayer(node, bags, args.topics or None)
         end = time.monotonic() + args.wait
         while time.monotonic() < end and not rep.matched():
             time.sleep(0.05)
         t0 = time.monotonic()
         n = rep.play(args.rate)
-        print(f"replayed {n} messages on {len(rep.pubs)} topics in {time.monotonic() - t0:.1f} s")
+        fleet = f" of {len(bags)} vehicles' bags" if len(bags) > 1 else ""
+        print(f"replayed {n} messages on {len(rep.pubs)} topics{fleet} in {time.monotonic() - t0:.1f} s")
     except KeyboardInterrupt:
         print("rmfc replay: interrupted", file=sys.stderr)
         return 130
@@ -309,8 +311,9 @@ def _offline_parsers(sub) -> None:
     sc.add_argument("--json", action="store_true", help="one JSON object per bag instead of a line")
     sc.add_argument("--namespace", default="", help="only this vehicle's topics (default: every vehicle found)")
     sc.set_defaults(func=cmd_score)
-    rp = sub.add_parser("replay", help="republish a bag on its topics (sim-time clock)")
-    rp.add_argument("bag", help="a bag directory (or .mcap file)")
+    rp = sub.add_parser("replay", help="republish a bag, or a fleet's bags as one flight, on its topics "
+                        "(sim-time clock)")
+    rp.add_argument("bag", help="a bag directory (or .mcap file), or a fleet's directory of them")
     rp.add_argument("--rate", type=float, default=1.0, help="sim time / wall time; 0 = as fast as acknowledged")
     rp.add_argument("--topics", nargs="*", help="only these topics (default: all)")
     rp.add_argument("--wait", type=float, default=2.0, help="wall time to wait for subscribers [s]")

@@ -36,22 +36,27 @@ TOPICS = {
     "ground_truth/cmd_wrench": "geometry_msgs/msg/WrenchStamped",
     "diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
 }
-# What viz_node and trajectory_node publish for RViz and Foxglove (recorded too); /tf
-# only where tf2_msgs is installed. reference_path is sent once, transient local.
+# What viz_node and trajectory_node publish for RViz and Foxglove (recorded too); /tf and
+# /tf_static only where tf2_msgs is installed. reference_path and /tf_static are sent once,
+# transient local.
 VIEW_TOPICS = {
     "reference_path": "nav_msgs/msg/Path",
     "flown_path": "nav_msgs/msg/Path",
     "markers": "visualization_msgs/msg/MarkerArray",
     "tracking_error": "geometry_msgs/msg/Vector3Stamped",
     "/tf": "tf2_msgs/msg/TFMessage",
+    "/tf_static": "tf2_msgs/msg/TFMessage",
 }
-LATCHED_TOPICS = ("reference_path",)
+LATCHED_TOPICS = ("reference_path", "/tf_static")
 # /clock as rclcpp's ClockQoS publishes it (best effort, keep last 1): what `ros2 bag play
 # --clock` sends (the plant publishes /clock reliable, which any subscriber matches). A
 # subscriber takes it with qos_overrides./clock.subscription.reliability:=best_effort.
 CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.BEST_EFFORT,
                        durability=DurabilityPolicy.VOLATILE)
 CLOCK_RELIABILITY_PARAMETER = "qos_overrides./clock.subscription.reliability"
+# /tf_static as tf2's StaticTransformBroadcaster offers it: sent once, kept for late joiners
+STATIC_TF_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # Node health (counters, link state, the run's outcome): the last status of each node is
 # kept for late joiners, so a plant started after the others still hears that they are ready.
 HEALTH_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,

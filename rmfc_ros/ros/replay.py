@@ -13,11 +13,14 @@
 # limitations under the License.
 """rmfc replay: republish a bag's messages on their topics, in stamp order, with the
 bag's sim-time /clock -- paced at a rate factor of sim time, or (rate 0) as fast as the
-subscribers acknowledge them (reliable QoS, wait_for_all_acked)."""
+subscribers acknowledge them (reliable QoS, wait_for_all_acked). A fleet's bags (one per
+vehicle, bag.mcap_io.bags_under) replay as one flight: each vehicle's topics, and once the
+topics every bag recorded alike (/clock, /tf, /tf_static)."""
 from __future__ import annotations
 
 import time
 from itertools import groupby
+from pathlib import Path
 
 from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock
@@ -28,27 +31,35 @@ from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.qos import HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS
 
 
-def raw_messages(path, topics=None) -> list[tuple[int, str, str, bytes]]:
-    """[(log_time_ns, topic, type, cdr_bytes)] of a bag, in log-time order."""
-    out = bag_messages(path, topics)
+def raw_messages(paths, topics=None) -> list[tuple[int, str, str, bytes]]:
+    """[(log_time_ns, topic, type, cdr_bytes)] of a bag or of a fleet's bags (a list), in
+    log-time order; a topic that several bags hold (the fleet's one /clock, the shared
+    /tf) is taken from the first that has it."""
+    out, taken = [], set()
+    for path in ([paths] if isinstance(paths, (str, Path)) else paths):
+        got = [m for m in bag_messages(path, topics) if m[1] not in taken]
+        taken |= {m[1] for m in got}
+        out += got
+    out.sort(key=lambda m: m[0])       # stable: a bag's order within a stamp is kept
     if topics:
         missing = set(topics) - {t for _, t, _, _ in out}
         if missing:
-            raise ConfigError(f"{path} has no messages on {sorted(missing)}")
+            raise ConfigError(f"{paths} has no messages on {sorted(missing)}")
     return out
 
 
 class Replayer:
-    """Publishers for a bag's topics on `node`; play() sends the messages."""
+    """Publishers for the topics of a bag (or a fleet's bags) on `node`; play() sends the
+    messages."""
 
-    def __init__(self, node, bag, topics=None):
+    def __init__(self, node, bags, topics=None):
         self.node = node
-        self.messages = raw_messages(bag, topics)
+        self.messages = raw_messages(bags, topics)
         self.pubs = {}
         for _, topic, tname, _ in self.messages:
             if topic not in self.pubs:
                 # a latched topic (reference_path) goes out as it was recorded: transient local
-                latched = any(topic.endswith("/" + t) for t in LATCHED_TOPICS)
+                latched = any(topic == t or topic.endswith("/" + t) for t in LATCHED_TOPICS)
                 self.pubs[topic] = node.create_publisher(message_class(tname), topic,
                                                          HEALTH_QOS if latched else LOOP_QOS)
         # a replay without the bag's /clock still drives sim-time subscribers

@@ -27,6 +27,7 @@ import sys
 import threading
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import launch.logging
 from launch.actions import DeclareLaunchArgument, EmitEvent, LogInfo, OpaqueFunction, RegisterEventHandler
@@ -41,6 +42,7 @@ from lifecycle_msgs.srv import ChangeState, GetState
 from rmfc_ros.bag.mcap_io import check_new_bag
 from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER
 from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
@@ -147,11 +149,11 @@ def _scores(bags: list) -> list:
 
 
 def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None = None,
-                   ending: Ending | None = None, vehicles: int = 1) -> list:
+                   ending: Ending | None = None, vehicles: int = 1, view: dict | None = None) -> list:
     """launch_ros Nodes of one flight (v: the ARGUMENTS' values as strings) and the event
     handlers that end it: the scores and a shutdown once every plant and recorder of the
     launch has exited (`ending`, shared by a fleet's `vehicles` flights). fleet: the
-    plant's fleet parameters."""
+    plant's fleet parameters; view: viz_node's placement (world_frame, origin.*)."""
     recorded = _flag(v, "record")
     bag = (v["bag"] or f"bags/{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}") \
         if recorded else None
@@ -166,6 +168,8 @@ def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None 
     for name, params in specs:
         if name == "recorder_node":
             params = {**params, "stop_with_plant": True}
+        if name == "viz_node" and view:
+            params = {**params, **view}
         kw = dict(package="rmfc_ros", executable=name, name=name, namespace=ns, output="screen",
                   sigterm_timeout="3", sigkill_timeout="2")
         if managed and name in MANAGED:
@@ -257,23 +261,88 @@ def flight_nodes(context) -> list:
 
 
 def fleet_arguments() -> list:
-    return [DeclareLaunchArgument("n", default_value="3", description="vehicles, namespaces uav1..uavN"),
+    return [DeclareLaunchArgument("n", default_value="3", description="vehicles, namespaces uav1..uavN "
+                                  "(without fleet:=)"),
+            DeclareLaunchArgument("fleet", default_value="", description="a fleet file (config/fleets): each "
+                                  "vehicle's name, vehicle, controller, trajectory, initial position"),
             *(a for a in flight_arguments() if a.name not in ("namespace",))]
+
+
+# what a fleet file may set per vehicle (the rest is the launch's arguments, shared)
+FLEET_KEYS = ("vehicle", "controller", "trajectory", "scenario", "gains_file", "noise_seed", "initial_position",
+              "enabled")
+WORLD_FRAME = "world"
+
+
+def fleet_file(path: str, v: dict) -> list[tuple[str, dict, dict]]:
+    """(namespace, ARGUMENTS values, viz_node placement) of each enabled vehicle of a fleet
+    file (a path, or a name in config/fleets), in file order, as Crazyswarm2's
+    crazyflies.yaml lists its robots:
+
+        world_frame: world                  # optional, the frame the vehicles are placed in
+        vehicles:
+          uav1: {vehicle: ardrone, controller: rmfc, trajectory: square, initial_position: [0, 0, 0]}
+          uav2: {vehicle: crazyflie, controller: indi, trajectory: figure8, enabled: false}
+
+    initial_position [m] is where the vehicle's odom frame starts in world_frame (viz_node
+    publishes it on /tf_static); each vehicle flies its trajectory in its own odom frame.
+    Every vehicle flies one duration: the launch's, else the longest trajectory's (each
+    trajectory is defined past its end). A mistake is a ConfigError naming the file."""
+    if Path(path).suffix not in (".yaml", ".yml"):
+        path = str(config_dir() / "fleets" / f"{path}.yaml")       # a name: config/fleets/<name>.yaml
+    doc = read_mapping(Path(path), "fleet file")
+    if set(doc) - {"vehicles", "world_frame"}:
+        raise ConfigError(f"fleet file {path}: unknown key {sorted(set(doc) - {'vehicles', 'world_frame'})[0]!r}")
+    if not isinstance(doc.get("vehicles"), dict) or not doc["vehicles"]:
+        raise ConfigError(f"fleet file {path}: expected a mapping 'vehicles:' of names to vehicles")
+    world = str(doc.get("world_frame", WORLD_FRAME))
+    out = []
+    for name, spec in doc["vehicles"].items():
+        spec = {} if spec is None else spec
+        where = f"fleet file {path}, vehicle {name}"
+        if not isinstance(spec, dict) or not str(name).replace("_", "").isalnum() or str(name)[0].isdigit():
+            raise ConfigError(f"{where}: a vehicle is a name (letters, digits, _) mapped to its keys")
+        bad = sorted(set(spec) - set(FLEET_KEYS))
+        if bad:
+            raise ConfigError(f"{where}: unknown key {bad[0]!r}; expected one of {list(FLEET_KEYS)}")
+        if not spec.get("enabled", True):
+            continue
+        origin = spec.get("initial_position", [0.0, 0.0, 0.0])
+        if not (isinstance(origin, list) and len(origin) == 3 and all(isinstance(c, (int, float)) for c in origin)):
+            raise ConfigError(f"{where}: initial_position must be [x, y, z] in metres, got {origin!r}")
+        values = {**v, **{k: str(spec[k]) for k in FLEET_KEYS[:6] if k in spec}, "namespace": str(name)}
+        try:
+            flight_of(values)
+        except ConfigError as e:
+            raise ConfigError(f"{where}: {e}") from None
+        placed = {f"origin.{axis}": float(c) for axis, c in zip("xyz", origin)}
+        out.append((str(name), values, {"world_frame": world, **placed}))
+    if not out:
+        raise ConfigError(f"fleet file {path}: no vehicle is enabled")
+    if _number(v, "duration", float) == 0.0:
+        longest = max(flight_of(values).seconds for _, values, _ in out)
+        out = [(name, {**values, "duration": repr(longest)}, view) for name, values, view in out]
+    return out
 
 
 @checked
 def fleet_nodes(context) -> list:
-    """OpaqueFunction of fleet.launch.py: n flights in namespaces uav1..uavn on one clock
-    (uav1's plant leads, plant_node's fleet), each with its own bag <bag>/uavK and frame
-    ids uavK/odom, uavK/base_link."""
+    """OpaqueFunction of fleet.launch.py: the vehicles of `fleet:=FILE` (fleet_file), or n
+    alike in namespaces uav1..uavn, on one clock (the first one's plant leads, plant_node's
+    fleet), each with its own bag <bag>/<name> and frame ids <name>/odom, <name>/base_link."""
     v = _values(context, without=("namespace",))
-    n = _number({"n": LaunchConfiguration("n").perform(context)}, "n", int)
-    if not 1 <= n <= 50:
-        raise ConfigError(f"n:={n}: a fleet has 1 to 50 vehicles")
+    path = LaunchConfiguration("fleet").perform(context)
+    if path:
+        members = fleet_file(path, v)
+    else:
+        n = _number({"n": LaunchConfiguration("n").perform(context)}, "n", int)
+        if not 1 <= n <= 50:
+            raise ConfigError(f"n:={n}: a fleet has 1 to 50 vehicles")
+        members = [(f"uav{k}", {**v, "namespace": f"uav{k}"}, None) for k in range(1, n + 1)]
     root = v["bag"] or f"bags/fleet-{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
     ending, actions = Ending(), []
-    for k in range(1, n + 1):
-        role = ({"fleet": ",".join(f"/uav{j}" for j in range(2, n + 1))} if k == 1 else {"clock": "follow"})
-        actions += flight_actions({**v, "namespace": f"uav{k}", "bag": f"{root}/uav{k}"}, fleet=role,
-                                  ending=ending, vehicles=n)
+    for k, (name, values, view) in enumerate(members):
+        role = ({"fleet": ",".join(f"/{other}" for other, _, _ in members[1:])} if k == 0 else {"clock": "follow"})
+        actions += flight_actions({**values, "bag": f"{root}/{name}"}, fleet=role, ending=ending,
+                                  vehicles=len(members), view=view)
     return actions

@@ -15,11 +15,13 @@
 
 sub: odom, reference, cmd_wrench, disturbance (each optional: a real vehicle's odometry
 alone is enough); pub: tracking_error (geometry_msgs/Vector3Stamped, reference - odom
-position [m] of each stamp both have), /tf (tf2_msgs/TFMessage, odom -> base_link for every odometry message,
-frame ids with the vehicle's frame_prefix), flown_path (nav_msgs/Path, a pose every
-PATH_STEP s of sim time, sent every PATH_PUBLISH_STEP s), markers
-(visualization_msgs/MarkerArray every MARKER_STEP s: the vehicle, the thrust vector u1
-along body z, and the estimated disturbance dF^'s position rows at the vehicle).
+position [m] of each stamp both have), /tf (tf2_msgs/TFMessage, odom -> base_link for
+every odometry message, frame ids with the vehicle's frame_prefix), /tf_static with
+world_frame (once, world_frame -> odom at origin.*: where the vehicle's odom frame starts,
+as a fleet file places it), flown_path (nav_msgs/Path, a pose every PATH_STEP s of sim
+time, sent every PATH_PUBLISH_STEP s), markers (visualization_msgs/MarkerArray every
+MARKER_STEP s: the vehicle, the thrust vector u1 along body z, and the estimated
+disturbance dF^'s position rows at the vehicle).
 Without tf2_msgs (a ROS install that lacks it) TF is off, said in one log line, and the
 rest is published.
 """
@@ -36,7 +38,7 @@ from rmfc_ros.core.rotations import quaternion_to_euler, thrust_direction
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import FRAME_PARAMS, Param, declare, frames_from_params, live_parameters
-from rmfc_ros.ros.qos import LOOP_QOS
+from rmfc_ros.ros.qos import LOOP_QOS, STATIC_TF_QOS
 
 MARKER_STEP = 0.1       # [s] sim time between marker arrays (10 Hz: enough to watch)
 PATH_PUBLISH_STEP = 0.5  # [s] sim time between flown_path messages (each holds the whole path)
@@ -57,14 +59,28 @@ def _arrow(mid: int, frame: str, start, vec, rgba, ns_stamp: int, ns: str) -> Ma
     return m
 
 
-PARAMS = (Param("arm", 0.18, "drawn arm length of the vehicle [m]", (0.01, 10.0), live=True), *FRAME_PARAMS)
+PARAMS = (Param("arm", 0.18, "drawn arm length of the vehicle [m]", (0.01, 10.0), live=True),
+          Param("world_frame", "", "a frame shared by a fleet: published on /tf_static as the parent of this "
+                "vehicle's odom frame at origin.*; empty = none"),
+          *(Param(f"origin.{axis}", 0.0, f"{axis} of the odom frame's origin in world_frame [m]", (-1e6, 1e6))
+            for axis in "xyz"),
+          *FRAME_PARAMS)
+
+
+def _placed(parent: str, child: str, origin) -> TransformStamped:
+    """parent -> child, translated by origin [m], stamp 0 (static: valid at any time)."""
+    t = TransformStamped()
+    t.header.frame_id, t.child_frame_id = parent, child
+    t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = (float(v) for v in origin)
+    t.transform.rotation.w = 1.0
+    return t
 
 
 class VizNode(Node):
     def __init__(self, **kw):
         super().__init__("viz_node", **kw)
         self.frames = frames_from_params(self)
-        self.arm = declare(self, PARAMS[0])
+        self.arm, world, *origin = (declare(self, p) for p in PARAMS[:5])
         live_parameters(self, PARAMS, {"arm": lambda v: setattr(self, "arm", float(v))})
         try:
             from tf2_msgs.msg import TFMessage
@@ -74,6 +90,9 @@ class VizNode(Node):
         else:
             self.tf_pub = self.create_publisher(TFMessage, "/tf", LOOP_QOS)
             self._tf = TFMessage(transforms=[TransformStamped()])
+            if world:
+                self.static_pub = self.create_publisher(TFMessage, "/tf_static", STATIC_TF_QOS)
+                self.static_pub.publish(TFMessage(transforms=[_placed(world, self.frames.odom, origin)]))
         self.path_pub = self.create_publisher(Path, "flown_path", LOOP_QOS)
         self.marker_pub = self.create_publisher(MarkerArray, "markers", LOOP_QOS)
         self.error_pub = self.create_publisher(Vector3Stamped, "tracking_error", LOOP_QOS)
