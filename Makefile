@@ -82,7 +82,7 @@ lint: setup
 	$(VENV)/bin/flake8 --max-line-length 120 --extend-ignore W503,W504,E203 rmfc_ros sim_node test bench launch docs setup.py
 	$(PY) -m rmfc_ros.stack.paramdocs --check
 
-# config/<node>.yaml and the README's parameter tables from each node's PARAMS
+# config/<node>.yaml and the README's parameter tables from each node's PARAMS, the Foxglove and RViz views
 params: setup
 	$(PY) -m rmfc_ros.stack.paramdocs
 

@@ -130,3 +130,26 @@ def test_plots_come_from_the_bag_alone(short_bag, tmp_path):
     np.testing.assert_array_equal(u1, s["cmd"][:, 0])
     _, est = drawn[f"disturbance_{lab}.png"]["0:estimate"]
     np.testing.assert_array_equal(est, s["estimate"][:, 0])
+    # the 3D path and the attitude are the bag's; yaw against the trajectory's psi_r
+    np.testing.assert_array_equal(np.array(drawn["path_3d.png"][f"0:{lab}"]), s["position"].T)
+    _, theta = drawn["attitude.png"][f"1:{lab}"]
+    np.testing.assert_array_equal(theta, np.degrees(s["q_true"][:, 4]))
+    _, psi_r = drawn["attitude.png"][f"2:{lab} psi_r"]
+    np.testing.assert_array_equal(psi_r, np.degrees(s["yaw_reference"]))
+    # the layout's panes: thrust and torques each on their own axes (u2..u4 are 1e-2 N m, u1 4 N)
+    panes = drawn["flight_view.png"]
+    assert panes["Applied thrust u1 [N]"] == ["u1"] and panes["Applied torques u2-u4 [N m]"] == ["u2", "u3", "u4"]
+
+
+def test_the_animation_is_a_gif_of_the_flight_from_its_bag(short_bag, tmp_path):
+    from PIL import Image
+
+    from rmfc_ros.experiments.plots import plot_bags
+    drawn = plot_bags([short_bag], tmp_path, animated=True)
+    gif = tmp_path / f"flight_{short_bag.name}.gif"
+    with Image.open(gif) as im:
+        assert im.format == "GIF" and im.n_frames == drawn[gif.name]["frames"] == 61    # 15 s, a frame per 0.25 s
+        first = np.asarray(im.convert("RGB"))
+        im.seek(60)
+        last = np.asarray(im.convert("RGB"))
+    assert not np.array_equal(first, last)      # the vehicle moved

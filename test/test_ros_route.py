@@ -21,9 +21,11 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.experiments.score import bag_series, score_bag, score_line, score_vehicles
@@ -358,6 +360,12 @@ def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(
         frames = {(m.transforms[0].header.frame_id, m.transforms[0].child_frame_id)
                   for m in (reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(connections=conns))}
     assert frames == {(f"uav{k}/odom", f"uav{k}/base_link") for k in (1, 2, 3)}
+    # the fleet's Foxglove layout and RViz config show what the fleet's bags hold
+    from test_viz import layout_in_bags, rviz_in_bags
+    config = Path(__file__).resolve().parent.parent / "config"
+    bags = [root / f"uav{k}" for k in (1, 2, 3)]
+    layout_in_bags(json.loads((config / "foxglove" / "rmfc_fleet.json").read_text()), bags)
+    rviz_in_bags(yaml.safe_load((config / "rviz" / "rmfc_fleet.rviz").read_text()), bags)
 
 
 @pytest.mark.wallclock

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from rmfc_ros.bag.mcap_io import read_bag
 from rmfc_ros.experiments.score import bag_series
@@ -39,8 +40,9 @@ def _get(msg, dotted):
     return msg
 
 
-def test_the_foxglove_layout_shows_topics_and_fields_the_bag_has(bag):
-    layout = json.loads(LAYOUT.read_text())
+def layout_in_bags(layout: dict, bags) -> None:
+    """Every pane of a Foxglove layout is placed, and every topic and field it shows is in
+    the bags (a field: a float of the last message)."""
     panels = set()
 
     def walk(node):
@@ -58,11 +60,40 @@ def test_the_foxglove_layout_shows_topics_and_fields_the_bag_has(bag):
         for p in cfg.get("paths", []):
             topic, field = p["value"].split(".", 1)
             wanted.setdefault(topic, []).append(field)
-    msgs = read_bag(bag, topics=list(wanted))
+    msgs = {}
+    for b in bags:
+        msgs.update({t: m for t, m in read_bag(b, topics=list(wanted)).items() if m})
     for topic, fields in wanted.items():
-        assert msgs.get(topic), f"{topic} is not in the bag"
+        assert msgs.get(topic), f"{topic} is not in the bags"
         for f in fields:
             assert isinstance(_get(msgs[topic][-1][1], f), float), (topic, f)
+
+
+def rviz_in_bags(config: dict, bags) -> None:
+    """Every topic an RViz config displays is in the bags with the type its display
+    draws, and its fixed frame is a frame the bags' TF has."""
+    kinds = {"rviz_default_plugins/Path": "Path", "rviz_default_plugins/MarkerArray": "MarkerArray"}
+    manager = config["Visualization Manager"]
+    shown = {d["Topic"]["Value"]: kinds[d["Class"]] for d in manager["Displays"] if "Topic" in d}
+    msgs = {}
+    for b in bags:
+        msgs.update({t: m for t, m in read_bag(b, topics=[*shown, "/tf", "/tf_static"]).items() if m})
+    for topic, kind in shown.items():
+        assert msgs.get(topic) and type(msgs[topic][-1][1]).__name__ == kind, topic
+    frames = {f for t in ("/tf", "/tf_static") for _, m in msgs.get(t, [])
+              for tr in m.transforms for f in (tr.header.frame_id, tr.child_frame_id)}
+    assert manager["Global Options"]["Fixed Frame"] in frames
+
+
+def test_the_shipped_views_are_the_generated_ones():
+    from rmfc_ros.stack.views import generated
+    config = LAYOUT.parent.parent
+    assert {f: (config / f).read_text() for f in generated()} == generated()
+
+
+def test_the_foxglove_layout_and_rviz_config_show_topics_and_fields_the_bag_has(bag):
+    layout_in_bags(json.loads(LAYOUT.read_text()), [bag])
+    rviz_in_bags(yaml.safe_load((LAYOUT.parent.parent / "rviz" / "rmfc_flight.rviz").read_text()), [bag])
 
 
 def test_the_tracking_error_is_reference_minus_odom_at_each_stamp(bag):

@@ -188,7 +188,7 @@ def cmd_replay(args) -> int:
 def cmd_plot(args) -> int:
     _experiments("plot")
     from rmfc_ros.experiments.plots import plot_bags
-    drawn = plot_bags(_bags(args.bags), args.out)
+    drawn = plot_bags(_bags(args.bags), args.out, animated=args.animate)
     print(f"wrote {', '.join(sorted(drawn))} to {args.out}")
     return 0
 
@@ -318,10 +318,13 @@ def _offline_parsers(sub) -> None:
     rp.add_argument("--topics", nargs="*", help="only these topics (default: all)")
     rp.add_argument("--wait", type=float, default=2.0, help="wall time to wait for subscribers [s]")
     rp.set_defaults(func=cmd_replay)
-    pl = sub.add_parser("plot", help="Figure 3/4 style PNGs from bags alone")
+    pl = sub.add_parser("plot", help="Figure 3/4 style PNGs, 3D path, attitude and the layout's panes from bags "
+                        "alone")
     pl.add_argument("bags", nargs="+", help="bag directories (or .mcap files), or a fleet's directory of them; "
                     "a line per vehicle")
     pl.add_argument("--out", required=True, help="directory for the PNGs")
+    pl.add_argument("--animate", action="store_true", help="also a GIF of each vehicle's flight (flight_<name>.gif, "
+                    "a frame every 0.25 s of sim time)")
     pl.set_defaults(func=cmd_plot)
 
 

@@ -79,9 +79,10 @@ def vehicles(data: dict) -> list[str]:
 
 
 def bag_series(path, namespace: str = "") -> dict:
-    """Time-aligned arrays of a run: t (n,), position and reference (n, 3), u1 (n,),
-    cmd (n, 4), q_true (n, 6), estimate and true_disturbance (n, 6) where recorded (else
-    None), and `audit` (see audit())."""
+    """Time-aligned arrays of a run: t (n,) [s], position and reference (n, 3) [m],
+    yaw_reference (n,) [rad], u1 (n,) [N], cmd (n, 4) [N, N m], q_true (n, 6) [m, rad],
+    estimate and true_disturbance (n, 6) where recorded (else None), and `audit` (see
+    audit())."""
     truncated = []
     return _series(path, read_bag(path, truncated=truncated), truncated, namespace)
 
@@ -107,8 +108,8 @@ def _series(path, data: dict, truncated: list, namespace: str) -> dict:
     stamps, rows, unscorable = [], [], 0
     for s in sorted(set(truth) & set(ref) & set(cmd)):
         try:
-            row = (M.generalized_from_msg(truth[s])[0], M.wrench_from_msg(cmd[s]),
-                   M.reference_from_msg(ref[s]).position)
+            r = M.reference_from_msg(ref[s])
+            row = (M.generalized_from_msg(truth[s])[0], M.wrench_from_msg(cmd[s]), r.position, r.yaw)
         except ValueError:
             unscorable += 1      # a message that does not decode, or holds NaN: never scored
             continue
@@ -119,9 +120,9 @@ def _series(path, data: dict, truncated: list, namespace: str) -> dict:
         rows.append(row)
     if len(stamps) < 2:
         raise ConfigError(f"{path}: fewer than two scorable samples with odometry, reference and command")
-    q_true, cmds, refs = (np.array(col) for col in zip(*rows))
+    q_true, cmds, refs, yaw_ref = (np.array(col) for col in zip(*rows))
     out = {"t": np.array(stamps) * 1e-9, "q_true": q_true, "position": q_true[:, :3],
-           "reference": refs, "u1": cmds[:, 0], "cmd": cmds}
+           "reference": refs, "yaw_reference": yaw_ref, "u1": cmds[:, 0], "cmd": cmds}
     for key, topic in (("estimate", f"{ns}/disturbance"), ("true_disturbance", f"{ns}/ground_truth/disturbance")):
         msgs, _ = _first_per_stamp(data.get(topic, []))
         try:

@@ -338,7 +338,8 @@ def fleet_nodes(context) -> list:
         n = _number({"n": LaunchConfiguration("n").perform(context)}, "n", int)
         if not 1 <= n <= 50:
             raise ConfigError(f"n:={n}: a fleet has 1 to 50 vehicles")
-        members = [(f"uav{k}", {**v, "namespace": f"uav{k}"}, None) for k in range(1, n + 1)]
+        # each odom frame at the origin of world: the fleet views' fixed frame (stack.views)
+        members = [(f"uav{k}", {**v, "namespace": f"uav{k}"}, {"world_frame": WORLD_FRAME}) for k in range(1, n + 1)]
     root = v["bag"] or f"bags/fleet-{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
     ending, actions = Ending(), []
     for k, (name, values, view) in enumerate(members):
