@@ -41,7 +41,7 @@ def test_an_infrastructure_failure_is_left_out_of_its_cell_and_its_pairs():
     assert bs["p_vs_rmfc"] is not None                       # paired on the 5 runs both flew
 
 
-def test_the_table_flies_again_a_flight_the_stack_failed(tmp_path, domain):
+def test_the_table_flies_again_a_flight_the_stack_failed(tmp_path, domain, caplog):
     rclpy = pytest.importorskip("rclpy")
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
     from rclpy.executors import SingleThreadedExecutor
@@ -89,6 +89,10 @@ def test_the_table_flies_again_a_flight_the_stack_failed(tmp_path, domain):
     assert cell["flights"] == 1 and cell["diverged"] == 0 and cell["retries"] == n
     assert cell["ise_median"] == pytest.approx(fly_headless(spec.flights[0])["ise"], rel=1e-9)
     assert f"Infrastructure: {n} flights flown again" in (out / "table.md").read_text()
+    # said in the table's own log (through the progress bars); the nodes' lines are in the worker's file
+    assert f"flown again {n} times after an infrastructure failure" in caplog.text
+    worker_log = (out / "logs" / "ros-worker-1.log").read_text()
+    assert "infrastructure failure" in worker_log and "[plant_node]" in worker_log
 
 
 def test_a_table_run_again_flies_the_flights_the_stack_failed_and_not_the_others(tmp_path):

@@ -114,7 +114,10 @@ def cmd_score(args) -> int:
 
 def cmd_table(args) -> int:
     _experiments("table")
+    import logging
+
     from tqdm import tqdm
+    from tqdm.contrib.logging import logging_redirect_tqdm
 
     from rmfc_ros.experiments.table_run import TableSpec, run_table
     if args.headless and args.ros_all:
@@ -145,8 +148,10 @@ def cmd_table(args) -> int:
         if bars[route].n >= bars[route].total:
             bars[route].close()
     try:
-        r = run_table(spec, out, args.workers, progress=progress, command="rmfc " + " ".join(sys.argv[1:]),
-                      on_plan=on_plan)
+        # the table's warnings (a retried flight) print through the bars instead of across them
+        with logging_redirect_tqdm(loggers=[logging.getLogger("rmfc_ros")]):
+            r = run_table(spec, out, args.workers, progress=progress, command="rmfc " + " ".join(sys.argv[1:]),
+                          on_plan=on_plan)
     finally:
         for route in ("headless", "ros"):
             if route in bars:

@@ -134,12 +134,18 @@ def fly_group(specs: list) -> list[dict]:
                    t_end=float(res.t_end[i])) for i, s in enumerate(specs)]
 
 
-def _init_ros_worker(base_domain: int, counter) -> None:
-    """Each table worker flies on its own DDS domain, so parallel runs cannot hear each other."""
+def _init_ros_worker(base_domain: int, counter, logs: Path) -> None:
+    """Each table worker flies on its own DDS domain, so parallel runs cannot hear each
+    other, and writes what its nodes print (rcutils logs to the process's stderr, not
+    through Python logging) to logs/ros-worker-K.log, not across the progress bars."""
     with counter.get_lock():
         i = counter.value
         counter.value += 1
     os.environ["ROS_DOMAIN_ID"] = str((base_domain + 1 + i) % 101)
+    logs.mkdir(parents=True, exist_ok=True)
+    sink = open(logs / f"ros-worker-{i + 1}.log", "a", buffering=1)
+    for fd in (1, 2):
+        os.dup2(sink.fileno(), fd)
 
 
 class Rows:
@@ -228,8 +234,12 @@ def run_table(spec: TableSpec, out: Path, workers: int, progress=None, command: 
             progress("ros", 0)
         base = int(os.environ.get("ROS_DOMAIN_ID", "0"))
         n = max(1, min(workers, len(todo["ros"])))
-        with ctx.Pool(n, initializer=_init_ros_worker, initargs=(base, ctx.Value("i", 0))) as pool:
+        with ctx.Pool(n, initializer=_init_ros_worker, initargs=(base, ctx.Value("i", 0), out / "logs")) as pool:
             for r in pool.imap(fly_table_run, [(s, out) for s in todo["ros"]]):
+                if r.get("retries"):      # said here: the worker's own log goes to its file
+                    log.warning(f"{r['name']}: flown again {r['retries']} times after an infrastructure failure"
+                                + (f", every time ({r['infrastructure']}): reported, not scored"
+                                   if r.get("infrastructure") else "") + f" (logs in {out / 'logs'})")
                 finished("ros", [r])
     return _write(spec, out, rows, t0, workers, command)
 
