@@ -1,7 +1,8 @@
 # rosdep keys of the Python packages rmfc_ros needs that the rosdistro index (rosdep/python.yaml)
-# has no key for: each installs with pip. Use it by adding one line to rosdep's sources and updating:
-#   echo "yaml file://$(ros2 pkg prefix rmfc_ros)/share/rmfc_ros/rosdep/rmfc_ros.yaml" \
-#     | sudo tee /etc/ros/rosdep/sources.list.d/50-rmfc_ros.list && rosdep update
+# has no key for: each installs with pip. Use it without editing system files: from a workspace
+# holding src/rmfc_ros (README, "The ROS 2 route"),
+#   mkdir -p rosdep && echo "yaml file://$PWD/src/rmfc_ros/rosdep/rmfc_ros.yaml" > rosdep/50-rmfc_ros.list
+#   export ROSDEP_SOURCE_PATH=$PWD/rosdep:/etc/ros/rosdep/sources.list.d && rosdep update
 # The versions this project is tested with are requirements.txt's.
 python3-mcap-pip:
   debian:
