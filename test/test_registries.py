@@ -76,6 +76,23 @@ def test_a_vehicle_file_is_the_controller_model_too():
     assert known < 0.1 * payload and known < 10 * basic
 
 
+def test_a_vehicle_file_may_say_mass_and_inertia(tmp_path):
+    import yaml
+
+    from rmfc_ros.core.validation import ConfigError
+    from rmfc_ros.core.vehicles import vehicle_to_dict
+    d = vehicle_to_dict(load_vehicle("crazyflie"))
+    long = {k: v for k, v in d.items() if k not in ("m", "Ix", "Iy", "Iz")}
+    long.update(mass=d["m"], inertia=[d["Ix"], d["Iy"], d["Iz"]])
+    (tmp_path / "cf.yaml").write_text(yaml.safe_dump(long))
+    assert load_vehicle(str(tmp_path / "cf.yaml")) == load_vehicle("crazyflie")
+    for bad, why in (({**long, "m": 1.0}, "mass and m both given"),
+                     ({**long, "inertia": [1.0, 2.0]}, "inertia must be [Ix, Iy, Iz]")):
+        (tmp_path / "bad.yaml").write_text(yaml.safe_dump(bad))
+        with pytest.raises(ConfigError, match=why.replace("[", r"\[").replace("]", r"\]")):
+            load_vehicle.__wrapped__(str(tmp_path / "bad.yaml"))
+
+
 def test_the_core_and_the_headless_route_import_without_rclpy(tmp_path):
     csv = tmp_path / "short.csv"
     csv.write_text("t,x,y,z\n0,0,0,0\n2,0,0,0.5\n")

@@ -2,8 +2,8 @@
 # Every key is checked; the mixer follows from arm, layout and spins; the controller's
 # nominal model is this vehicle's, with the scenario's model errors.
 source: "where the numbers come from (a paper, a data sheet, a measurement)"
-m: 0.5                   # mass [kg]
-Ix: 0.003                # inertia [kg m^2], body x (FLU)
+m: 0.5                   # mass [kg] (or `mass:`)
+Ix: 0.003                # inertia [kg m^2], body x (FLU) (or `inertia: [Ix, Iy, Iz]`)
 Iy: 0.003
 Iz: 0.006
 thrust_coeff: 8.0e-6     # rotor thrust = thrust_coeff * w^2 [N s^2]

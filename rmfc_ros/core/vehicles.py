@@ -133,15 +133,30 @@ def vehicle_to_dict(v: Vehicle) -> dict:
     return {f.name: plain(getattr(v, f.name)) for f in fields(v)}
 
 
+# the long names a vehicle file may use instead: mass [kg] for m, inertia [kg m^2] for Ix, Iy, Iz
+ALIASES = {"mass": ("m",), "inertia": ("Ix", "Iy", "Iz")}
+
+
 def vehicle_from_dict(d: dict, where: str = "vehicle") -> Vehicle:
     names = {f.name for f in fields(Vehicle)}
+    d = dict(d)
+    for alias, keys in ALIASES.items():
+        if alias not in d:
+            continue
+        if set(keys) & set(d):
+            raise ConfigError(f"{where}: {alias} and {', '.join(sorted(set(keys) & set(d)))} both given; choose one")
+        value = d.pop(alias)
+        values = [value] if len(keys) == 1 else value
+        if not isinstance(values, list) or len(values) != len(keys):
+            raise ConfigError(f"{where}: {alias} must be {'a number' if len(keys) == 1 else '[Ix, Iy, Iz]'}, "
+                              f"got {value!r}")
+        d.update(zip(keys, values))
     unknown = set(d) - names
     if unknown:
         raise ConfigError(f"{where}: unknown keys {sorted(unknown)}; expected {sorted(names)}")
     missing = {"name", "m", "Ix", "Iy", "Iz", "thrust_coeff", "drag_coeff"} - set(d)
     if missing:
         raise ConfigError(f"{where}: missing keys {sorted(missing)}")
-    d = dict(d)
     for k in ("spins", "rotors"):
         if k in d:
             d[k] = tuple(tuple(x) if isinstance(x, list) else x for x in d[k])
