@@ -83,8 +83,11 @@ def test_ros2_launch_flies_a_lockstep_flight_that_scores_as_rmfc_run(colcon_inst
     launched, solo = score_bag(bag), score_bag(tmp_path / "alone")
     assert launched["complete"] and launched["samples"] == 501
     assert launched["ise"] == solo["ise"] and launched["isci"] == solo["isci"]
-    # the launch ends by printing the bag's score, as `rmfc score` does
-    assert f"[launch.user]: {score_line(score_vehicles(bag)[0])}" in p.stdout + p.stderr
+    # the launch ends by printing the bag's score, as `rmfc score` does, and every node ends
+    # by itself with the plant: none is signalled
+    out = p.stdout + p.stderr
+    assert f"[launch.user]: {score_line(score_vehicles(bag)[0])}" in out
+    assert "sending signal" not in out and out.count("process has finished cleanly") == 6, out[-3000:]
 
 
 def test_ros2_launch_refuses_bad_arguments_in_one_line_before_any_node_starts(colcon_install, domain, tmp_path):
@@ -204,6 +207,10 @@ def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_pat
             rates = [float(r) for r in re.findall(r"average rate: ([0-9.]+)", hz)]
             assert rates and 90.0 <= rates[-1] <= 110.0, hz
             assert t_set < 9.0, f"the parameter came too late to test it (t = {t_set:.1f} s)"
+            # deactivated in the square's calm leg (about 14-26 s: no corner), since the plant
+            # then holds the last command for command_timeout: held through a corner's torques
+            # it tilts the vehicle past any bound (sim time <= wall time since the first /tf)
+            time.sleep(max(0.0, 17.0 - (time.monotonic() - on)))
             out = ros2(env, "lifecycle", "set", "/controller_node", "deactivate")
             assert "Transitioning successful" in out.stdout
             rc = launch.wait(timeout=60)
@@ -216,7 +223,8 @@ def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_pat
     series = bag_series(bag)
     t, q = series["t"], series["q_true"]
     tilt = np.hypot(q[:, 3], q[:, 4])
-    after = (t > t_set + 0.5) & (t < float(s["failsafe_t"]))
+    # to the last command the controller sent: the failsafe comes command_timeout (1 s) later
+    after = (t > t_set + 0.5) & (t < float(s["failsafe_t"]) - 1.0)
     # the commanded tilt is bounded at 0.1 rad; the attitude loop overshoots it a little
     # (0.14-0.16 rad seen), against 0.34 rad without the bound
     assert after.sum() > 50 and tilt[after & (t > 5.0)].max() < 0.2
@@ -325,10 +333,9 @@ def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(
                        env={**env, "ROS_DOMAIN_ID": str(domain)}, capture_output=True, text=True, timeout=300)
     errors = [line for line in (p.stdout + p.stderr).splitlines() if "ERROR" in line]
     assert p.returncode == 0, "\n".join(errors[:20]) + "\n...\n" + p.stdout[-2000:] + p.stderr[-2000:]
-    # at the end every node exits by itself on the launch's SIGINT: none escalated to
-    # SIGTERM or SIGKILL, none died
+    # at the end every node exits by itself with its plant: none is signalled, none died
     out = p.stdout + p.stderr
-    assert "sending signal 'SIGTERM'" not in out and "sending signal 'SIGKILL'" not in out, out[-3000:]
+    assert "sending signal" not in out and out.count("process has finished cleanly") == 18, out[-3000:]
     assert "process has died" not in out, out[-3000:]
     solo = score_bag(_solo(tmp_path, "payload", 3.0))
     for k in (1, 2, 3):
