@@ -17,6 +17,7 @@
     vehicle: ardrone                     # vehicle name or YAML whose nominal model the controller has
     autostart: true                      # configure and activate at start; false: wait for `ros2 lifecycle set` or a launch file
     frame_prefix: ''                     # prefix of the frame ids (odom, base_link), e.g. uav1/ in a fleet; the same on every node of a vehicle
+    stop_with_plant: false               # exit once this vehicle's plant_node has put the run's outcome on diagnostics (the launch files set it)
     limits.max_position: 1000.0          # gate bound: |p| from the odom origin [m]; [1.0e-06, 1000000000000.0]; live
     limits.max_speed: 30.0               # gate bound: |v| [m/s]; [1.0e-06, 1000000000000.0]; live
     limits.max_tilt: 1.3962634015954636  # gate bound: |roll|, |pitch| [rad]; [1.0e-06, 1000000000000.0]; live

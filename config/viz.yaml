@@ -4,9 +4,10 @@
 # the others are fixed for the run.
 /**:
   ros__parameters:
-    arm: 0.18         # drawn arm length of the vehicle [m]; [0.01, 10.0]; live
-    world_frame: ''   # a frame shared by a fleet: published on /tf_static as the parent of this vehicle's odom frame at origin.*; empty = none
-    origin.x: 0.0     # x of the odom frame's origin in world_frame [m]; [-1000000.0, 1000000.0]
-    origin.y: 0.0     # y of the odom frame's origin in world_frame [m]; [-1000000.0, 1000000.0]
-    origin.z: 0.0     # z of the odom frame's origin in world_frame [m]; [-1000000.0, 1000000.0]
-    frame_prefix: ''  # prefix of the frame ids (odom, base_link), e.g. uav1/ in a fleet; the same on every node of a vehicle
+    arm: 0.18               # drawn arm length of the vehicle [m]; [0.01, 10.0]; live
+    world_frame: ''         # a frame shared by a fleet: published on /tf_static as the parent of this vehicle's odom frame at origin.*; empty = none
+    origin.x: 0.0           # x of the odom frame's origin in world_frame [m]; [-1000000.0, 1000000.0]
+    origin.y: 0.0           # y of the odom frame's origin in world_frame [m]; [-1000000.0, 1000000.0]
+    origin.z: 0.0           # z of the odom frame's origin in world_frame [m]; [-1000000.0, 1000000.0]
+    frame_prefix: ''        # prefix of the frame ids (odom, base_link), e.g. uav1/ in a fleet; the same on every node of a vehicle
+    stop_with_plant: false  # exit once this vehicle's plant_node has put the run's outcome on diagnostics (the launch files set it)

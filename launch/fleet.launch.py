@@ -24,8 +24,11 @@ gives each vehicle its own vehicle, controller, trajectory and initial position.
 from launch.actions import OpaqueFunction
 
 from launch import LaunchDescription
+from rmfc_ros.experiments.score import report_lines
 from rmfc_ros.stack.launching import fleet_arguments, fleet_nodes
 
 
 def generate_launch_description():
-    return LaunchDescription([*fleet_arguments(), OpaqueFunction(function=fleet_nodes)])
+    # the scores of its bags are printed at the end: report_lines, a layer above stack
+    return LaunchDescription([*fleet_arguments(),
+                              OpaqueFunction(function=fleet_nodes, kwargs={"report": report_lines})])

@@ -24,8 +24,11 @@ plant reported a failed run. A bad argument: one line, exit 2, before any node s
 from launch.actions import OpaqueFunction
 
 from launch import LaunchDescription
+from rmfc_ros.experiments.score import report_lines
 from rmfc_ros.stack.launching import flight_arguments, flight_nodes
 
 
 def generate_launch_description():
-    return LaunchDescription([*flight_arguments(), OpaqueFunction(function=flight_nodes)])
+    # the scores of its bags are printed at the end: report_lines, a layer above stack
+    return LaunchDescription([*flight_arguments(),
+                              OpaqueFunction(function=flight_nodes, kwargs={"report": report_lines})])

@@ -50,7 +50,7 @@ from rmfc_ros.ros.params import (
     limits_from_params,
     live_parameters,
 )
-from rmfc_ros.ros.qos import HEALTH_QOS, LOOP_QOS, PROGRESS_TOPIC, clock_subscription
+from rmfc_ros.ros.qos import LATCHED_MANY_QOS, LOOP_QOS, PROGRESS_TOPIC, clock_subscription
 from rmfc_ros.ros.source_lock import SingleSource
 from sim_node.outputs import PlantOutputs
 from sim_node.peers import Peers
@@ -141,7 +141,7 @@ class PlantNode(Node):
                            self.gate.publishers)
         self.stepper = self._stepper(cfg, follows)
         self._warned = set()           # (topic, node) of foreign publishers warned about
-        self.create_subscription(DiagnosticArray, "diagnostics", self.gate.on_status, HEALTH_QOS)
+        self.create_subscription(DiagnosticArray, "diagnostics", self.gate.on_status, LATCHED_MANY_QOS)
         setters.update({"step_timeout": lambda v: setattr(self.stepper, "step_timeout", v),
                         "command_timeout": lambda v: setattr(self.stepper, "command_timeout", v),
                         "failsafe_duration": lambda v: setattr(self.sup, "failsafe_duration", v),
@@ -181,7 +181,8 @@ class PlantNode(Node):
             for f in self.followers:
                 self.create_subscription(WrenchStamped, f"{f}/ground_truth/cmd_wrench",
                                          (lambda name: lambda m: self.on_follower_applied(name, m))(f), LOOP_QOS)
-                self.create_subscription(DiagnosticArray, f"{f}/diagnostics", self.on_follower_status, HEALTH_QOS)
+                self.create_subscription(DiagnosticArray, f"{f}/diagnostics", self.on_follower_status,
+                                         LATCHED_MANY_QOS)
         kind = LockstepStepper
         if follows:
             self.tick = LeaderClock(present("/clock"))

@@ -22,15 +22,18 @@ from pathlib import Path
 
 import pytest
 
+from rmfc_ros.stack.dependencies import EXPERIMENTS
+
 REPO = Path(__file__).resolve().parents[1]
 PACKAGES = ("rmfc_ros", "sim_node")
 # lowest first: a module may import its own layer and the ones before it
 LAYERS = (("core", ("rmfc_ros.core", "rmfc_ros")), ("bag", ("rmfc_ros.bag",)),
           ("ros runtime", ("rmfc_ros.ros",)), ("nodes and plant", ("rmfc_ros.ros.nodes", "sim_node")),
-          ("stack", ("rmfc_ros.stack",)), ("experiments", ("rmfc_ros.experiments",)), ("cli", ("rmfc_ros.cli",)))
-# what a function may import where it is used: dependencies a user may lack (plots, Dask,
-# tf2_msgs, a ROS install's ament index, rclpy's experimental executor)
-OPTIONAL = ("matplotlib", "pyarrow", "distributed", "dask", "tf2_msgs", "ament_index_python", "rclpy.experimental")
+          ("stack", ("rmfc_ros.stack",)), ("experiments", ("rmfc_ros.experiments",)), ("api", ("rmfc_ros.api",)),
+          ("cli", ("rmfc_ros.cli",)))
+# what a function may import where it is used: dependencies a user may lack (the experiments
+# extra, tf2_msgs, a ROS install's ament index, rclpy's experimental executor)
+OPTIONAL = (*(d.module for d in EXPERIMENTS), "dask", "tf2_msgs", "ament_index_python", "rclpy.experimental")
 DEFERRED = "# deferred:"     # an import kept out of the module top on purpose, saying why
 SMALL = ("sim_node", "rmfc_ros/ros", "rmfc_ros/stack")
 MAX_CLASS, MAX_FUNCTION = 250, 60

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import os
 import sys
 import time
@@ -114,12 +115,10 @@ def cmd_score(args) -> int:
 
 def cmd_table(args) -> int:
     _experiments("table")
-    import logging
-
     from tqdm import tqdm
     from tqdm.contrib.logging import logging_redirect_tqdm
 
-    from rmfc_ros.experiments.table_run import TableSpec, run_table
+    from rmfc_ros.experiments.table_run import TableSpec, run_table  # deferred: needs the experiments extra
     if args.headless and args.ros_all:
         raise ConfigError("--headless and --ros-all: choose one")
     route = "headless" if args.headless else "ros" if args.ros_all else "protocol"
@@ -192,7 +191,7 @@ def cmd_replay(args) -> int:
 
 def cmd_plot(args) -> int:
     _experiments("plot")
-    from rmfc_ros.experiments.plots import plot_bags
+    from rmfc_ros.experiments.plots import plot_bags  # deferred: needs the experiments extra
     drawn = plot_bags(_bags(args.bags), args.out, animated=args.animate)
     print(f"wrote {', '.join(sorted(drawn))} to {args.out}")
     return 0
@@ -202,7 +201,7 @@ def cmd_tune(args) -> int:
     _experiments("tune")
     from tqdm import tqdm
 
-    from rmfc_ros.experiments.tuning import gains_document, tune
+    from rmfc_ros.experiments.tuning import gains_document, tune  # deferred: needs the experiments extra
     for name in ("generations", "population", "workers", "seeds"):
         if getattr(args, name) < 1:
             raise ConfigError(f"--{name} must be >= 1")
@@ -237,7 +236,7 @@ def cmd_sweep(args) -> int:
     _experiments("sweep")
     from tqdm import tqdm
 
-    from rmfc_ros.experiments.sweep import load_spec, plan, run_sweep
+    from rmfc_ros.experiments.sweep import load_spec, plan, run_sweep  # deferred: needs the experiments extra
     spec = load_spec(args.spec)
     if args.workers < 1:
         raise ConfigError("--workers must be >= 1")

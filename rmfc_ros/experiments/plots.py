@@ -27,6 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from rmfc_ros.bag.mcap_io import read_bag  # noqa: E402
+from rmfc_ros.core.rotations import rotation  # noqa: E402
 from rmfc_ros.experiments.score import bag_series, vehicle_series  # noqa: E402
 from rmfc_ros.stack.views import PLOTS  # noqa: E402
 
@@ -217,8 +218,6 @@ def animate(series: dict, label: str, path, step: float = 0.25, fps: int = 20) -
     the flown attitude) moving along the flown path, the reference dashed, a frame every
     `step` s of sim time. Returns the number of frames."""
     from matplotlib.animation import FuncAnimation, PillowWriter
-
-    from rmfc_ros.core.rotations import rotation
     t, pos, q = series["t"], series["position"], series["q_true"]
     ks = np.searchsorted(t, np.arange(t[0], t[-1] + 1e-9, step))
     ks = ks[ks < len(t)]

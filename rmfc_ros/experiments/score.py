@@ -257,3 +257,8 @@ def score_line(r: dict) -> str:
     if not r["complete"]:
         line += " -- INCOMPLETE: " + "; ".join(r["problems"])
     return line
+
+
+def report_lines(bag) -> list[str]:
+    """score_line of every vehicle of a bag (what a launch prints at its end)."""
+    return [score_line(r) for r in score_vehicles(bag)]

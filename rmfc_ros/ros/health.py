@@ -35,8 +35,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.decode import UNNAMED, no_answer_value
-from rmfc_ros.ros.qos import HEALTH_QOS
+from rmfc_ros.ros.decode import UNNAMED, no_answer_value, statuses
+from rmfc_ros.ros.qos import HEALTH_QOS, LATCHED_MANY_QOS
 
 IGNORED_TOPICS = ("/rosout", "/parameter_events")
 READY = "links matched"
@@ -220,3 +220,20 @@ def reported_endpoints(values: dict) -> dict:
             n, m = v.split()
             out[k] = (int(n), int(m))
     return out
+
+
+def stop_with_plant(node, wanted: bool) -> None:
+    """With `wanted` (the node's stop_with_plant): node.done once its namespace's
+    plant_node has put the run's outcome on diagnostics, so run_node ends the node as the
+    plant ends itself, and a launch has no node left to signal."""
+    if not wanted:
+        return
+    plant = f"{node.get_namespace().rstrip('/')}/plant_node"
+
+    def on_status(msg: DiagnosticArray) -> None:
+        if "outcome" in statuses(msg).get(plant, (None, None, {}))[2]:
+            node.done = True
+    # every node of the vehicle reports on diagnostics: a reader of depth 1 (HEALTH_QOS)
+    # keeps only the newest status, and on a busy machine another node's overwrote the
+    # plant's outcome before it was taken
+    node.create_subscription(DiagnosticArray, "diagnostics", on_status, LATCHED_MANY_QOS)

@@ -139,6 +139,9 @@ def live_parameters(node, spec: tuple, setters: dict, unlocked=None) -> None:
 # ---- specs shared by several nodes -------------------------------------------------------
 FRAME_PARAMS = (Param("frame_prefix", "", "prefix of the frame ids (odom, base_link), e.g. uav1/ in a fleet; "
                       "the same on every node of a vehicle"),)
+# the nodes that serve a flight (trajectory, controller, estimator, viz) end with it in a launch
+END_PARAMS = (Param("stop_with_plant", False, "exit once this vehicle's plant_node has put the run's outcome on "
+                    "diagnostics (the launch files set it)"),)
 
 
 # the input/output gates' bounds (rmfc_ros.core.safety.Limits), one live parameter per field

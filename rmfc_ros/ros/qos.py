@@ -61,6 +61,12 @@ STATIC_TF_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability
 # kept for late joiners, so a plant started after the others still hears that they are ready.
 HEALTH_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                         reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# A latched topic of several senders (every node's diagnostics, each vehicle's /tf_static)
+# as it is read, or replayed from one bag: transient local, deep as tf2's static listener,
+# since depth 1 keeps only the newest sample of a keyless topic and a burst of them (one
+# from each sender) left one
+LATCHED_MANY_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # The recorder's progress: the newest sample it holds (lockstep flow control, plant_node).
 PROGRESS_TOPIC = "recorder/progress"
 

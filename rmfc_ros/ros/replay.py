@@ -28,7 +28,7 @@ from rosgraph_msgs.msg import Clock
 from rmfc_ros.bag.mcap_io import bag_messages, message_class
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.qos import HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS
+from rmfc_ros.ros.qos import LATCHED_MANY_QOS, LATCHED_TOPICS, LOOP_QOS
 
 
 def raw_messages(paths, topics=None) -> list[tuple[int, str, str, bytes]]:
@@ -61,7 +61,7 @@ class Replayer:
                 # a latched topic (reference_path) goes out as it was recorded: transient local
                 latched = any(topic == t or topic.endswith("/" + t) for t in LATCHED_TOPICS)
                 self.pubs[topic] = node.create_publisher(message_class(tname), topic,
-                                                         HEALTH_QOS if latched else LOOP_QOS)
+                                                         LATCHED_MANY_QOS if latched else LOOP_QOS)
         # a replay without the bag's /clock still drives sim-time subscribers
         self.own_clock = "/clock" not in self.pubs
         if self.own_clock:

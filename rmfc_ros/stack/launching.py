@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import launch.logging
-from launch.actions import DeclareLaunchArgument, EmitEvent, LogInfo, OpaqueFunction, RegisterEventHandler
+from launch.actions import DeclareLaunchArgument, EmitEvent, LogInfo, OpaqueFunction, RegisterEventHandler, TimerAction
 from launch.event_handlers import OnProcessExit, OnProcessStart
 from launch.events import Shutdown
 from launch.substitutions import LaunchConfiguration
@@ -46,7 +46,6 @@ from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
-from rmfc_ros.experiments.score import score_line, score_vehicles
 from rmfc_ros.stack.params import checked_params_files, node_params
 
 # launch argument -> (default, description)
@@ -74,18 +73,58 @@ MANAGED = ("controller_node", "estimator_node")
 # within its 100 ms max_blocking_time (ros2/rmw_fastrtps#706), which on a busy machine
 # left a fleet's controller inactive until the plant's start timeout
 CALL_WAIT = 2.0
+# [s] after the plants and recorders have ended, how long the other nodes have to end by
+# themselves (stop_with_plant) before the launch signals them
+END_WAIT = 5.0
 BRING_UP = {"unconfigured": Transition.TRANSITION_CONFIGURE, "inactive": Transition.TRANSITION_ACTIVATE}
 
 
 @dataclass
 class Ending:
-    """What a launch waits for before it ends, shared by a fleet's flights: `expected`
-    exits (each flight's plant, and its recorder if recorded), those seen, the bags to
-    score then."""
+    """How a launch ends, shared by a fleet's flights: once every flight's `enders` (its
+    plant, and its recorder if recorded) have exited, the scores are printed (report: bag
+    -> lines); once all their `nodes` have (each ends by itself with its plant:
+    stop_with_plant), the launch shuts down with nothing left to signal, or END_WAIT s
+    after the enders at the latest."""
 
-    expected: int = 0
+    vehicles: int = 1
+    report: object = None
+    enders: set = field(default_factory=set)
+    nodes: set = field(default_factory=set)
     exits: dict = field(default_factory=dict)
     bags: list = field(default_factory=list)
+    announced: bool = False
+    shut: bool = False
+
+    def exited(self, node: str, returncode: int, bag) -> list | None:
+        """The actions once `node` (with its namespace) has exited; FlightFailed for a plant
+        that failed its run or a recorder that could not record it all."""
+        self.exits[node] = returncode
+        if node.endswith("plant_node") and returncode != 0:
+            kept = f"; {bag} holds what was recorded" if bag else ""
+            raise FlightFailed(f"{node} ended the run as failed (exit {returncode}){kept}")
+        if node.endswith("recorder_node") and returncode != 0:
+            raise FlightFailed(f"{node} exited {returncode}: {bag} is not the whole flight (its log says why)")
+        done = []
+        if not self.announced and self.enders <= set(self.exits):
+            self.announced = True
+            what = f"fleet of {self.vehicles} complete" if self.vehicles > 1 else \
+                f"flight complete: {bag}" if bag else "flight complete (not recorded)"
+            done += [LogInfo(msg=what), *_scores(self.bags, self.report),
+                     TimerAction(period=END_WAIT, actions=[self.shutdown("nodes left after the flight")])]
+        if self.nodes <= set(self.exits):
+            done.append(self.shutdown("every node of the flight has ended"))
+        return done or None
+
+    def shutdown(self, reason: str) -> OpaqueFunction:
+        """A Shutdown, once: the timer's and the last node's may both come (a second one
+        fails the launch: "Cannot shutdown a ROS adapter that is not running")."""
+        def once(context):
+            if self.shut:
+                return None
+            self.shut = True
+            return [EmitEvent(event=Shutdown(reason=reason))]
+        return OpaqueFunction(function=once)
 
 
 class FlightFailed(RuntimeError):
@@ -130,30 +169,31 @@ def checked(build):
     is running yet that an immediate exit could leave behind."""
     def run(context, *args, **kwargs):
         try:
-            return build(context)
+            return build(context, **kwargs)
         except ConfigError as e:
             print(f"ros2 launch rmfc_ros: error: {e}", file=sys.stderr, flush=True)
             os._exit(2)
     return run
 
 
-def _scores(bags: list) -> list:
-    """LogInfo of each recorded vehicle's ISE and ISCI, as `rmfc score` prints them."""
+def _scores(bags: list, report) -> list:
+    """LogInfo of each line report(bag) gives (the launch files': each vehicle's ISE and
+    ISCI, as `rmfc score` prints them; scoring is a layer above this one)."""
     lines = []
-    for bag in bags:
+    for bag in bags if report else ():
         try:
-            lines += [score_line(r) for r in score_vehicles(bag)]
+            lines += report(bag)
         except ConfigError as e:
             lines.append(f"{bag}: not scored ({e})")
     return [LogInfo(msg=line) for line in lines]
 
 
-def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None = None,
-                   ending: Ending | None = None, vehicles: int = 1, view: dict | None = None) -> list:
+def flight_actions(v: dict, fleet: dict | None = None, ending: Ending | None = None, view: dict | None = None,
+                   vehicles: int = 1, report=None) -> list:
     """launch_ros Nodes of one flight (v: the ARGUMENTS' values as strings) and the event
-    handlers that end it: the scores and a shutdown once every plant and recorder of the
-    launch has exited (`ending`, shared by a fleet's `vehicles` flights). fleet: the
-    plant's fleet parameters; view: viz_node's placement (world_frame, origin.*)."""
+    handlers that end it (`ending`, shared by a fleet's flights; else one of `vehicles`
+    and `report`, see Ending). fleet: the plant's fleet parameters; view: viz_node's
+    placement (world_frame, origin.*)."""
     recorded = _flag(v, "record")
     bag = (v["bag"] or f"bags/{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}") \
         if recorded else None
@@ -166,8 +206,8 @@ def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None 
     managed = _flag(v, "managed")
     nodes, driving = {}, []
     for name, params in specs:
-        if name == "recorder_node":
-            params = {**params, "stop_with_plant": True}
+        if name != "plant_node":
+            params = {**params, "stop_with_plant": True}      # every node ends with its plant
         if name == "viz_node" and view:
             params = {**params, **view}
         kw = dict(package="rmfc_ros", executable=name, name=name, namespace=ns, output="screen",
@@ -178,31 +218,13 @@ def flight_actions(v: dict, shutdown_when_done: bool = True, fleet: dict | None 
         else:
             nodes[name] = Node(parameters=[params, *files], **kw)
     where = f"{ns}/" if ns else ""
-    ending = Ending() if ending is None else ending
-    enders = ("plant_node", "recorder_node") if recorded else ("plant_node",)
-    ending.expected += len(enders)
+    ending = Ending(vehicles, report) if ending is None else ending
+    ending.enders |= {where + n for n in (("plant_node", "recorder_node") if recorded else ("plant_node",))}
+    ending.nodes |= {where + n for n in nodes}
     ending.bags += [bag] if recorded else []
-
-    def on_exit(name):
-        def cb(event, context):
-            ending.exits[where + name] = event.returncode
-            kept = f"; {bag} holds what was recorded" if recorded else ""
-            if name == "plant_node" and event.returncode != 0:
-                raise FlightFailed(f"{where}plant_node ended the run as failed (exit {event.returncode}){kept}")
-            if name == "recorder_node" and event.returncode != 0:
-                raise FlightFailed(f"{where}recorder_node exited {event.returncode}: {bag} is not the whole "
-                                   "flight (its log says why)")
-            if len(ending.exits) < ending.expected:
-                return None
-            what = (f"flight complete: {bag}" if recorded else "flight complete (not recorded)") if vehicles == 1 \
-                else f"fleet of {vehicles} complete"
-            done = [LogInfo(msg=what), *_scores(ending.bags)]
-            if shutdown_when_done:
-                done.append(EmitEvent(event=Shutdown(reason="the flight is over")))
-            return done
-        return cb
-
-    handlers = [RegisterEventHandler(OnProcessExit(target_action=nodes[n], on_exit=on_exit(n))) for n in enders]
+    handlers = [RegisterEventHandler(OnProcessExit(
+        target_action=node, on_exit=lambda event, _, name=where + name: ending.exited(name, event.returncode, bag)))
+        for name, node in nodes.items()]
     return [*nodes.values(), *driving, *handlers]
 
 
@@ -255,9 +277,9 @@ def _call(client, request, context):
 
 
 @checked
-def flight_nodes(context) -> list:
-    """OpaqueFunction of sim.launch.py."""
-    return flight_actions(_values(context))
+def flight_nodes(context, report=None) -> list:
+    """OpaqueFunction of sim.launch.py; report as flight_actions's."""
+    return flight_actions(_values(context), report=report)
 
 
 def fleet_arguments() -> list:
@@ -326,7 +348,7 @@ def fleet_file(path: str, v: dict) -> list[tuple[str, dict, dict]]:
 
 
 @checked
-def fleet_nodes(context) -> list:
+def fleet_nodes(context, report=None) -> list:
     """OpaqueFunction of fleet.launch.py: the vehicles of `fleet:=FILE` (fleet_file), or n
     alike in namespaces uav1..uavn, on one clock (the first one's plant leads, plant_node's
     fleet), each with its own bag <bag>/<name> and frame ids <name>/odom, <name>/base_link."""
@@ -341,9 +363,8 @@ def fleet_nodes(context) -> list:
         # each odom frame at the origin of world: the fleet views' fixed frame (stack.views)
         members = [(f"uav{k}", {**v, "namespace": f"uav{k}"}, {"world_frame": WORLD_FRAME}) for k in range(1, n + 1)]
     root = v["bag"] or f"bags/fleet-{v['scenario']}-{v['controller']}-{time.strftime('%Y%m%d-%H%M%S')}"
-    ending, actions = Ending(), []
+    ending, actions = Ending(len(members), report), []
     for k, (name, values, view) in enumerate(members):
         role = ({"fleet": ",".join(f"/{other}" for other, _, _ in members[1:])} if k == 0 else {"clock": "follow"})
-        actions += flight_actions({**values, "bag": f"{root}/{name}"}, fleet=role, ending=ending,
-                                  vehicles=len(members), view=view)
+        actions += flight_actions({**values, "bag": f"{root}/{name}"}, fleet=role, ending=ending, view=view)
     return actions

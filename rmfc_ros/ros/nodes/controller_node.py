@@ -32,15 +32,23 @@ from rmfc_ros.core.safety import OdomGate, StampGate, check_command, saturate_co
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.control_params import CONTROL_PARAMS, control_params, declare_control_params
-from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.health import Health, stop_with_plant
 from rmfc_ros.ros.inputs import estimate_input, odom_input, reference_input
 from rmfc_ros.ros.lifecycle import AUTOSTART, ManagedNode
 from rmfc_ros.ros.lifetime import run_node
-from rmfc_ros.ros.params import FRAME_PARAMS, LIMIT_PARAMS, frames_from_params, limits_from_params, live_parameters
+from rmfc_ros.ros.params import (
+    END_PARAMS,
+    FRAME_PARAMS,
+    LIMIT_PARAMS,
+    declare,
+    frames_from_params,
+    limits_from_params,
+    live_parameters,
+)
 from rmfc_ros.ros.qos import LOOP_QOS
 from rmfc_ros.ros.sim_clock import SimClock
 
-PARAMS = (*CONTROL_PARAMS, AUTOSTART, *FRAME_PARAMS, *LIMIT_PARAMS)
+PARAMS = (*CONTROL_PARAMS, AUTOSTART, *FRAME_PARAMS, *END_PARAMS, *LIMIT_PARAMS)
 
 
 class ControllerNode(ManagedNode):
@@ -50,6 +58,7 @@ class ControllerNode(ManagedNode):
         self.health = Health(self)
         self.limits, setters = limits_from_params(self)
         self.frames = frames_from_params(self)
+        stop_with_plant(self, declare(self, END_PARAMS[0]))
         setters["feedforward"] = lambda v: self.ctrl is not None and setattr(self.ctrl, "feedforward", bool(v))
         setters["max_tilt"] = lambda v: self.ctrl is not None and setattr(self.ctrl, "max_tilt", float(v))
         declare_control_params(self)

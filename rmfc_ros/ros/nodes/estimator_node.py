@@ -31,13 +31,15 @@ from rmfc_ros.core.safety import OdomGate, check_estimate
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.control_params import CONTROL_PARAMS, control_params, declare_control_params
-from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.health import Health, stop_with_plant
 from rmfc_ros.ros.inputs import odom_input, wrench_input
 from rmfc_ros.ros.lifecycle import AUTOSTART, ManagedNode
 from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import (
+    END_PARAMS,
     FRAME_PARAMS,
     LIMIT_PARAMS,
+    declare,
     fixed,
     frames_from_params,
     limits_from_params,
@@ -48,7 +50,7 @@ from rmfc_ros.ros.sim_clock import SimClock
 from rmfc_ros.ros.source_lock import SingleSource
 
 # the controller's parameters (the estimator runs the mode that goes with the law), read once
-PARAMS = (*fixed(CONTROL_PARAMS), AUTOSTART, *FRAME_PARAMS, *LIMIT_PARAMS)
+PARAMS = (*fixed(CONTROL_PARAMS), AUTOSTART, *FRAME_PARAMS, *END_PARAMS, *LIMIT_PARAMS)
 
 
 class EstimatorNode(ManagedNode):
@@ -58,6 +60,7 @@ class EstimatorNode(ManagedNode):
         self.health = Health(self)
         self.limits, setters = limits_from_params(self)
         self.frames = frames_from_params(self)
+        stop_with_plant(self, declare(self, END_PARAMS[0]))
         declare_control_params(self)
         live_parameters(self, PARAMS, setters, unlocked=lambda: not self.configured)
         self.start()

@@ -49,7 +49,15 @@ from rmfc_ros.ros.decode import statuses
 from rmfc_ros.ros.health import Health, endpoint_name
 from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import Param, declare_params, live_parameters
-from rmfc_ros.ros.qos import HEALTH_QOS, LATCHED_TOPICS, LOOP_QOS, PROGRESS_TOPIC, TOPICS, overridable, view_topics
+from rmfc_ros.ros.qos import (
+    LATCHED_MANY_QOS,
+    LATCHED_TOPICS,
+    LOOP_QOS,
+    PROGRESS_TOPIC,
+    TOPICS,
+    overridable,
+    view_topics,
+)
 
 ARRAY_TYPES = ("tf2_msgs/msg/TFMessage", "visualization_msgs/msg/MarkerArray")
 
@@ -105,12 +113,12 @@ class RecorderNode(Node):
         wall = WallClock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.25, self.name_publishers, clock=wall)
         if self.stop_with_plant:
-            self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, HEALTH_QOS)
+            self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, LATCHED_MANY_QOS)
             self.create_timer(0.05, self.check_end, clock=wall)
         for t, tname in topics.items():
             # /clock takes qos_overrides (qos.clock_subscription): best effort in realtime
             qos = (overridable(LOOP_QOS) if t == "/clock" else
-                   {"qos_profile": HEALTH_QOS if t in LATCHED_TOPICS else LOOP_QOS})
+                   {"qos_profile": LATCHED_MANY_QOS if t in LATCHED_TOPICS else LOOP_QOS})
             self.create_subscription(message_class(tname), t, self._writer_for(names[t], tname in ARRAY_TYPES),
                                      raw=True, event_callbacks=self._events(names[t]), **qos)
 

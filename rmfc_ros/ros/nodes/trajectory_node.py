@@ -27,9 +27,10 @@ from rmfc_ros.core.safety import check_reference
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.health import Health
+from rmfc_ros.ros.health import Health, stop_with_plant
 from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import (
+    END_PARAMS,
     FRAME_PARAMS,
     LIMIT_PARAMS,
     Param,
@@ -44,7 +45,7 @@ from rmfc_ros.ros.sim_clock import SimClock
 PARAMS = (Param("trajectory", DEFAULT_TRAJECTORY, "trajectory kind, preset, or YAML/CSV file"),
           Param("period", 0.01, "the flight's control period [s]: a /clock tick further past the last one is "
                 "refused", (0.001, 0.1)),
-          *FRAME_PARAMS, *LIMIT_PARAMS)
+          *FRAME_PARAMS, *END_PARAMS, *LIMIT_PARAMS)
 
 
 class TrajectoryNode(Node):
@@ -53,6 +54,7 @@ class TrajectoryNode(Node):
         name, period = declare(self, PARAMS[0]), declare(self, PARAMS[1])
         self.limits, setters = limits_from_params(self)
         self.frames = frames_from_params(self)
+        stop_with_plant(self, declare(self, END_PARAMS[0]))
         live_parameters(self, PARAMS, setters)
         try:
             self.traj = load_trajectory(name)
