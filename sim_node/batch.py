@@ -18,8 +18,9 @@ stage times (integer ns).
 
 A second implementation of the plant's equations, kept because one vehicle is measured
 faster in float math (Quadrotor: 0.19 s per 40 s flight) than as a batch of one here
-(bench/batch.py prints both); test_batch.py holds the two equal to 1e-9 m.
-Motor lag is not batched (no vehicle file uses it): a vehicle with one is refused.
+(bench/batch.py prints both); test_batch.py holds the two equal to 1e-9 m, with and
+without motor lag (a first-order lag of each rotor's speed towards its command, time
+constant motor_time_constant; 0 = the rotors follow at once, as in the paper).
 """
 from __future__ import annotations
 
@@ -35,14 +36,12 @@ class BatchPlant:
     and air(t) -> (N, 3) [m/s] or None (the disturbances' batch forms).
 
     Stored as (16, N) (one contiguous row per state variable: measured 3x faster than
-    (N, 16) columns); `state` is its (N, 16) view. The rotor speeds are constant over a
-    step (no motor lag), so thrust, torques and the rotors' momentum are computed once a
-    step, not once an RK4 stage.
+    (N, 16) columns); `state` is its (N, 16) view. Without motor lag the rotor speeds are
+    constant over a step, so thrust, torques and the rotors' momentum are computed once a
+    step; with it (any vehicle of the batch), once an RK4 stage from the state's speeds.
     """
 
     def __init__(self, vehicles: list[Vehicle], masses, accel=None, air=None):
-        if any(v.motor_time_constant > 0 for v in vehicles):
-            raise ConfigError("the batched plant has no motor lag: motor_time_constant must be 0")
         if len({v.substeps for v in vehicles}) != 1:
             raise ConfigError("one batch flies one number of RK4 substeps")
         self.n = len(vehicles)
@@ -59,6 +58,9 @@ class BatchPlant:
         self.spins = np.array([[r[2] for r in v.rotors] for v in vehicles]).T    # (4, N)
         self.Jr = f("rotor_inertia") * np.array([v.gyroscopic for v in vehicles], float)
         self.max_speed2 = (f("max_speed_factor") * np.array([v.hover_speed for v in vehicles])) ** 2
+        tau = f("motor_time_constant")
+        self.lag = tau > 0.0                                             # (N,)
+        self.tau = np.where(self.lag, tau, 1.0)
         self.accel, self.air = accel, air
         self.x = np.zeros((16, self.n))
         self.x[12:] = np.sqrt(self.mass * self.g / (4.0 * self.b))
@@ -113,18 +115,30 @@ class BatchPlant:
         out[12:] = 0.0
         return out
 
+    def lagged(self, x: np.ndarray, t: float, rot: np.ndarray) -> np.ndarray:
+        """dx/dt (16, N) with motor lag: a lagging vehicle's rotors turn at the state's
+        speeds x[12:16] and tend to the command rot (4, N) with its time constant; the
+        others' at rot."""
+        speeds = np.where(self.lag, x[12:16], rot)
+        out = self.derivative(x, t, self._rotor_terms(speeds))
+        out[12:] = np.where(self.lag, (rot - x[12:16]) / self.tau, 0.0)
+        return out
+
     def step(self, cmd: np.ndarray, t: float, dt: float) -> None:
         """Hold cmd (N, 4) over [t, t + dt]; RK4 substeps at Quadrotor's stage times."""
         rot = self.rotor_command(cmd)
-        terms = self._rotor_terms(rot)
         n = self.substeps
         h = dt / n
-        x, f = self.x, self.derivative
+        x = self.x
+        if self.lag.any():
+            f, arg = self.lagged, rot
+        else:
+            f, arg = self.derivative, self._rotor_terms(rot)
         for t1, tm, t4 in substep_times(t, dt, n):
-            k1 = f(x, t1, terms)
-            k2 = f(x + 0.5 * h * k1, tm, terms)
-            k3 = f(x + 0.5 * h * k2, tm, terms)
-            k4 = f(x + h * k3, t4, terms)
+            k1 = f(x, t1, arg)
+            k2 = f(x + 0.5 * h * k1, tm, arg)
+            k3 = f(x + 0.5 * h * k2, tm, arg)
+            k4 = f(x + h * k3, t4, arg)
             x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        x[12:16] = rot
+        x[12:16] = np.where(self.lag, x[12:16], rot)
         self.x = x

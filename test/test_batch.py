@@ -60,6 +60,30 @@ def test_vehicle_i_of_a_batch_is_the_scalar_run(controller, kind):
         assert out.fitness[i] == pytest.approx(log.fitness(), rel=1e-9, abs=1e-15)
 
 
+@pytest.mark.parametrize("controller", ["rmfc", "bs", "indi"])
+def test_motor_lag_in_a_batch_is_the_scalar_run(controller):
+    """Rotors that lag their command (first order, each vehicle its time constant, one
+    vehicle without) fly as the scalar plant's, which integrates the rotor speeds too.
+    (At 50 ms the F450 under R-MFC or INDI nearly diverges, 3-7 m of error, and the two
+    routes part at 1e-5 m: rounding grown by a loop near its limit, not a difference.)"""
+    from dataclasses import replace
+    opts = ControlOptions(controller=controller)
+    traj = load_trajectory("square")
+    cs = [Case(c.scenario, replace(c.vehicle, motor_time_constant=tau), c.gains)
+          for c, tau in zip(cases(controller, "wind"), (0.02, 0.0, 0.03))]
+    out = simulate_batch(cs, opts, traj, duration=12.0, log=True)
+    rms = []
+    for i, c in enumerate(cs):
+        log = simulate(c.scenario, opts, c.gains, vehicle=c.vehicle, trajectory=traj, duration=12.0)
+        assert not log.diverged and not out.diverged[i]
+        np.testing.assert_allclose(out.log["q_true"][i], log.q_true, atol=1e-9, rtol=0)
+        assert out.ise[i] == pytest.approx(log.ise(), rel=1e-9, abs=1e-15)
+        rms.append(log.ise())
+    lagless = simulate(cs[0].scenario, opts, cs[0].gains, vehicle=replace(cs[0].vehicle, motor_time_constant=0.0),
+                       trajectory=traj, duration=12.0)
+    assert rms[0] != lagless.ise()          # the lag changes the flight
+
+
 def test_a_diverging_vehicle_stops_counting_where_the_scalar_run_stops():
     from rmfc_ros.core.scenario import load_scenario
     opts = ControlOptions(controller="rmfc", estimator_mode="literal")   # kappa = 0: unstable
