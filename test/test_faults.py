@@ -41,9 +41,10 @@ from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments.closed_loop import simulate
 from rmfc_ros.experiments.score import bag_series, score_bag
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.lifetime import close_nodes
+from rmfc_ros.ros.lifetime import TEARDOWN_TIMEOUT, close_nodes
 from rmfc_ros.ros.qos import LOOP_QOS
 from rmfc_ros.stack.processes import run_processes
+from sim_node.plant_node import CLOSE_WAIT
 
 DURATION = 6.0
 # the gate tests: what the gates and the command source lock hold with the deny policy off
@@ -199,12 +200,15 @@ def test_controller_killed_in_realtime_gives_a_failsafe_and_a_failed_run(tmp_pat
     assert not s["complete"] and s["outcome"] == "failed" and "failsafe" in s["reason"]
     t_fs = float(s["failsafe_t"])
     assert marks["kill_t"] <= t_fs <= marks["kill_t"] + 0.2 + 0.05      # command_timeout 0.2 s
-    # the plant exits within 1 s of the failsafe (it flies it for failsafe_duration, 0.5 s);
-    # the failsafe's wall time is its log line's stamp. (The kill itself stalled the
-    # plant's next tick by 1.0 s in one run: README "Faults and bad input".)
+    # the plant exits within what its ending allows after the failsafe: flying it for
+    # failsafe_duration (0.5 s), flushing (CLOSE_WAIT) and the bounded teardown
+    # (TEARDOWN_TIMEOUT), and 0.2 s for the interpreter to exit: 1.25 s (a fresh-clone run
+    # took 1.13 s, its plant overrunning 30 ticks as the node processes started). The
+    # failsafe's wall time is its log line's stamp. (The kill itself stalled the plant's
+    # next tick by 1.0 s in one run: README "Faults and bad input".)
     line = next(ln for ln in plant_log(bag).splitlines() if "FAILSAFE" in ln)
     failsafe_wall = float(line.split("] [", 1)[1].split("]", 1)[0])
-    assert marks["exit_wall"] - failsafe_wall <= 1.0, plant_log(bag)
+    assert marks["exit_wall"] - failsafe_wall <= 0.5 + CLOSE_WAIT + TEARDOWN_TIMEOUT + 0.2, plant_log(bag)
     truth = read_bag(bag, topics=["/ground_truth/odom"])["/ground_truth/odom"]
     after = [m for _, m in truth if M.to_ns(m.header.stamp) * 1e-9 >= t_fs]
     assert len(after) >= 40

@@ -48,7 +48,8 @@ def test_every_python_dependency_is_a_rosdep_key_and_every_requirement_has_one()
         assert key.endswith("-pip") and set(rule) == {"debian", "ubuntu"}
     for line in (REPO / "requirements.txt").read_text().split():
         dist = line.split("==")[0]
-        if dist.startswith(("ros-jazzy-", "colcon-")) or dist in ("flake8", "pydocstyle"):
+        # the build, lint and dependency tools themselves (what reads package.xml has no key in it)
+        if dist.startswith(("ros-jazzy-", "colcon-")) or dist in ("flake8", "pydocstyle", "rosdep"):
             continue
         assert DISTRIBUTION_KEYS.get(dist) in keys, f"{dist} (requirements.txt) has no key in package.xml"
 
