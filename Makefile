@@ -48,7 +48,7 @@ ros2-tools: setup
 # the suite as a ROS user runs it: colcon build, then colcon test, in a temporary workspace
 # (plain pytest where no ROS 2 command line exists): TEST_JOBS tests at a time (each on its own
 # DDS domains), then the wall-clock ones (realtime flights, exit-time bounds) alone.
-# TEST_JOBS=2 takes 15 min instead of about 23 here, but its fresh-clone runs still found
+# TEST_JOBS=2 takes about 15 min instead of 27 here, but its fresh-clone runs still found
 # a test racing the other worker now and then, so CI runs one at a time.
 TEST_JOBS ?= 1
 test: ros2-tools
