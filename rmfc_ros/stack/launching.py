@@ -318,7 +318,7 @@ def fleet_file(path: str, v: dict) -> list[tuple[str, dict, dict]]:
     if not isinstance(doc.get("vehicles"), dict) or not doc["vehicles"]:
         raise ConfigError(f"fleet file {path}: expected a mapping 'vehicles:' of names to vehicles")
     world = str(doc.get("world_frame", WORLD_FRAME))
-    out = []
+    out, seconds = [], []
     for name, spec in doc["vehicles"].items():
         spec = {} if spec is None else spec
         where = f"fleet file {path}, vehicle {name}"
@@ -334,7 +334,7 @@ def fleet_file(path: str, v: dict) -> list[tuple[str, dict, dict]]:
             raise ConfigError(f"{where}: initial_position must be [x, y, z] in metres, got {origin!r}")
         values = {**v, **{k: str(spec[k]) for k in FLEET_KEYS[:6] if k in spec}, "namespace": str(name)}
         try:
-            flight_of(values)
+            seconds.append(flight_of(values).seconds)     # checked, and its duration kept
         except ConfigError as e:
             raise ConfigError(f"{where}: {e}") from None
         placed = {f"origin.{axis}": float(c) for axis, c in zip("xyz", origin)}
@@ -342,7 +342,7 @@ def fleet_file(path: str, v: dict) -> list[tuple[str, dict, dict]]:
     if not out:
         raise ConfigError(f"fleet file {path}: no vehicle is enabled")
     if _number(v, "duration", float) == 0.0:
-        longest = max(flight_of(values).seconds for _, values, _ in out)
+        longest = max(seconds)
         out = [(name, {**values, "duration": repr(longest)}, view) for name, values, view in out]
     return out
 
