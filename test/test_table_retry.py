@@ -29,7 +29,7 @@ from rmfc_ros.experiments.table_run import TableSpec, run_table
 
 def row(controller, run, ise, diverged=False, infrastructure=None, retries=0):
     return {"controller": controller, "scenario": "basic", "run": run, "ise": ise, "isci": 1.0,
-            "diverged": diverged, "infrastructure": infrastructure, "retries": retries}
+            "diverged": diverged, "infrastructure": infrastructure, "retries": retries, "seconds": 40.0}
 
 
 def test_an_infrastructure_failure_is_left_out_of_its_cell_and_its_pairs():

@@ -145,7 +145,7 @@ def estimate_rms_error(estimate, true) -> list[float] | None:
 def row_of(spec: RunSpec, ise: float, isci: float, **extra) -> dict:
     f = spec.flight
     return row(f.scenario, f.controller, ise, isci, spec.profile, run=spec.run, vehicle=f.vehicle,
-               trajectory=f.trajectory, name=spec.name(), **f.draws, **extra)
+               trajectory=f.trajectory, name=spec.name(), seconds=f.seconds, **f.draws, **extra)
 
 
 def fly_headless(spec: RunSpec) -> dict:

@@ -33,12 +33,13 @@ default_rng([seed, k]), k the index of the cell's (scenario, trajectory, vehicle
 flight's parameters do not depend on the chunking, and run i of every controller of a
 scenario flies the same draws: summary.csv's `wilcoxon_p_vs_rmfc` is the two-sided
 Wilcoxon signed-rank test of the ISEs of each law against R-MFC's, paired by run (a
-diverged flight counts as worse than every flight that did not).
+lost flight, rmfc_ros.experiments.stats, counts as worse than every other), and
+`wilcoxon_p_holm` the same Holm-Bonferroni adjusted across the sweep's tests.
 
 Output in DIR: chunks/<cell>-<k>.parquet (written once, atomically: a killed sweep
 resumes from them), flights.parquet (one row per flight: the cell, the run, every drawn
 parameter, ise, isci, fitness, diverged, t_divergence), summary.csv (median, IQR and
-failure rate per cell), ecdf_ise.png, box_ise.png, and ise_vs_<parameter>.png for every
+failure rate per cell, lost flights +inf), ecdf_ise.png, box_ise.png, and ise_vs_<parameter>.png for every
 drawn parameter (binned medians: with noise_amplitude drawn, the noise-robustness
 curve). `gains: DIR` flies every law with DIR/<controller>.yaml. A chunk flown again
 (its worker lost, or an error) is named in the log and counted (`retried`); its rows are
@@ -66,7 +67,7 @@ from rmfc_ros.core.trajectories import load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle
 from rmfc_ros.experiments.batch import fly_batch
-from rmfc_ros.experiments.stats import summarize
+from rmfc_ros.experiments.stats import lost, ranked, summarize
 
 # Attempts of a chunk after an error in it (a worker's death is Dask's own count:
 # distributed.scheduler.allowed-failures, 3); every attempt is said in the log, and a
@@ -221,7 +222,7 @@ def run_chunk(chunk: dict) -> list[dict]:
     for i, p in enumerate(params):
         rows.append({"cell": chunk["cell_index"], "run": chunk["start"] + i, "controller": controller,
                      "scenario": scenario, "trajectory": trajectory, "vehicle": vehicle,
-                     **{k: (int(p[k]) if k == "noise_seed" else float(p[k])) for k in p},
+                     "seconds": flights[i].seconds, **{k: (int(p[k]) if k == "noise_seed" else float(p[k])) for k in p},
                      "ise": float(out.ise[i]), "isci": float(out.isci[i]), "fitness": float(out.fitness[i]),
                      "diverged": bool(out.diverged[i]),
                      "t_divergence": float(out.t_end[i]) if out.diverged[i] else float("nan")})
@@ -328,6 +329,7 @@ def summary(rows: list[dict], out: Path) -> list[dict]:
     res = summarize(rows, ("controller", "scenario", "trajectory", "vehicle"))
     for line in res:
         line["wilcoxon_p_vs_rmfc"] = line.pop("p_vs_rmfc")
+        line["wilcoxon_p_holm"] = line.pop("p_holm")
     with open(out / "summary.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(res[0]))
         w.writeheader()
@@ -336,7 +338,8 @@ def summary(rows: list[dict], out: Path) -> list[dict]:
 
 
 def plots(rows: list[dict], out: Path) -> None:
-    """ECDF and box plots of ISE per cell (diverged flights left out, counted in the legend)."""
+    """ECDF and box plots of ISE per cell (a lost flight, stats.lost, is off the scale: counted in
+    the legend, the ECDF ending below 1), and ISE against each drawn parameter."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -348,12 +351,12 @@ def plots(rows: list[dict], out: Path) -> None:
     others = list(dict.fromkeys(n.split(" ", 1)[1] for n in cells))
     styles = ("-", "--", ":", "-.")
     for name, rs in cells.items():
-        v = np.sort([r["ise"] for r in rs if not r["diverged"]])
+        v = np.sort([r["ise"] for r in rs if not lost(r)])
         law, rest = name.split(" ", 1)
         if len(v):   # colour: the law; line style: the rest of the cell
             ax.step(v, np.arange(1, len(v) + 1) / len(rs), where="post", color=f"C{laws.index(law) % 10}",
                     linestyle=styles[others.index(rest) % len(styles)],
-                    label=f"{name} ({sum(r['diverged'] for r in rs)} diverged)")
+                    label=f"{name} ({sum(lost(r) for r in rs)} lost)")
     ax.set_xscale("log")
     ax.set_xlabel("ISE [m² s]")
     ax.set_ylabel("fraction of flights")
@@ -363,7 +366,7 @@ def plots(rows: list[dict], out: Path) -> None:
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(7, 4))
     names = list(cells)
-    ax.boxplot([[r["ise"] for r in cells[n] if not r["diverged"]] or [np.nan] for n in names])
+    ax.boxplot([[r["ise"] for r in cells[n] if not lost(r)] or [np.nan] for n in names])
     ax.set_xticks(range(1, len(names) + 1), names, rotation=20, fontsize=7)
     ax.set_yscale("log")
     ax.set_ylabel("ISE [m² s]")
@@ -376,25 +379,25 @@ def plots(rows: list[dict], out: Path) -> None:
         fig, ax = plt.subplots(figsize=(7, 4))
         for cell, rs in cells.items():
             x = np.array([r[name] for r in rs])
-            y = np.array([np.nan if r["diverged"] else r["ise"] for r in rs])
+            y = np.array([ranked(r, "ise") for r in rs])      # a lost flight: +inf
             edges = np.quantile(x, np.linspace(0, 1, 9))
             mids, med, gone = [], [], []
             for lo, hi in zip(edges[:-1], edges[1:]):
                 m = (x >= lo) & (x <= hi)
                 if m.any():
                     mids.append(0.5 * (lo + hi))
-                    med.append(np.nanmedian(y[m]) if np.isfinite(y[m]).any() else np.nan)
-                    gone.append(np.isnan(y[m]).mean())
+                    med.append(float(np.median(y[m])) if np.isfinite(np.median(y[m])) else np.nan)
+                    gone.append(np.isinf(y[m]).mean())
             law = cell.split(" ", 1)[0]
             line, = ax.plot(mids, med, marker="o", ms=3, label=cell, color=f"C{laws.index(law) % 10}",
                             linestyle=styles[others.index(cell.split(" ", 1)[1]) % len(styles)])
             for xm, g in zip(mids, gone):
-                if g > 0.5:       # most of the bin diverged: the curve ends there
+                if g > 0.5:       # most of the bin was lost: the curve ends there
                     ax.axvline(xm, color=line.get_color(), alpha=0.3)
                     break
         ax.set_yscale("log")
         ax.set_xlabel(name)
-        ax.set_ylabel("median ISE [m² s] (a line: most diverged from here)")
+        ax.set_ylabel("median ISE [m² s] (a line: most lost from here)")
         ax.legend(fontsize=7)
         fig.tight_layout()
         fig.savefig(out / f"ise_vs_{name}.png", dpi=120)

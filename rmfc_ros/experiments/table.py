@@ -31,7 +31,7 @@ from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
 from rmfc_ros.experiments.paper import paper_value
 from rmfc_ros.experiments.runs import CURVE
-from rmfc_ros.experiments.stats import cells, summarize
+from rmfc_ros.experiments.stats import cells, lost, summarize
 
 KEYS = ("scenario", "controller", "profile")
 
@@ -67,19 +67,27 @@ def curve_cells(runs: list[dict]) -> list[dict]:
 
 
 def _g(v, nd=3) -> str:
+    if v is not None and v == np.inf:
+        return "∞"
     if v is None or not np.isfinite(v):
         return "—"
     return f"{v:.{nd}g}" if abs(v) < 1e3 else f"{v:.0f}"
 
 
 def _cell(c: dict) -> str:
-    """'median (q1-q3)', with 'k/N diverged' when any did and the infrastructure failures
+    """'median (q1-q3)' over every flight, a lost one ranked +inf (stats.lost), with 'k/N
+    lost' when any was, 'lost (k/N)' when more than half were; the infrastructure failures
     left out."""
-    lost = c.get("infrastructure_failures", 0)
-    s = "no flight" if not c["flights"] else "all diverged" if c["diverged"] == c["flights"] else \
-        f"{_g(c['ise_median'])} ({_g(c['ise_q1'])}-{_g(c['ise_q3'])})"
-    s += f", {c['diverged']}/{c['flights']} diverged" if 0 < c["diverged"] < c["flights"] else ""
-    return s + (f", {lost} left out (infrastructure)" if lost else "")
+    left = c.get("infrastructure_failures", 0)
+    n, k = c["flights"], c["diverged"]
+    s = "no flight" if not n else f"lost ({k}/{n})" if 2 * k > n else \
+        f"{_g(c['ise_median'])} ({_g(c['ise_q1'])}-{_g(c['ise_q3'])})" + (f", {k}/{n} lost" if k else "")
+    return s + (f", {left} left out (infrastructure)" if left else "")
+
+
+def _p(c: dict) -> str:
+    """'raw (Holm)' p against R-MFC, '—' without a test."""
+    return "—" if c["p_vs_rmfc"] is None else f"{c['p_vs_rmfc']:.2g} ({c['p_holm']:.2g})"
 
 
 def markdown(lines: list[dict], curve: list[dict], runs: list[dict], title: str, ros: list[dict] = ()) -> str:
@@ -87,17 +95,18 @@ def markdown(lines: list[dict], curve: list[dict], runs: list[dict], title: str,
     flights through ROS and R-MFC's estimate error."""
     n = max((c["flights"] for c in lines), default=0)
     out = [f"# {title}", "",
-           f"Each cell: median ISE [m² s] (interquartile range) of {n} paired flights, the flights that diverged "
-           "left out and counted; p: two-sided Wilcoxon signed-rank test against R-MFC on the same flights "
-           "(a diverged flight ranks worst); ratio: median / paper.", ""]
+           f"Each cell: median ISE [m² s] (interquartile range) of {n} paired flights, every flight counted: a "
+           "lost one (ended early, or RMS position error above 1 m) ranks +inf, and a cell more than half lost "
+           "reads 'lost'; p: two-sided Wilcoxon signed-rank test against R-MFC on the same flights (a lost flight "
+           "ranks worst), raw and, in brackets, Holm-Bonferroni adjusted across the table's tests; ratio: "
+           "median / paper.", ""]
     out += _through_ros(ros)
     for profile in dict.fromkeys(c["profile"] for c in lines):
         out += [f"## Profile: {profile}", "",
-                "| scenario | controller | ISE median (IQR) | p vs R-MFC | ISE (paper) | ratio "
+                "| scenario | controller | ISE median (IQR) | p vs R-MFC (Holm) | ISE (paper) | ratio "
                 "| ISCI median | ISCI (paper) |", "|---|---|---|---|---|---|---|---|"]
         for c in (c for c in lines if c["profile"] == profile):
-            p = "—" if c["p_vs_rmfc"] is None else f"{c['p_vs_rmfc']:.2g}"
-            out.append(f"| {c['scenario']} | {label(c['controller'])} | {_cell(c)} | {p} | {_g(c['paper_ise'])} | "
+            out.append(f"| {c['scenario']} | {label(c['controller'])} | {_cell(c)} | {_p(c)} | {_g(c['paper_ise'])} | "
                        f"{_g(c['ise_ratio'])} | {_g(c['isci_median'], 5)} | {_g(c['paper_isci'], 5)} |")
         out.append("")
     profiles = list(dict.fromkeys(c["profile"] for c in lines))
@@ -159,7 +168,7 @@ def _through_ros(ros: list[dict]) -> list[str]:
 
 def box_plots(runs: list[dict], out: Path) -> list[Path]:
     """plots/box_<profile>.png: per scenario a panel, per controller a box of the ISEs
-    of its flights that did not diverge (their count in the tick label)."""
+    of its flights that were not lost (stats.lost; their count in the tick label)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -173,9 +182,9 @@ def box_plots(runs: list[dict], out: Path) -> list[Path]:
             data, ticks = [], []
             for c in laws:
                 rs = [r for r in rows if r["scenario"] == s and r["controller"] == c]
-                ok = [r["ise"] for r in rs if not r["diverged"]]
+                ok = [r["ise"] for r in rs if not lost(r)]
                 data.append(ok or [np.nan])
-                ticks.append(label(c) + (f"\n{len(rs) - len(ok)} div." if len(ok) < len(rs) else ""))
+                ticks.append(label(c) + (f"\n{len(rs) - len(ok)} lost" if len(ok) < len(rs) else ""))
             ax.boxplot(data)
             ax.set_xticks(range(1, len(laws) + 1), ticks, rotation=60, fontsize=7)
             ax.set_yscale("log")
@@ -193,7 +202,7 @@ def box_plots(runs: list[dict], out: Path) -> list[Path]:
 
 def noise_curve_plot(curve: list[dict], path: Path) -> Path | None:
     """ISE median and IQR against Nc per controller; the curve ends where most flights
-    of a level diverged (a cross there)."""
+    of a level were lost (a cross there)."""
     if not curve:
         return None
     import matplotlib
@@ -205,8 +214,8 @@ def noise_curve_plot(curve: list[dict], path: Path) -> Path | None:
         flown = [c for c in cs if c["failure_rate"] <= 0.5]
         x = [c["noise_amplitude"] for c in flown]
         line, = ax.plot(x, [c["ise_median"] for c in flown], marker="o", ms=3, color=f"C{i % 10}", label=label(law))
-        ax.fill_between(x, [c["ise_q1"] for c in flown], [c["ise_q3"] for c in flown], color=line.get_color(),
-                        alpha=0.15)
+        ax.fill_between(x, [c["ise_q1"] for c in flown], [c["ise_q3"] if np.isfinite(c["ise_q3"]) else np.nan
+                                                          for c in flown], color=line.get_color(), alpha=0.15)
         gone = [c for c in cs if c["failure_rate"] > 0.5]
         if gone:
             ax.plot([gone[0]["noise_amplitude"]], [flown[-1]["ise_median"] if flown else 1.0], "x",

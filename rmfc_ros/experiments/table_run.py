@@ -160,6 +160,8 @@ class Rows:
                     r = json.loads(line)
                 except ValueError:      # the last line of a killed run may be cut
                     continue
+                if "seconds" not in r:  # written before rows said their length: flown again
+                    continue
                 self.rows[r["route"]][r["name"]] = r
 
     def add(self, route: str, r: dict) -> None:
