@@ -39,6 +39,7 @@
   <exec_depend condition="$RMFC_EXPERIMENTS == 1">python3-deap-pip</exec_depend>
   <exec_depend condition="$RMFC_EXPERIMENTS == 1">python3-dask-distributed-pip</exec_depend>
   <exec_depend condition="$RMFC_EXPERIMENTS == 1">python3-pyarrow-pip</exec_depend>
+  <exec_depend condition="$RMFC_EXPERIMENTS == 1">python3-rotorpy-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-rosbags-pip</test_depend>

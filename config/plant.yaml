@@ -5,7 +5,8 @@
 /**:
   ros__parameters:
     scenario: basic                      # scenario name or YAML path
-    vehicle: ardrone                     # vehicle name or YAML path (config/vehicles)
+    vehicle: ardrone                     # vehicle name or YAML path (config/vehicles), or rotorpy:<name>
+    plant: paper                         # the body that flies: the paper's model, or RotorPy's Multirotor (a rotorpy: vehicle); paper | rotorpy
     trajectory: square                   # the flight's trajectory (its duration is the flight's unless `duration` is set)
     mode: lockstep                       # time mode; lockstep | realtime
     duration: 0.0                        # flight time [s]; 0 = the trajectory's; [0.0, 3600.0]

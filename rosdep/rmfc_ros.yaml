@@ -39,6 +39,13 @@ python3-pyarrow-pip:
   ubuntu:
     pip:
       packages: [pyarrow]
+python3-rotorpy-pip:
+  debian:
+    pip:
+      packages: [rotorpy]
+  ubuntu:
+    pip:
+      packages: [rotorpy]
 python3-rosbags-pip:
   debian:
     pip:

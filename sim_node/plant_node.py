@@ -35,7 +35,7 @@ from rosgraph_msgs.msg import Clock
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.validation import ConfigError
-from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, PLANTS, load_vehicle
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.decode import UNNAMED
 from rmfc_ros.ros.health import Health, full_name
@@ -75,7 +75,9 @@ NAME_WAIT = 1.0      # [s] wall: how long lockstep waits for the graph to name a
 
 PARAMS = (
     Param("scenario", "basic", "scenario name or YAML path"),
-    Param("vehicle", DEFAULT_VEHICLE, "vehicle name or YAML path (config/vehicles)"),
+    Param("vehicle", DEFAULT_VEHICLE, "vehicle name or YAML path (config/vehicles), or rotorpy:<name>"),
+    Param("plant", "paper", "the body that flies: the paper's model, or RotorPy's Multirotor (a rotorpy: "
+          "vehicle)", choices=tuple(PLANTS)),
     Param("trajectory", DEFAULT_TRAJECTORY, "the flight's trajectory (its duration is the flight's unless "
           "`duration` is set)"),
     Param("mode", "lockstep", "time mode", choices=("lockstep", "realtime")),
@@ -157,11 +159,11 @@ class PlantNode(Node):
     def _simulator(self, cfg) -> tuple:
         try:
             sc = load_scenario(cfg.scenario)
-            body = load_vehicle(cfg.vehicle)
+            sc = sc.with_seed(cfg.noise_seed) if cfg.noise_seed >= 0 else sc
             duration = cfg.duration or load_trajectory(cfg.trajectory).duration
+            return Simulator(sc, load_vehicle(cfg.vehicle), cfg.period, cfg.plant), duration
         except ConfigError as e:
             raise ValueError(str(e)) from None
-        return Simulator(sc.with_seed(cfg.noise_seed) if cfg.noise_seed >= 0 else sc, body, cfg.period), duration
 
     def _stepper(self, cfg, follows: bool):
         """The time mode's stepper and the holds of its loop, chosen once."""

@@ -13,11 +13,13 @@
 # limitations under the License.
 """The simulator the plant node wraps: plant + scenario disturbances + sensors, one period a call.
 
-    sim = Simulator(scenario, vehicle, Ts)
+    sim = Simulator(scenario, vehicle, Ts, plant="paper")
     odom, truth = sim.measure()        # at sim.t: measured and true odometry
     sim.step(cmd)                       # hold cmd over [t, t + Ts], t += Ts
 
 Time is integer nanoseconds of steps (timebase), so stamps match across nodes exactly.
+The plant is one of BODIES (core.flight.PLANTS): the paper's model (sim_node.dynamics) or
+RotorPy's Multirotor (sim_node.rotorpy_plant).
 """
 from __future__ import annotations
 
@@ -28,9 +30,12 @@ from rmfc_ros.core.odometry import Odom, odom_from_state
 from rmfc_ros.core.rotations import body_rates_to_euler_rates, thrust_direction
 from rmfc_ros.core.scenario import Scenario
 from rmfc_ros.core.timebase import step_time
-from rmfc_ros.core.validation import require_positive
+from rmfc_ros.core.validation import ConfigError, require_positive
 from rmfc_ros.core.vehicles import Vehicle, load_vehicle
 from sim_node.dynamics import Quadrotor
+from sim_node.rotorpy_plant import RotorpyQuadrotor
+
+BODIES = {"paper": Quadrotor, "rotorpy": RotorpyQuadrotor}
 
 
 def _sum(fns):
@@ -50,16 +55,19 @@ def _sum(fns):
 
 
 class Simulator:
-    def __init__(self, scenario: Scenario, vehicle: Vehicle | None = None, Ts: float = 0.01):
+    def __init__(self, scenario: Scenario, vehicle: Vehicle | None = None, Ts: float = 0.01,
+                 plant: str = "paper"):
         vehicle = vehicle or load_vehicle()
+        if plant not in BODIES:
+            raise ConfigError(f"plant {plant!r} must be one of {', '.join(BODIES)}")
         self.scenario = scenario
         self.vehicle = vehicle
         self.Ts = require_positive("Ts", Ts)
         effects = scenario.build()
         self.sensors = [e for e in effects if e.KIND == "sensor"]
-        self.plant = Quadrotor(vehicle, mass=vehicle.m * scenario.payload_mass_factor,
-                               accel=_sum([e.accel for e in effects if e.KIND == "acceleration"]),
-                               air=_sum([e.air for e in effects if e.KIND == "air"]))
+        self.plant = BODIES[plant](vehicle, mass=vehicle.m * scenario.payload_mass_factor,
+                                   accel=_sum([e.accel for e in effects if e.KIND == "acceleration"]),
+                                   air=_sum([e.air for e in effects if e.KIND == "air"]))
         self.nominal = NominalModel(scenario.controller_model(vehicle.model_params()))
         self.k = 0
         self.last_cmd = np.array([self.nominal.params.m * vehicle.g, 0.0, 0.0, 0.0])

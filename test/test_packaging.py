@@ -76,7 +76,10 @@ def test_the_nodes_fly_and_score_without_the_experiments_extra_and_its_tools_say
     for cmd in (["plot", str(bag), "--out", str(tmp_path / "plots")], ["table", "--out", str(tmp_path / "t")]):
         q = rmfc(*cmd)
         assert q.returncode == 2 and "Traceback" not in q.stderr, q.stderr
-        assert q.stderr.strip() == (f"rmfc: error: rmfc {cmd[0]} needs matplotlib, tqdm, deap, distributed, pyarrow: "
-                                    "pip install 'rmfc_ros[experiments]' (the nodes and rmfc run/score/replay/list "
-                                    "do not)")
+        assert q.stderr.strip() == (f"rmfc: error: rmfc {cmd[0]} needs matplotlib, tqdm, deap, distributed, pyarrow, "
+                                    "rotorpy: pip install 'rmfc_ros[experiments]' (the nodes and rmfc "
+                                    "run/score/replay/list do not)")
     assert not (tmp_path / "plots").exists() and not (tmp_path / "t").exists()
+    q = rmfc("run", "--plant", "rotorpy", "--headless")          # the second plant is the extra's
+    assert q.returncode == 2 and q.stderr.strip() == "rmfc: error: vehicle rotorpy:crazyflie needs the rotorpy " \
+        "package: pip install 'rmfc_ros[experiments]'", q.stderr

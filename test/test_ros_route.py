@@ -90,6 +90,22 @@ def test_ros2_launch_flies_a_lockstep_flight_that_scores_as_rmfc_run(colcon_inst
     assert "sending signal" not in out and out.count("process has finished cleanly") == 6, out[-3000:]
 
 
+def test_ros2_launch_flies_the_rotorpy_plant_as_headless(colcon_install, domain, tmp_path):
+    """plant:=rotorpy with no vehicle: RotorPy's Crazyflie, its nominal model for the law."""
+    pytest.importorskip("rotorpy")
+    from rmfc_ros.experiments.closed_loop import fly
+    _, env = colcon_install
+    bag = tmp_path / "launched"
+    p = subprocess.run(["ros2", "launch", "rmfc_ros", "sim.launch.py", "plant:=rotorpy", "scenario:=wind",
+                        "controller:=se3", "duration:=3.0", "viz:=false", f"bag:={bag}"],
+                       env={**env, "ROS_DOMAIN_ID": str(domain)}, capture_output=True, text=True, timeout=180)
+    assert p.returncode == 0, p.stdout + p.stderr
+    launched = score_bag(bag)
+    log = fly(Flight(plant="rotorpy", scenario="wind", controller="se3", duration=3.0))
+    assert launched["complete"] and launched["samples"] == 301
+    assert launched["ise"] == pytest.approx(log.ise(), rel=1e-9, abs=1e-15)
+
+
 def test_ros2_launch_refuses_bad_arguments_in_one_line_before_any_node_starts(colcon_install, domain, tmp_path):
     _, env = colcon_install
     env = {**env, "ROS_DOMAIN_ID": str(domain)}

@@ -37,7 +37,7 @@ from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.scenario import available_scenarios
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, available_trajectories
 from rmfc_ros.core.validation import ConfigError
-from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, available_vehicles, load_vehicle
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, PLANTS, available_vehicles, load_vehicle
 from rmfc_ros.experiments import single
 from rmfc_ros.experiments.runs import DEFAULT_RUNS, DEFAULT_SEED, NOISE_LEVELS, NOISE_RUNS, PROFILES, TABLE_SCENARIOS
 from rmfc_ros.experiments.score import score_bag, score_line, score_vehicles
@@ -62,7 +62,8 @@ def flight_of(args, **extra) -> Flight:
         opts["estimator_mode"] = args.estimator
     seed = args.seed if args.command == "run" else None     # table's and tune's --seed draw, not noise
     return Flight(scenario=getattr(args, "scenario", "basic"), controller=getattr(args, "controller", "rmfc"),
-                  vehicle=args.vehicle, trajectory=args.trajectory, options=opts,
+                  vehicle=args.vehicle or PLANTS[args.plant], plant=args.plant, trajectory=args.trajectory,
+                  options=opts,
                   noise_seed=-1 if seed is None else seed, viz=not getattr(args, "no_viz", False), **extra)
 
 
@@ -277,8 +278,11 @@ def _flight_args(p, controller_default: str | None = "rmfc") -> None:
     if controller_default is not None:
         p.add_argument("--controller", default=controller_default, choices=list(controllers()),
                        help=f"the control law (default {controller_default})")
-    p.add_argument("--vehicle", default=DEFAULT_VEHICLE,
-                   help=f"{' | '.join(available_vehicles())} or a vehicle YAML (default {DEFAULT_VEHICLE})")
+    p.add_argument("--plant", default="paper", choices=list(PLANTS),
+                   help="the body that flies: the paper's model, or RotorPy's Multirotor (default paper)")
+    p.add_argument("--vehicle", default=None,
+                   help=f"{' | '.join(available_vehicles())} or a vehicle YAML (default {DEFAULT_VEHICLE}); with "
+                        f"--plant rotorpy RotorPy's: crazyflie (default) | hummingbird")
     p.add_argument("--trajectory", default=DEFAULT_TRAJECTORY,
                    help=f"{' | '.join(available_trajectories())} or a .yaml / .csv file "
                         f"(default {DEFAULT_TRAJECTORY})")

@@ -30,7 +30,7 @@ from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER, ControlOptions, co
 from rmfc_ros.core.scenario import DRAWN, Scenario, load_scenario, with_draws
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, Trajectory, load_trajectory
 from rmfc_ros.core.validation import ConfigError
-from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, Vehicle, load_vehicle
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, PLANTS, ROTORPY, Vehicle, load_vehicle
 
 MODES = ("lockstep", "realtime")
 OPTIONS = tuple(f.name for f in fields(ControlOptions) if f.name != "controller")
@@ -57,7 +57,8 @@ class Flight:
     trajectory's (`seconds` is the resolved one); noise_seed: -1 = the scenario's;
     draws: Monte Carlo draws (rmfc_ros.core.scenario.with_draws: mass_factor,
     inertia_factor, noise_amplitude, ..., noise_seed); mode: lockstep or realtime (ROS
-    only); viz: with viz_node (ROS only)."""
+    only); viz: with viz_node (ROS only); plant: one of PLANTS (with rotorpy a bare vehicle
+    name is RotorPy's: "crazyflie" is "rotorpy:crazyflie")."""
 
     scenario: str = "basic"
     controller: str = DEFAULT_CONTROLLER
@@ -70,6 +71,7 @@ class Flight:
     draws: dict = field(default_factory=dict)
     mode: str = "lockstep"
     viz: bool = True
+    plant: str = "paper"
     seconds: float = field(init=False, compare=False)
 
     def __post_init__(self):
@@ -77,6 +79,10 @@ class Flight:
             raise ConfigError(f"unknown controller {self.controller!r}; registered: {', '.join(controllers())}")
         if self.mode not in MODES:
             raise ConfigError(f"mode {self.mode!r} must be one of {MODES}")
+        if self.plant not in PLANTS:
+            raise ConfigError(f"plant {self.plant!r} must be one of {tuple(PLANTS)}")
+        if self.plant == "rotorpy" and ":" not in self.vehicle and not self.vehicle.endswith((".yaml", ".yml")):
+            object.__setattr__(self, "vehicle", ROTORPY + self.vehicle)
         d = self.duration
         if not (isinstance(d, (int, float)) and math.isfinite(d) and 0.0 <= d <= MAX_DURATION):
             raise ConfigError(f"duration must be a number of seconds in [0, {MAX_DURATION:g}] (0 = the "
@@ -93,6 +99,9 @@ class Flight:
         object.__setattr__(self, "draws", FrozenDict(self.draws))
         self.control_options()                      # the options name real fields with valid values
         load_scenario(self.scenario)
+        if self.plant == "rotorpy" and not load_vehicle(self.vehicle).rotorpy:
+            raise ConfigError(f"plant rotorpy flies RotorPy's vehicles (e.g. crazyflie, hummingbird), "
+                              f"not {self.vehicle!r}")
         load_vehicle(self.vehicle)
         object.__setattr__(self, "seconds", float(d) or self.load_trajectory().duration)
 

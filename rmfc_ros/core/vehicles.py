@@ -21,10 +21,18 @@ from above), -1 otherwise. A rotor turning about +z pushes the body about -z, so
 wrench of rotor speeds Omega [rad/s] is (u1, u2, u3, u4) = A Omega^2 with the columns
 A_i = (b, b y_i, -b x_i, -d s_i) (mixer()). An explicit `rotors: [[x, y, spin], ...]`
 replaces layout and arm.
+
+"rotorpy:<name>" is a vehicle of RotorPy's own parameter files
+(rotorpy/vehicles/<name>_params.py, e.g. crazyflie, hummingbird): the same data read
+into a Vehicle (rotorpy_vehicle()), so the controllers' nominal model and the rotorpy
+plant (sim_node.rotorpy_plant) come from one file; `rotorpy` names it.
 """
 from __future__ import annotations
 
+import importlib
+import importlib.metadata
 import math
+import pkgutil
 from dataclasses import dataclass, fields
 from functools import lru_cache
 from pathlib import Path
@@ -39,6 +47,11 @@ DEFAULT_VEHICLE = "ardrone"
 # rotor angles [deg] about +z from +x, in rotor order, and the spins of a 4-rotor layout
 LAYOUTS = {"plus": (0.0, -90.0, 180.0, 90.0), "x": (45.0, -45.0, -135.0, 135.0)}
 DEFAULT_SPINS = (1, -1, 1, -1)
+ROTORPY = "rotorpy:"     # the prefix of RotorPy's vehicles
+# the plants a flight may fly on, each with its default vehicle: the paper's model
+# (sim_node.dynamics), RotorPy's Multirotor (sim_node.rotorpy_plant, RotorPy's vehicles
+# only); sim_node.simulator.BODIES has their classes
+PLANTS = {"paper": DEFAULT_VEHICLE, "rotorpy": "crazyflie"}
 
 
 @dataclass(frozen=True)
@@ -65,6 +78,7 @@ class Vehicle:
     substeps: int = 2             # RK4 steps per control period (a simulator setting)
     g: float = GRAVITY
     source: str = ""
+    rotorpy: str = ""             # the RotorPy parameter file it was read from (rotorpy_vehicle)
 
     def __post_init__(self):
         for k in ("m", "Ix", "Iy", "Iz", "g", "thrust_coeff", "drag_coeff", "max_speed_factor"):
@@ -171,9 +185,44 @@ def available_vehicles() -> list[str]:
     return sorted(p.stem for p in vehicles_dir().glob("*.yaml"))
 
 
+def rotorpy_vehicle(name: str) -> Vehicle:
+    """RotorPy's vehicle `name` (rotorpy/vehicles/<name>_params.py) as a Vehicle: its mass,
+    principal inertias, k_eta and k_m, rotor positions, spins (RotorPy's rotor_directions
+    are the yaw torque's sign, the opposite of `spins`), rotor speed limit and tau_m. Its
+    aerodynamics (rotor and parasitic drag) stay RotorPy's: the rotorpy plant reads them
+    from the file; the paper plant flies the Vehicle without them."""
+    try:
+        # deferred: RotorPy's data files come with the experiments extra
+        module = importlib.import_module(f"rotorpy.vehicles.{name}_params")
+    except ImportError:
+        try:
+            files = importlib.import_module("rotorpy.vehicles")     # deferred: as above
+        except ImportError:
+            raise ConfigError(f"vehicle {ROTORPY}{name} needs the rotorpy package: pip install "
+                              "'rmfc_ros[experiments]'") from None
+        have = sorted(m.name[:-7] for m in pkgutil.iter_modules(files.__path__) if m.name.endswith("_params"))
+        raise ConfigError(f"unknown vehicle {ROTORPY}{name}: RotorPy has {', '.join(have)}") from None
+    q = module.quad_params
+    if q["num_rotors"] != 4 or any(q.get(k, 0.0) for k in ("Ixy", "Ixz", "Iyz")):
+        raise ConfigError(f"{ROTORPY}{name}: 4 rotors and principal inertia axes expected")
+    pairs = zip(q["rotor_pos"].values(), q["rotor_directions"])
+    rotors = tuple((float(r[0]), float(r[1]), -float(s)) for r, s in pairs)
+    hover = math.sqrt(q["mass"] * GRAVITY / (4.0 * q["k_eta"]))
+    version = importlib.metadata.version("rotorpy")
+    return Vehicle(name=f"{ROTORPY}{name}", m=q["mass"], Ix=q["Ixx"], Iy=q["Iyy"], Iz=q["Izz"],
+                   thrust_coeff=q["k_eta"], drag_coeff=q["k_m"], rotors=rotors,
+                   arm=float(np.linalg.norm(rotors[0][:2])), gyroscopic=False,
+                   max_speed_factor=q["rotor_speed_max"] / hover, motor_time_constant=q["tau_m"],
+                   source=f"RotorPy {version} rotorpy/vehicles/{name}_params.py",
+                   rotorpy=name)
+
+
 @lru_cache(maxsize=64)
 def load_vehicle(name_or_path: str = DEFAULT_VEHICLE) -> Vehicle:
-    """A vehicle by name (config/vehicles/<name>.yaml) or by the path of a YAML file."""
+    """A vehicle by name (config/vehicles/<name>.yaml), by the path of a YAML file, or
+    RotorPy's as "rotorpy:<name>" (rotorpy_vehicle)."""
+    if name_or_path.startswith(ROTORPY):
+        return rotorpy_vehicle(name_or_path[len(ROTORPY):])
     p = Path(name_or_path)
     path = p if p.suffix in (".yaml", ".yml") else vehicles_dir() / f"{name_or_path}.yaml"
     if not path.is_file():

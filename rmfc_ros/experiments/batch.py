@@ -192,6 +192,9 @@ def fly_batch(flights: list[Flight], gains: list | None = None, log: bool = Fals
     (else ConfigError); gains: one gains object per flight (None: each flight's file)."""
     if not flights:
         raise ConfigError("a batch needs at least one flight")
+    if any(f.plant != "paper" for f in flights):
+        raise ConfigError("the batched core flies the paper plant; fly another plant's flights one by one "
+                          "(experiments.closed_loop.fly)")
     shared = {(f.controller, tuple(sorted(vars(f.control_options()).items())), f.trajectory, f.seconds)
               for f in flights}
     if len(shared) != 1:

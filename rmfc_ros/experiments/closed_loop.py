@@ -95,15 +95,16 @@ DIVERGED_M = 50.0   # [m] of tracking error that ends a headless run as diverged
 
 def simulate(scenario: Scenario, opts: ControlOptions = ControlOptions(), gains=None,
              vehicle: Vehicle | None = None, trajectory: Trajectory | None = None,
-             duration: float | None = None, stop_on_divergence: bool = True) -> RunLog:
+             duration: float | None = None, stop_on_divergence: bool = True, plant: str = "paper") -> RunLog:
     """Fly one run headless and log it: the vehicle (default ardrone) is both the body
-    flown and, with the scenario's model errors, the controller's nominal model.
-    duration defaults to the trajectory's (default: the square, 40 s)."""
+    flown (by `plant`, core.flight.PLANTS) and, with the scenario's model errors, the
+    controller's nominal model. duration defaults to the trajectory's (default: the
+    square, 40 s)."""
     vehicle = vehicle or load_vehicle()
     trajectory = trajectory or load_trajectory()
     duration = trajectory.duration if duration is None else duration
     n = n_samples(duration, opts.Ts)
-    sim = Simulator(scenario, vehicle, opts.Ts)
+    sim = Simulator(scenario, vehicle, opts.Ts, plant)
     side = ControlSide(scenario, opts, gains, vehicle)
     log = {k: np.zeros((n, w)) for k, w in
            (("q_true", 6), ("q_meas", 6), ("q_ref", 6), ("cmd", 4), ("estimate", 6), ("dist", 6))}
@@ -137,4 +138,4 @@ def fly(flight: Flight, gains=None, stop_on_divergence: bool = True) -> RunLog:
     scenario, vehicle = flight.models()
     return simulate(scenario, flight.control_options(), flight.gains() if gains is None else gains,
                     vehicle=vehicle, trajectory=flight.load_trajectory(), duration=flight.seconds,
-                    stop_on_divergence=stop_on_divergence)
+                    stop_on_divergence=stop_on_divergence, plant=flight.plant)

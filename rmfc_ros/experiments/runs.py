@@ -109,15 +109,16 @@ def model_draws(scenario: str, runs: int, seed: int = DEFAULT_SEED) -> list[dict
 def table_runs(scenarios=TABLE_SCENARIOS, controllers=None, runs: int = DEFAULT_RUNS,
                profiles=PROFILES, noise_levels=NOISE_LEVELS, noise_runs: int = NOISE_RUNS,
                seed: int = DEFAULT_SEED, vehicle: str = DEFAULT_VEHICLE,
-               trajectory: str = DEFAULT_TRAJECTORY, gains: str | Path | None = None) -> list[RunSpec]:
+               trajectory: str = DEFAULT_TRAJECTORY, gains: str | Path | None = None,
+               plant: str = "paper") -> list[RunSpec]:
     """Every scenario x controller (default: every registered one) x profile, `runs`
-    paired flights each, then the noise curve (module docstring). gains: a directory of
-    <controller>.yaml files (None: config/gains)."""
+    paired flights each, then the noise curve (module docstring), on `plant`
+    (core.flight.PLANTS). gains: a directory of <controller>.yaml files (None: config/gains)."""
     controllers = list(controllers or controllers_registered())
     files = {c: str(Path(gains) / f"{c}.yaml") if gains else "" for c in controllers}
     given = {c: load_gains(c, files[c]) if gains else None for c in controllers}
     out = []
-    base = {"vehicle": vehicle, "trajectory": trajectory}
+    base = {"vehicle": vehicle, "trajectory": trajectory, "plant": plant}
     for s in scenarios:
         for i, d in enumerate(model_draws(s, runs, seed), start=1):
             for profile in profiles:

@@ -52,6 +52,7 @@ from rmfc_ros.experiments.runs import (
     NOISE_RUNS,
     PROFILES,
     TABLE_SCENARIOS,
+    fly_headless,
     row_of,
     table_runs,
 )
@@ -95,7 +96,8 @@ class TableSpec:
         """The RunSpecs, made once (1,806 checked Flights for the full table: 1.5 s)."""
         return table_runs(self.scenarios, self.controllers, runs=self.runs, profiles=self.profiles,
                           noise_levels=self.noise_levels, noise_runs=self.noise_runs, seed=self.seed,
-                          vehicle=self.base.vehicle, trajectory=self.base.trajectory, gains=self.gains)
+                          vehicle=self.base.vehicle, trajectory=self.base.trajectory, gains=self.gains,
+                          plant=self.base.plant)
 
     @property
     def ros_flights(self) -> list:
@@ -111,7 +113,8 @@ class TableSpec:
         return {"scenarios": list(self.scenarios), "controllers": list(self.controllers), "runs": self.runs,
                 "profiles": list(self.profiles), "noise_levels": list(self.noise_levels),
                 "noise_runs": self.noise_runs, "seed": self.seed, "vehicle": self.base.vehicle,
-                "trajectory": self.base.trajectory, "gains": self.gains, "route": self.route}
+                "trajectory": self.base.trajectory, "gains": self.gains, "route": self.route,
+                **({"plant": self.base.plant} if self.base.plant != "paper" else {})}
 
 
 def batch_groups(specs: list) -> list[list]:
@@ -122,13 +125,16 @@ def batch_groups(specs: list) -> list[list]:
         f = s.flight
         gains = None if s.gains is None else repr(sorted(vars(s.gains).items()))
         key = (f.scenario, f.controller, s.profile, tuple(sorted(f.options.items())), f.trajectory, f.seconds,
-               f.vehicle, gains)
+               f.vehicle, f.plant, gains)
         groups.setdefault(key, []).append(s)
     return list(groups.values())
 
 
 def fly_group(specs: list) -> list[dict]:
-    """The table rows of one batch (experiments.batch: each equals its scalar flight to 1e-9)."""
+    """The table rows of one batch (experiments.batch: each equals its scalar flight to 1e-9);
+    another plant than the paper's flies its flights one by one (runs.fly_headless)."""
+    if specs[0].flight.plant != "paper":
+        return [fly_headless(s) for s in specs]
     res = fly_batch([s.flight for s in specs], gains=[s.gains for s in specs])
     return [row_of(s, float(res.ise[i]), float(res.isci[i]), diverged=bool(res.diverged[i]),
                    t_end=float(res.t_end[i])) for i, s in enumerate(specs)]

@@ -43,13 +43,14 @@ CORE = (
     Dependency(("zstandard",), "zstandard", "python3-zstandard-pip"),
 )
 
-# `pip install 'rmfc_ros[experiments]'`: rmfc table, tune, sweep and plot
+# `pip install 'rmfc_ros[experiments]'`: rmfc table, tune, sweep and plot, and the rotorpy plant
 EXPERIMENTS = (
     Dependency(("matplotlib",), "matplotlib", "python3-matplotlib"),
     Dependency(("tqdm",), "tqdm", "python3-tqdm"),
     Dependency(("deap",), "deap", "python3-deap-pip"),
     Dependency(("dask", "distributed"), "distributed", "python3-dask-distributed-pip"),
     Dependency(("pyarrow",), "pyarrow", "python3-pyarrow-pip"),
+    Dependency(("rotorpy",), "rotorpy", "python3-rotorpy-pip"),
 )
 
 # package.xml's condition on the experiment keys: `RMFC_EXPERIMENTS=1 rosdep install ...`

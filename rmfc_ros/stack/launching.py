@@ -45,7 +45,7 @@ from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
 from rmfc_ros.core.validation import ConfigError
-from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, PLANTS
 from rmfc_ros.stack.params import checked_params_files, node_params
 
 # launch argument -> (default, description)
@@ -58,7 +58,10 @@ ARGUMENTS = {
     "duration": ("0.0", "flight time [s]; 0 = the trajectory's"),
     "namespace": ("", "vehicle namespace, e.g. uav1"),
     "trajectory": (DEFAULT_TRAJECTORY, "trajectory name or file (config/trajectories)"),
-    "vehicle": (DEFAULT_VEHICLE, "vehicle name or YAML (config/vehicles)"),
+    "vehicle": ("", f"vehicle name or YAML (config/vehicles); empty = the plant's: {DEFAULT_VEHICLE}, or "
+                f"RotorPy's {PLANTS['rotorpy']} with plant:=rotorpy"),
+    "plant": ("paper", "the body that flies: paper (the paper's model) or rotorpy (RotorPy's Multirotor, "
+              "on RotorPy's vehicles)"),
     "gains_file": ("", "gains YAML; empty = config/gains/<controller>.yaml"),
     "noise_seed": ("-1", "noise seed; -1 = the scenario's"),
     "viz": ("true", "with viz_node: /tf, paths, markers, tracking_error"),
@@ -156,8 +159,10 @@ def _flag(v: dict, name: str) -> bool:
 
 def flight_of(v: dict) -> Flight:
     """The Flight of the ARGUMENTS' values (strings); a bad one is a ConfigError."""
-    return Flight(scenario=v["scenario"], controller=v["controller"], vehicle=v["vehicle"],
-                  trajectory=v["trajectory"], duration=_number(v, "duration", float),
+    if v["plant"] not in PLANTS:
+        raise ConfigError(f"plant:={v['plant']} must be one of {', '.join(PLANTS)}")
+    return Flight(scenario=v["scenario"], controller=v["controller"], vehicle=v["vehicle"] or PLANTS[v["plant"]],
+                  plant=v["plant"], trajectory=v["trajectory"], duration=_number(v, "duration", float),
                   noise_seed=_number(v, "noise_seed", int), gains_file=v["gains_file"], mode=v["mode"],
                   viz=_flag(v, "viz"))
 

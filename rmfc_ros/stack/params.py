@@ -53,7 +53,7 @@ def node_params(flight: Flight, bag, frame_prefix: str = "", fleet: dict | None 
     estimated = bool(controller_spec(flight.controller).estimator_modes)
     if estimated:
         nodes.append(("estimator_node", {**ctrl, **sim}))
-    nodes.append(("plant_node", {"scenario": flight.scenario, "vehicle": flight.vehicle,
+    nodes.append(("plant_node", {"scenario": flight.scenario, "vehicle": flight.vehicle, "plant": flight.plant,
                                  "trajectory": flight.trajectory, **frames, "duration": float(flight.duration),
                                  "noise_seed": flight.noise_seed, "mode": flight.mode, "wait_for_recorder": recorded,
                                  "wait_for_nodes": ",".join(name for name, _ in nodes if name != "viz_node"),
