@@ -143,7 +143,8 @@ def cmd_table(args) -> int:
         # takes about 1,000x a batched one
         if route not in bars:
             bars[route] = tqdm(total=bars["totals"][route], unit="flight", file=sys.stderr,
-                               desc="batched core" if route == "headless" else "through ROS")
+                               desc="through ROS" if route == "ros" else "batched core" if spec.base.plant == "paper"
+                               else f"headless, {spec.base.plant}")
         bars[route].update(n)
         if bars[route].n >= bars[route].total:
             bars[route].close()

@@ -30,7 +30,7 @@ from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER, ControlOptions, co
 from rmfc_ros.core.scenario import DRAWN, Scenario, load_scenario, with_draws
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, Trajectory, load_trajectory
 from rmfc_ros.core.validation import ConfigError
-from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, PLANTS, ROTORPY, Vehicle, load_vehicle
+from rmfc_ros.core.vehicles import PLANTS, ROTORPY, Vehicle, load_vehicle
 
 MODES = ("lockstep", "realtime")
 OPTIONS = tuple(f.name for f in fields(ControlOptions) if f.name != "controller")
@@ -62,7 +62,7 @@ class Flight:
 
     scenario: str = "basic"
     controller: str = DEFAULT_CONTROLLER
-    vehicle: str = DEFAULT_VEHICLE
+    vehicle: str = ""                 # "" = the plant's default: PLANTS
     trajectory: str = DEFAULT_TRAJECTORY
     duration: float = 0.0
     noise_seed: int = -1
@@ -81,6 +81,8 @@ class Flight:
             raise ConfigError(f"mode {self.mode!r} must be one of {MODES}")
         if self.plant not in PLANTS:
             raise ConfigError(f"plant {self.plant!r} must be one of {tuple(PLANTS)}")
+        if not self.vehicle:
+            object.__setattr__(self, "vehicle", PLANTS[self.plant])
         if self.plant == "rotorpy" and ":" not in self.vehicle and not self.vehicle.endswith((".yaml", ".yml")):
             object.__setattr__(self, "vehicle", ROTORPY + self.vehicle)
         d = self.duration
