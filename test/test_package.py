@@ -27,7 +27,7 @@ DISTRIBUTION_KEYS = {"numpy": "python3-numpy", "scipy": "python3-scipy", "PyYAML
                      "mcap-ros2-support": "python3-mcap-ros2-support-pip", "deap": "python3-deap-pip",
                      "dask": "python3-dask-distributed-pip", "distributed": "python3-dask-distributed-pip",
                      "pyarrow": "python3-pyarrow-pip", "rosbags": "python3-rosbags-pip", "pytest": "python3-pytest",
-                     "zstandard": "python3-zstandard-pip"}
+                     "zstandard": "python3-zstandard-pip", "rotorpy": "python3-rotorpy-pip"}
 
 
 def _package():

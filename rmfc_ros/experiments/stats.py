@@ -48,7 +48,8 @@ LOST_RMS_M = 1.0     # [m] RMS position error beyond which a flight that flew on
 
 
 def lost(r: dict) -> bool:
-    """Is this flight lost (module docstring)? r needs diverged, ise and seconds [s]."""
+    """Whether this flight counts as lost, by the module docstring's rule; r needs diverged,
+    ise and seconds [s]."""
     ise = r["ise"]
     if r["diverged"] or ise is None or not math.isfinite(ise):
         return True

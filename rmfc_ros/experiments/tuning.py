@@ -18,11 +18,17 @@ gains then frozen for every scenario. deap supplies the operators.
 Genome: the gains fields a law's spec lists as `tuned` (ControllerSpec.tuned), one gene per
 entry (6 or 3), in that order; the other fields keep their defaults. Bounds, the same policy for
 every law: each gene within BOUND_FACTOR of the field's default (Table 2 for R-MFC and
-MFC, sqrt(K_ES - 1) for BS, 1 for MFC's alpha_scale). Wider bounds let the noise-free
-basic fitness push the gains to bandwidths that diverge under the noise scenario
-(measured: with K in [1, 80] all three controllers diverged under noise) -- a choice
-(README). A run that diverges, leaves the square or fails numerically scores PENALTY; a
-configuration error is raised.
+MFC, sqrt(K_ES - 1) for BS, 1 for MFC's alpha_scale) and, where the law's literature
+publishes gains for the vehicle tuned (config/gains/published/<vehicle>/<law>.yaml, each
+saying where they come from), within BOUND_FACTOR of those too: the bounds span both, and
+the published genome is one of the first population, so the search starts from what the
+literature flies. When the starting genome loses the vehicle (PENALTY: Table 2's gains on
+a Crazyflie with a 72 ms motor lag), the last individuals of the first population are it
+scaled as a whole by RESCUE, so the search does not start blind; a start that flies
+leaves the first population as it was. Wider bounds let the noise-free basic fitness push the gains to
+bandwidths that diverge under the noise scenario (measured: with K in [1, 80] all three
+controllers diverged under noise) -- a choice (README). A run that diverges, leaves the
+square or fails numerically scores PENALTY; a configuration error is raised.
 """
 from __future__ import annotations
 
@@ -32,20 +38,25 @@ import shlex
 import signal
 import threading
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import yaml
 from deap import base, tools
 
 from rmfc_ros.core.control.base import TABLE2_K_DI, TABLE2_K_ES, gains_to_dict
-from rmfc_ros.core.control.factory import controller_spec, file_options
+from rmfc_ros.core.control.factory import controller_spec, file_options, load_gains
 from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments.batch import fly_batch
+from rmfc_ros.experiments.closed_loop import fly
 
 PENALTY = 1e3
 BOUND_FACTOR = (0.5, 1.5)
+# the starting genome's scales tried when it scores PENALTY (tune): the bounds' range
+RESCUE = (0.5, 0.625, 0.75, 0.875, 1.25, 1.5)
 
 
 def _defaults(controller: str) -> dict:
@@ -55,9 +66,28 @@ def _defaults(controller: str) -> dict:
     return {name: np.asarray(getattr(g, name), float) for name in spec.tuned}
 
 
-def bounds(controller) -> tuple[np.ndarray, np.ndarray]:
+def published_path(controller: str, vehicle: str) -> Path:
+    """config/gains/published/<vehicle>/<controller>.yaml; a RotorPy vehicle ("rotorpy:crazyflie")
+    or a vehicle file's path is looked up by its bare name (crazyflie)."""
+    name = Path(vehicle.split(":", 1)[-1]).stem
+    return config_dir() / "gains" / "published" / name / f"{controller}.yaml"
+
+
+def published(controller: str, vehicle: str):
+    """(gains, source) the literature publishes for this law on this vehicle, or None."""
+    p = published_path(controller, vehicle)
+    if not p.is_file():
+        return None
+    return load_gains(controller, p), str(read_mapping(p, "gains file").get("source", p.name))
+
+
+def bounds(controller, vehicle: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(lo, hi) per gene: BOUND_FACTOR of the law's default and of its published gains for
+    `vehicle`, if any (module docstring)."""
     d = np.concatenate(list(_defaults(controller).values()))
-    return BOUND_FACTOR[0] * d, BOUND_FACTOR[1] * d
+    ref = published(controller, vehicle) if vehicle else None
+    p = np.asarray(encode(controller, ref[0])) if ref else d
+    return BOUND_FACTOR[0] * np.minimum(d, p), BOUND_FACTOR[1] * np.maximum(d, p)
 
 
 def decode(controller: str, genes) -> object:
@@ -79,7 +109,8 @@ def encode(controller: str, gains) -> list[float]:
 
 @dataclass
 class Evaluator:
-    """Fitness of a population, flown on the batched core (experiments/batch.py): every
+    """Fitness of a population, flown on the batched core (experiments/batch.py; another
+    plant than the paper's flies each flight headless in turn, about 1,000x slower): every
     genome of the list is a vehicle of one batch per scenario and seed; a genome's
     fitness is the mean over them of eq. (35), PENALTY if it diverged in any. flight: the
     controller, vehicle, trajectory and duration every candidate flies (its scenario is
@@ -96,6 +127,8 @@ class Evaluator:
 
     def __call__(self, genomes) -> list[float]:
         gains = [decode(self.controller, g) for g in genomes]
+        if self.flight.plant != "paper":
+            return self._one_by_one(gains)
         # every (scenario, seed) of the fitness x every genome; the ones that share their
         # disturbance keys fly in one batch (fewer, larger batches: the core is faster per
         # vehicle at larger N)
@@ -121,6 +154,26 @@ class Evaluator:
             runs += len(cases) // len(genomes)
         return [float(f) for f in np.minimum(total / runs, PENALTY)]
 
+    def _one_by_one(self, gains: list) -> list[float]:
+        """The fitness of each gains on a plant the batched core does not fly (RotorPy's):
+        every flight of the protocol flown headless, one after another (closed_loop.fly)."""
+        out = []
+        for g in gains:
+            total, runs = 0.0, 0
+            for name in self.scenarios:
+                sc = load_scenario(name)
+                random = any(k in sc.disturbances for k in ("noise", "turbulence"))
+                for seed in (self.seeds if random else (None,)):
+                    flight = self.flight.replace(scenario=name, noise_seed=-1 if seed is None else int(seed))
+                    try:
+                        log = fly(flight, g)
+                        f = PENALTY if log.diverged or not np.isfinite(log.fitness()) else log.fitness()
+                    except (ValueError, FloatingPointError, OverflowError, np.linalg.LinAlgError):
+                        f = PENALTY
+                    total, runs = total + f, runs + 1
+            out.append(float(min(total / runs, PENALTY)))
+        return out
+
 
 def _exit_on_term(signum, frame):
     raise SystemExit(128 + signum)
@@ -137,7 +190,8 @@ def tune(flight: Flight, generations: int = 12, population: int = 24, seed: int 
     rng = random.Random(seed)
     controller = flight.controller
     evaluate = Evaluator(flight, tuple(scenarios), tuple(seeds))
-    lo, hi = bounds(controller)
+    lo, hi = bounds(controller, flight.vehicle)
+    ref = published(controller, flight.vehicle)
     if initial is None:
         initial = encode(controller, flight.gains())
     if initial and isinstance(initial[0], (list, tuple, np.ndarray)):
@@ -146,6 +200,8 @@ def tune(flight: Flight, generations: int = 12, population: int = 24, seed: int 
         pop = [list(np.clip(np.asarray(initial) * (1 + spread * np.array([rng.uniform(-1, 1) for _ in lo])), lo, hi))
                for _ in range(population)]
         pop[0] = list(np.clip(initial, lo, hi))
+    if ref and population > 1:
+        pop[1] = encode(controller, ref[0])       # inside the bounds by construction
     tb = base.Toolbox()
     tb.register("mate", tools.cxBlend, alpha=0.3)
     tb.register("mutate", tools.mutGaussian, mu=0.0, sigma=list(0.1 * (hi - lo)), indpb=0.2)
@@ -169,6 +225,17 @@ def tune(flight: Flight, generations: int = 12, population: int = 24, seed: int 
     history = []
     try:
         fits = list(mapper(evaluate, pop))
+        first = {"published": (ref[1], float(fits[1])) if ref and population > 1 else None}
+        if fits[0] >= PENALTY and not isinstance(initial[0], (list, tuple, np.ndarray)):
+            # the starting gains lose this vehicle (e.g. Table 2's on a lagging rotor): a
+            # population spread around them is blind (every one scores PENALTY), so the
+            # start is also tried scaled as a whole across the bounds' range
+            at = range(population - len(RESCUE), population)
+            for i, c in zip(at, RESCUE):
+                pop[i] = list(np.clip(np.asarray(initial) * c, lo, hi))
+            for i, f in zip(at, mapper(evaluate, [pop[i] for i in at])):
+                fits[i] = f
+            first["rescued"] = True
         for gen in range(generations):
             order = np.argsort(fits)
             elites = [list(pop[i]) for i in order[:elite]]
@@ -205,7 +272,7 @@ def tune(flight: Flight, generations: int = 12, population: int = 24, seed: int 
     best = int(np.argmin(fits))
     if not history:
         history.append(float(fits[best]))
-    return {"best": [float(g) for g in pop[best]], "fitness": float(fits[best]), "history": history}
+    return {"best": [float(g) for g in pop[best]], "fitness": float(fits[best]), "history": history, **first}
 
 
 def gains_document(flight: Flight, result: dict, argv: list, scenarios, seeds: int, generations: int,
@@ -225,7 +292,15 @@ def gains_document(flight: Flight, result: dict, argv: list, scenarios, seeds: i
     if controller == "rmfc":
         rel = [abs(a / b - 1) for a, b in zip(list(gains.K_ES) + list(gains.K_DI), TABLE2_K_ES + TABLE2_K_DI)]
         header.append(f"# distance from Table 2: mean |relative difference| {np.mean(rel):.1%}, max {max(rel):.1%}")
+    if result.get("rescued"):
+        header.append(f"# the starting gains lost this vehicle: the first population also held them x {RESCUE}")
+    if result.get("published"):
+        header.append(f"# published gains ({result['published'][0]}) in the first population: fitness "
+                      f"{result['published'][1]:.6f}")
     doc = {controller: gains_to_dict(gains)}
+    # the protocol as data: what test_tuning re-flies to check the file beats its reference
+    doc["tuned"] = {"plant": flight.plant, "vehicle": flight.vehicle, "trajectory": flight.trajectory,
+                    "duration": float(flight.duration), "scenarios": list(scenarios), "seeds": int(seeds)}
     options = dict(file_options(controller, flight.gains_file or None))     # they stay with its gains
     if options:
         doc["options"] = options

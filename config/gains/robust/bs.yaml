@@ -5,4 +5,5 @@
 bs:
   a1: [4.53877057, 5.875100665, 6.836046927, 6.155211137, 4.862925496, 3.276489372]
   a2: [7.023802176, 6.399497219, 6.836117319, 6.034464938, 6.652969262, 3.205439969]
+tuned: {plant: paper, vehicle: ardrone, trajectory: square, duration: 0.0, scenarios: [basic, uncertainty, payload, noise, wind], seeds: 3}
 options: {command_filter_wn: 60.0, window_position: 31, window_attitude: 11}

@@ -7,4 +7,5 @@ ibs:
   c2: [4.878224108, 6.627250903, 6.191767169, 6.323171673, 5.520168227, 3.095232737]
   lam: [3.031695761, 4.552878197, 4.269789388, 2.252348233, 1.630706671, 1.766720316]
   chi_max: [2.0, 2.0, 2.0, 0.5, 0.5, 0.5]
+tuned: {plant: paper, vehicle: ardrone, trajectory: square, duration: 0.0, scenarios: [basic, uncertainty, payload, noise, wind], seeds: 3}
 options: {command_filter_wn: 60.0}

@@ -7,4 +7,5 @@ indi:
   k_d: [5.536177396, 6.612161183, 5.926691677, 6.059497207, 7.267671404, 2.890323301]
   filter_wn: [30.0]
   filter_zeta: [0.55]
+tuned: {plant: paper, vehicle: ardrone, trajectory: square, duration: 0.0, scenarios: [basic, uncertainty, payload, noise, wind], seeds: 3}
 options: {command_filter_wn: 60.0}

@@ -6,4 +6,5 @@ mfc:
   K_P: [16.539205291, 20.495013387, 23.210288511, 17.640467238, 24.483064574, 25.822229562]
   K_D: [7.233249299, 5.954299131, 6.995792334, 6.495675858, 5.848596565, 3.409868747]
   alpha_scale: [0.997858597, 0.866700425, 0.733696864, 0.973523684, 1.002290277, 0.873237819]
+tuned: {plant: paper, vehicle: ardrone, trajectory: square, duration: 0.0, scenarios: [basic, uncertainty, payload, noise, wind], seeds: 3}
 options: {command_filter_wn: 60.0, window_position: 31, window_attitude: 11}

@@ -5,4 +5,5 @@
 pd:
   kp: [5.705344003, 6.947522979, 12.0, 161.406331554, 113.96921197, 24.636210005]
   kd: [4.206205271, 4.5083136, 5.420590349, 23.854028953, 25.259445092, 8.277416895]
+tuned: {plant: paper, vehicle: ardrone, trajectory: square, duration: 0.0, scenarios: [basic, uncertainty, payload, noise, wind], seeds: 3}
 options: {command_filter_wn: 60.0}

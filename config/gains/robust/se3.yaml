@@ -7,4 +7,5 @@ se3:
   k_v: [6.489025929, 6.65520336, 4.234591773]
   k_R: [15.233947296, 21.402729741, 21.138213514]
   k_W: [5.699495478, 5.703959322, 4.714436926]
+tuned: {plant: paper, vehicle: ardrone, trajectory: square, duration: 0.0, scenarios: [basic, uncertainty, payload, noise, wind], seeds: 3}
 options: {command_filter_wn: 60.0}
