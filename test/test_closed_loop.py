@@ -84,3 +84,16 @@ def test_rmfc_estimate_follows_the_wind():
     gust = (log.t > 12) & (log.t < 30)
     err = log.estimate[gust, :3] - log.true_disturbance[gust, :3]
     assert np.sqrt(np.mean(err ** 2)) < 0.1 * np.sqrt(np.mean(log.true_disturbance[gust, :3] ** 2)) + 0.05
+
+
+def test_the_as_printed_profile_takes_its_kappa_from_the_vehicle_flown():
+    """R-MFC's literal eq. 8 gain kappa = 3 Bc is the Bc of the table's vehicle: a
+    Crazyflie table's as-printed flights had the AR.Drone's (Bc 16x smaller)."""
+    from rmfc_ros.core.model import NominalModel
+    from rmfc_ros.core.vehicles import load_vehicle
+    from rmfc_ros.experiments.runs import table_runs
+    for vehicle in ("ardrone", "crazyflie"):
+        (spec,) = [s for s in table_runs(("basic",), ("rmfc",), runs=1, profiles=("as printed",), noise_levels=(),
+                                         vehicle=vehicle)]
+        bc = NominalModel(load_vehicle(vehicle).model_params()).input_gain
+        assert np.allclose(spec.gains.kappa, 3.0 * bc, rtol=1e-12), vehicle

@@ -83,14 +83,14 @@ def row(scenario: str, controller: str, ise: float, isci: float, profile: str = 
     return {"scenario": scenario, "controller": controller, "profile": profile, "ise": ise, "isci": isci, **extra}
 
 
-def as_printed(controller: str, gains=None) -> tuple[dict, object]:
+def as_printed(controller: str, gains=None, vehicle: str = DEFAULT_VEHICLE) -> tuple[dict, object]:
     """(options, gains) of a law's "as printed" profile: no chi_r'' (eq. 31); for R-MFC
-    also the literal eq. 8 estimator with kappa = 3 Bc and 11-sample windows (its stable
-    range). MFC keeps its aligned estimator: its literal one diverges with every gains
-    file here (README, Choices)."""
+    also the literal eq. 8 estimator with kappa = 3 Bc, Bc = M^-1 of `vehicle` (the one
+    the flight flies), and 11-sample windows (its stable range). MFC keeps its aligned
+    estimator: its literal one diverges with every gains file here (README, Choices)."""
     if controller != "rmfc":
         return {"feedforward": False}, gains
-    kappa = tuple(LITERAL_KAPPA_FACTOR * NominalModel(load_vehicle().model_params()).input_gain)
+    kappa = tuple(LITERAL_KAPPA_FACTOR * NominalModel(load_vehicle(vehicle).model_params()).input_gain)
     base = gains or load_gains("rmfc")
     return ({"feedforward": False, "estimator_mode": "literal", "window_position": 11, "window_attitude": 11},
             RMFCGains(K_ES=tuple(base.K_ES), K_DI=tuple(base.K_DI), kappa=kappa))
@@ -123,7 +123,7 @@ def table_runs(scenarios=TABLE_SCENARIOS, controllers=None, runs: int = DEFAULT_
         for i, d in enumerate(model_draws(s, runs, seed), start=1):
             for profile in profiles:
                 for c in controllers:
-                    opts, g = as_printed(c, given[c]) if profile == "as printed" else ({}, given[c])
+                    opts, g = as_printed(c, given[c], vehicle) if profile == "as printed" else ({}, given[c])
                     out.append(RunSpec(Flight(scenario=s, controller=c, options=opts, draws=d, gains_file=files[c],
                                               **base), profile, i, g))
     for nc in noise_levels:
