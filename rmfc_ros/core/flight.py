@@ -101,10 +101,10 @@ class Flight:
         object.__setattr__(self, "draws", FrozenDict(self.draws))
         self.control_options()                      # the options name real fields with valid values
         load_scenario(self.scenario)
-        if self.plant == "rotorpy" and not load_vehicle(self.vehicle).rotorpy:
+        body = load_vehicle(self.vehicle)
+        if self.plant == "rotorpy" and not body.rotorpy:
             raise ConfigError(f"plant rotorpy flies RotorPy's vehicles (e.g. crazyflie, hummingbird), "
                               f"not {self.vehicle!r}")
-        load_vehicle(self.vehicle)
         object.__setattr__(self, "seconds", float(d) or self.load_trajectory().duration)
 
     def replace(self, **changes) -> "Flight":

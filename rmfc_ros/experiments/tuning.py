@@ -133,13 +133,8 @@ class Evaluator:
         # disturbance keys fly in one batch (fewer, larger batches: the core is faster per
         # vehicle at larger N)
         groups: dict[tuple, list] = {}
-        for name in self.scenarios:
-            flight = self.flight.replace(scenario=name)
-            sc = load_scenario(name)
-            random = any(k in sc.disturbances for k in ("noise", "turbulence"))
-            for seed in (self.seeds if random else (None,)):
-                run = flight if seed is None else flight.replace(noise_seed=int(seed))
-                groups.setdefault(tuple(sc.disturbances), []).extend((run, g) for g in gains)
+        for key, run in self.protocol():
+            groups.setdefault(key, []).extend((run, g) for g in gains)
         total = np.zeros(len(genomes))
         runs = 0
         for cases in groups.values():
@@ -154,24 +149,32 @@ class Evaluator:
             runs += len(cases) // len(genomes)
         return [float(f) for f in np.minimum(total / runs, PENALTY)]
 
+    def protocol(self) -> list[tuple]:
+        """(the scenario's disturbance keys, Flight) of every flight of the fitness: each
+        scenario, once per noise seed if it has random disturbances."""
+        out = []
+        for name in self.scenarios:
+            flight = self.flight.replace(scenario=name)
+            sc = load_scenario(name)
+            random = any(k in sc.disturbances for k in ("noise", "turbulence"))
+            for seed in (self.seeds if random else (None,)):
+                out.append((tuple(sc.disturbances), flight if seed is None else flight.replace(noise_seed=int(seed))))
+        return out
+
     def _one_by_one(self, gains: list) -> list[float]:
         """The fitness of each gains on a plant the batched core does not fly (RotorPy's):
         every flight of the protocol flown headless, one after another (closed_loop.fly)."""
+        runs = [run for _, run in self.protocol()]
         out = []
         for g in gains:
-            total, runs = 0.0, 0
-            for name in self.scenarios:
-                sc = load_scenario(name)
-                random = any(k in sc.disturbances for k in ("noise", "turbulence"))
-                for seed in (self.seeds if random else (None,)):
-                    flight = self.flight.replace(scenario=name, noise_seed=-1 if seed is None else int(seed))
-                    try:
-                        log = fly(flight, g)
-                        f = PENALTY if log.diverged or not np.isfinite(log.fitness()) else log.fitness()
-                    except (ValueError, FloatingPointError, OverflowError, np.linalg.LinAlgError):
-                        f = PENALTY
-                    total, runs = total + f, runs + 1
-            out.append(float(min(total / runs, PENALTY)))
+            total = 0.0
+            for flight in runs:
+                try:
+                    log = fly(flight, g)
+                    total += PENALTY if log.diverged or not np.isfinite(log.fitness()) else log.fitness()
+                except (ValueError, FloatingPointError, OverflowError, np.linalg.LinAlgError):
+                    total += PENALTY
+            out.append(float(min(total / len(runs), PENALTY)))
         return out
 
 
