@@ -62,8 +62,7 @@ def flight_of(args, **extra) -> Flight:
         opts["estimator_mode"] = args.estimator
     seed = args.seed if args.command == "run" else None     # table's and tune's --seed draw, not noise
     return Flight(scenario=getattr(args, "scenario", "basic"), controller=getattr(args, "controller", "rmfc"),
-                  vehicle=args.vehicle or PLANTS[args.plant], plant=args.plant, trajectory=args.trajectory,
-                  options=opts,
+                  vehicle=args.vehicle or "", plant=args.plant, trajectory=args.trajectory, options=opts,
                   noise_seed=-1 if seed is None else seed, viz=not getattr(args, "no_viz", False), **extra)
 
 
@@ -283,7 +282,7 @@ def _flight_args(p, controller_default: str | None = "rmfc") -> None:
                    help="the body that flies: the paper's model, or RotorPy's Multirotor (default paper)")
     p.add_argument("--vehicle", default=None,
                    help=f"{' | '.join(available_vehicles())} or a vehicle YAML (default {DEFAULT_VEHICLE}); with "
-                        f"--plant rotorpy RotorPy's: crazyflie (default) | hummingbird")
+                        f"--plant rotorpy RotorPy's: {PLANTS['rotorpy']} (default) | hummingbird")
     p.add_argument("--trajectory", default=DEFAULT_TRAJECTORY,
                    help=f"{' | '.join(available_trajectories())} or a .yaml / .csv file "
                         f"(default {DEFAULT_TRAJECTORY})")

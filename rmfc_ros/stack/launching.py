@@ -159,10 +159,8 @@ def _flag(v: dict, name: str) -> bool:
 
 def flight_of(v: dict) -> Flight:
     """The Flight of the ARGUMENTS' values (strings); a bad one is a ConfigError."""
-    if v["plant"] not in PLANTS:
-        raise ConfigError(f"plant:={v['plant']} must be one of {', '.join(PLANTS)}")
-    return Flight(scenario=v["scenario"], controller=v["controller"], vehicle=v["vehicle"] or PLANTS[v["plant"]],
-                  plant=v["plant"], trajectory=v["trajectory"], duration=_number(v, "duration", float),
+    return Flight(scenario=v["scenario"], controller=v["controller"], vehicle=v["vehicle"], plant=v["plant"],
+                  trajectory=v["trajectory"], duration=_number(v, "duration", float),
                   noise_seed=_number(v, "noise_seed", int), gains_file=v["gains_file"], mode=v["mode"],
                   viz=_flag(v, "viz"))
 
