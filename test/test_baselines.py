@@ -55,3 +55,24 @@ def test_se3_flies_a_yaw_that_winds_past_pi_without_a_jump():
     assert np.abs(yaw_err).max() < 0.05
     jumps = np.abs(np.diff(log.cmd[:, 1:], axis=0)).max(axis=0)
     assert jumps.max() < 0.01            # [N m] a step: no wrap of pi anywhere in the law
+
+
+def test_indi_knows_the_wrench_its_lagging_rotors_give():
+    """INDI adds its increment to the input the rotors apply. With a motor lag (the
+    Crazyflie's 72 ms) its actuator model is the plant's motors: the rotor speeds it
+    assumes are the plant's to 1e-6 of hover at every step, and the flight that lost the
+    vehicle when INDI took its last command for the applied one now flies."""
+    from rmfc_ros.core.vehicles import load_vehicle
+    from rmfc_ros.experiments.closed_loop import ControlSide
+    from sim_node.simulator import Simulator
+    vehicle = load_vehicle("crazyflie").replace(motor_time_constant=0.072)    # RotorPy's tau_m
+    scenario, opts, traj = load_scenario("basic"), ControlOptions(controller="indi"), load_trajectory("square")
+    sim, side = Simulator(scenario, vehicle, opts.Ts), ControlSide(scenario, opts, None, vehicle)
+    worst = 0.0
+    for _ in range(500):
+        odom, _ = sim.measure()
+        cmd, _, _ = side.step(odom, traj.sample(sim.t))
+        sim.step(cmd)
+        worst = max(worst, float(np.max(np.abs(side.controller._rotors - sim.plant.state[12:16]))))
+    assert worst < 1e-6 * vehicle.hover_speed
+    assert not simulate(scenario, opts, vehicle=vehicle, trajectory=traj).diverged

@@ -65,8 +65,8 @@ class NominalModel:
 
     def __init__(self, params: ModelParams, design: ModelParams | None = None, actuators=None):
         self.params = params
-        # (mixer (4, 4), its inverse, rotor speed limit^2 [rad^2/s^2]) of the vehicle file,
-        # or None: what the rotors can give, for a law that must know (INDI)
+        # (mixer (4, 4), its inverse, rotor speed limit^2 [rad^2/s^2], motor time constant
+        # [s]) of the vehicle file, or None: what the rotors give, for a law that must know (INDI)
         self.actuators = actuators
         self._set(*(np.array([[getattr(p, k) for k in ("m", "Ix", "Iy", "Iz")]], float)[0]
                     for p in (params, design or params)), params.g)
@@ -92,7 +92,7 @@ class NominalModel:
         out = cls.__new__(cls)
         out.params = [m.params for m in models]
         out.actuators = None if any(m.actuators is None for m in models) else tuple(
-            np.array([m.actuators[i] for m in models]) for i in range(3))
+            np.array([m.actuators[i] for m in models]) for i in range(4))
         out._set(np.array([np.concatenate((m.mass_diag[2:3], m.inertia)) for m in models]),
                  np.array([np.concatenate((1 / m.design_gain[2:3], 1 / m.design_gain[3:])) for m in models]),
                  models[0].g)
@@ -103,9 +103,28 @@ class NominalModel:
         saturated in [0, limit] as the plant does; the command itself without actuators."""
         if self.actuators is None:
             return np.asarray(cmd, float)
-        mix, unmix, max2 = self.actuators
-        sq = np.clip(np.einsum("...ij,...j->...i", unmix, cmd), 0.0, np.asarray(max2)[..., None])
-        return np.einsum("...ij,...j->...i", mix, sq)
+        mix, unmix, max2, _ = self.actuators
+        return np.einsum("...ij,...j->...i", mix, self._squares(cmd))
+
+    def _squares(self, cmd) -> np.ndarray:
+        _, unmix, max2, _ = self.actuators
+        return np.clip(np.einsum("...ij,...j->...i", unmix, cmd), 0.0, np.asarray(max2)[..., None])
+
+    def rotor_speeds(self, cmd) -> np.ndarray:
+        """Rotor speeds [rad/s] (..., 4) the plant commands for a wrench (..., 4): the
+        mixer's inverse, squares saturated in [0, limit^2] (actuators only)."""
+        return np.sqrt(self._squares(cmd))
+
+    def wrench(self, speeds) -> np.ndarray:
+        """(u1 [N], u2, u3, u4 [N m]) (..., 4) of rotor speeds [rad/s] (..., 4) (actuators only)."""
+        return np.einsum("...ij,...j->...i", self.actuators[0], np.square(speeds))
+
+    def lag_gain(self, Ts: float):
+        """1 - exp(-Ts / tau_m) ((...,) 1 where tau_m = 0): the step of a first-order rotor
+        lag held at its command over Ts [s] (ZOH), as the plant's motors; actuators only."""
+        tau = np.asarray(self.actuators[3], float)
+        with np.errstate(divide="ignore"):
+            return np.where(tau > 0.0, -np.expm1(-Ts / tau), 1.0)
 
     @property
     def mass_matrix(self) -> np.ndarray:

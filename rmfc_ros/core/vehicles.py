@@ -127,9 +127,10 @@ class Vehicle:
         return math.sqrt(self.m * self.g / (4.0 * self.thrust_coeff))
 
     def actuators(self) -> tuple:
-        """(mixer, its inverse, rotor speed limit^2) for NominalModel(actuators=...)."""
+        """(mixer, its inverse, rotor speed limit^2, motor time constant [s]) for
+        NominalModel(actuators=...)."""
         A = self.mixer()
-        return A, np.linalg.inv(A), (self.max_speed_factor * self.hover_speed) ** 2
+        return A, np.linalg.inv(A), (self.max_speed_factor * self.hover_speed) ** 2, self.motor_time_constant
 
     def model_params(self) -> ModelParams:
         """The nominal model of eq. (1)-(6) for this vehicle (before a scenario's errors)."""

@@ -58,9 +58,11 @@ class INDI(CascadeController):
     measured world velocity, U_f the filtered applied thrust vector u1 R(eta) e3.
     Inner (on the cascade's eta_r, eta_r', eta_r''): tau = tau_f + I (eta_r'' + k_p e +
     k_d e' - eta''_f), eta''_f the filtered derivative of the measured Euler rates,
-    tau_f the filtered applied torques. The applied input is the law's own last command
-    through the vehicle's rotor limits (NominalModel.achievable: no actuator feedback on
-    this wire). No estimator node."""
+    tau_f the filtered applied torques. The applied input is the law's own commands
+    through the vehicle's actuator model, as Smeur et al. estimate it (no actuator feedback
+    on this wire): rotor speeds saturated at the vehicle file's limits, and behind their
+    first-order lag when its motor_time_constant is not 0 (exact for a held command,
+    NominalModel.lag_gain); at 0, the last command's achievable wrench. No estimator node."""
 
     name = "indi"
 
@@ -73,6 +75,7 @@ class INDI(CascadeController):
         n = 12 if self.batch is None else 12 * self.batch
         self._filter = CommandFilter(self.Ts, wn, zeta, n=n)   # v, eta', U applied, tau applied
         self._u = None
+        self._rotors = None      # the rotor speeds [rad/s] the actuator model says the rotors reach
         self._m = model.mass_diag
 
     def compute(self, q, q_dot, ref, estimate=None) -> np.ndarray:
@@ -86,10 +89,23 @@ class INDI(CascadeController):
         self._acc_f, self._U_f = y_dot[..., :6], y[..., 6:9]
         self._tau_f = y[..., 9:12]
         cmd = super().compute(q, q_dot, ref, estimate)
-        # what the rotors give for it (the vehicle file's limits): an increment on a
-        # command the rotors cannot follow winds up (measured: the f450 fell in a 1 m step)
-        self._u = self.model.achievable(cmd)
+        self._u = self._applied(cmd)
         return cmd
+
+    def _applied(self, cmd) -> np.ndarray:
+        """The wrench the rotors give over the coming period for cmd: within the vehicle
+        file's limits (an increment on a command the rotors cannot follow winds up,
+        measured: the f450 fell in a 1 m step), and behind the motors' lag (without it
+        INDI's increments chase a wrench the rotors have not reached: every gains file
+        lost a Crazyflie with its 72 ms lag)."""
+        act = self.model.actuators
+        if act is None or not np.any(np.asarray(act[3]) > 0.0):
+            return self.model.achievable(cmd)
+        target = self.model.rotor_speeds(cmd)
+        if self._rotors is None:
+            self._rotors = self.model.rotor_speeds(self._u)     # they start at the hover they were trimmed at
+        self._rotors = self._rotors + np.asarray(self.model.lag_gain(self.Ts))[..., None] * (target - self._rotors)
+        return self.model.wrench(self._rotors)
 
     def position_law(self, e, e_dot, acc_r, est):
         G = self.gains
