@@ -12,7 +12,7 @@
     command_filter_wn: 60.0              # reference-angle filter [rad/s], 0 = differences; [0.0, 1000.0]
     max_tilt: 1.0471975511965976         # tilt limit of eq. 5 [rad]; [0.01, 1.5]; live
     period: 0.01                         # control period [s]; [0.001, 0.1]
-    gains_file: ''                       # gains YAML; empty = config/gains/<controller>.yaml
+    gains_file: ''                       # gains YAML; empty = the vehicle's (its gains: directory), else config/gains/<controller>.yaml
     scenario: basic                      # scenario whose model error the controller has
     vehicle: ardrone                     # vehicle name or YAML whose nominal model the controller has
     autostart: true                      # configure and activate at start; false: wait for `ros2 lifecycle set` or a launch file

@@ -12,6 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """The batched core: vehicle i of a batch equals the scalar run of the same case."""
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -38,7 +40,9 @@ def cases(controller, kind):
         tuned = controller_spec(controller).tuned
         g = type(base)(**{k: tuple(np.asarray(getattr(base, k)) * (1 + 0.05 * i if k in tuned else 1.0))
                           for k in vars(base)})
-        out.append(Case(sc, load_vehicle(vehicle), g))
+        # the AR.Drone's gains on the F450's 50 ms motor lag near divergence, where rounding
+        # parts the routes: the lag has its own test (test_motor_lag_in_a_batch_is_the_scalar_run)
+        out.append(Case(sc, replace(load_vehicle(vehicle), motor_time_constant=0.0), g))
     return out
 
 
@@ -66,7 +70,6 @@ def test_motor_lag_in_a_batch_is_the_scalar_run(controller):
     vehicle without) fly as the scalar plant's, which integrates the rotor speeds too.
     (At 50 ms the F450 under R-MFC or INDI nearly diverges, 3-7 m of error, and the two
     routes part at 1e-5 m: rounding grown by a loop near its limit, not a difference.)"""
-    from dataclasses import replace
     opts = ControlOptions(controller=controller)
     traj = load_trajectory("square")
     cs = [Case(c.scenario, replace(c.vehicle, motor_time_constant=tau), c.gains)

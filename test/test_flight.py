@@ -19,14 +19,17 @@ import pickle
 
 import numpy as np
 import pytest
+import yaml
 
 from rmfc_ros.core.control.factory import BUILTIN_OPTIONS, ControlOptions
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.core.vehicles import load_vehicle, vehicle_to_dict
 from rmfc_ros.experiments.batch import fly_batch
 from rmfc_ros.experiments.closed_loop import fly, simulate
 from rmfc_ros.experiments.runs import table_runs
+from rmfc_ros.stack.params import node_params
 
 OWN_OPTIONS = {"window_position": 15, "window_attitude": 7, "command_filter_wn": 20.0}
 
@@ -105,3 +108,29 @@ def test_the_options_of_a_given_gains_file_are_flown(tmp_path, gains_file_with):
     spec, = table_runs(["basic"], ["rmfc"], runs=1, profiles=("full",), noise_levels=(), gains=tmp_path / "dir")
     o = spec.flight.control_options()
     assert {k: getattr(o, k) for k in pick} == OWN_OPTIONS
+
+
+def test_a_vehicles_own_gains_fly_where_no_gains_file_is_given(tmp_path, gains_file_with):
+    """A vehicle file's `gains:` directory holds the gains tuned on it: a flight that names
+    none flies them, on every route (headless, batched, a table, the nodes' parameters); a
+    law the directory lacks takes config/gains/<law>.yaml, and a given file wins."""
+    own = gains_file_with(tmp_path / "tuned" / "rmfc.yaml", OWN_OPTIONS)
+    body = {**vehicle_to_dict(load_vehicle("ardrone")), "gains": str(tmp_path / "tuned")}
+    body.pop("name")
+    (tmp_path / "v.yaml").write_text(yaml.safe_dump(body))
+    vehicle = str(tmp_path / "v.yaml")
+    f = Flight(vehicle=vehicle, duration=4.0)
+    assert (f.gains_file, f.gains_path) == ("", str(own))
+    o = f.control_options()
+    assert {k: getattr(o, k) for k in OWN_OPTIONS} == OWN_OPTIONS
+    assert f.replace(controller="bs").gains_path == ""          # the law's own default, not rmfc's file
+    assert Flight(vehicle="ardrone").gains_path == ""
+    shipped = Flight(vehicle=vehicle, duration=4.0, gains_file="config/gains/rmfc.yaml")
+    assert shipped.gains_path == "config/gains/rmfc.yaml"
+    ise = fly(f).ise()
+    assert ise != pytest.approx(fly(shipped).ise(), rel=1e-3)   # the vehicle's gains are what flew
+    assert float(fly_batch([f]).ise[0]) == pytest.approx(ise, rel=1e-9)
+    spec, = table_runs(["basic"], ["rmfc"], runs=1, profiles=("full",), noise_levels=(), vehicle=vehicle)
+    assert spec.flight.gains_path == str(own)
+    ctrl = dict(node_params(f, None))["controller_node"]
+    assert ctrl["gains_file"] == str(own)

@@ -49,9 +49,8 @@ def test_every_published_file_says_where_it_comes_from_and_is_inside_the_bounds(
 def test_a_tuned_gains_file_beats_its_published_gains_on_its_own_fitness(path):
     doc = yaml.safe_load(path.read_text())
     law, protocol = path.stem, doc["tuned"]
-    assert protocol["plant"] == "paper", "the search flies the batched core"
     flight = Flight(controller=law, vehicle=protocol["vehicle"], trajectory=protocol["trajectory"],
-                    duration=protocol["duration"], gains_file=str(path))
+                    duration=protocol["duration"], gains_file=str(path), plant=protocol["plant"])
     ref = published(law, protocol["vehicle"])
     reference = ref[0] if ref else controller_spec(law).gains()
     fitness = Evaluator(flight, tuple(protocol["scenarios"]), tuple(range(1, protocol["seeds"] + 1)))

@@ -23,9 +23,12 @@ import yaml
 from rcl_interfaces.msg import ParameterType
 from rclpy.parameter import Parameter
 
+from rmfc_ros.core.control.base import gains_to_dict
+from rmfc_ros.core.control.factory import load_gains
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.paths import config_dir
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.core.vehicles import load_vehicle, vehicle_to_dict
 from rmfc_ros.ros.control_params import control_params
 from rmfc_ros.ros.params import Param, declare_params, live_parameters
 from rmfc_ros.ros.qos import CLOCK_RELIABILITY_PARAMETER
@@ -192,6 +195,23 @@ def test_the_shipped_params_files_and_a_namespaced_key_pass_the_check(tmp_path):
     f.write_text("/uav1/plant_node:\n  ros__parameters:\n    command_timeout: 1.0\n    limits: {jump: 0.3}\n"
                  "/**:\n  ros__parameters:\n    use_sim_time: true\n")
     assert checked_params_files([*files, f]) == [*map(str, files), str(f)]
+
+
+def test_a_controller_node_flies_its_vehicles_gains_when_given_none(ctx, tmp_path, gains_file_with):
+    """A controller_node with a vehicle whose file names a gains directory and no
+    gains_file takes that directory's file: its gains and its options."""
+    options = {"window_position": 15, "window_attitude": 7, "command_filter_wn": 20.0}
+    gains_file_with(tmp_path / "tuned" / "rmfc.yaml", options)
+    body = {**vehicle_to_dict(load_vehicle("ardrone")), "gains": str(tmp_path / "tuned")}
+    (tmp_path / "v.yaml").write_text(yaml.safe_dump(body))
+    node = rclpy.create_node("controller_node", context=ctx,
+                             parameter_overrides=[Parameter("vehicle", value=str(tmp_path / "v.yaml"))])
+    try:
+        opts, gains, _ = control_params(node)
+        assert (opts.window_position, opts.window_attitude, opts.command_filter_wn) == (15, 7, 20.0)
+        assert gains_to_dict(gains) == gains_to_dict(load_gains("rmfc", tmp_path / "tuned" / "rmfc.yaml"))
+    finally:
+        node.destroy_node()
 
 
 def test_a_controller_node_takes_its_gains_files_options(ctx, tmp_path, gains_file_with):

@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 
 from rmfc_ros.core.control.factory import ControlOptions, controllers
+from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.core.trajectories import available_trajectories, kinds, load_trajectory
 from rmfc_ros.core.trajectories.square import SquareTrajectory
@@ -42,23 +43,34 @@ def test_the_registries_hold_what_the_issue_names():
         assert load_vehicle(v).source, f"{v}.yaml must say where its numbers come from"
 
 
+# the laws that lose the undisturbed 1 m step on a lagged vehicle's own gains (README, Extending)
+STEP_LOSES = {"crazyflie": {"mfc"}, "f450": {"rmfc", "mfc", "indi"}}
+
+
+def flown(controller, vehicle, traj, scenario=None, duration=None):
+    """The headless flight of a law on a vehicle with the gains tuned on it (Flight.gains)."""
+    own = Flight(controller=controller, vehicle=vehicle)
+    return simulate(scenario or load_scenario("basic"), own.control_options(), own.gains(),
+                    vehicle=load_vehicle(vehicle), trajectory=traj, duration=duration)
+
+
 @pytest.mark.parametrize("vehicle", VEHICLES)
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_every_controller_flies_every_vehicle_in_hover_and_a_step(controller, vehicle):
     for traj, bound in ((HOVER, 1e-3), (STEP, 0.3)):
-        log = simulate(load_scenario("basic"), ControlOptions(controller=controller), vehicle=load_vehicle(vehicle),
-                       trajectory=traj)
-        assert not log.diverged
-        assert np.isfinite(log.cmd).all() and np.isfinite(log.q_true).all()
-        assert np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max() < bound, (controller, vehicle, traj)
+        log = flown(controller, vehicle, traj)
+        error = np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max()
+        flies = not log.diverged and np.isfinite(log.cmd).all() and error < bound
+        assert flies != (traj is STEP and controller in STEP_LOSES.get(vehicle, ())), (controller, vehicle, error)
 
 
 @pytest.mark.parametrize("trajectory", [t for t in available_trajectories()])
 @pytest.mark.parametrize("vehicle", VEHICLES)
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_every_controller_tracks_every_trajectory_on_every_vehicle(controller, vehicle, trajectory):
-    log = simulate(load_scenario("basic"), ControlOptions(controller=controller), vehicle=load_vehicle(vehicle),
-                   trajectory=load_trajectory(trajectory), duration=8.0)
+    if (controller, vehicle) == ("mfc", "crazyflie"):
+        pytest.skip("no MFC gains fly the lagged Crazyflie (README, Tuning; the step test asserts it loses)")
+    log = flown(controller, vehicle, load_trajectory(trajectory), duration=8.0)
     assert not log.diverged
     assert np.isfinite(log.cmd).all()
     assert np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max() < 0.3
@@ -158,16 +170,16 @@ def test_a_namespaced_node_takes_a_params_file():
     ("pd", "waypoints", "f450", "gusty", 8.0),            # a new law, kind, vehicle and disturbances
 ])
 def test_a_new_kind_through_ros_equals_headless(tmp_path, controller, trajectory, vehicle, scenario, duration):
-    from rmfc_ros.core.flight import Flight
+    from rmfc_ros.experiments.closed_loop import fly
     from rmfc_ros.experiments.score import bag_series
     from rmfc_ros.stack.inprocess import run_stack
     bag = tmp_path / "run"
-    info = run_stack(Flight(scenario=scenario, controller=controller, duration=duration or 0.0, vehicle=vehicle,
-                            trajectory=trajectory), bag)
+    flight = Flight(scenario=scenario, controller=controller, duration=duration or 0.0, vehicle=vehicle,
+                    trajectory=trajectory)
+    info = run_stack(flight, bag)
     assert info["done"], info.get("error")
     s = bag_series(bag)
-    log = simulate(load_scenario(scenario), ControlOptions(controller=controller), vehicle=load_vehicle(vehicle),
-                   trajectory=load_trajectory(trajectory), duration=duration)
+    log = fly(flight)
     assert len(s["t"]) == len(log.t)
     np.testing.assert_allclose(s["q_true"], log.q_true, atol=1e-9, rtol=0)
     np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)
@@ -184,18 +196,31 @@ def test_every_registered_disturbance_has_a_contract_case():
     assert set(disturbances.registry()) == set(DISTURBANCE_CASES)
 
 
+# (vehicle, disturbance kind) -> the laws that lose the 1 m step there on the gains tuned on
+# the vehicle (more than 0.5 m of error): the README's table (Extending). The AR.Drone flies
+# every case; the motor lags (Crazyflie 72 ms, F450 50 ms) are what the others lose to.
+LOSES = {
+    ("crazyflie", "air_wind"): {"mfc"},
+    ("crazyflie", "delay"): {"rmfc", "mfc", "pd", "ibs"},
+    ("crazyflie", "noise"): {"mfc"},
+    ("crazyflie", "turbulence"): {"rmfc", "mfc"},
+    ("crazyflie", "wind"): {"mfc"},
+    # on the F450 R-MFC, MFC and INDI lose the step itself, undisturbed
+    **{("f450", k): {"rmfc", "mfc", "indi"} for k in ("air_wind", "noise", "turbulence", "wind")},
+    ("f450", "delay"): set(CONTROLLERS),
+}
+
+
 @pytest.mark.parametrize("key", sorted(DISTURBANCE_CASES))
 @pytest.mark.parametrize("controller", CONTROLLERS)
-def test_every_controller_flies_through_every_disturbance(controller, key):
+def test_every_controller_flies_through_every_disturbance_or_is_listed_as_losing_it(controller, key):
     from rmfc_ros.core.scenario import scenario_from_dict
     sc = scenario_from_dict({"name": key, "seed": 3, key: DISTURBANCE_CASES[key]})
-    # on the f450 R-MFC (and MFC, INDI with 2 samples) lose a 1 m step to a measurement
-    # delay or full-state noise (README, Extending): the sensor kinds fly the other two
-    vehicles = ("ardrone", "crazyflie") if key in ("noise", "delay") else ("ardrone", "crazyflie", "f450")
-    for vehicle in vehicles:
-        log = simulate(sc, ControlOptions(controller=controller), vehicle=load_vehicle(vehicle), trajectory=STEP)
-        assert not log.diverged and np.isfinite(log.cmd).all()
-        assert np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max() < 0.5, (controller, key, vehicle)
+    for vehicle in VEHICLES:
+        log = flown(controller, vehicle, STEP, sc)
+        error = float(np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max())
+        flies = not log.diverged and np.isfinite(log.cmd).all() and error < 0.5
+        assert flies != (controller in LOSES.get((vehicle, key), ())), (controller, key, vehicle, error)
 
 
 def test_rmfc_run_reads_a_params_file(tmp_path):
@@ -206,7 +231,6 @@ def test_rmfc_run_reads_a_params_file(tmp_path):
     assert missing == 2 and not (tmp_path / "b0").exists()
     f = tmp_path / "p.yaml"
     f.write_text("/**:\n  ros__parameters:\n    max_tilt: 0.05\n    controller: mfc\n")
-    from rmfc_ros.core.flight import Flight
     from rmfc_ros.experiments.score import bag_series
     from rmfc_ros.stack.inprocess import run_stack
     info = run_stack(Flight(duration=8.0), tmp_path / "b1", params_files=(str(f),))

@@ -419,7 +419,7 @@ def test_a_fleet_file_flies_three_different_vehicles_each_as_alone_and_replays_a
     out = p.stdout + p.stderr
     assert p.returncode == 0 and "fleet of 3 complete" in out, out[-3000:]
     assert sorted(d.name for d in root.iterdir()) == ["uav1", "uav2", "uav3"]
-    members = {"uav1": ("ardrone", "rmfc", "square", (0, 0, 0)), "uav2": ("crazyflie", "indi", "figure8", (3, 0, 0)),
+    members = {"uav1": ("ardrone", "rmfc", "square", (0, 0, 0)), "uav2": ("crazyflie", "se3", "figure8", (3, 0, 0)),
                "uav3": ("f450", "bs", "circle", (0, 3, 0))}
     for name, (vehicle, law, trajectory, _) in members.items():
         alone = tmp_path / f"alone-{name}"

@@ -13,7 +13,7 @@ vehicles:
     initial_position: [0.0, 0.0, 0.0]
   uav2:
     vehicle: crazyflie
-    controller: indi
+    controller: se3
     trajectory: figure8
     initial_position: [3.0, 0.0, 0.0]
   uav3:

@@ -14,3 +14,4 @@ Kft: [5.567e-4, 5.567e-4, 6.354e-4]
 Kfa: [5.567e-4, 5.567e-4, 6.354e-4]
 rotor_inertia: 2.03e-5
 max_speed_factor: 2.0
+motor_time_constant: 0.0     # the paper's model (eq. 1-3): the rotors follow at once

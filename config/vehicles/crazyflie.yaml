@@ -5,7 +5,8 @@
 # speeds, evaluated here at hover: 4 x 1697 rad/s; torque/thrust ratio 0.005964 m).
 # Thrust coefficient and rotor speed limit: RotorPy / UPenn MEAM 620 crazyflie_params
 # (k_eta = 2.3e-8 N/(rad/s)^2, from 14.5 g of thrust at 2500 rad/s; limit 2500 rad/s).
-# Rotor inertia and rotational friction are not identified there: 0.
+# Motor time constant: RotorPy crazyflie_params tau_m = 0.072 s (the rotor speed's
+# first-order response). Rotor inertia and rotational friction are not identified there: 0.
 source: "Förster 2015 (ETH Zurich); RotorPy crazyflie_params"
 m: 0.027
 Ix: 1.395e-5
@@ -20,3 +21,5 @@ Kft: [6.23e-3, 6.23e-3, 7.00e-3]
 Kfa: [0.0, 0.0, 0.0]
 rotor_inertia: 0.0
 max_speed_factor: 1.473      # 2500 rad/s / 1697 rad/s hover
+motor_time_constant: 0.072   # [s], RotorPy crazyflie_params tau_m
+gains: robust-crazyflie       # config/gains/robust-crazyflie: tuned on this file

@@ -11,3 +11,6 @@ drag_coeff: 2.4e-7       # rotor drag torque = drag_coeff * w^2 [N m s^2]
 arm: 0.17                # centre to rotor [m]
 layout: x                # plus | x
 spins: [1, -1, 1, -1]    # rotor spin directions (+1 counter-clockwise seen from above)
+motor_time_constant: 0.0 # [s] first-order rotor-speed lag (0: the rotors follow at once)
+# gains: <dir>           # config/gains/<dir>/<law>.yaml tuned on this vehicle: what a flight
+#                        # naming no gains file flies (`rmfc tune --vehicle <name> --out ...`)

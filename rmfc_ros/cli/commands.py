@@ -208,7 +208,7 @@ def cmd_tune(args) -> int:
             raise ConfigError(f"--{name} must be >= 1")
     if args.population < 4:
         raise ConfigError("--population must be >= 4")
-    flight = flight_of(args, duration=args.duration or 0.0)
+    flight = flight_of(args, duration=args.duration or 0.0, gains_file=args.gains or "")
     for s in args.scenarios:
         flight.replace(scenario=s)
     out = Path(args.out) if args.out else Path("tuned") / f"{args.controller}.yaml"
@@ -298,7 +298,8 @@ def _run_parser(sub) -> None:
     r.add_argument("--processes", action="store_true", help="each node its own OS process")
     r.add_argument("--bag", default=None, help="output bag directory (default bags/<scenario>-<controller>-<time>)")
     r.add_argument("--seed", type=int, default=None, help="noise seed (default: the scenario's)")
-    r.add_argument("--gains", default=None, help="gains YAML (default config/gains/<controller>.yaml)")
+    r.add_argument("--gains", default=None, help="gains YAML (default: the vehicle's, config/gains/<its gains>/, "
+                   "else config/gains/<controller>.yaml)")
     r.add_argument("--estimator", default=None, help="aligned|literal (rmfc), mfc|mfc_literal (mfc)")
     r.add_argument("--no-feedforward", action="store_true", help="eq. 31 as printed (no chi_r'')")
     r.add_argument("--executor", choices=EXECUTORS, default=None, help=EXECUTOR_HELP)
@@ -351,6 +352,8 @@ def _study_parsers(sub) -> None:
     tu.add_argument("--seed", type=int, default=1, help="seed of the GA's random draws (default 1)")
     tu.add_argument("--workers", type=int, default=os.cpu_count() or 1, help=WORKERS_HELP)
     tu.add_argument("--duration", type=float, default=None, help="flight horizon [s] (default: the trajectory's)")
+    tu.add_argument("--gains", default=None, help="gains YAML the search starts from, its options kept (default: "
+                    "the vehicle's, else config/gains/<controller>.yaml)")
     tu.add_argument("--scenarios", nargs="+", default=["basic"], help="the fitness is the mean over these "
                     "(default basic, the paper's protocol)")
     tu.add_argument("--seeds", type=int, default=1, help="noise seeds 1..N of each random scenario")

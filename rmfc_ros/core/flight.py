@@ -53,8 +53,9 @@ class FrozenDict(dict):
 class Flight:
     """scenario, vehicle, trajectory: registered names or YAML (CSV) paths; controller: a
     registered law; options: ControlOptions fields (estimator_mode, feedforward, ...);
-    gains_file: a gains YAML ("" = config/gains/<controller>.yaml); duration [s]: 0 = the
-    trajectory's (`seconds` is the resolved one); noise_seed: -1 = the scenario's;
+    gains_file: a gains YAML ("" = the vehicle's, Vehicle.gains_file, else
+    config/gains/<controller>.yaml; `gains_path` is the one that flies, "" the latter);
+    duration [s]: 0 = the trajectory's (`seconds` is the resolved one); noise_seed: -1 = the scenario's;
     draws: Monte Carlo draws (rmfc_ros.core.scenario.with_draws: mass_factor,
     inertia_factor, noise_amplitude, ..., noise_seed); mode: lockstep or realtime (ROS
     only); viz: with viz_node (ROS only); plant: one of PLANTS (with rotorpy a bare vehicle
@@ -73,6 +74,7 @@ class Flight:
     viz: bool = True
     plant: str = "paper"
     seconds: float = field(init=False, compare=False)
+    gains_path: str = field(init=False, compare=False)
 
     def __post_init__(self):
         if self.controller not in controllers():
@@ -99,12 +101,13 @@ class Flight:
             raise ConfigError(f"unknown controller option {bad[0]!r}; expected one of {list(OPTIONS)}")
         object.__setattr__(self, "options", FrozenDict(self.options))
         object.__setattr__(self, "draws", FrozenDict(self.draws))
-        self.control_options()                      # the options name real fields with valid values
         load_scenario(self.scenario)
         body = load_vehicle(self.vehicle)
         if self.plant == "rotorpy" and not body.rotorpy:
             raise ConfigError(f"plant rotorpy flies RotorPy's vehicles (e.g. crazyflie, hummingbird), "
                               f"not {self.vehicle!r}")
+        object.__setattr__(self, "gains_path", self.gains_file or body.gains_file(self.controller))
+        self.control_options()                      # the options name real fields with valid values
         object.__setattr__(self, "seconds", float(d) or self.load_trajectory().duration)
 
     def replace(self, **changes) -> "Flight":
@@ -114,11 +117,12 @@ class Flight:
     def control_options(self) -> ControlOptions:
         """The options this flight flies with: its own, else its gains file's (or the
         default file's), else the built-in values (control.factory.ControlOptions)."""
-        return ControlOptions(controller=self.controller, gains_file=self.gains_file or None, **self.options)
+        return ControlOptions(controller=self.controller, gains_file=self.gains_path or None, **self.options)
 
     def gains(self):
-        """The gains of gains_file, or the controller's default file."""
-        return load_gains(self.controller, self.gains_file or None)
+        """The gains of gains_file (the vehicle's when none was given), else the
+        controller's default file."""
+        return load_gains(self.controller, self.gains_path or None)
 
     def load_trajectory(self) -> Trajectory:
         return load_trajectory(self.trajectory)

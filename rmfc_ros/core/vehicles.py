@@ -26,6 +26,11 @@ replaces layout and arm.
 (rotorpy/vehicles/<name>_params.py, e.g. crazyflie, hummingbird): the same data read
 into a Vehicle (rotorpy_vehicle()), so the controllers' nominal model and the rotorpy
 plant (sim_node.rotorpy_plant) come from one file; `rotorpy` names it.
+
+`gains` names the directory of the gains tuned on the vehicle (config/gains/<gains>/<law>.yaml):
+a flight that names no gains file flies those (Vehicle.gains_file), because a law's gains
+belong to the body they were tuned on (the AR.Drone's lose a Crazyflie with its 72 ms
+motor lag). RotorPy's vehicles take config/gains/robust-rotorpy-<name> where it exists.
 """
 from __future__ import annotations
 
@@ -78,6 +83,7 @@ class Vehicle:
     g: float = GRAVITY
     source: str = ""
     rotorpy: str = ""             # the RotorPy parameter file it was read from (rotorpy_vehicle)
+    gains: str = ""               # its tuned gains: a directory of <law>.yaml (gains_file)
 
     def __post_init__(self):
         for k in ("m", "Ix", "Iy", "Iz", "g", "thrust_coeff", "drag_coeff", "max_speed_factor"):
@@ -135,6 +141,16 @@ class Vehicle:
     def model_params(self) -> ModelParams:
         """The nominal model of eq. (1)-(6) for this vehicle (before a scenario's errors)."""
         return ModelParams(self.m, self.Ix, self.Iy, self.Iz, self.g)
+
+    def gains_file(self, controller: str) -> str:
+        """The gains file tuned for this vehicle of a law: <gains>/<controller>.yaml, `gains`
+        a directory under config/gains or a path; "" when it has none (the law's
+        config/gains/<controller>.yaml then, tuned on the AR.Drone)."""
+        if not self.gains:
+            return ""
+        where = Path(self.gains) if Path(self.gains).is_absolute() else config_dir() / "gains" / self.gains
+        path = where / f"{controller}.yaml"
+        return str(path) if path.is_file() else ""
 
     def replace(self, **changes) -> "Vehicle":
         return vehicle_from_dict({**vehicle_to_dict(self), **changes})
@@ -210,12 +226,13 @@ def rotorpy_vehicle(name: str) -> Vehicle:
     hover = math.sqrt(q["mass"] * GRAVITY / (4.0 * q["k_eta"]))
     from importlib.metadata import version as installed  # deferred: 27 ms of every node's start-up
     version = installed("rotorpy")
+    tuned = f"robust-rotorpy-{name}"       # its gains, where the project has tuned them
     return Vehicle(name=f"{ROTORPY}{name}", m=q["mass"], Ix=q["Ixx"], Iy=q["Iyy"], Iz=q["Izz"],
                    thrust_coeff=q["k_eta"], drag_coeff=q["k_m"], rotors=rotors,
                    arm=float(np.linalg.norm(rotors[0][:2])), gyroscopic=False,
                    max_speed_factor=q["rotor_speed_max"] / hover, motor_time_constant=q["tau_m"],
                    source=f"RotorPy {version} rotorpy/vehicles/{name}_params.py",
-                   rotorpy=name)
+                   rotorpy=name, gains=tuned if (config_dir() / "gains" / tuned).is_dir() else "")
 
 
 @lru_cache(maxsize=64)

@@ -189,7 +189,7 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
 
 def fly_batch(flights: list[Flight], gains: list | None = None, log: bool = False) -> BatchResult:
     """Fly Flights as one batch. They share controller, options, trajectory and duration
-    (else ConfigError); gains: one gains object per flight (None: each flight's file)."""
+    (else ConfigError); gains: one gains object per flight (None: each flight's, Flight.gains)."""
     if not flights:
         raise ConfigError("a batch needs at least one flight")
     if any(f.plant != "paper" for f in flights):
@@ -200,7 +200,7 @@ def fly_batch(flights: list[Flight], gains: list | None = None, log: bool = Fals
     if len(shared) != 1:
         raise ConfigError("a batch's flights share controller, options (their own or their gains file's), "
                           "trajectory and duration")
-    gains = gains or [f.gains() if f.gains_file else None for f in flights]
+    gains = [f.gains() if g is None else g for f, g in zip(flights, gains or [None] * len(flights))]
     first = flights[0]
     return simulate_batch([Case.of(f, g) for f, g in zip(flights, gains)], first.control_options(),
                           first.load_trajectory(), first.seconds, log=log)

@@ -91,7 +91,7 @@ def as_printed(controller: str, gains=None, vehicle: str = DEFAULT_VEHICLE) -> t
     if controller != "rmfc":
         return {"feedforward": False}, gains
     kappa = tuple(LITERAL_KAPPA_FACTOR * NominalModel(load_vehicle(vehicle).model_params()).input_gain)
-    base = gains or load_gains("rmfc")
+    base = gains or Flight(controller="rmfc", vehicle=vehicle).gains()
     return ({"feedforward": False, "estimator_mode": "literal", "window_position": 11, "window_attitude": 11},
             RMFCGains(K_ES=tuple(base.K_ES), K_DI=tuple(base.K_DI), kappa=kappa))
 
@@ -113,7 +113,7 @@ def table_runs(scenarios=TABLE_SCENARIOS, controllers=None, runs: int = DEFAULT_
                plant: str = "paper") -> list[RunSpec]:
     """Every scenario x controller (default: every registered one) x profile, `runs`
     paired flights each, then the noise curve (module docstring), on `plant`
-    (core.flight.PLANTS). gains: a directory of <controller>.yaml files (None: config/gains)."""
+    (core.flight.PLANTS). gains: a directory of <controller>.yaml files (None: each flight's, Flight.gains_path)."""
     controllers = list(controllers or controllers_registered())
     files = {c: str(Path(gains) / f"{c}.yaml") if gains else "" for c in controllers}
     given = {c: load_gains(c, files[c]) if gains else None for c in controllers}

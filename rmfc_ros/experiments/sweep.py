@@ -91,7 +91,7 @@ class SweepSpec:
     duration: float | None = None
     chunk: int = DEFAULT_CHUNK
     distributions: dict = field(default_factory=dict)
-    gains: str | None = None      # a directory of <controller>.yaml gains files; None: config/gains
+    gains: str | None = None      # a directory of <controller>.yaml gains files; None: Flight.gains_path
 
     def cells(self) -> list[tuple]:
         """(controller, scenario, trajectory, vehicle) of every cell, in spec order."""

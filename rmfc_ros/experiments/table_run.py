@@ -42,6 +42,7 @@ from pathlib import Path
 from rmfc_ros.core.control.factory import controllers
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.core.vehicles import load_vehicle
 from rmfc_ros.experiments import table
 from rmfc_ros.experiments.batch import fly_batch
 from rmfc_ros.experiments.plots import plot_bags
@@ -67,7 +68,8 @@ log = logging.getLogger("rmfc_ros.table")
 class TableSpec:
     """What `rmfc table` flies: scenarios x controllers x profiles, `runs` paired flights a
     cell, the noise curve (noise_levels x noise_runs), on base's vehicle and trajectory,
-    with gains from `gains` (a directory, None: config/gains), by `route` (module doc)."""
+    with gains from `gains` (a directory, None: each flight's, Flight.gains_path), by `route`
+    (module doc)."""
 
     scenarios: tuple = TABLE_SCENARIOS
     controllers: tuple = field(default_factory=lambda: tuple(controllers()))
@@ -115,6 +117,12 @@ class TableSpec:
                 "noise_runs": self.noise_runs, "seed": self.seed, "vehicle": self.base.vehicle,
                 "trajectory": self.base.trajectory, "gains": self.gains, "route": self.route,
                 **({"plant": self.base.plant} if self.base.plant != "paper" else {})}
+
+
+def _default_gains(vehicle: str) -> str:
+    """Where a table's laws took their gains when it was given none (Flight.gains_path)."""
+    own = load_vehicle(vehicle).gains
+    return f"config/gains/{own} (the vehicle's), else config/gains" if own else "config/gains"
 
 
 def batch_groups(specs: list) -> list[list]:
@@ -281,7 +289,7 @@ def _write(spec: TableSpec, out: Path, rows: Rows, t0: float, workers: int, comm
             "flights": len(results), "planned": len(spec.flights), "ros_flights": len(ros),
             "runs_per_cell": spec.runs, "profiles": list(spec.profiles), "noise_levels": list(spec.noise_levels),
             "noise_runs": spec.noise_runs, "seed": spec.seed, "vehicle": spec.base.vehicle,
-            "trajectory": spec.base.trajectory, "gains": spec.gains or "config/gains",
+            "trajectory": spec.base.trajectory, "gains": spec.gains or _default_gains(spec.base.vehicle),
             "wall_s": round(time.perf_counter() - t0, 2), "workers": workers, "command": command,
             "retries": sum(r.get("retries", 0) for r in ros),
             "infrastructure_failures": sum(bool(r.get("infrastructure")) for r in ros),

@@ -304,7 +304,7 @@ def gains_document(flight: Flight, result: dict, argv: list, scenarios, seeds: i
     # the protocol as data: what test_tuning re-flies to check the file beats its reference
     doc["tuned"] = {"plant": flight.plant, "vehicle": flight.vehicle, "trajectory": flight.trajectory,
                     "duration": float(flight.duration), "scenarios": list(scenarios), "seeds": int(seeds)}
-    options = dict(file_options(controller, flight.gains_file or None))     # they stay with its gains
+    options = dict(file_options(controller, flight.gains_path or None))     # they stay with its gains
     if options:
         doc["options"] = options
     return "\n".join(header) + "\n" + yaml.safe_dump(doc, default_flow_style=None, sort_keys=False)

@@ -40,13 +40,15 @@ CONTROL_PARAMS = (
           "reference-angle filter [rad/s], 0 = differences", (0.0, 1000.0)),
     Param("max_tilt", _BASE.max_tilt, "tilt limit of eq. 5 [rad]", (0.01, 1.5), live=True),
     Param("period", _BASE.Ts, "control period [s]", (0.001, 0.1)),
-    Param("gains_file", "", "gains YAML; empty = config/gains/<controller>.yaml"),
+    Param("gains_file", "", "gains YAML; empty = the vehicle's (its gains: directory), else "
+          "config/gains/<controller>.yaml"),
     Param("scenario", "basic", "scenario whose model error the controller has"),
     Param("vehicle", DEFAULT_VEHICLE, "vehicle name or YAML whose nominal model the controller has"),
 )
-# the gains file is read before the windows and the filter, whose defaults it may set
-_GAINS_FILE = next(p for p in CONTROL_PARAMS if p.name == "gains_file")
-_REST = tuple(p for p in CONTROL_PARAMS[1:] if p is not _GAINS_FILE)
+# the vehicle (whose gains are the default) and the gains file are read before the windows
+# and the filter, whose defaults the file may set
+_GAINS_FILE, _VEHICLE = (next(p for p in CONTROL_PARAMS if p.name == n) for n in ("gains_file", "vehicle"))
+_REST = tuple(p for p in CONTROL_PARAMS[1:] if p not in (_GAINS_FILE, _VEHICLE))
 # parameter -> the ControlOptions field it sets (the same name, but the period's)
 _OPTION = {p.name: "Ts" if p.name == "period" else p.name for p in CONTROL_PARAMS
            if p.name in ("window_position", "window_attitude", "feedforward", "command_filter_wn", "max_tilt",
@@ -57,8 +59,10 @@ def control_params(node) -> tuple:
     """(ControlOptions, gains, NominalModel) from CONTROL_PARAMS; a window or filter not set
     takes the chosen law's default (its gains file's options, else ControlOptions')."""
     c = declare(node, CONTROL_PARAMS[0])
-    gains_file = declare(node, _GAINS_FILE) or None
+    vehicle, gains_file = declare(node, _VEHICLE), declare(node, _GAINS_FILE)
     try:
+        body = load_vehicle(vehicle)
+        gains_file = gains_file or body.gains_file(c) or None
         chosen = ControlOptions(controller=c, gains_file=gains_file)
     except ConfigError as e:
         raise ValueError(str(e)) from None
@@ -67,7 +71,6 @@ def control_params(node) -> tuple:
         opts = ControlOptions(controller=c, gains_file=gains_file, estimator_mode=v.estimator_mode,
                               **{o: getattr(v, p) for p, o in _OPTION.items()})
         gains = load_gains(c, gains_file)
-        body = load_vehicle(v.vehicle)
         design = body.model_params()
         model = NominalModel(load_scenario(v.scenario).controller_model(design), design, body.actuators())
     except ConfigError as e:

@@ -62,7 +62,7 @@ ARGUMENTS = {
                 f"RotorPy's {PLANTS['rotorpy']} with plant:=rotorpy"),
     "plant": ("paper", "the body that flies: paper (the paper's model) or rotorpy (RotorPy's Multirotor, "
               "on RotorPy's vehicles)"),
-    "gains_file": ("", "gains YAML; empty = config/gains/<controller>.yaml"),
+    "gains_file": ("", "gains YAML; empty = the vehicle's, else config/gains/<controller>.yaml"),
     "noise_seed": ("-1", "noise seed; -1 = the scenario's"),
     "viz": ("true", "with viz_node: /tf, paths, markers, tracking_error"),
     "params_file": ("", "a ROS params file every node reads after the flight's parameters (keys /** or "

@@ -39,7 +39,7 @@ def node_params(flight: Flight, bag, frame_prefix: str = "", fleet: dict | None 
         raise ConfigError("a flight with drawn parameters flies through ROS from files: "
                           "rmfc_ros.stack.params.flight_files writes them")
     frames = {"frame_prefix": frame_prefix} if frame_prefix else {}
-    ctrl = {"controller": flight.controller, "scenario": flight.scenario, "gains_file": flight.gains_file,
+    ctrl = {"controller": flight.controller, "scenario": flight.scenario, "gains_file": flight.gains_path,
             "vehicle": flight.vehicle, **flight.options, **frames}
     sim = {"use_sim_time": True, **frames}
     # realtime: /clock taken best effort (a late tick is superseded by the next one)
@@ -70,14 +70,14 @@ def flight_files(flight: Flight, where: Path, name: str, gains=None) -> Flight:
     files = {"scenario": scenario_to_dict(scenario), "vehicle": vehicle_to_dict(vehicle)}
     if gains is not None:
         # the options go with the gains they came with (control.factory.file_options)
-        options = dict(file_options(flight.controller, flight.gains_file or None))
+        options = dict(file_options(flight.controller, flight.gains_path or None))
         files["gains"] = {flight.controller: gains_to_dict(gains), **({"options": options} if options else {})}
     paths = {}
     for kind, data in files.items():
         paths[kind] = where / f"{name}-{kind}.yaml"
         paths[kind].write_text(yaml.safe_dump(data, sort_keys=False))
     return flight.replace(scenario=str(paths["scenario"]), vehicle=str(paths["vehicle"]), draws={}, noise_seed=-1,
-                          gains_file=str(paths.get("gains", flight.gains_file)))
+                          gains_file=str(paths.get("gains", flight.gains_path)))
 
 
 # parameters rclpy declares on every node itself
