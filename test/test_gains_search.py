@@ -14,6 +14,7 @@
 """A fair search: each law's tuning bounds hold the gains its literature publishes for the
 vehicle, and every shipped tuned gains file beats them (or, without published gains, the
 law's defaults the search starts from) on the fitness it was tuned on."""
+import multiprocessing
 from pathlib import Path
 
 import numpy as np
@@ -54,7 +55,12 @@ def test_a_tuned_gains_file_beats_its_published_gains_on_its_own_fitness(path):
     ref = published(law, protocol["vehicle"])
     reference = ref[0] if ref else controller_spec(law).gains()
     fitness = Evaluator(flight, tuple(protocol["scenarios"]), tuple(range(1, protocol["seeds"] + 1)))
-    tuned, theirs = fitness([encode(law, load_gains(law, path)), encode(law, reference)])
+    genomes = [encode(law, load_gains(law, path)), encode(law, reference)]
+    if flight.plant == "paper":
+        tuned, theirs = fitness(genomes)
+    else:       # one by one on RotorPy, about 1,000x slower: the two side by side
+        with multiprocessing.get_context("spawn").Pool(2) as pool:
+            (tuned,), (theirs,) = pool.map(fitness, [[g] for g in genomes])
     assert tuned < theirs, f"{path}: fitness {tuned:.6g} against {'published' if ref else 'default'} {theirs:.6g}"
 
 
