@@ -13,8 +13,10 @@
 # limitations under the License.
 """ament_python package: `colcon build` installs the node executables under
 lib/rmfc_ros (where `ros2 run rmfc_ros <node>` looks) and config/ under share/rmfc_ros."""
+import os
 import runpy
 from glob import glob
+from pathlib import Path
 
 from setuptools import find_packages, setup
 
@@ -34,16 +36,9 @@ setup(
         ("share/" + package_name, ["package.xml", "LICENSE"]),
         ("share/" + package_name + "/launch", glob("launch/*.launch.py")),
         ("share/" + package_name + "/rosdep", glob("rosdep/*.yaml")),
-        ("share/" + package_name + "/config", glob("config/*.yaml")),
-        ("share/" + package_name + "/config/scenarios", glob("config/scenarios/*.yaml")),
-        ("share/" + package_name + "/config/gains", glob("config/gains/*.yaml")),
-        ("share/" + package_name + "/config/gains/robust", glob("config/gains/robust/*.yaml")),
-        ("share/" + package_name + "/config/vehicles", glob("config/vehicles/*.yaml")),
-        ("share/" + package_name + "/config/trajectories", glob("config/trajectories/*")),
-        ("share/" + package_name + "/config/sweeps", glob("config/sweeps/*.yaml")),
-        ("share/" + package_name + "/config/foxglove", glob("config/foxglove/*.json")),
-        ("share/" + package_name + "/config/fleets", glob("config/fleets/*.yaml")),
-        ("share/" + package_name + "/config/rviz", glob("config/rviz/*.rviz")),
+        # every file of config/, each directory as it is (gains/<vehicle dirs>/, published/<vehicle>/)
+        *((f"share/{package_name}/{d}", sorted(str(Path(d) / f) for f in files))
+          for d, _, files in sorted(os.walk("config")) if files),
     ],
     install_requires=["setuptools", *DEPS["pip_names"](DEPS["CORE"])],
     extras_require={"experiments": DEPS["pip_names"](DEPS["EXPERIMENTS"]), "test": ["pytest", "rosbags"]},

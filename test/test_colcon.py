@@ -52,6 +52,17 @@ def test_ros2_run_lookup_finds_every_executable(install):
     assert (share / "rmfc_ros" / "config" / "scenarios" / "wind.yaml").exists()
 
 
+def test_the_install_holds_every_config_file(install):
+    """What `ros2 run` and `ros2 launch` read is share/rmfc_ros/config: every file of the
+    source's config/, the gains tuned per vehicle and the published ones included (they
+    were missing, and an installed RotorPy flight flew the default gains, not its own)."""
+    src = REPO / "config"
+    dst = install / "rmfc_ros" / "share" / "rmfc_ros" / "config"
+    files = {str(p.relative_to(src)) for p in src.rglob("*") if p.is_file()}
+    assert {str(p.relative_to(dst)) for p in dst.rglob("*") if p.is_file()} == files
+    assert "gains/robust-rotorpy-crazyflie/se3.yaml" in files and "gains/published/ardrone/rmfc.yaml" in files
+
+
 def test_installed_command_runs_from_the_install_tree(install):
     exe = install / "rmfc_ros" / "lib" / "rmfc_ros" / "rmfc"
     env = _env(install)
