@@ -103,8 +103,10 @@ class NominalModel:
         saturated in [0, limit] as the plant does; the command itself without actuators."""
         if self.actuators is None:
             return np.asarray(cmd, float)
-        mix, unmix, max2, _ = self.actuators
-        return np.einsum("...ij,...j->...i", mix, self._squares(cmd))
+        return self._mix(self._squares(cmd))
+
+    def _mix(self, squares) -> np.ndarray:
+        return np.einsum("...ij,...j->...i", self.actuators[0], squares)
 
     def _squares(self, cmd) -> np.ndarray:
         _, unmix, max2, _ = self.actuators
@@ -117,7 +119,7 @@ class NominalModel:
 
     def wrench(self, speeds) -> np.ndarray:
         """(u1 [N], u2, u3, u4 [N m]) (..., 4) of rotor speeds [rad/s] (..., 4) (actuators only)."""
-        return np.einsum("...ij,...j->...i", self.actuators[0], np.square(speeds))
+        return self._mix(np.square(speeds))
 
     def lag_gain(self, Ts: float):
         """1 - exp(-Ts / tau_m) ((...,) 1 where tau_m = 0): the step of a first-order rotor

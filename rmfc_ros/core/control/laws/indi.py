@@ -76,6 +76,10 @@ class INDI(CascadeController):
         self._filter = CommandFilter(self.Ts, wn, zeta, n=n)   # v, eta', U applied, tau applied
         self._u = None
         self._rotors = None      # the rotor speeds [rad/s] the actuator model says the rotors reach
+        act = model.actuators
+        # the lag's step per period (..., 1), or None: no lag, the rotors follow at once
+        self._lag = (model.lag_gain(self.Ts)[..., None] if act is not None and np.any(np.asarray(act[3]) > 0.0)
+                     else None)
         self._m = model.mass_diag
 
     def compute(self, q, q_dot, ref, estimate=None) -> np.ndarray:
@@ -98,13 +102,12 @@ class INDI(CascadeController):
         measured: the f450 fell in a 1 m step), and behind the motors' lag (without it
         INDI's increments chase a wrench the rotors have not reached: every gains file
         lost a Crazyflie with its 72 ms lag)."""
-        act = self.model.actuators
-        if act is None or not np.any(np.asarray(act[3]) > 0.0):
+        if self._lag is None:
             return self.model.achievable(cmd)
         target = self.model.rotor_speeds(cmd)
         if self._rotors is None:
             self._rotors = self.model.rotor_speeds(self._u)     # they start at the hover they were trimmed at
-        self._rotors = self._rotors + np.asarray(self.model.lag_gain(self.Ts))[..., None] * (target - self._rotors)
+        self._rotors = self._rotors + self._lag * (target - self._rotors)
         return self.model.wrench(self._rotors)
 
     def position_law(self, e, e_dot, acc_r, est):
