@@ -126,6 +126,30 @@ def test_tuning_refuses_an_unknown_controller_and_penalises_only_divergence(monk
         Evaluator(Flight(duration=2.0))([list(lo)])
 
 
+def test_populations_evaluated_together_score_as_each_alone_and_a_failure_stays_its_own(monkeypatch):
+    """tuning.evaluate flies several Evaluators' flights in shared batches: each population
+    scores what its Evaluator gives alone, and a numerical failure in one job's flights
+    costs that job alone (the other keeps its real score)."""
+    from rmfc_ros.core.flight import Flight
+    from rmfc_ros.experiments.tuning import PENALTY, Evaluator, bounds, evaluate
+    lo, hi = bounds("rmfc")
+    genomes = [list(lo), list((lo + hi) / 2)]
+    jobs = [(Evaluator(Flight(duration=2.0, vehicle=v), ("basic", "noise"), (1, 2)), genomes)
+            for v in ("ardrone", "crazyflie")]
+    alone = [ev(g) for ev, g in jobs]
+    assert np.allclose(evaluate(jobs), alone, rtol=1e-12, atol=0)
+    import rmfc_ros.experiments.batch as batch
+    real = batch.simulate_batch
+
+    def fails_on_the_crazyflie(cases, *a, **k):
+        if any(c.vehicle.name == "crazyflie" for c in cases):
+            raise FloatingPointError("overflow")
+        return real(cases, *a, **k)
+    monkeypatch.setattr(batch, "simulate_batch", fails_on_the_crazyflie)
+    ardrone, crazyflie = evaluate(jobs)
+    assert np.allclose(ardrone, alone[0], rtol=1e-12, atol=0) and crazyflie == [PENALTY, PENALTY]
+
+
 def test_a_clock_qos_override_stays_on_the_clock_subscription():
     """rclpy writes qos_overrides into the profile it is handed: with the shared LOOP_QOS,
     one realtime run in a process made every later endpoint best effort (a plant then

@@ -23,7 +23,7 @@ import yaml
 
 from rmfc_ros.core.control.factory import controller_spec, controllers, load_gains
 from rmfc_ros.core.flight import Flight
-from rmfc_ros.experiments.tuning import Evaluator, bounds, encode, published, published_path
+from rmfc_ros.experiments.tuning import Evaluator, bounds, encode, evaluate, published, published_path
 
 pytest.importorskip("deap")
 REPO = Path(__file__).resolve().parents[1]
@@ -46,22 +46,32 @@ def test_every_published_file_says_where_it_comes_from_and_is_inside_the_bounds(
     assert published_path("se3", "rotorpy:crazyflie") == published_path("se3", "crazyflie")
 
 
-@pytest.mark.parametrize("path", TUNED, ids=[f"{p.parent.name}/{p.stem}" for p in TUNED])
-def test_a_tuned_gains_file_beats_its_published_gains_on_its_own_fitness(path):
-    doc = yaml.safe_load(path.read_text())
-    law, protocol = path.stem, doc["tuned"]
-    flight = Flight(controller=law, vehicle=protocol["vehicle"], trajectory=protocol["trajectory"],
-                    duration=protocol["duration"], gains_file=str(path), plant=protocol["plant"])
-    ref = published(law, protocol["vehicle"])
-    reference = ref[0] if ref else controller_spec(law).gains()
-    fitness = Evaluator(flight, tuple(protocol["scenarios"]), tuple(range(1, protocol["seeds"] + 1)))
-    genomes = [encode(law, load_gains(law, path)), encode(law, reference)]
-    if flight.plant == "paper":
-        tuned, theirs = fitness(genomes)
-    else:       # one by one on RotorPy, about 1,000x slower: the two side by side
-        with multiprocessing.get_context("spawn").Pool(2) as pool:
-            (tuned,), (theirs,) = pool.map(fitness, [[g] for g in genomes])
-    assert tuned < theirs, f"{path}: fitness {tuned:.6g} against {'published' if ref else 'default'} {theirs:.6g}"
+def test_every_tuned_gains_file_beats_its_published_gains_on_its_own_fitness():
+    """Each file against the literature's gains for its vehicle (else the law's defaults),
+    both on the file's own protocol. The paper plant's files fly as one batch per law
+    (tuning.evaluate); RotorPy's, one flight at a time, spread over two processes."""
+    jobs, names = [], []
+    for path in TUNED:
+        doc = yaml.safe_load(path.read_text())
+        law, protocol = path.stem, doc["tuned"]
+        flight = Flight(controller=law, vehicle=protocol["vehicle"], trajectory=protocol["trajectory"],
+                        duration=protocol["duration"], gains_file=str(path), plant=protocol["plant"])
+        ref = published(law, protocol["vehicle"])
+        reference = ref[0] if ref else controller_spec(law).gains()
+        fitness = Evaluator(flight, tuple(protocol["scenarios"]), tuple(range(1, protocol["seeds"] + 1)))
+        jobs.append((fitness, [encode(law, load_gains(law, path)), encode(law, reference)]))
+        names.append(f"{path.parent.name}/{law} against {'published' if ref else 'default'}")
+    paper = [i for i, (ev, _) in enumerate(jobs) if ev.flight.plant == "paper"]
+    other = [i for i in range(len(jobs)) if i not in paper]
+    with multiprocessing.get_context("spawn").Pool(2) as pool:   # about 1,000x slower: genome by genome
+        rotorpy = pool.starmap_async(Evaluator.__call__, [(jobs[i][0], [g]) for i in other for g in jobs[i][1]])
+        scores = dict(zip(paper, evaluate([jobs[i] for i in paper])))
+        flown = rotorpy.get()
+    scores.update({i: [flown[2 * n][0], flown[2 * n + 1][0]] for n, i in enumerate(other)})
+    assert len(scores) == len(TUNED) >= 30
+    lost = [f"{names[i]}: {tuned:.6g} against {theirs:.6g}" for i, (tuned, theirs) in sorted(scores.items())
+            if not tuned < theirs]
+    assert not lost, lost
 
 
 def test_a_search_whose_start_loses_the_vehicle_starts_from_it_scaled():

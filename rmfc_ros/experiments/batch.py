@@ -187,6 +187,13 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
     return BatchResult(ise, isci, fit / span, ~alive, t_end, logs)
 
 
+def batch_key(flight: Flight) -> tuple:
+    """What the flights of one batch share (fly_batch): controller, control options (their
+    own or their gains file's), trajectory and duration [s]."""
+    return (flight.controller, tuple(sorted(vars(flight.control_options()).items())), flight.trajectory,
+            flight.seconds)
+
+
 def fly_batch(flights: list[Flight], gains: list | None = None, log: bool = False) -> BatchResult:
     """Fly Flights as one batch. They share controller, options, trajectory and duration
     (else ConfigError); gains: one gains object per flight (None: each flight's, Flight.gains)."""
@@ -195,9 +202,7 @@ def fly_batch(flights: list[Flight], gains: list | None = None, log: bool = Fals
     if any(f.plant != "paper" for f in flights):
         raise ConfigError("the batched core flies the paper plant; fly another plant's flights one by one "
                           "(experiments.closed_loop.fly)")
-    shared = {(f.controller, tuple(sorted(vars(f.control_options()).items())), f.trajectory, f.seconds)
-              for f in flights}
-    if len(shared) != 1:
+    if len({batch_key(f) for f in flights}) != 1:
         raise ConfigError("a batch's flights share controller, options (their own or their gains file's), "
                           "trajectory and duration")
     gains = [f.gains() if g is None else g for f, g in zip(flights, gains or [None] * len(flights))]

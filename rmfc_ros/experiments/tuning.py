@@ -50,7 +50,7 @@ from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.core.validation import ConfigError
-from rmfc_ros.experiments.batch import fly_batch
+from rmfc_ros.experiments.batch import batch_key, fly_batch
 from rmfc_ros.experiments.closed_loop import fly
 
 PENALTY = 1e3
@@ -126,28 +126,7 @@ class Evaluator:
         return self.flight.controller
 
     def __call__(self, genomes) -> list[float]:
-        gains = [decode(self.controller, g) for g in genomes]
-        if self.flight.plant != "paper":
-            return self._one_by_one(gains)
-        # every (scenario, seed) of the fitness x every genome; the ones that share their
-        # disturbance keys fly in one batch (fewer, larger batches: the core is faster per
-        # vehicle at larger N)
-        groups: dict[tuple, list] = {}
-        for key, run in self.protocol():
-            groups.setdefault(key, []).extend((run, g) for g in gains)
-        total = np.zeros(len(genomes))
-        runs = 0
-        for cases in groups.values():
-            try:
-                out = fly_batch([f for f, _ in cases], [g for _, g in cases])
-            except ConfigError:
-                raise
-            except (ValueError, FloatingPointError, OverflowError, np.linalg.LinAlgError):
-                return [PENALTY] * len(genomes)   # the law or the plant failed numerically
-            f = np.where(out.diverged | ~np.isfinite(out.fitness), PENALTY, out.fitness)
-            total += f.reshape(-1, len(genomes)).sum(0)
-            runs += len(cases) // len(genomes)
-        return [float(f) for f in np.minimum(total / runs, PENALTY)]
+        return evaluate([(self, genomes)])[0]
 
     def protocol(self) -> list[tuple]:
         """(the scenario's disturbance keys, Flight) of every flight of the fitness: each
@@ -176,6 +155,55 @@ class Evaluator:
                     total += PENALTY
             out.append(float(min(total / len(runs), PENALTY)))
         return out
+
+
+def evaluate(jobs: list[tuple[Evaluator, list]]) -> list[list[float]]:
+    """The fitness of several populations at once: jobs [(evaluator, genomes)] -> one list
+    of floats per job, each what evaluator(genomes) gives. On the paper plant, the flights
+    of every job that can share a batch (fly_batch's batch_key and the same disturbance
+    keys) fly as one, so that fitting every tuned file of a law on its vehicle costs about
+    what one file does (the core's cost per step hardly grows with N at these sizes). A
+    batch that fails numerically scores PENALTY for each of its jobs alone, as
+    evaluator(genomes) would."""
+    groups: dict[tuple, list] = {}
+    for j, (ev, genomes) in enumerate(jobs):
+        if ev.flight.plant != "paper":
+            continue
+        gains = [decode(ev.controller, g) for g in genomes]
+        for keys, run in ev.protocol():
+            groups.setdefault((keys, batch_key(run)), []).extend((j, run, g) for g in gains)
+    total = [np.zeros(len(genomes)) for _, genomes in jobs]
+    runs = [0] * len(jobs)
+    final: dict[int, list[float]] = {}     # jobs scored on their own
+    for cases in groups.values():
+        cases = [c for c in cases if c[0] not in final]
+        mine = sorted({j for j, _, _ in cases})
+        if not cases:
+            continue
+        try:
+            out = fly_batch([f for _, f, _ in cases], [g for _, _, g in cases])
+        except ConfigError:
+            raise
+        except (ValueError, FloatingPointError, OverflowError, np.linalg.LinAlgError):
+            for j in mine:     # the law or the plant failed numerically: whose, each job alone says
+                final[j] = [PENALTY] * len(jobs[j][1]) if len(mine) == 1 else evaluate([jobs[j]])[0]
+            continue
+        f = np.where(out.diverged | ~np.isfinite(out.fitness), PENALTY, out.fitness)
+        at = 0
+        for j in mine:         # a job's cases are contiguous in a group, run by run, genome by genome
+            n = sum(1 for c in cases if c[0] == j)
+            total[j] += f[at:at + n].reshape(-1, len(jobs[j][1])).sum(0)
+            runs[j] += n // len(jobs[j][1])
+            at += n
+    out = []
+    for j, (ev, genomes) in enumerate(jobs):
+        if j in final:
+            out.append(final[j])
+        elif ev.flight.plant != "paper":
+            out.append(ev._one_by_one([decode(ev.controller, g) for g in genomes]))
+        else:
+            out.append([float(f) for f in np.minimum(total[j] / runs[j], PENALTY)])
+    return out
 
 
 def _exit_on_term(signum, frame):
