@@ -26,6 +26,7 @@ import time
 import numpy as np
 import pytest
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import AccelStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
@@ -41,8 +42,9 @@ from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments.closed_loop import simulate
 from rmfc_ros.experiments.score import bag_series, score_bag
 from rmfc_ros.ros import messages as M
+from rmfc_ros.ros.health import endpoint_name
 from rmfc_ros.ros.lifetime import TEARDOWN_TIMEOUT, close_nodes
-from rmfc_ros.ros.qos import LOOP_QOS
+from rmfc_ros.ros.qos import HEALTH_QOS, LOOP_QOS
 from rmfc_ros.stack.processes import run_processes
 from sim_node.plant_node import CLOSE_WAIT
 
@@ -68,6 +70,8 @@ class Attacker:
         self.ex.add_node(self.node)
         self.odom = []            # (wall time, msg) of every odom heard
         self.node.create_subscription(Odometry, "odom", lambda m: self.odom.append((time.monotonic(), m)), LOOP_QOS)
+        self.links = {}           # node name -> {"sub /topic": "endpoints matched", ...} of its last status
+        self.node.create_subscription(DiagnosticArray, "diagnostics", self._on_status, HEALTH_QOS)
         self._stop = False
         self.flight, self.flight_over = {}, lambda: False      # fly() sets them: the run's result, has it ended
         self._thread = threading.Thread(target=self._spin, daemon=True)
@@ -76,6 +80,10 @@ class Attacker:
     def _spin(self):
         while not self._stop and self.ctx.ok():
             self.ex.spin_once(timeout_sec=0.01)
+
+    def _on_status(self, msg):
+        for st in msg.status:
+            self.links[st.name] = {kv.key: kv.value for kv in st.values}
 
     def sim_time(self) -> float:
         return M.to_ns(self.odom[-1][1].header.stamp) * 1e-9 if self.odom else -1.0
@@ -89,12 +97,22 @@ class Attacker:
             time.sleep(0.002)
 
     def matched(self, pub, timeout: float = 5.0) -> None:
-        """Wait until `pub` is matched with every subscriber the graph shows on its topic:
-        a foreign publisher that has joined the flight (DDS discovery of a new endpoint
-        takes a few hundred ms, a lockstep second of flight less)."""
-        end = time.monotonic() + timeout
-        while pub.get_subscription_count() < self.node.count_subscribers(pub.topic_name):
-            assert time.monotonic() < end, f"{pub.topic_name}: never matched"
+        """Wait until `pub` is matched with every subscriber the graph shows on its topic,
+        and every stack node subscribed to it says (its diagnostics: "sub /topic": endpoints,
+        fewest matched publishers) that it matched `pub` too: DDS matches the two sides
+        each on its own, and a reader drops what an unmatched writer sends (a spoof reached
+        neither node on a loaded machine). Discovery of a new endpoint takes a few hundred
+        ms, a lockstep second of flight less."""
+        topic, end = pub.topic_name, time.monotonic() + timeout
+        while True:
+            need = self.node.count_publishers(topic)
+            readers = {endpoint_name(i) for i in self.node.get_subscriptions_info_by_topic(topic)}
+            behind = [n for n in readers if n in self.links
+                      and int(self.links[n].get(f"sub {topic}", "0 0").split()[1]) < need]
+            if pub.get_subscription_count() >= self.node.count_subscribers(topic) and not behind:
+                return
+            assert time.monotonic() < end, f"{topic}: never matched (by {behind or 'the attacker'})"
+            assert not self.flight_over(), f"{topic}: the flight ended before the attacker matched its readers"
             time.sleep(0.002)
 
     def close(self):
@@ -465,9 +483,6 @@ def test_a_forged_plant_status_never_makes_a_run_complete(tmp_path):
     """Statuses saying "completed" named /plant_node from another node, from t = 1 s: the plant
     ends the run (a publisher on diagnostics it did not start with), and the bag, which
     names every publisher of each topic, is INCOMPLETE whatever status came last."""
-    from diagnostic_msgs.msg import DiagnosticArray
-
-    from rmfc_ros.ros.qos import HEALTH_QOS
     stop = threading.Event()
 
     def attack(atk, procs):
@@ -743,14 +758,18 @@ def test_a_second_plant_is_refused_in_one_line_and_ends_the_first_run(tmp_path):
     s = score_bag(bag)
     # deny by default: the flight the second plant joined ends too, as the stack's failure
     assert info["plant_rc"] == 1 and s["outcome_kind"] == "infrastructure failure", s
-    # by name, or before its name reaches the graph as an unnamed node
-    # whichever of the second plant's publishers the graph shows first: /clock, /odom, diagnostics, ...
-    assert re.search(r"/plant_node also publishes /\S+", s["reason"]), s
+    # by name, or unnamed (a second plant that exits before the graph learns its name stays
+    # unnamed), on whichever of its publishers the graph shows first: /clock, /odom, ...
+    assert re.search(r"(/plant_node|a node not yet named in the graph) also publishes /\S+", s["reason"]), s
     second = procs_of_attack["second"]
     assert second.returncode == 1 and "Traceback" not in second.stderr
-    # the first plant by name, or before its name reaches the graph as an unnamed node
-    assert ("/clock already has a publisher (/plant_node)" in second.stderr
-            or "/clock already has a publisher (a node not yet named in the graph)" in second.stderr)
+    # and the second says so in one line, naming a publisher of the first flight: before its
+    # flight (/clock), or, when discovery was slower than its start gate (two CPU hogs), at
+    # its first watch (/odom, /reference, ...)
+    errors = [ln for ln in second.stderr.splitlines() if ln.startswith("PlantNode: error:")]
+    assert len(errors) == 1 and re.search(r"/clock already has a publisher \((/plant_node|a node not yet named "
+                                          r"in the graph)\)|at t=\S+ s /\w+ also publishes /\w+: one publisher",
+                                          errors[0]), second.stderr
 
 
 def set_parameter(atk, node, name, value):
