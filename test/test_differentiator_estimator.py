@@ -16,7 +16,12 @@ import pytest
 
 from rmfc_ros.core.control.laws.mfc import MFC, MFCGains
 from rmfc_ros.core.control.laws.rmfc import RMFC, RMFCGains
-from rmfc_ros.core.estimation.differentiator import Differentiator, known_kernel
+from rmfc_ros.core.estimation.differentiator import (
+    Differentiator,
+    first_derivative_weights,
+    known_kernel,
+    second_derivative_weights,
+)
 from rmfc_ros.core.estimation.estimator import DisturbanceEstimator
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.rotations import thrust_direction
@@ -43,6 +48,17 @@ def test_exact_on_quadratics_and_cubics_with_delay(N):
         qd, qdd = d.update([0.3 + 1.5 * t - 2.0 * t ** 2])
     assert qd[0] == pytest.approx(1.5 - 4.0 * (t - h * Ts), abs=1e-9)
     assert qdd[0] == pytest.approx(-4.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("N", [5, 7, 11, 31, 51])
+@pytest.mark.parametrize("Ts", [0.01, 0.002])
+def test_the_closed_form_weights_are_savitzky_golays(N, Ts):
+    """The module's closed forms are scipy's quadratic Savitzky-Golay weights at the window
+    centre, sample order (savgol_coeffs, use="dot"), to rounding."""
+    from scipy.signal import savgol_coeffs
+    for deriv, w in ((1, first_derivative_weights(N, Ts)), (2, second_derivative_weights(N, Ts))):
+        ref = savgol_coeffs(N, 2, deriv=deriv, delta=Ts, use="dot")
+        np.testing.assert_allclose(w, ref, rtol=0, atol=1e-12 * np.max(np.abs(ref)))
 
 
 @pytest.mark.parametrize("N", [5, 11, 31])

@@ -28,22 +28,30 @@ time-align what it already knows.
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import savgol_coeffs
 
 from rmfc_ros.core.validation import ConfigError, require_positive
 
 
+# The closed forms below are scipy.signal.savgol_coeffs(window, 2, deriv, delta=Ts,
+# use="dot") (test_differentiator_estimator checks them against it): importing
+# scipy.signal cost every node process and `rmfc` command about 1 s of start-up.
 def second_derivative_weights(window: int, Ts: float) -> np.ndarray:
-    """w, shape (window,), oldest sample first: q''(t_k - h Ts) ~= w @ q[k-N+1 .. k]."""
+    """w, shape (window,), oldest sample first: q''(t_k - h Ts) ~= w @ q[k-N+1 .. k]
+    (the module docstring's formula)."""
     _check_window(window)
-    # savgol_coeffs with use="dot" returns weights in sample order for the centre point.
-    return savgol_coeffs(window, 2, deriv=2, delta=Ts, use="dot")
+    h = (window - 1) // 2
+    j = np.arange(-h, h + 1, dtype=float)
+    return 30.0 * (3.0 * j ** 2 - h * (h + 1)) / (Ts ** 2 * h * (h + 1) * (2 * h + 1) * (2 * h - 1) * (2 * h + 3))
 
 
 def first_derivative_weights(window: int, Ts: float) -> np.ndarray:
-    """Weights, shape (window,), of q'(t_k - h Ts) from a quadratic fit (oldest first)."""
+    """Weights, shape (window,), of q'(t_k - h Ts) from a quadratic fit (oldest first):
+    w_j = 3 j / (Ts h (h+1) (2h+1)), j = -h..h (the slope of the fit; its quadratic term
+    is even in j and adds nothing)."""
     _check_window(window)
-    return savgol_coeffs(window, 2, deriv=1, delta=Ts, use="dot")
+    h = (window - 1) // 2
+    j = np.arange(-h, h + 1, dtype=float)
+    return 3.0 * j / (Ts * h * (h + 1) * (2 * h + 1))
 
 
 def known_kernel(window: int, Ts: float) -> np.ndarray:
