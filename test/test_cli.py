@@ -135,10 +135,28 @@ def test_table_gains_directory_is_what_flies(tmp_path):
     assert bad.returncode == 2 and "--runs must be at least 1" in bad.stderr
 
 
+def test_a_shorter_table_flies_its_duration_and_is_never_set_beside_table_3(tmp_path):
+    """--duration: every flight that long; Table 3 integrates over the whole square, so its
+    values stand beside a cell only at the square's 40 s; another length is another table."""
+    args = ("table", "--headless", "--runs", "2", "--scenarios", "basic", "--controllers", "rmfc",
+            "--profiles", "full", "--noise-levels")
+    short = rmfc(*args, "--out", str(tmp_path / "s"), "--duration", "5")
+    whole = rmfc(*args, "--out", str(tmp_path / "w"))
+    assert short.returncode == 0 and whole.returncode == 0, short.stderr + whole.stderr
+    s, w = (json.loads((tmp_path / d / "table.json").read_text()) for d in "sw")
+    assert [r["seconds"] for r in s["runs"]] == [5.0, 5.0] and [r["seconds"] for r in w["runs"]] == [40.0, 40.0]
+    assert s["cells"][0]["paper_ise"] is None and w["cells"][0]["paper_ise"] == 0.0425
+    assert all(a["ise"] < b["ise"] for a, b in zip(s["runs"], w["runs"]))
+    other = rmfc(*args, "--out", str(tmp_path / "s"))
+    assert other.returncode == 2 and "holds another table" in other.stderr
+    bad = rmfc(*args, "--out", str(tmp_path / "b"), "--duration", "-1")
+    assert bad.returncode == 2 and "duration must be" in bad.stderr and "Traceback" not in bad.stderr
+
+
 def test_ros_table_values_equal_rmfc_score_on_its_bags_and_the_headless_flight(tmp_path):
     out = tmp_path / "t"
     args = ("--scenarios", "payload", "--controllers", "bs", "rmfc", "--runs", "2", "--profiles", "full",
-            "--noise-levels")
+            "--noise-levels", "--duration", "10")
     p = rmfc("table", "--ros-all", "--out", str(out), *args, "--workers", "2")
     assert p.returncode == 0, p.stderr
     t = json.loads((out / "table.json").read_text())
@@ -156,7 +174,7 @@ def test_ros_table_values_equal_rmfc_score_on_its_bags_and_the_headless_flight(t
     for r in runs:
         assert r["ise"] == pytest.approx(headless[(r["controller"], r["run"])]["ise"], rel=1e-9)
     cell = next(c for c in t["cells"] if c["controller"] == "rmfc")
-    assert cell["flights"] == 2 and cell["paper_ise"] == 0.0451
+    assert cell["flights"] == 2 and cell["paper_ise"] is None      # 10 s: not Table 3's integral
     for png in ("figure3_errors.png", "figure4_inputs.png", "path_xy.png", "disturbance_R-MFC.png"):
         assert (out / "plots" / "payload" / png).exists()
     assert (out / "plots" / "box_full.png").exists()
@@ -172,7 +190,8 @@ def test_the_default_table_flies_the_statistics_headless_and_run_1_through_ros_a
     import signal
     out = tmp_path / "t"
     cmd = [sys.executable, "-m", "rmfc_ros.cli", "table", "--out", str(out), "--scenarios", "payload",
-           "--controllers", "bs", "rmfc", "--runs", "3", "--profiles", "full", "--noise-levels", "--workers", "1"]
+           "--controllers", "bs", "rmfc", "--runs", "3", "--profiles", "full", "--noise-levels", "--workers", "1",
+           "--duration", "20"]
     first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                              start_new_session=True)
     deadline = time.monotonic() + 120

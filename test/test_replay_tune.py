@@ -13,6 +13,7 @@
 # limitations under the License.
 """Replay of recorded bags through real nodes, and the GA tuner."""
 import time
+from collections import Counter
 
 import numpy as np
 import pytest
@@ -89,12 +90,20 @@ def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
         ex.add_node(rec)
         ex.add_node(player)
         _wait_matched(ex, rep)
-        # a stamp is ~13 messages (the loop's and viz_node's): spin well past that each stamp,
-        # or the recorder falls behind the reliable queues' depth of 100 and loses samples
-        rep.play(rate=0, after_each=lambda ns: [ex.spin_once(timeout_sec=0) for _ in range(40)])
-        end = time.monotonic() + 3
-        while time.monotonic() < end:
-            ex.spin_once(timeout_sec=0.02)
+        # a stamp is ~13 messages (the loop's and viz_node's): each stamp is spun until the
+        # recorder wrote what it takes of them, or it falls behind the reliable queues' depth
+        # of 100 and loses samples
+        taken = {s.topic_name for s in rec.subscriptions}
+        per_stamp = Counter(ns for ns, topic, _, _ in rep.messages if topic in taken)
+        due = [0]
+
+        def written_up_to(ns):
+            due[0] += per_stamp[ns]
+            end = time.monotonic() + 5
+            while sum(rec.writer.counts.values()) < due[0]:
+                assert time.monotonic() < end, f"by stamp {ns} the recorder wrote {rec.writer.counts} of {due[0]}"
+                ex.spin_once(timeout_sec=0.01)
+        rep.play(rate=0, after_each=written_up_to)
     finally:
         close_nodes(ex, nodes, ctx)    # the recorder closes its bag
     assert score_bag(tmp_path / "again")["ise"] == pytest.approx(score_bag(short_bag)["ise"], rel=1e-12)

@@ -276,14 +276,20 @@ def test_a_node_started_with_a_bad_parameter_exits_2_in_one_line(arg, message):
     assert message in p.stderr and "Traceback" not in p.stderr
 
 
-def test_run_across_processes_gives_the_same_ise(rmfc_bag, tmp_path):
+def test_run_across_processes_reproduces_headless_sample_by_sample(tmp_path):
+    """Each node its own OS process, lockstep: every sample is the headless flight's, and
+    the recorder, stopped by SIGINT, closed its bag. 10 s: the 40 s flight checked sample by
+    sample is the one-process one (test_lockstep_run_reproduces_headless)."""
     from rmfc_ros.stack.processes import run_processes
     bag = tmp_path / "basic-rmfc-processes"
-    info = run_processes(Flight(), bag)
+    info = run_processes(Flight(duration=10.0), bag)
     assert info["done"], info
-    assert not score_bag(bag)["truncated"]     # the recorder, stopped by SIGINT, closed its bag
-    assert score_bag(bag)["ise"] == pytest.approx(score_bag(rmfc_bag)["ise"], rel=1e-12)
-    assert score_bag(bag)["samples"] == 4001
+    assert not score_bag(bag)["truncated"]
+    s = bag_series(bag)
+    log = simulate(load_scenario("basic"), ControlOptions(controller="rmfc"), duration=10.0)
+    assert len(s["t"]) == len(log.t) == 1001
+    np.testing.assert_allclose(s["q_true"], log.q_true, atol=1e-9, rtol=0)
+    np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)
 
 
 @pytest.mark.wallclock

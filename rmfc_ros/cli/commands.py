@@ -124,7 +124,8 @@ def cmd_table(args) -> int:
     route = "headless" if args.headless else "ros" if args.ros_all else "protocol"
     spec = TableSpec(scenarios=tuple(args.scenarios), controllers=tuple(args.controllers), runs=args.runs,
                      profiles=tuple(args.profiles), noise_levels=tuple(args.noise_levels),
-                     noise_runs=args.noise_runs, seed=args.seed, base=flight_of(args), gains=args.gains,
+                     noise_runs=args.noise_runs, seed=args.seed, base=flight_of(args, duration=args.duration),
+                     gains=args.gains,
                      route=route)
     out = Path(args.out)
     bars = {}
@@ -273,6 +274,9 @@ EXECUTOR_HELP = ("rclpy executor of the nodes: events (EventsExecutor, the defau
                  "(SingleThreadedExecutor); sets RMFC_EXECUTOR. Results are the same, speed is not")
 
 
+DURATION_HELP = "flight length [s] (default 0: the trajectory's own, 40 s for the square)"
+
+
 def _flight_args(p, controller_default: str | None = "rmfc") -> None:
     """--controller, --vehicle, --trajectory, each with the registry's names."""
     if controller_default is not None:
@@ -292,8 +296,7 @@ def _run_parser(sub) -> None:
     r = sub.add_parser("run", help="fly one scenario with one controller and print ISE/ISCI")
     r.add_argument("--scenario", default="basic", help=SCENARIO_HELP)
     _flight_args(r)
-    r.add_argument("--duration", type=float, default=0.0,
-                   help="flight length [s] (default 0: the trajectory's own, 40 s for the square)")
+    r.add_argument("--duration", type=float, default=0.0, help=DURATION_HELP)
     r.add_argument("--headless", action="store_true", help="the core loop without ROS (no bag)")
     r.add_argument("--processes", action="store_true", help="each node its own OS process")
     r.add_argument("--bag", default=None, help="output bag directory (default bags/<scenario>-<controller>-<time>)")
@@ -383,6 +386,8 @@ def _study_parsers(sub) -> None:
     t.add_argument("--controllers", nargs="+", default=list(controllers()), choices=list(controllers()),
                    help="the laws flown (default: every registered one)")
     _flight_args(t, None)
+    t.add_argument("--duration", type=float, default=0.0, help=DURATION_HELP + "; Table 3 is beside a cell only "
+                   "over the whole square")
     t.add_argument("--executor", choices=EXECUTORS, default=None, help=EXECUTOR_HELP)
     t.set_defaults(func=cmd_table)
 

@@ -12,6 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """The paper's Table 3 (ISE [m^2 s], ISCI [N^2 s]) for side-by-side reports."""
+from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
+from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
 
 TABLE3 = {
     "basic":       {"bs": (0.152, 716.031), "mfc": (0.0884, 729.3093), "rmfc": (0.0425, 719.76)},
@@ -28,3 +30,10 @@ TABLE3["payload100"] = TABLE3["payload"]
 def paper_value(scenario: str, controller: str) -> tuple[float | None, float | None]:
     """(ISE, ISCI) of Table 3, or (None, None) where the paper has no such cell."""
     return TABLE3.get(scenario, {}).get(controller, (None, None))
+
+
+def papers_flight(vehicle: str, trajectory: str, seconds: float) -> bool:
+    """Is Table 3 over this flight? The AR.Drone on the whole square (its ISE and ISCI are
+    integrals over the 40 s)."""
+    return ((vehicle, trajectory) == (DEFAULT_VEHICLE, DEFAULT_TRAJECTORY)
+            and seconds == load_trajectory(DEFAULT_TRAJECTORY).duration)

@@ -110,15 +110,16 @@ def table_runs(scenarios=TABLE_SCENARIOS, controllers=None, runs: int = DEFAULT_
                profiles=PROFILES, noise_levels=NOISE_LEVELS, noise_runs: int = NOISE_RUNS,
                seed: int = DEFAULT_SEED, vehicle: str = DEFAULT_VEHICLE,
                trajectory: str = DEFAULT_TRAJECTORY, gains: str | Path | None = None,
-               plant: str = "paper") -> list[RunSpec]:
+               plant: str = "paper", duration: float = 0.0) -> list[RunSpec]:
     """Every scenario x controller (default: every registered one) x profile, `runs`
     paired flights each, then the noise curve (module docstring), on `plant`
-    (core.flight.PLANTS). gains: a directory of <controller>.yaml files (None: each flight's, Flight.gains_path)."""
+    (core.flight.PLANTS), each `duration` s long (0: the trajectory's). gains: a directory
+    of <controller>.yaml files (None: each flight's, Flight.gains_path)."""
     controllers = list(controllers or controllers_registered())
     files = {c: str(Path(gains) / f"{c}.yaml") if gains else "" for c in controllers}
     given = {c: load_gains(c, files[c]) if gains else None for c in controllers}
     out = []
-    base = {"vehicle": vehicle, "trajectory": trajectory, "plant": plant}
+    base = {"vehicle": vehicle, "trajectory": trajectory, "plant": plant, "duration": duration}
     for s in scenarios:
         for i, d in enumerate(model_draws(s, runs, seed), start=1):
             for profile in profiles:

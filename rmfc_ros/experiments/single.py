@@ -18,10 +18,8 @@ from __future__ import annotations
 import time
 
 from rmfc_ros.core.flight import Flight
-from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
-from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
 from rmfc_ros.experiments.closed_loop import fly
-from rmfc_ros.experiments.paper import paper_value
+from rmfc_ros.experiments.paper import paper_value, papers_flight
 
 
 def headless_run(flight: Flight, gains=None) -> dict:
@@ -29,8 +27,7 @@ def headless_run(flight: Flight, gains=None) -> dict:
     cell: the square on the AR.Drone)."""
     t0 = time.perf_counter()
     log = fly(flight, gains)
-    papers = (flight.vehicle, flight.trajectory) == (DEFAULT_VEHICLE, DEFAULT_TRAJECTORY) and \
-        flight.seconds == flight.load_trajectory().duration     # Table 3's ISE is over the whole square
+    papers = papers_flight(flight.vehicle, flight.trajectory, flight.seconds)
     p_ise, p_isci = paper_value(flight.scenario, flight.controller) if papers else (None, None)
     return {"ise": log.ise(), "isci": log.isci(), "diverged": log.diverged, "t_end": float(log.t[-1]),
             "wall_s": time.perf_counter() - t0, "paper_ise": p_ise, "paper_isci": p_isci}

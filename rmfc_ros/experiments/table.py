@@ -29,7 +29,7 @@ import numpy as np
 from rmfc_ros.core.control.factory import controllers
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
-from rmfc_ros.experiments.paper import paper_value
+from rmfc_ros.experiments.paper import paper_value, papers_flight
 from rmfc_ros.experiments.runs import CURVE
 from rmfc_ros.experiments.stats import cells, lost, summarize
 
@@ -43,9 +43,9 @@ def label(controller: str) -> str:
 
 
 def _papers(r: dict) -> bool:
-    """Does Table 3 have this flight's cell? (the square, the AR.Drone, no noise curve)"""
-    return (r["profile"] != CURVE and r.get("vehicle", DEFAULT_VEHICLE) == DEFAULT_VEHICLE
-            and r.get("trajectory", DEFAULT_TRAJECTORY) == DEFAULT_TRAJECTORY)
+    """Does Table 3 have this flight's cell? (the whole square, the AR.Drone, no noise curve)"""
+    return r["profile"] != CURVE and papers_flight(r.get("vehicle", DEFAULT_VEHICLE),
+                                                   r.get("trajectory", DEFAULT_TRAJECTORY), r.get("seconds"))
 
 
 def table_cells(runs: list[dict]) -> list[dict]:

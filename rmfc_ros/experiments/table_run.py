@@ -99,7 +99,7 @@ class TableSpec:
         return table_runs(self.scenarios, self.controllers, runs=self.runs, profiles=self.profiles,
                           noise_levels=self.noise_levels, noise_runs=self.noise_runs, seed=self.seed,
                           vehicle=self.base.vehicle, trajectory=self.base.trajectory, gains=self.gains,
-                          plant=self.base.plant)
+                          plant=self.base.plant, duration=self.base.duration)
 
     @property
     def ros_flights(self) -> list:
@@ -116,7 +116,8 @@ class TableSpec:
                 "profiles": list(self.profiles), "noise_levels": list(self.noise_levels),
                 "noise_runs": self.noise_runs, "seed": self.seed, "vehicle": self.base.vehicle,
                 "trajectory": self.base.trajectory, "gains": self.gains, "route": self.route,
-                **({"plant": self.base.plant} if self.base.plant != "paper" else {})}
+                **({"plant": self.base.plant} if self.base.plant != "paper" else {}),
+                **({"duration": self.base.duration} if self.base.duration else {})}
 
 
 def _default_gains(vehicle: str) -> str:
