@@ -91,19 +91,31 @@ def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
         ex.add_node(player)
         _wait_matched(ex, rep)
         # a stamp is ~13 messages (the loop's and viz_node's): each stamp is spun until the
-        # recorder wrote what it takes of them, or it falls behind the reliable queues' depth
-        # of 100 and loses samples
-        taken = {s.topic_name for s in rec.subscriptions}
-        per_stamp = Counter(ns for ns, topic, _, _ in rep.messages if topic in taken)
+        # recorder's callbacks took every one of them, or it falls behind the reliable queues'
+        # depth of 100 and loses samples (spinning a fixed 40 times a stamp took 56 s)
+        taken = [0]
+
+        def counted(callback):
+            def cb(*args):
+                taken[0] += 1
+                return callback(*args)
+            return cb
+        subscribers = Counter()
+        for sub in rec.subscriptions:
+            sub.callback = counted(sub.callback)
+            subscribers[sub.topic_name] += 1
+        per_stamp = Counter()
+        for ns, topic, _, _ in rep.messages:
+            per_stamp[ns] += subscribers[topic]
         due = [0]
 
-        def written_up_to(ns):
+        def taken_up_to(ns):
             due[0] += per_stamp[ns]
             end = time.monotonic() + 5
-            while sum(rec.writer.counts.values()) < due[0]:
-                assert time.monotonic() < end, f"by stamp {ns} the recorder wrote {rec.writer.counts} of {due[0]}"
+            while taken[0] < due[0]:
+                assert time.monotonic() < end, f"by stamp {ns} the recorder took {taken[0]} of {due[0]} messages"
                 ex.spin_once(timeout_sec=0.01)
-        rep.play(rate=0, after_each=written_up_to)
+        rep.play(rate=0, after_each=taken_up_to)
     finally:
         close_nodes(ex, nodes, ctx)    # the recorder closes its bag
     assert score_bag(tmp_path / "again")["ise"] == pytest.approx(score_bag(short_bag)["ise"], rel=1e-12)
