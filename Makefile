@@ -48,9 +48,9 @@ ros2-tools: setup
 # the suite as a ROS user runs it: colcon build, then colcon test, in a temporary workspace
 # (plain pytest where no ROS 2 command line exists): TEST_JOBS tests at a time (each on its own
 # DDS domains), then the wall-clock ones (realtime flights, exit-time bounds) alone.
-# TEST_JOBS=2 takes about 15 min instead of 27 here, but its fresh-clone runs still found
-# a test racing the other worker now and then, so CI runs one at a time.
-TEST_JOBS ?= 1
+# Two at a time on this 2-core machine: each test that starts nodes has its own DDS domain,
+# and an attacker in test_faults waits until both sides of its publisher matched.
+TEST_JOBS ?= 2
 test: ros2-tools
 	@set -e; \
 	if [ -f $(VENV)/ros2-tools/setup.sh ]; then . $(VENV)/ros2-tools/setup.sh; fi; \
