@@ -172,12 +172,22 @@ def test_the_core_the_bag_tools_and_the_headless_route_import_no_rclpy(module):
 @pytest.mark.parametrize("module", ["sim_node.plant_node", "rmfc_ros.ros.nodes.recorder_node",
                                     "rmfc_ros.ros.nodes.trajectory_node", "rmfc_ros.ros.nodes.viz_node"])
 def test_nodes_without_a_law_start_without_the_laws(module):
-    """The control laws bring scipy.signal (0.4 s); a node that runs none does not wait for
+    """The control laws bring scipy.linalg (0.4 s); a node that runs none does not wait for
     it at start-up (measured: 1 s more per node put the plant's discovery 3 s late)."""
     code = f"import sys, {module}; print(sorted(m for m in ('scipy.signal', 'scipy.interpolate', " \
            "'rmfc_ros.core.control.factory') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]", f"{module} imports {out.strip()}"
+
+
+@pytest.mark.parametrize("module", ["rmfc_ros.ros.nodes.controller_node", "rmfc_ros.ros.nodes.estimator_node",
+                                    "rmfc_ros.cli.commands"])
+def test_the_law_nodes_and_the_command_line_start_without_scipy_signal(module):
+    """The differentiator's weights are in closed form: scipy.signal's import (about 1 s)
+    would be paid by every controller and estimator process and every `rmfc` command."""
+    code = f"import sys, {module}; print('scipy.signal' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False", f"{module} imports scipy.signal"
 
 
 def test_the_node_registry_needs_only_the_standard_library():
