@@ -270,13 +270,17 @@ def test_a_terminated_tune_takes_its_workers_with_it(tmp_path):
 
 
 @pytest.mark.wallclock
-@pytest.mark.parametrize("after", [0.3, 1.5])
-def test_ctrl_c_while_rmfc_starts_is_one_line_and_exit_130(after, tmp_path):
-    """During its imports (numpy, matplotlib, rclpy) or its nodes' start: never a traceback."""
-    p = subprocess.Popen([sys.executable, "-m", "rmfc_ros.cli", "run", "--bag", str(tmp_path / "bag")],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(after)
-    p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=30)
-    assert p.returncode == 130 and err.strip().splitlines()[-1] == "rmfc: interrupted", err
-    assert "Traceback" not in out + err
+def test_ctrl_c_while_rmfc_starts_or_flies_is_one_line_and_exit_130(tmp_path):
+    """During its imports (numpy, matplotlib, rclpy), its nodes' start or the flight: never
+    a traceback, never a flight that flies on. Python raised KeyboardInterrupt inside
+    whatever callback the executor's C++ was calling: pybind made it a RuntimeError
+    traceback (exit 1), or the flight flew on to exit 0 (seen at 1.5-2.3 s, as the start
+    moved with the import times); the spin loop now takes Ctrl-C between spins."""
+    for after in (0.3, 0.8, 1.2, 1.5, 1.8, 2.1, 2.4, 3.0):
+        p = subprocess.Popen([sys.executable, "-m", "rmfc_ros.cli", "run", "--bag", str(tmp_path / f"bag{after}")],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(after)
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=30)
+        assert p.returncode == 130 and err.strip().splitlines()[-1] == "rmfc: interrupted", (after, err)
+        assert "Traceback" not in out + err, (after, err)

@@ -96,6 +96,30 @@ def startup_objects_frozen():
         gc.unfreeze()
 
 
+@contextmanager
+def sigint_between_spins():
+    """For a loop that spins a run's nodes in this process (stack.inprocess): Ctrl-C is
+    noted, and the check() yielded raises KeyboardInterrupt between two spins. Python
+    raises it wherever the interpreter is when SIGINT comes: inside a callback the
+    EventsExecutor's C++ called, pybind turned it into "RuntimeError: Unable to convert
+    call argument" (a traceback, exit 1), or the flight flew on to exit 0 (`rmfc run`
+    interrupted 1.5-2.3 s after its start). Off the main thread, which Python's signal
+    handlers never run in, check() does nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield lambda: None
+        return
+    got = []
+
+    def check() -> None:
+        if got:
+            raise KeyboardInterrupt
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: got.append(signum))
+    try:
+        yield check
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _bounded_teardown(ex, node, rc: int, name: str) -> None:
     """close() the node, then shut the middleware down within TEARDOWN_TIMEOUT or _exit(rc)."""
     close = getattr(node, "close", None) if node is not None else None

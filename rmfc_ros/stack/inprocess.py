@@ -22,7 +22,13 @@ from rclpy.parameter import Parameter
 
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.ros import default_environment
-from rmfc_ros.ros.lifetime import close_nodes, executor_kind, make_executor, startup_objects_frozen
+from rmfc_ros.ros.lifetime import (
+    close_nodes,
+    executor_kind,
+    make_executor,
+    sigint_between_spins,
+    startup_objects_frozen,
+)
 from rmfc_ros.stack.nodes import node_class
 from rmfc_ros.stack.params import node_params, params_file_args
 
@@ -68,15 +74,17 @@ def _spin(ex, plant, recorder, mode: str, t0: float, wall_timeout: float, start_
     """Spin until the plant has ended and the recorder holds its last command (lockstep)."""
     n_cmd = plant.n_steps + 1
     last_topic = recorder.get_namespace().rstrip("/") + "/ground_truth/cmd_wrench"
-    with startup_objects_frozen():
+    with startup_objects_frozen(), sigint_between_spins() as check_interrupt:
         while time.monotonic() - t0 < wall_timeout:
             ex.spin_once(timeout_sec=0.1)
+            check_interrupt()
             if not plant.started and time.monotonic() - t0 > start_timeout:
                 break
             if plant.done and (plant.failed or mode == "realtime" or recorder.write_error
                                or recorder.count(last_topic) >= n_cmd):
                 break
-    # let the recorder take what is still queued (ground_truth/disturbance of the end)
-    end = time.monotonic() + 0.2
-    while time.monotonic() < end:
-        ex.spin_once(timeout_sec=0.02)
+        # let the recorder take what is still queued (ground_truth/disturbance of the end)
+        end = time.monotonic() + 0.2
+        while time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.02)
+            check_interrupt()
