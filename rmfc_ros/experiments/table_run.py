@@ -242,9 +242,14 @@ def run_table(spec: TableSpec, out: Path, workers: int, progress=None, command: 
         if progress:
             progress("headless", 0)
         groups = batch_groups(todo["headless"])
-        with ctx.Pool(max(1, min(workers, len(groups)))) as pool:
-            for new in pool.imap_unordered(fly_group, groups):
-                finished("headless", new)
+        n = max(1, min(workers, len(groups)))
+        if n == 1:      # in this process: a spawned worker would import the core again first
+            for group in groups:
+                finished("headless", fly_group(group))
+        else:
+            with ctx.Pool(n) as pool:
+                for new in pool.imap_unordered(fly_group, groups):
+                    finished("headless", new)
     if todo["ros"]:
         from rmfc_ros.experiments.ros_route import fly_table_run  # deferred: `--headless` runs without ROS
         if progress:
