@@ -43,38 +43,46 @@ def run_stack(flight: Flight, bag: str | Path, wall_timeout: float = 600.0, star
     default_environment()
     executor = executor_kind(executor)   # a bad choice fails before any node or bag exists
     file_args = params_file_args(params_files)
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx, args=file_args)
-    nodes, ex = [], None
-    try:
-        # Created plant first, recorder last: DDS hands a message to its readers in the
-        # order they were created, and the one executor runs their callbacks in that order,
-        # so the plant takes cmd_wrench before the estimator and recorder do (measured in
-        # 15 s realtime runs: odom->cmd_wrench latency p50 1.80 -> 1.66 ms, p99 2.42 -> 2.29 ms).
-        for name, params in reversed(node_params(flight, bag)):
-            nodes.append(node_class(name)(context=ctx, parameter_overrides=[Parameter(k, value=v)
-                                                                            for k, v in params.items()]))
-        plant, recorder = nodes[0], nodes[-1]
-        ex = make_executor(ctx, executor)
-        for n in nodes:
-            ex.add_node(n)
-        t0 = time.monotonic()
-        _spin(ex, plant, recorder, flight.mode, t0, wall_timeout, start_timeout)
-        wall = time.monotonic() - t0
-        timing = plant.timing()
-        return {**timing, "done": plant.done and not plant.failed, "failed": "plant_node" if plant.failed else None,
-                "error": plant.failed, "wall_s": wall, "rtf": plant.duration / wall,
-                "step_wall_s": plant.stepping_time(),
-                "counts": dict(recorder.writer.counts), "recorder": recorder.summary()}
-    finally:
-        close_nodes(ex, nodes, ctx)
+    # Ctrl-C is taken between steps of the run (sigint_between_spins), from rclpy's init to
+    # the teardown: anywhere in it rclpy may be calling back into Python
+    with sigint_between_spins() as check_interrupt:
+        ctx = rclpy.Context()
+        rclpy.init(context=ctx, args=file_args)
+        nodes, ex = [], None
+        try:
+            # Created plant first, recorder last: DDS hands a message to its readers in the
+            # order they were created, and the one executor runs their callbacks in that order,
+            # so the plant takes cmd_wrench before the estimator and recorder do (measured in
+            # 15 s realtime runs: odom->cmd_wrench latency p50 1.80 -> 1.66 ms, p99 2.42 -> 2.29 ms).
+            for name, params in reversed(node_params(flight, bag)):
+                nodes.append(node_class(name)(context=ctx, parameter_overrides=[Parameter(k, value=v)
+                                                                                for k, v in params.items()]))
+                check_interrupt()
+            plant, recorder = nodes[0], nodes[-1]
+            ex = make_executor(ctx, executor)
+            for n in nodes:
+                ex.add_node(n)
+            t0 = time.monotonic()
+            _spin(ex, plant, recorder, flight.mode, t0, wall_timeout, start_timeout, check_interrupt)
+            wall = time.monotonic() - t0
+            timing = plant.timing()
+            result = {**timing, "done": plant.done and not plant.failed,
+                      "failed": "plant_node" if plant.failed else None, "error": plant.failed, "wall_s": wall,
+                      "rtf": plant.duration / wall, "step_wall_s": plant.stepping_time(),
+                      "counts": dict(recorder.writer.counts), "recorder": recorder.summary()}
+        finally:
+            close_nodes(ex, nodes, ctx)
+        check_interrupt()        # a Ctrl-C during the teardown still ends the command as interrupted
+        return result
 
 
-def _spin(ex, plant, recorder, mode: str, t0: float, wall_timeout: float, start_timeout: float) -> None:
-    """Spin until the plant has ended and the recorder holds its last command (lockstep)."""
+def _spin(ex, plant, recorder, mode: str, t0: float, wall_timeout: float, start_timeout: float,
+          check_interrupt) -> None:
+    """Spin until the plant has ended and the recorder holds its last command (lockstep);
+    check_interrupt() after each spin raises KeyboardInterrupt after a Ctrl-C."""
     n_cmd = plant.n_steps + 1
     last_topic = recorder.get_namespace().rstrip("/") + "/ground_truth/cmd_wrench"
-    with startup_objects_frozen(), sigint_between_spins() as check_interrupt:
+    with startup_objects_frozen():
         while time.monotonic() - t0 < wall_timeout:
             ex.spin_once(timeout_sec=0.1)
             check_interrupt()
