@@ -308,8 +308,8 @@ class PlantNode(Node):
         return self.sup.state != "waiting"
 
     @property
-    def done(self) -> bool:
-        return self.sup.ended
+    def done(self) -> bool:     # a plant refusing a second one stays in the graph a moment
+        return self.sup.ended and self.gate.clock() >= self.gate.linger_until
 
     @property
     def failed(self) -> str | None:

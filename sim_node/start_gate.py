@@ -28,6 +28,11 @@ from rmfc_ros.ros.qos import PROGRESS_TOPIC
 # Wall seconds a plant listens to the graph before its flight may start (two plants on
 # one domain: the second must see the first; localhost discovery takes ~0.1 s).
 DISCOVERY_S = 1.0
+# Wall seconds a plant that refused to fly beside another stays in the graph before it
+# exits: the other must see it too and end its own flight (deny by default), and a plant
+# that refused at once left before a loaded peer discovered it (the first plant flew its
+# 40 s to exit 0). Longer than a missed discovery announcement's wait for the next (3 s).
+REFUSAL_LINGER = 3.5
 
 
 class StartGate:
@@ -47,6 +52,7 @@ class StartGate:
         self.peers = {}                # node name -> (level, message, values) from diagnostics
         self.plants_started = set()    # wall time [s] each plant heard of started its flight
         self.started_at = None
+        self.linger_until = 0.0        # clock() until which a refusing plant stays in the graph
 
     # ---- what the plant hears ---------------------------------------------------------------
     def on_status(self, msg) -> dict:
@@ -148,6 +154,7 @@ class StartGate:
         for topic in self.own_topics():
             others = self.other_publishers(topic)
             if others and (not started or self.earlier_plant()):
+                self.linger_until = self.clock() + REFUSAL_LINGER
                 self.fail(f"{topic} already has a publisher ({', '.join(others)}): one plant per "
                           "namespace and one clock")
                 return True
