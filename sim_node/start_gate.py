@@ -29,9 +29,9 @@ from rmfc_ros.ros.qos import PROGRESS_TOPIC
 # one domain: the second must see the first; localhost discovery takes ~0.1 s).
 DISCOVERY_S = 1.0
 # Wall seconds a plant that refused to fly beside another stays in the graph before it
-# exits: the other must see it too and end its own flight (deny by default), and a plant
-# that refused at once left before a loaded peer discovered it (the first plant flew its
-# 40 s to exit 0). Longer than a missed discovery announcement's wait for the next (3 s).
+# exits: the other must see it too and end its own flight (deny by default), and one that
+# refused at once could leave before a loaded peer discovered it, which then flew on.
+# Longer than a missed discovery announcement's wait for the next (3 s).
 REFUSAL_LINGER = 3.5
 
 

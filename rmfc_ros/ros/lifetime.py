@@ -98,13 +98,13 @@ def startup_objects_frozen():
 
 @contextmanager
 def sigint_between_spins():
-    """For a loop that spins a run's nodes in this process (stack.inprocess): Ctrl-C is
-    noted, and the check() yielded raises KeyboardInterrupt between two spins. Python
-    raises it wherever the interpreter is when SIGINT comes: inside a callback the
-    EventsExecutor's C++ called, pybind turned it into "RuntimeError: Unable to convert
-    call argument" (a traceback, exit 1), or the flight flew on to exit 0 (`rmfc run`
-    interrupted 1.5-2.3 s after its start). Off the main thread, which Python's signal
-    handlers never run in, check() does nothing."""
+    """For a run whose nodes spin in this process (stack.inprocess): Ctrl-C is noted, and
+    the check() yielded raises KeyboardInterrupt where the run calls it (after each node is
+    made, between two spins, after the teardown). Python raises it wherever the
+    interpreter is when SIGINT comes: inside a callback the EventsExecutor's C++ called,
+    pybind turns it into "RuntimeError: Unable to convert call argument" (a traceback,
+    exit 1), or it is lost and the flight flies on to exit 0. Off the main thread, which
+    Python's signal handlers never run in, check() does nothing."""
     if threading.current_thread() is not threading.main_thread():
         yield lambda: None
         return
