@@ -12,6 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """The paper's Table 3 (ISE [m^2 s], ISCI [N^2 s]) for side-by-side reports."""
+from functools import lru_cache
+
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE
 
@@ -35,5 +37,10 @@ def paper_value(scenario: str, controller: str) -> tuple[float | None, float | N
 def papers_flight(vehicle: str, trajectory: str, seconds: float) -> bool:
     """Is Table 3 over this flight? The AR.Drone on the whole square (its ISE and ISCI are
     integrals over the 40 s)."""
-    return ((vehicle, trajectory) == (DEFAULT_VEHICLE, DEFAULT_TRAJECTORY)
-            and seconds == load_trajectory(DEFAULT_TRAJECTORY).duration)
+    return (vehicle, trajectory) == (DEFAULT_VEHICLE, DEFAULT_TRAJECTORY) and seconds == _square_seconds()
+
+
+@lru_cache(maxsize=1)
+def _square_seconds() -> float:
+    """The square's length [s], loaded once: table_cells asks for every cell."""
+    return load_trajectory(DEFAULT_TRAJECTORY).duration
