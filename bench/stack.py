@@ -52,7 +52,7 @@ from rmfc_ros.bag.mcap_io import message_class
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.ros import default_environment
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.lifetime import make_executor, startup_objects_frozen
+from rmfc_ros.ros.lifetime import make_executor, no_collection_in_flight
 from rmfc_ros.ros.qos import LOOP_QOS, TOPICS
 from rmfc_ros.stack.inprocess import run_stack
 from rmfc_ros.stack.processes import run_processes
@@ -192,7 +192,7 @@ class Floor:
         """Plant role: fly n_steps once matched. Lockstep: (mean, median) wall seconds per
         step. Realtime: (odom -> cmd_wrench latencies [s], odom wall times [s], late commands)."""
         self._matched(ex, settle)
-        with startup_objects_frozen():    # as the stack's run does
+        with no_collection_in_flight():    # as the stack's run does
             t0 = time.monotonic()
             self.sample()
             if self.realtime:

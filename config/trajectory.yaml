@@ -18,3 +18,6 @@
     limits.max_torque: 5.0               # gate bound: |u2|, |u3|, |u4| [N m]; [1.0e-06, 1000000000000.0]; live
     limits.max_disturbance: 500.0        # gate bound: each generalized acceleration of dF^ [m/s^2, rad/s^2]; [1.0e-06, 1000000000000.0]; live
     limits.quaternion_norm: 0.01         # gate bound: how far an orientation quaternion's norm may be from 1 [-]; [1.0e-06, 1000000000000.0]; live
+    realtime_priority: 0                 # SCHED_FIFO priority of every thread of the node's process (0 = normal scheduling); refused by the OS: one line, and the node runs at normal priority; [0, 98]
+    lock_memory: true                    # with realtime_priority: lock the process's memory (mlockall), so that no page fault stalls a period
+    cpus: ''                             # CPU affinity of the node's process: comma-separated CPU numbers (e.g. 1 or 0,1); empty = any

@@ -11,3 +11,6 @@
     origin.z: 0.0           # z of the odom frame's origin in world_frame [m]; [-1000000.0, 1000000.0]
     frame_prefix: ''        # prefix of the frame ids (odom, base_link), e.g. uav1/ in a fleet; the same on every node of a vehicle
     stop_with_plant: false  # exit once this vehicle's plant_node has put the run's outcome on diagnostics (the launch files set it)
+    realtime_priority: 0    # SCHED_FIFO priority of every thread of the node's process (0 = normal scheduling); refused by the OS: one line, and the node runs at normal priority; [0, 98]
+    lock_memory: true       # with realtime_priority: lock the process's memory (mlockall), so that no page fault stalls a period
+    cpus: ''                # CPU affinity of the node's process: comma-separated CPU numbers (e.g. 1 or 0,1); empty = any

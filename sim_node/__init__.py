@@ -15,3 +15,4 @@
 the plant node, wired from a flight supervisor (supervisor), the sample loop and a
 stepper per time mode (stepping), a start gate (start_gate) and what it publishes
 (outputs). docs/architecture.md, "The plant"."""
+import rmfc_ros  # noqa: F401,E402 -- its process defaults (one BLAS thread) before numpy loads

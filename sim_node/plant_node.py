@@ -44,6 +44,7 @@ from rmfc_ros.ros.lifetime import run_node
 from rmfc_ros.ros.params import (
     FRAME_PARAMS,
     LIMIT_PARAMS,
+    REALTIME_PARAMS,
     Param,
     declare_params,
     frames_from_params,
@@ -114,7 +115,7 @@ PARAMS = (
           choices=("stop", "warn")),
     Param("timing_file", "", "JSON file to write the wall times of samples and command latencies to at "
           "exit; empty = none"),
-    *FRAME_PARAMS, *LIMIT_PARAMS)
+    *FRAME_PARAMS, *LIMIT_PARAMS, *REALTIME_PARAMS)
 
 
 class PlantNode(Node):

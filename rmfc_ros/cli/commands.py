@@ -33,7 +33,7 @@ from pathlib import Path
 from rmfc_ros.bag.mcap_io import bags_under
 from rmfc_ros.core import disturbances
 from rmfc_ros.core.control.factory import controllers
-from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight import MODES, Flight
 from rmfc_ros.core.scenario import available_scenarios
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, available_trajectories
 from rmfc_ros.core.validation import ConfigError
@@ -63,7 +63,9 @@ def flight_of(args, **extra) -> Flight:
     seed = args.seed if args.command == "run" else None     # table's and tune's --seed draw, not noise
     return Flight(scenario=getattr(args, "scenario", "basic"), controller=getattr(args, "controller", "rmfc"),
                   vehicle=args.vehicle or "", plant=args.plant, trajectory=args.trajectory, options=opts,
-                  noise_seed=-1 if seed is None else seed, viz=not getattr(args, "no_viz", False), **extra)
+                  noise_seed=-1 if seed is None else seed, viz=not getattr(args, "no_viz", False),
+                  mode=getattr(args, "mode", "lockstep"), realtime_priority=getattr(args, "realtime_priority", 0),
+                  **extra)
 
 
 def cmd_run(args) -> int:
@@ -73,6 +75,8 @@ def cmd_run(args) -> int:
     where = f"scenario={flight.scenario} controller={flight.controller} vehicle={flight.vehicle} " \
             f"trajectory={flight.trajectory}"
     if args.headless:
+        if flight.mode != "lockstep" or flight.realtime_priority:
+            raise ConfigError("--mode realtime and --realtime-priority fly through ROS: not with --headless")
         r = single.headless_run(flight)
         status = f" DIVERGED at t={r['t_end']:.2f} s" if r["diverged"] else ""
         paper = f" (paper: ISE={r['paper_ise']}, ISCI={r['paper_isci']})" if r["paper_ise"] is not None else ""
@@ -88,7 +92,7 @@ def cmd_run(args) -> int:
         print(f"rmfc: error: the run did not finish ({why}); {bag} holds what was recorded", file=sys.stderr)
         return 1
     print(f"{where} ISE={s['ise']:.6f} m^2 s ISCI={s['isci']:.3f} N^2 s bag={bag} [{r['wall_s']:.1f} s wall, "
-          f"lockstep, {'processes' if args.processes else 'one process'}]")
+          f"{flight.mode}, {'processes' if args.processes else 'one process'}]")
     if not s["complete"]:
         print(f"rmfc: error: {bag} is INCOMPLETE: {'; '.join(s['problems'])}", file=sys.stderr)
         return 1
@@ -305,6 +309,11 @@ def _run_parser(sub) -> None:
                    "else config/gains/<controller>.yaml)")
     r.add_argument("--estimator", default=None, help="aligned|literal (rmfc), mfc|mfc_literal (mfc)")
     r.add_argument("--no-feedforward", action="store_true", help="eq. 31 as printed (no chi_r'')")
+    r.add_argument("--mode", choices=MODES, default="lockstep", help="lockstep (the default: deterministic, the "
+                   "wall clock decides nothing) or realtime (the plant steps on a 100 Hz wall timer)")
+    r.add_argument("--realtime-priority", type=int, default=0, metavar="N",
+                   help="SCHED_FIFO priority of the plant (1-98), the other nodes just below it, memory locked; "
+                        "0 (default) = normal scheduling. Refused by the OS: one line, and the run goes on")
     r.add_argument("--executor", choices=EXECUTORS, default=None, help=EXECUTOR_HELP)
     r.add_argument("--no-viz", action="store_true", help="without viz_node (TF, paths, markers: 1.3x a lockstep step)")
     r.add_argument("--params-file", action="append", help="a ROS params file (keyed /**) every node "

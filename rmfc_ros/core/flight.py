@@ -28,6 +28,7 @@ from dataclasses import dataclass, field, fields, replace
 
 from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER, ControlOptions, controllers, load_gains
 from rmfc_ros.core.scenario import DRAWN, Scenario, load_scenario, with_draws
+from rmfc_ros.core.timebase import MAX_PRIORITY
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, Trajectory, load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import PLANTS, ROTORPY, Vehicle, load_vehicle
@@ -58,7 +59,9 @@ class Flight:
     duration [s]: 0 = the trajectory's (`seconds` is the resolved one); noise_seed: -1 = the scenario's;
     draws: Monte Carlo draws (rmfc_ros.core.scenario.with_draws: mass_factor,
     inertia_factor, noise_amplitude, ..., noise_seed); mode: lockstep or realtime (ROS
-    only); viz: with viz_node (ROS only); plant: one of PLANTS (with rotorpy a bare vehicle
+    only); realtime_priority: SCHED_FIFO priority of the plant's process, the other nodes
+    below it (rmfc_ros.stack.nodes), 0 = normal scheduling (ROS only: rmfc_ros.ros.realtime);
+    viz: with viz_node (ROS only); plant: one of PLANTS (with rotorpy a bare vehicle
     name is RotorPy's: "crazyflie" is "rotorpy:crazyflie")."""
 
     scenario: str = "basic"
@@ -71,6 +74,7 @@ class Flight:
     options: dict = field(default_factory=dict)
     draws: dict = field(default_factory=dict)
     mode: str = "lockstep"
+    realtime_priority: int = 0
     viz: bool = True
     plant: str = "paper"
     seconds: float = field(init=False, compare=False)
@@ -81,6 +85,10 @@ class Flight:
             raise ConfigError(f"unknown controller {self.controller!r}; registered: {', '.join(controllers())}")
         if self.mode not in MODES:
             raise ConfigError(f"mode {self.mode!r} must be one of {MODES}")
+        rt = self.realtime_priority
+        if not (isinstance(rt, int) and not isinstance(rt, bool) and 0 <= rt <= MAX_PRIORITY):
+            raise ConfigError(f"realtime priority must be an integer in [0, {MAX_PRIORITY}] (0 = normal "
+                              f"scheduling), got {rt!r}")
         if self.plant not in PLANTS:
             raise ConfigError(f"plant {self.plant!r} must be one of {tuple(PLANTS)}")
         if not self.vehicle:

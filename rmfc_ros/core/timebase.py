@@ -16,6 +16,11 @@ time in seconds is derived from them, so the headless loop and the ROS nodes (wh
 stamps are integer ns) compute the same floats."""
 
 
+# The highest SCHED_FIFO priority a realtime flight's loop may take: 99 is the kernel's own
+# (migration and watchdog threads). Flight checks it, rmfc_ros.ros.realtime applies it.
+MAX_PRIORITY = 98
+
+
 def step_ns(k: int, Ts: float) -> int:
     return k * int(round(Ts * 1e9))
 

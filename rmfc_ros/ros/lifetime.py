@@ -28,6 +28,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import EXECUTORS, default_environment
+from rmfc_ros.ros.realtime import RealtimeScheduling
 
 # After a node's own close() (bag closed, timing written) the middleware's teardown gets
 # this long [s]; Fast DDS was seen to spin in rmw_destroy_node for over 40 s after a
@@ -82,18 +83,25 @@ def close_nodes(ex, nodes, context=None) -> None:
 
 
 @contextmanager
-def startup_objects_frozen():
-    """For the flight, move everything built so far (modules, nodes, parameters) out of
-    the cyclic garbage collector's generations: a full collection in flight then scans
-    only what the loop allocates. Measured: a full collection at start-up size pauses
-    15-20 ms, which in realtime mode is a missed 10 ms period. Unfrozen afterwards, so
-    that many runs in one process (tests, rmfc table workers) free their nodes' cycles."""
+def no_collection_in_flight():
+    """No cyclic garbage collection while the nodes spin: everything built so far
+    (modules, nodes, parameters) is collected once and frozen out of the collector's
+    generations, and the collector is off until the end, when it is turned back on,
+    unfrozen and run (many runs in one process, tests and rmfc table workers, free their
+    nodes' cycles between flights). Measured: a full collection at start-up size pauses
+    15-20 ms, a missed 10 ms period in realtime; what the loop allocates is freed by
+    reference counting (messages are refilled, not built, each period)."""
+    was = gc.isenabled()
     gc.collect()
     gc.freeze()
+    gc.disable()
     try:
         yield
     finally:
+        if was:
+            gc.enable()
         gc.unfreeze()
+        gc.collect()
 
 
 @contextmanager
@@ -167,6 +175,8 @@ class Interrupts:
 
 def run_node(cls, args=None) -> int:
     """main() of a node: init, spin, destroy, shutdown; a bad parameter exits 2 in one line.
+    Once the node exists its REALTIME_PARAMS schedule the process (RealtimeScheduling; a
+    refusal is one warning) and the collector is off for the flight (no_collection_in_flight).
     A node with a `done` attribute (the plant at the end of its flight) ends the spin.
     SIGINT or SIGTERM (Interrupts) end it the same way: the node's interrupted(signal
     name), if it has one, says how it ended (the plant: its run failed, exit 1), then its
@@ -185,7 +195,11 @@ def run_node(cls, args=None) -> int:
         node = cls()
         ex = make_executor(kind=kind)
         ex.add_node(node)
-        with startup_objects_frozen():
+        # every thread of the process exists now (the middleware's too): schedule them all
+        scheduling = RealtimeScheduling.of_node(node)
+        for note in scheduling.apply():
+            node.get_logger().warn(note)
+        with no_collection_in_flight():
             while rclpy.ok() and not getattr(node, "done", False) and interrupts.got is None:
                 ex.spin_once(timeout_sec=0.1)
         if interrupts.got is not None and hasattr(node, "interrupted"):

@@ -29,6 +29,7 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
 from rmfc_ros.core.safety import Limits
+from rmfc_ros.core.timebase import MAX_PRIORITY
 from rmfc_ros.ros.messages import Frames
 
 # Strings and arrays a parameter may hold: a path or a name, never a payload.
@@ -109,8 +110,11 @@ def live_parameters(node, spec: tuple, setters: dict, unlocked=None) -> None:
     by its setter(value); every other is fixed for the run and a set_parameters call on it
     is refused with that reason, unless unlocked() says the node reads them later (a
     managed node before configure). Strings and arrays longer than MAX_PARAMETER_LENGTH
-    and values outside `choices` are refused whatever the name; ranges are rclpy's."""
+    and values outside `choices` are refused whatever the name; ranges are rclpy's. Every
+    Param of `spec` the node has not declared yet is declared first."""
     by_name = {p.name: p for p in spec}
+    for p in spec:      # what the node reads later (run_node: REALTIME_PARAMS) exists before the policy
+        declare(node, p)
     live = {p.name for p in spec if p.live}
     if set(setters) != live:
         raise RuntimeError(f"{node.get_name()}: live parameters {sorted(live)} but setters for {sorted(setters)}")
@@ -142,6 +146,16 @@ FRAME_PARAMS = (Param("frame_prefix", "", "prefix of the frame ids (odom, base_l
 # the nodes that serve a flight (trajectory, controller, estimator, viz) end with it in a launch
 END_PARAMS = (Param("stop_with_plant", False, "exit once this vehicle's plant_node has put the run's outcome on "
                     "diagnostics (the launch files set it)"),)
+
+# every node: how its process is scheduled (rmfc_ros.ros.realtime applies it in run_node)
+REALTIME_PARAMS = (
+    Param("realtime_priority", 0, "SCHED_FIFO priority of every thread of the node's process (0 = normal "
+          "scheduling); refused by the OS: one line, and the node runs at normal priority", (0, MAX_PRIORITY)),
+    Param("lock_memory", True, "with realtime_priority: lock the process's memory (mlockall), so that no "
+          "page fault stalls a period"),
+    Param("cpus", "", "CPU affinity of the node's process: comma-separated CPU numbers (e.g. 1 or 0,1); "
+          "empty = any"),
+)
 
 
 # the input/output gates' bounds (rmfc_ros.core.safety.Limits), one live parameter per field

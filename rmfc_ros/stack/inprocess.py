@@ -14,6 +14,7 @@
 """A flight's nodes in one process on one executor, lockstep or realtime, recorded (`rmfc run`)."""
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
 
@@ -26,9 +27,10 @@ from rmfc_ros.ros.lifetime import (
     close_nodes,
     executor_kind,
     make_executor,
+    no_collection_in_flight,
     sigint_between_spins,
-    startup_objects_frozen,
 )
+from rmfc_ros.ros.realtime import RealtimeScheduling
 from rmfc_ros.stack.nodes import node_class
 from rmfc_ros.stack.params import node_params, params_file_args
 
@@ -63,7 +65,11 @@ def run_stack(flight: Flight, bag: str | Path, wall_timeout: float = 600.0, star
             for n in nodes:
                 ex.add_node(n)
             t0 = time.monotonic()
-            _spin(ex, plant, recorder, flight.mode, t0, wall_timeout, start_timeout, check_interrupt)
+            # one process: every node's thread at the flight's priority, for the flight alone
+            with RealtimeScheduling(flight.realtime_priority) as scheduling:
+                for note in scheduling.notes:
+                    print(f"rmfc: {note}", file=sys.stderr)
+                _spin(ex, plant, recorder, flight.mode, t0, wall_timeout, start_timeout, check_interrupt)
             wall = time.monotonic() - t0
             timing = plant.timing()
             result = {**timing, "done": plant.done and not plant.failed,
@@ -82,7 +88,7 @@ def _spin(ex, plant, recorder, mode: str, t0: float, wall_timeout: float, start_
     check_interrupt() after each spin raises KeyboardInterrupt after a Ctrl-C."""
     n_cmd = plant.n_steps + 1
     last_topic = recorder.get_namespace().rstrip("/") + "/ground_truth/cmd_wrench"
-    with startup_objects_frozen():
+    with no_collection_in_flight():
         while time.monotonic() - t0 < wall_timeout:
             ex.spin_once(timeout_sec=0.1)
             check_interrupt()

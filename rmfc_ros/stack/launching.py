@@ -53,6 +53,8 @@ ARGUMENTS = {
     "scenario": ("basic", "scenario name or YAML (config/scenarios)"),
     "controller": (DEFAULT_CONTROLLER, "control law (rmfc list controllers)"),
     "mode": ("lockstep", "lockstep (every sample waits for its command) or realtime (100 Hz wall timer)"),
+    "realtime_priority": ("0", "SCHED_FIFO priority of the plant (1-98), the other nodes just below it, memory "
+                          "locked; 0 = normal scheduling"),
     "bag": ("", "output bag directory (absent or empty); empty = bags/<scenario>-<controller>-<time>"),
     "record": ("true", "record the flight into its bag; false: no recorder, no bag"),
     "duration": ("0.0", "flight time [s]; 0 = the trajectory's"),
@@ -162,7 +164,7 @@ def flight_of(v: dict) -> Flight:
     return Flight(scenario=v["scenario"], controller=v["controller"], vehicle=v["vehicle"], plant=v["plant"],
                   trajectory=v["trajectory"], duration=_number(v, "duration", float),
                   noise_seed=_number(v, "noise_seed", int), gains_file=v["gains_file"], mode=v["mode"],
-                  viz=_flag(v, "viz"))
+                  realtime_priority=_number(v, "realtime_priority", int), viz=_flag(v, "viz"))
 
 
 def checked(build):

@@ -27,11 +27,14 @@ from dataclasses import dataclass
 @dataclass(frozen=True)
 class NodeEntry:
     """module: where the class and main() are; cls: the node class; config: its params
-    file in config/ ("" = none); entry: the console script's target."""
+    file in config/ ("" = none); below: how many SCHED_FIFO levels below the plant's a
+    realtime flight runs it (docs/architecture.md, "Time": the plant highest, the laws,
+    then the trajectory, then what only records or draws); entry: the console script's target."""
 
     module: str
     cls: str
     config: str = ""
+    below: int = 0
 
     @property
     def entry(self) -> str:
@@ -39,13 +42,18 @@ class NodeEntry:
 
 
 NODES = {
-    "plant_node": NodeEntry("sim_node.plant_node", "PlantNode", "plant.yaml"),
-    "trajectory_node": NodeEntry("rmfc_ros.ros.nodes.trajectory_node", "TrajectoryNode", "trajectory.yaml"),
-    "estimator_node": NodeEntry("rmfc_ros.ros.nodes.estimator_node", "EstimatorNode", "estimator.yaml"),
-    "controller_node": NodeEntry("rmfc_ros.ros.nodes.controller_node", "ControllerNode", "controller.yaml"),
-    "recorder_node": NodeEntry("rmfc_ros.ros.nodes.recorder_node", "RecorderNode", "recorder.yaml"),
-    "viz_node": NodeEntry("rmfc_ros.ros.nodes.viz_node", "VizNode", "viz.yaml"),
+    "plant_node": NodeEntry("sim_node.plant_node", "PlantNode", "plant.yaml", 0),
+    "trajectory_node": NodeEntry("rmfc_ros.ros.nodes.trajectory_node", "TrajectoryNode", "trajectory.yaml", 2),
+    "estimator_node": NodeEntry("rmfc_ros.ros.nodes.estimator_node", "EstimatorNode", "estimator.yaml", 1),
+    "controller_node": NodeEntry("rmfc_ros.ros.nodes.controller_node", "ControllerNode", "controller.yaml", 1),
+    "recorder_node": NodeEntry("rmfc_ros.ros.nodes.recorder_node", "RecorderNode", "recorder.yaml", 3),
+    "viz_node": NodeEntry("rmfc_ros.ros.nodes.viz_node", "VizNode", "viz.yaml", 3),
 }
+
+
+def node_priority(name: str, plant_priority: int) -> int:
+    """The SCHED_FIFO priority of node `name` when the plant's is plant_priority (0: none)."""
+    return max(1, plant_priority - NODES[name].below) if plant_priority > 0 else 0
 
 
 def console_scripts() -> list[str]:

@@ -26,7 +26,7 @@ from rmfc_ros.core.scenario import scenario_to_dict
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle, vehicle_to_dict
 from rmfc_ros.ros.qos import CLOCK_RELIABILITY_PARAMETER
-from rmfc_ros.stack.nodes import NODES, node_spec
+from rmfc_ros.stack.nodes import NODES, node_priority, node_spec
 
 
 def node_params(flight: Flight, bag, frame_prefix: str = "", fleet: dict | None = None) -> list[tuple[str, dict]]:
@@ -59,6 +59,9 @@ def node_params(flight: Flight, bag, frame_prefix: str = "", fleet: dict | None 
                                  "wait_for_nodes": ",".join(name for name, _ in nodes if name != "viz_node"),
                                  # odom subscribers: the recorder if any, the controller, the estimator if any
                                  "wait_for_subscribers": 1 + recorded + estimated, **(fleet or {})}))
+    if flight.realtime_priority:
+        for name, params in nodes:
+            params["realtime_priority"] = node_priority(name, flight.realtime_priority)
     return nodes
 
 

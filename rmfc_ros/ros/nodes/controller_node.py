@@ -40,6 +40,7 @@ from rmfc_ros.ros.params import (
     END_PARAMS,
     FRAME_PARAMS,
     LIMIT_PARAMS,
+    REALTIME_PARAMS,
     declare,
     frames_from_params,
     limits_from_params,
@@ -48,7 +49,7 @@ from rmfc_ros.ros.params import (
 from rmfc_ros.ros.qos import LOOP_QOS
 from rmfc_ros.ros.sim_clock import SimClock
 
-PARAMS = (*CONTROL_PARAMS, AUTOSTART, *FRAME_PARAMS, *END_PARAMS, *LIMIT_PARAMS)
+PARAMS = (*CONTROL_PARAMS, AUTOSTART, *FRAME_PARAMS, *END_PARAMS, *LIMIT_PARAMS, *REALTIME_PARAMS)
 
 
 class ControllerNode(ManagedNode):

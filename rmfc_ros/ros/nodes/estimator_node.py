@@ -39,6 +39,7 @@ from rmfc_ros.ros.params import (
     END_PARAMS,
     FRAME_PARAMS,
     LIMIT_PARAMS,
+    REALTIME_PARAMS,
     declare,
     fixed,
     frames_from_params,
@@ -50,7 +51,7 @@ from rmfc_ros.ros.sim_clock import SimClock
 from rmfc_ros.ros.source_lock import SingleSource
 
 # the controller's parameters (the estimator runs the mode that goes with the law), read once
-PARAMS = (*fixed(CONTROL_PARAMS), AUTOSTART, *FRAME_PARAMS, *END_PARAMS, *LIMIT_PARAMS)
+PARAMS = (*fixed(CONTROL_PARAMS), AUTOSTART, *FRAME_PARAMS, *END_PARAMS, *LIMIT_PARAMS, *REALTIME_PARAMS)
 
 
 class EstimatorNode(ManagedNode):

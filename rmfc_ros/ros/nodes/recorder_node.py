@@ -48,7 +48,7 @@ from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.decode import statuses
 from rmfc_ros.ros.health import Health, endpoint_name
 from rmfc_ros.ros.lifetime import run_node
-from rmfc_ros.ros.params import Param, declare_params, live_parameters
+from rmfc_ros.ros.params import REALTIME_PARAMS, Param, declare_params, live_parameters
 from rmfc_ros.ros.qos import (
     LATCHED_MANY_QOS,
     LATCHED_TOPICS,
@@ -70,7 +70,7 @@ SAMPLE_TOPICS = ("/clock", "odom", "ground_truth/odom", "reference", "disturbanc
 PARAMS = (Param("bag", "", "output rosbag2 directory (must not exist or be empty)"),
           Param("period", 0.01, "sample period [s], to find gaps in stamps", (0.001, 0.1)),
           Param("stop_with_plant", False, "end (close the bag, exit) once the plant's outcome is in diagnostics "
-                "and its samples are recorded"))
+                "and its samples are recorded"), *REALTIME_PARAMS)
 
 
 class RecorderNode(Node):

@@ -33,6 +33,7 @@ from rmfc_ros.ros.params import (
     END_PARAMS,
     FRAME_PARAMS,
     LIMIT_PARAMS,
+    REALTIME_PARAMS,
     Param,
     declare,
     frames_from_params,
@@ -45,7 +46,7 @@ from rmfc_ros.ros.sim_clock import SimClock
 PARAMS = (Param("trajectory", DEFAULT_TRAJECTORY, "trajectory kind, preset, or YAML/CSV file"),
           Param("period", 0.01, "the flight's control period [s]: a /clock tick further past the last one is "
                 "refused", (0.001, 0.1)),
-          *FRAME_PARAMS, *END_PARAMS, *LIMIT_PARAMS)
+          *FRAME_PARAMS, *END_PARAMS, *LIMIT_PARAMS, *REALTIME_PARAMS)
 
 
 class TrajectoryNode(Node):

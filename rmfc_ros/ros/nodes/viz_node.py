@@ -38,7 +38,15 @@ from rmfc_ros.core.rotations import quaternion_to_euler, thrust_direction
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.health import stop_with_plant
 from rmfc_ros.ros.lifetime import run_node
-from rmfc_ros.ros.params import END_PARAMS, FRAME_PARAMS, Param, declare, frames_from_params, live_parameters
+from rmfc_ros.ros.params import (
+    END_PARAMS,
+    FRAME_PARAMS,
+    REALTIME_PARAMS,
+    Param,
+    declare,
+    frames_from_params,
+    live_parameters,
+)
 from rmfc_ros.ros.qos import LOOP_QOS, STATIC_TF_QOS
 
 MARKER_STEP = 0.1       # [s] sim time between marker arrays (10 Hz: enough to watch)
@@ -65,7 +73,7 @@ PARAMS = (Param("arm", 0.18, "drawn arm length of the vehicle [m]", (0.01, 10.0)
                 "vehicle's odom frame at origin.*; empty = none"),
           *(Param(f"origin.{axis}", 0.0, f"{axis} of the odom frame's origin in world_frame [m]", (-1e6, 1e6))
             for axis in "xyz"),
-          *FRAME_PARAMS, *END_PARAMS)
+          *FRAME_PARAMS, *END_PARAMS, *REALTIME_PARAMS)
 
 
 def _placed(parent: str, child: str, origin) -> TransformStamped:
