@@ -155,7 +155,9 @@ class PlantNode(Node):
             # costs the loop an executor pass, so a quarter of the timeout, at most 0.1 s
             self.create_timer(max(0.001, min(0.1, cfg.step_timeout / 4)), self.on_watchdog)
         else:
-            self.create_timer(cfg.period, self.on_tick)
+            # the start gate every 0.1 s as in lockstep (asked at 100 Hz it took a fifth of
+            # a core while the stack settled); the 100 Hz tick from the start on (start())
+            self.start_timer = self.create_timer(0.1, self.on_start_timer)
 
     def _simulator(self, cfg) -> tuple:
         try:
@@ -171,7 +173,8 @@ class PlantNode(Node):
         def present(topic):
             return lambda: self.count_publishers(topic) >= 1
         if cfg.mode == "realtime":
-            return RealtimeStepper(self.loop, cfg.step_timeout, cfg.command_timeout, self.get_logger().warn)
+            return RealtimeStepper(self.loop, cfg.step_timeout, cfg.command_timeout, self.get_logger().warn,
+                                   lambda: self.cmd_source.publisher_name(self.cmd_source.source))
         if cfg.wait_for_recorder:
             self.window = RecorderWindow(cfg.period, present(PROGRESS_TOPIC))
             self.loop.holds.append(self.window)
@@ -267,6 +270,8 @@ class PlantNode(Node):
         if isinstance(self.stepper, FollowerStepper):
             self.health.set("armed", "1")
             self.health.publish(force=True)
+        if self.cfg.mode == "realtime":
+            self.create_timer(self.cfg.period, self.on_tick)
         self.stepper.start()
 
     def watch(self) -> bool:
@@ -295,6 +300,11 @@ class PlantNode(Node):
     def on_watchdog(self) -> None:
         if self.in_flight() and self.watch() and not self.sup.ended:
             self.stepper.on_timer()
+
+    def on_start_timer(self) -> None:
+        self.in_flight()
+        if self.started or self.sup.ended:
+            self.destroy_timer(self.start_timer)
 
     def on_tick(self) -> None:
         if not self.in_flight():
@@ -341,7 +351,8 @@ class PlantNode(Node):
     def _counters(self) -> dict:
         s = self.stepper
         return {"deadline_misses": s.deadline_misses, "overruns": getattr(s, "overruns", 0),
-                "late_commands": getattr(s, "late_commands", 0), "foreign_commands": self.cmd_source.foreign,
+                "late_commands": getattr(s, "late_commands", 0), "late_periods": getattr(s, "late_periods", 0),
+                "foreign_commands": self.cmd_source.foreign,
                 "unattributed_commands": self.cmd_source.unattributed}
 
     def timing(self) -> dict:

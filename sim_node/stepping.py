@@ -34,7 +34,11 @@ LockstepStepper: a command counts only for the sample it is stamped for, and the
   gate: Health.no_answer), is the law's failure: the failsafe engages then.
 RealtimeStepper: a 100 Hz wall timer steps with the newest valid command (ZOH), valid
   for command_timeout sim seconds after its stamp; sample 0 waits for the first command
-  (step_timeout at most); a period over 1.5x nominal is an overrun (logged, counted).
+  (step_timeout at most). A period is late if its tick came over 1.5x nominal after the
+  last (an overrun) or its sample's command had not come by then (the one before it was
+  held). While it flies the plant says so at most once a second (how many, the command
+  source's latency); a flight with more late periods than REALTIME_BUDGET of them did
+  not fly at its rate: it ends as the machine's failure (infrastructure), saying so.
 Incidents (a second publisher on a loop topic, found by the plant node): lockstep ends the
   run, realtime flies the failsafe; both are infrastructure failures.
 """
@@ -44,7 +48,7 @@ import time
 
 from rmfc_ros.core.odometry import generalized_from_odom
 from rmfc_ros.core.safety import OdomGate
-from rmfc_ros.core.timebase import step_ns
+from rmfc_ros.core.timebase import REALTIME_BUDGET, step_ns
 from sim_node.supervisor import FLEW, FLYING, INFRASTRUCTURE, VEHICLE, FlightSupervisor, Outcome
 
 # Samples the plant may run ahead of the recorder (lockstep): below LOOP_QOS's depth of
@@ -69,6 +73,9 @@ class PlantLoop:
         self.publish_times = []       # wall time [s, monotonic] of each sample's odom
         self.blocked = False          # the next sample waits for a hold
         self.blocked_at = None        # wall time [s] it began waiting
+        # how a flight that reached its last sample ended: a stepper may judge it otherwise
+        # (realtime: whether it held its rate)
+        self.last_sample = lambda: Outcome(FLEW)
 
     def ns(self) -> int:
         """The current sample's stamp [ns]."""
@@ -118,7 +125,7 @@ class PlantLoop:
         judge, publish the next."""
         self.out.applied(cmd, self.ns())
         if self.sim.k >= self.n_steps:
-            self.end(Outcome(FLEW))
+            self.end(self.last_sample())
             return
         self.sim.step(cmd)
         outcome = self.sup.judge(self.sim.t, self.sim.plant.state)
@@ -318,20 +325,28 @@ class FollowerStepper(LockstepStepper):
         self.loop.resume()
 
 
-class RealtimeStepper:
-    """Realtime (module doc). warn(text): a log line."""
+REPORT_EVERY = 1.0     # [s wall] at most one "late" line this often
 
-    def __init__(self, loop: PlantLoop, step_timeout: float, command_timeout: float, warn):
+
+class RealtimeStepper:
+    """Realtime (module doc). warn(text): a log line; source(): who sends cmd_wrench (a
+    node's name), asked only when a report names it."""
+
+    def __init__(self, loop: PlantLoop, step_timeout: float, command_timeout: float, warn,
+                 source=lambda: "the controller"):
         self.loop, self.step_timeout, self.command_timeout = loop, step_timeout, command_timeout
-        self.warn, self.clock = warn, loop.clock
+        self.warn, self.clock, self.source = warn, loop.clock, source
         self.cmd = loop.sim.last_cmd.copy()
         self.cmd_ns = None             # stamp of self.cmd, None before the first
         self.deadline_misses = 0
         self.overruns = 0
         self.latencies = []            # odom publish -> its cmd_wrench received [s]
         self.late_commands = 0         # commands that came after the next tick
+        self.late_periods = 0          # periods that overran or held an older command
+        self.periods = 0               # periods stepped
         self._last_tick = None
-        self._last_overrun_log = 0.0
+        self._report = (None, 0, 0, 0)     # (wall time, late_periods, periods, latencies) at the last report
+        loop.last_sample = self._judge
 
     def start(self) -> None:
         self._last_tick = self.clock()
@@ -378,11 +393,14 @@ class RealtimeStepper:
             if now - loop.publish_times[0] <= self.step_timeout:
                 return
             self._engage(f"no first cmd_wrench within {self.step_timeout} s")
-        self._count_overrun(now)
+        overran = self._count_overrun(now)
         if not sup.in_failsafe:
             Ts_ns = step_ns(1, loop.sim.Ts)
             if loop.ns() - self.cmd_ns > Ts_ns * round(self.command_timeout / loop.sim.Ts):
                 self._engage(f"no valid cmd_wrench for {self.command_timeout} s")
+            self.periods += 1
+            self.late_periods += overran or self.cmd_ns != loop.ns()
+            self._tell(now)
         loop.advance(self.cmd if not sup.in_failsafe else loop.failsafe_cmd())
 
     def _engage(self, reason: str) -> None:
@@ -390,11 +408,37 @@ class RealtimeStepper:
         self.loop.sup.engage_failsafe(self.loop.sim.t, reason, VEHICLE)
         self.loop.out.failsafe_engaged(self.loop.sup)
 
-    def _count_overrun(self, now: float) -> None:
-        if now - self._last_tick > 1.5 * self.loop.sim.Ts:
-            self.overruns += 1
-            if now - self._last_overrun_log > 1.0:
-                self._last_overrun_log = now
-                self.warn(f"overrun at t={self.loop.sim.t:.2f} s: {1e3 * (now - self._last_tick):.1f} ms "
-                          f"since the last tick ({self.overruns} overruns)")
+    def _count_overrun(self, now: float) -> bool:
+        overran = now - self._last_tick > 1.5 * self.loop.sim.Ts
+        self.overruns += overran
         self._last_tick = now
+        return overran
+
+    def _tell(self, now: float) -> None:
+        """At most every REPORT_EVERY s: the periods late since the last report, if any."""
+        at, late0, periods0, lat0 = self._report
+        if at is None:
+            self._report = (now, self.late_periods, self.periods, len(self.latencies))
+            return
+        if now - at < REPORT_EVERY:
+            return
+        self._report = (now, self.late_periods, self.periods, len(self.latencies))
+        late, periods = self.late_periods - late0, self.periods - periods0
+        if not late:
+            return
+        lat = sorted(self.latencies[lat0:])
+        answer = (f"; cmd_wrench from {self.source()} came {1e3 * lat[len(lat) // 2]:.1f} ms (median), "
+                  f"{1e3 * lat[-1]:.1f} ms (slowest) after its odom") if lat else "; no cmd_wrench came"
+        hz = 1.0 / self.loop.sim.Ts
+        self.warn(f"realtime at t={self.loop.sim.t:.2f} s: {late} of the last {periods} periods late "
+                  f"({self.late_periods} of {self.periods} so far, budget {REALTIME_BUDGET:.0%}){answer}; "
+                  f"this machine is not holding {hz:.0f} Hz: use realtime_priority or lockstep")
+
+    def _judge(self) -> Outcome:
+        """The last sample: a flight with more late periods than the budget did not fly at its rate."""
+        n, m = self.late_periods, self.periods
+        if m and n > REALTIME_BUDGET * m:
+            return Outcome(INFRASTRUCTURE, f"this machine did not hold {1.0 / self.loop.sim.Ts:.0f} Hz: {n} of {m} "
+                                           f"periods late (budget {REALTIME_BUDGET:.0%}); use realtime_priority "
+                                           "or lockstep")
+        return Outcome(FLEW)

@@ -569,6 +569,16 @@ def test_realtime_commands_late_beyond_the_budget_make_the_bag_incomplete(tmp_pa
     assert p.returncode == 1 and "INCOMPLETE" in p.stdout, p.stdout
     # a failsafe (a stall past command_timeout on a loaded machine) is INCOMPLETE too
     assert "commands came after the next tick (realtime budget 5%)" in p.stdout or "failsafe" in p.stdout, p.stdout
+    if "failsafe" not in p.stdout:
+        # the plant said so while it flew, at most once a second, and ended the run as the
+        # machine's failure (never the law's result), saying what to do
+        told = [line for line in (tmp_path / "bag.logs" / "plant_node.log").read_text().splitlines()
+                if "periods late" in line]
+        assert 1 <= len(told) <= len(range(int(DURATION))) + 1, told
+        assert "cmd_wrench from /controller_node came" in told[0] and "use realtime_priority or lockstep" in told[0]
+        assert "this machine did not hold 100 Hz:" in info["error"] and "(budget 5%); use realtime_priority " \
+            "or lockstep" in info["error"], info
+        assert score_bag(bag)["outcome_kind"] == "infrastructure failure"
 
 
 @pytest.mark.wallclock

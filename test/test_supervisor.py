@@ -303,11 +303,45 @@ def test_realtime_waits_for_the_first_command_then_steps_with_the_newest():
     assert len(out.samples) == 6 and rt.overruns == 0
     loop.clock.t += 5 * TS                                     # a late tick
     rt.on_timer()
-    assert rt.overruns == 1 and warnings
+    # only sample 0's command came: the next four ticks held it, and the fifth overran too
+    assert rt.overruns == 1 and rt.late_periods == 5
     for _ in range(25):                                        # the command is older than 0.2 s now
         loop.clock.t += TS
         rt.on_timer()
     assert out.failsafes == 1 and loop.sup.ended and out.outcomes[0].kind == VEHICLE
+
+
+@pytest.mark.parametrize("late_every", [3, 50])
+def test_realtime_says_once_a_second_how_many_periods_were_late_and_ends_over_budget_as_the_machines(late_every):
+    """A command that misses its tick: each such period is late; the plant says so at most
+    once a second while it flies, naming the command's source, and a flight over the 5 %
+    budget ends as an infrastructure failure that says what to do."""
+    loop, out = flight(n_steps=300)
+    loop.sup.start()
+    warnings = []
+    rt = RealtimeStepper(loop, step_timeout=2.0, command_timeout=0.2, warn=warnings.append,
+                         source=lambda: "/my_controller")
+    rt.start()
+    for k in range(301):                         # samples 0..300, each stepped by one tick
+        late = k % late_every == late_every - 1  # this sample's command misses its tick
+        if not late:
+            loop.clock.t += 0.002
+            rt.on_command(step_ns(k, TS), loop.sim.last_cmd)
+        loop.clock.t += TS - 0.002 * (not late)
+        rt.on_timer()
+        if late:
+            rt.on_command(step_ns(k, TS), loop.sim.last_cmd)
+    o = out.outcomes[0]
+    n_late = len(range(late_every - 1, 301, late_every))
+    assert rt.periods == 301 and rt.late_periods == n_late and rt.late_commands == n_late
+    assert 2 <= len(warnings) <= 3                               # 3 s of flight: once a second at most
+    assert "periods late" in warnings[0] and "from /my_controller" in warnings[0]
+    if late_every == 3:
+        assert o.kind == INFRASTRUCTURE
+        assert o.reason == ("this machine did not hold 100 Hz: 100 of 301 periods late (budget 5%); "
+                            "use realtime_priority or lockstep")
+    else:
+        assert o.ok
 
 
 def test_a_vehicle_whose_odometry_no_node_would_take_has_diverged_at_that_sample():

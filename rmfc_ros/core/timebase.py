@@ -19,6 +19,11 @@ stamps are integer ns) compute the same floats."""
 # The highest SCHED_FIFO priority a realtime flight's loop may take: 99 is the kernel's own
 # (migration and watchdog threads). Flight checks it, rmfc_ros.ros.realtime applies it.
 MAX_PRIORITY = 98
+# realtime: the share of a flight's periods that may be late (a tick that overran, or a
+# sample whose command had not come by the next tick) before the run does not count as
+# flown at its rate: the plant ends it as the machine's failure, rmfc score as INCOMPLETE
+# (a controller relayed 60 ms late was 590 of 600 late; a quiet 2-core machine stays under 1 %)
+REALTIME_BUDGET = 0.05
 
 
 def step_ns(k: int, Ts: float) -> int:

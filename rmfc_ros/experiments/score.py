@@ -30,15 +30,12 @@ import yaml
 from rmfc_ros.bag.mcap_io import read_bag
 from rmfc_ros.core import metrics
 from rmfc_ros.core.safety import Limits, check_reference
+from rmfc_ros.core.timebase import REALTIME_BUDGET
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import decode as M
 from rmfc_ros.ros.decode import statuses
 
 LIMITS = Limits()     # what no node would have sent: the gates' bounds
-# realtime: a run with more late commands or overrun periods than this share of its
-# samples did not fly the law it names at its rate (a controller relayed 60 ms late was
-# 590 of 600 late); a quiet 2-core machine stays under 1 %
-REALTIME_BUDGET = 0.05
 
 
 def _first_per_stamp(msgs) -> tuple[dict, int]:
