@@ -27,6 +27,7 @@ odom -> cmd_wrench latency and the 100 Hz period jitter, each after the same flo
 Both executors (rmfc_ros.ros.lifetime.make_executor) are measured, each beside its own floor.
 
     .venv/bin/python bench/stack.py [--duration 40] [--repeats 3] [--executors single,events]
+        [--parts one,proc,rt,rtproc] [--load N] [--priority P]
 """
 from __future__ import annotations
 
@@ -34,6 +35,8 @@ import argparse
 import multiprocessing
 import os
 import signal
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -54,7 +57,9 @@ from rmfc_ros.ros import default_environment
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.lifetime import make_executor, no_collection_in_flight
 from rmfc_ros.ros.qos import LOOP_QOS, TOPICS
+from rmfc_ros.ros.realtime import RealtimeScheduling
 from rmfc_ros.stack.inprocess import run_stack
+from rmfc_ros.stack.nodes import node_priority
 from rmfc_ros.stack.processes import run_processes
 
 SIM = [Parameter("use_sim_time", value=True)]
@@ -209,8 +214,9 @@ class Floor:
             n.destroy_node()
 
 
-def floor_run(n_steps: int, executor: str, realtime: bool = False):
-    """Floor.fly of the do-nothing topology in one process."""
+def floor_run(n_steps: int, executor: str, realtime: bool = False, priority: int = 0):
+    """Floor.fly of the do-nothing topology in one process (at SCHED_FIFO `priority`, as
+    run_stack flies a flight with that realtime_priority)."""
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     floor = Floor(ctx, ROLES[::-1], n_steps, realtime)
@@ -218,14 +224,16 @@ def floor_run(n_steps: int, executor: str, realtime: bool = False):
     for n in floor.nodes.values():
         ex.add_node(n)
     try:
-        return floor.fly(ex, settle=0.5)
+        with RealtimeScheduling(priority):
+            return floor.fly(ex, settle=0.5)
     finally:
         floor.destroy()
         rclpy.shutdown(context=ctx)
 
 
-def _floor_process(role: str, n_steps: int, executor: str, realtime: bool, results) -> None:
-    """One role of the floor in its own process; the plant's puts what it flew in results."""
+def _floor_process(role: str, n_steps: int, executor: str, realtime: bool, results, priority: int = 0) -> None:
+    """One role of the floor in its own process, at the priority the stack gives that
+    node (stack.nodes.node_priority); the plant's puts what it flew in results."""
     default_environment()
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
@@ -233,6 +241,7 @@ def _floor_process(role: str, n_steps: int, executor: str, realtime: bool, resul
     ex = make_executor(ctx, executor)
     for n in floor.nodes.values():
         ex.add_node(n)
+    RealtimeScheduling(node_priority(f"{role}_node", priority)).apply()
     try:
         if role == "plant":
             results.put(floor.fly(ex, settle=1.0))
@@ -247,13 +256,13 @@ def _floor_process(role: str, n_steps: int, executor: str, realtime: bool, resul
         rclpy.try_shutdown(context=ctx)
 
 
-def floor_processes(n_steps: int, executor: str, realtime: bool = False):
+def floor_processes(n_steps: int, executor: str, realtime: bool = False, priority: int = 0):
     """Floor.fly of the do-nothing topology with each of the five nodes in its own OS
     process, each spinning its own executor, as the stack's `--processes` runs them."""
     mp = multiprocessing.get_context("spawn")
     results = mp.Queue()
-    procs = [mp.Process(target=_floor_process, args=(r, n_steps, executor, realtime, results), daemon=True)
-             for r in ROLES]
+    procs = [mp.Process(target=_floor_process, args=(r, n_steps, executor, realtime, results, priority),
+                        daemon=True) for r in ROLES]
     for p in procs:
         p.start()
     try:
@@ -320,17 +329,26 @@ def report_realtime(label: str, latencies, publish_times, steps: int, late: int)
           f"{int(np.sum(per > 0.015))}")
 
 
-def realtime(n: int, executor: str, processes: bool, tmp: Path) -> None:
+def realtime(n: int, executor: str, processes: bool, tmp: Path, priority: int = 0) -> None:
     """The realtime floor (the do-nothing topology on a 100 Hz wall timer: its late periods
-    are the machine's, its latencies rclpy's), then the stack, the same way laid out."""
+    are the machine's, its latencies rclpy's), then the stack, the same way laid out, both
+    at `priority`; with a priority, the same stack without it beside them."""
     where = "five processes" if processes else "one process"
-    lat, sent, late = (floor_processes if processes else floor_run)(n, executor, realtime=True)
-    report_realtime(f"[{executor}] realtime floor, {where}", lat, sent, n, late)
+    at = f" at priority {priority}" if priority else ""
+    lat, sent, late = (floor_processes if processes else floor_run)(n, executor, realtime=True, priority=priority)
+    report_realtime(f"[{executor}] realtime floor, {where}{at}", lat, sent, n, late)
+    floor_p99 = pct(lat, 99)
     run = run_processes if processes else run_stack
-    info = run(Flight(duration=n * 0.01, mode="realtime"), tmp / f"rt-{executor}-{'proc' if processes else 'one'}",
-               executor=executor)
-    report_realtime(f"[{executor}] realtime stack, {where}", info["latencies"], info["publish_times"],
-                    info["steps"], info["late_commands"])
+    for p in ([priority, 0] if priority else [0]):
+        info = run(Flight(duration=n * 0.01, mode="realtime", realtime_priority=p, viz=False),
+                   tmp / f"rt-{executor}-{'proc' if processes else 'one'}-{p}", executor=executor)
+        if not info.get("latencies"):
+            print(f"[{executor}] realtime stack, {where}, priority {p}: no flight ({info.get('error')})")
+            continue
+        report_realtime(f"[{executor}] realtime stack, {where}" + (f" at priority {p}" if p else ", normal priority"),
+                        info["latencies"], info["publish_times"], info["steps"], info["late_commands"])
+        print(f"    p99 = {pct(info['latencies'], 99) / floor_p99:.2f}x the floor's; late periods "
+              f"{info.get('late_periods')}, {'complete' if info['done'] else 'FAILED: ' + str(info.get('error'))}")
 
 
 def main() -> None:
@@ -340,19 +358,27 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=3, help="alternated floor/stack runs")
     ap.add_argument("--parts", default="one,proc,rt,rtproc", help="any of one, proc, rt, rtproc")
     ap.add_argument("--executors", default="single,events")
+    ap.add_argument("--load", type=int, default=0, help="CPU-burning processes beside every run")
+    ap.add_argument("--priority", type=int, default=0, help="realtime parts: SCHED_FIFO priority of the "
+                    "plant (floor and stack alike; the stack also without it)")
     args = ap.parse_args()
     parts = set(args.parts.split(","))
     n = int(round(args.duration / 0.01))
     tmp = Path(tempfile.mkdtemp(prefix="rmfc-bench-"))
     print(f"# ROS stack benchmark, {args.duration:.0f} s flights ({n} steps), {os.cpu_count()} cores, "
-          f"{args.repeats} alternated repeats")
-    for executor in args.executors.split(","):
-        if parts & {"one", "proc"}:
-            lockstep(n, executor, args.repeats, parts, tmp)
-        if "rt" in parts:
-            realtime(n, executor, False, tmp)
-        if "rtproc" in parts:
-            realtime(n, executor, True, tmp)
+          f"{args.repeats} alternated repeats, {args.load} CPU burners beside")
+    burners = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(args.load)]
+    try:
+        for executor in args.executors.split(","):
+            if parts & {"one", "proc"}:
+                lockstep(n, executor, args.repeats, parts, tmp)
+            if "rt" in parts:
+                realtime(n, executor, False, tmp, args.priority)
+            if "rtproc" in parts:
+                realtime(n, executor, True, tmp, args.priority)
+    finally:
+        for b in burners:
+            b.kill()
 
 
 if __name__ == "__main__":

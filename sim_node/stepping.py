@@ -36,8 +36,8 @@ RealtimeStepper: a 100 Hz wall timer steps with the newest valid command (ZOH), 
   for command_timeout sim seconds after its stamp; sample 0 waits for the first command
   (step_timeout at most). A period is late if its tick came over 1.5x nominal after the
   last (an overrun) or its sample's command had not come by then (the one before it was
-  held). While it flies the plant says so at most once a second (how many, the command
-  source's latency); a flight with more late periods than REALTIME_BUDGET of them did
+  held). While it flies the plant says so at most once a second when over budget (how
+  many, the command source's latency); a flight with more late periods than REALTIME_BUDGET of them did
   not fly at its rate: it ends as the machine's failure (infrastructure), saying so.
 Incidents (a second publisher on a loop topic, found by the plant node): lockstep ends the
   run, realtime flies the failsafe; both are infrastructure failures.
@@ -415,7 +415,7 @@ class RealtimeStepper:
         return overran
 
     def _tell(self, now: float) -> None:
-        """At most every REPORT_EVERY s: the periods late since the last report, if any."""
+        """At most every REPORT_EVERY s: the periods late since the last report, if over budget."""
         at, late0, periods0, lat0 = self._report
         if at is None:
             self._report = (now, self.late_periods, self.periods, len(self.latencies))
@@ -424,7 +424,9 @@ class RealtimeStepper:
             return
         self._report = (now, self.late_periods, self.periods, len(self.latencies))
         late, periods = self.late_periods - late0, self.periods - periods0
-        if not late:
+        # a late period now and then is any shared machine's; over the budget, the last
+        # second's or the flight's so far, the rate is not held
+        if late <= REALTIME_BUDGET * periods and self.late_periods <= REALTIME_BUDGET * self.periods:
             return
         lat = sorted(self.latencies[lat0:])
         answer = (f"; cmd_wrench from {self.source()} came {1e3 * lat[len(lat) // 2]:.1f} ms (median), "

@@ -127,7 +127,8 @@ def fly(tmp_path, attack, mode="lockstep", scenario="basic", controller="rmfc", 
     bag = tmp_path / "bag"
     procs, result = {}, {}
     # realtime without viz_node: its sixth process on two cores makes commands late (README)
-    flight = Flight(scenario=scenario, controller=controller, duration=duration, mode=mode, viz=mode != "realtime")
+    flight = Flight(scenario=scenario, controller=controller, duration=duration, mode=mode, viz=mode != "realtime",
+                    realtime_priority=20 if mode == "realtime" else 0)
     t = threading.Thread(target=lambda: result.update(run_processes(
         flight, bag, wall_timeout=120, plant_params=plant_params, procs=procs)))
     atk = Attacker()

@@ -313,9 +313,9 @@ def test_realtime_waits_for_the_first_command_then_steps_with_the_newest():
 
 @pytest.mark.parametrize("late_every", [3, 50])
 def test_realtime_says_once_a_second_how_many_periods_were_late_and_ends_over_budget_as_the_machines(late_every):
-    """A command that misses its tick: each such period is late; the plant says so at most
-    once a second while it flies, naming the command's source, and a flight over the 5 %
-    budget ends as an infrastructure failure that says what to do."""
+    """A command that misses its tick: each such period is late. Over the 5 % budget the
+    plant says so at most once a second while it flies, naming the command's source, and
+    the flight ends as an infrastructure failure that says what to do; within it, nothing."""
     loop, out = flight(n_steps=300)
     loop.sup.start()
     warnings = []
@@ -334,14 +334,14 @@ def test_realtime_says_once_a_second_how_many_periods_were_late_and_ends_over_bu
     o = out.outcomes[0]
     n_late = len(range(late_every - 1, 301, late_every))
     assert rt.periods == 301 and rt.late_periods == n_late and rt.late_commands == n_late
-    assert 2 <= len(warnings) <= 3                               # 3 s of flight: once a second at most
-    assert "periods late" in warnings[0] and "from /my_controller" in warnings[0]
     if late_every == 3:
+        assert 2 <= len(warnings) <= 3                           # 3 s of flight: once a second at most
+        assert "periods late" in warnings[0] and "from /my_controller" in warnings[0]
         assert o.kind == INFRASTRUCTURE
         assert o.reason == ("this machine did not hold 100 Hz: 100 of 301 periods late (budget 5%); "
                             "use realtime_priority or lockstep")
-    else:
-        assert o.ok
+    else:                                        # 2 %: within the budget, nothing to say
+        assert o.ok and warnings == []
 
 
 def test_a_vehicle_whose_odometry_no_node_would_take_has_diverged_at_that_sample():
