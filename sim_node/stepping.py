@@ -36,9 +36,10 @@ RealtimeStepper: a 100 Hz wall timer steps with the newest valid command (ZOH), 
   for command_timeout sim seconds after its stamp; sample 0 waits for the first command
   (step_timeout at most). A period is late if its tick came over 1.5x nominal after the
   last (an overrun) or its sample's command had not come by then (the one before it was
-  held). While it flies the plant says so at most once a second when over budget (how
-  many, the command source's latency); a flight with more late periods than REALTIME_BUDGET of them did
-  not fly at its rate: it ends as the machine's failure (infrastructure), saying so.
+  held). Over REALTIME_BUDGET of them (the last second's, or the flight's so far) the
+  plant says so, at most once a second, with the command source's latency; a flight over
+  it at its end did not fly at its rate: it ends as the machine's failure
+  (infrastructure), saying so.
 Incidents (a second publisher on a loop topic, found by the plant node): lockstep ends the
   run, realtime flies the failsafe; both are infrastructure failures.
 """
