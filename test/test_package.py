@@ -19,7 +19,7 @@ import yaml
 REPO = Path(__file__).resolve().parent.parent
 # rosdistro's rosdep/python.yaml keys the package uses (read at commit 000730dc of ros/rosdistro)
 ROSDISTRO_PYTHON_KEYS = {"python3-numpy", "python3-scipy", "python3-yaml", "python3-matplotlib", "python3-tqdm",
-                         "python3-pytest"}
+                         "python3-pytest", "python3-psutil"}
 # requirements.txt's distributions -> the key that installs each (None: a build or test tool of
 # this venv, or the ROS 2 wheels that stand in for a ROS install)
 DISTRIBUTION_KEYS = {"numpy": "python3-numpy", "scipy": "python3-scipy", "PyYAML": "python3-yaml",
@@ -27,7 +27,8 @@ DISTRIBUTION_KEYS = {"numpy": "python3-numpy", "scipy": "python3-scipy", "PyYAML
                      "mcap-ros2-support": "python3-mcap-ros2-support-pip", "deap": "python3-deap-pip",
                      "dask": "python3-dask-distributed-pip", "distributed": "python3-dask-distributed-pip",
                      "pyarrow": "python3-pyarrow-pip", "rosbags": "python3-rosbags-pip", "pytest": "python3-pytest",
-                     "zstandard": "python3-zstandard-pip", "rotorpy": "python3-rotorpy-pip"}
+                     "zstandard": "python3-zstandard-pip", "rotorpy": "python3-rotorpy-pip",
+                     "psutil": "python3-psutil"}
 
 
 def _package():
