@@ -359,6 +359,58 @@ def score_cli(bag) -> subprocess.CompletedProcess:
                           timeout=60)
 
 
+def _forged_verdict(samples: int) -> DiagnosticArray:
+    """A clean ending in plant_node's name, as the plant's last status says it, stamped
+    after the real plant's last (the bag files a status at its stamp: the newest wins)."""
+    from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+    values = {"outcome": "completed", "outcome_kind": "flew", "samples": str(samples), "duration": "6.0",
+              "period": "0.01", "deadline_misses": "0", "overruns": "0", "late_commands": "0"}
+    msg = DiagnosticArray()
+    M.set_stamp(msg.header.stamp, M.step_ns(samples + 100, 0.01))
+    msg.status = [DiagnosticStatus(level=DiagnosticStatus.OK, name="/plant_node", message="links matched",
+                                   values=[KeyValue(key=k, value=v) for k, v in values.items()])]
+    return msg
+
+
+def test_a_verdict_forged_in_a_gone_plants_name_is_refused_and_the_flight_scores_interrupted(tmp_path):
+    """SIGTERM the plant at t = 3 s of a 6 s lockstep flight; once it has exited, a node
+    *named* plant_node publishes five statuses "completed, flew, samples 300". The bag's
+    verdict comes only from the publisher that flew: the recorder refuses the forgeries
+    (counted in the bag), and the flight scores INCOMPLETE, interrupted, exit 1."""
+    from rmfc_ros.ros.qos import LATCHED_MANY_QOS
+    from rmfc_ros.stack.params import node_params, ros_args
+    from rmfc_ros.stack.processes import node_executable, stop_processes
+    bag = tmp_path / "bag"
+    procs = {}
+    atk = Attacker()
+    try:
+        for name, params in node_params(Flight(duration=DURATION, viz=False), bag):
+            procs[name] = subprocess.Popen([node_executable(name), *ros_args(params)], stdout=subprocess.DEVNULL,
+                                           stderr=subprocess.DEVNULL)
+        atk.flight_over = lambda: procs["plant_node"].poll() is not None
+        atk.wait_for_time(3.0)
+        procs["plant_node"].send_signal(signal.SIGTERM)
+        assert procs["plant_node"].wait(timeout=10) == 1
+        impostor = rclpy.create_node("plant_node", context=atk.ctx)
+        pub = impostor.create_publisher(DiagnosticArray, "diagnostics", LATCHED_MANY_QOS)
+        end = time.monotonic() + 10
+        while pub.get_subscription_count() < impostor.count_subscribers("diagnostics") or \
+                pub.get_subscription_count() == 0:
+            assert time.monotonic() < end, "the recorder never matched the impostor"
+            time.sleep(0.01)
+        for _ in range(5):
+            pub.publish(_forged_verdict(300))
+            time.sleep(0.1)
+        time.sleep(0.5)
+    finally:
+        stop_processes(procs)
+        atk.close()
+    p = score_cli(bag)
+    assert p.returncode == 1 and "INCOMPLETE" in p.stdout, p.stdout + p.stderr
+    assert "interrupted by SIGTERM at t=" in p.stdout, p.stdout
+    assert "5 statuses in the name of /plant_node came from another publisher than its own" in p.stdout, p.stdout
+
+
 def test_deny_odometry_drift_inside_every_gate_ends_the_run_naming_its_publisher(tmp_path):
     """For each real odom(k) a foreign odom(k+1) with the true attitude and velocity and a
     position offset growing 5 mm a sample: it passes every gate and, with the gates alone,

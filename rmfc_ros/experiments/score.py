@@ -197,8 +197,10 @@ def source_problems(custom: dict, status: dict, ns: str = "") -> list[str]:
     recorder saw on each topic (metadata.yaml custom_data rmfc.publishers): two at once on
     a one-source topic, or on diagnostics a node with no status of its own, or more
     publishers at once than nodes with a status (a forged plant status; the count holds
-    for one that left before the graph named it). A bag from before the recorder kept
-    them has none to judge by."""
+    for one that left before the graph named it), or statuses the recorder refused as not
+    from the publisher their name's first status came from (rmfc.forged_statuses: a node
+    that took a gone plant's name). A bag from before the recorder kept them has none to
+    judge by."""
     try:
         seen = json.loads(custom.get("rmfc.publishers", "") or "{}")
     except ValueError:
@@ -218,6 +220,13 @@ def source_problems(custom: dict, status: dict, ns: str = "") -> list[str]:
     elif diag.get("at_once", 0) > len(status):
         out.append(f"{diag['at_once']} publishers on diagnostics at once, {len(status)} nodes with a status: the run's "
                    "outcome may not be the plant's")
+    try:
+        forged = json.loads(custom.get("rmfc.forged_statuses", "") or "{}")
+    except ValueError:
+        return [*out, "the recorder's count of refused statuses is unreadable"]
+    for name, n in sorted(forged.items()):
+        out.append(f"{n} statuses in the name of {name} came from another publisher than its own (refused by the "
+                   "recorder): the bag's verdict is only that node's")
     return out
 
 

@@ -32,7 +32,9 @@ when the twin alone delivered.
 
 The source is the publisher of the first message `callback` accepts (callback returns
 True); messages of any other publisher are counted as foreign and never delivered, and
-each new foreign publisher is warned about once.
+each new foreign publisher is warned about once. Attributed is the mechanism alone: every
+message with its publisher's GID (the recorder binds each diagnostics status name to the
+publisher that first sent it).
 
 The ctypes structures mirror Jazzy's rmw/types.h. check_layout() proves the mirror
 against the running rmw once per process, before the first SingleSource: a message it
@@ -162,20 +164,17 @@ def _loopback(node, msg_type, timeout: float, info_type=_MessageInfo) -> str | N
         _libs()[1].rcutils_uint8_array_fini(ctypes.byref(buf))
 
 
-class SingleSource:
-    """Subscribe `callback(msg) -> bool` to `topic`, from one publisher (module doc).
+class Attributed:
+    """Subscribe `on_message(cdr bytes, publisher GID or None)` to `topic`: every message
+    with the GID of its publisher (module doc), None where none can be named (the twin
+    missed it and the topic has several publishers). patience [s]: how long a doorbell
+    message waits for the twin's copy (a rare wait). kwargs go to the doorbell's
+    create_subscription (event callbacks)."""
 
-    foreign: messages of other publishers (counted, dropped); unattributed: messages no
-    publisher could be named for (counted, dropped). source: the GID (bytes) of the
-    publisher taken, None until the first accepted message (or the owner sets it)."""
-
-    def __init__(self, node, msg_type, topic: str, qos, callback):
-        self.node, self.msg_type, self.callback = node, msg_type, callback
+    def __init__(self, node, msg_type, topic: str, qos, on_message, patience: float = 1e-3, **kwargs):
+        self.node, self.msg_type, self.on_message = node, msg_type, on_message
+        self._tries = max(1, int(round(patience / 50e-6)))
         self.topic = topic
-        self.source = None
-        self.foreign = 0
-        self.unattributed = 0
-        self._warned = set()
         self._senders = OrderedDict()   # cdr bytes -> GIDs of the twin's copies not yet matched
         self._rcl, _ = _libs()
         check_for_type_support(msg_type)
@@ -185,7 +184,7 @@ class SingleSource:
         self._info = _MessageInfo()
         self._buf_ref, self._info_ref = ctypes.byref(self._buf), ctypes.byref(self._info)
         self._rcl_take = self._rcl.rcl_take_serialized_message
-        self.doorbell = node.create_subscription(msg_type, topic, self._ring, qos, raw=True)
+        self.doorbell = node.create_subscription(msg_type, topic, self._ring, qos, raw=True, **kwargs)
 
     def _take(self):
         """(cdr bytes, publisher gid) of the twin's next message, or None."""
@@ -199,28 +198,13 @@ class SingleSource:
         data = bytes(data)
         gid = self._attribute(data)
         if gid is None:      # the twin's copy a few microseconds behind the doorbell's
-            for _ in range(20):
+            for _ in range(self._tries):
                 time.sleep(50e-6)
                 if (gid := self._attribute(data)) is not None:
                     break
             else:
                 gid = self._sole_publisher()
-        if gid is None:
-            self.unattributed += 1
-            if self.unattributed == 1:
-                self.node.get_logger().warn(f"{self.topic}: a message no publisher can be named for "
-                                            "(two publishers, the twin missed it): refused")
-            return
-        if self.source is not None and gid != self.source:
-            self.foreign += 1
-            if gid not in self._warned:
-                self._warned.add(gid)
-                self.node.get_logger().warn(
-                    f"{self.topic}: ignoring messages of a second publisher "
-                    f"({self.publisher_name(gid)}); the source is {self.publisher_name(self.source)}")
-            return
-        if self.callback(deserialize_message(data, self.msg_type)) and self.source is None:
-            self.source = gid
+        self.on_message(data, gid)
 
     def _attribute(self, data: bytes):
         """The GID of the twin's copy of `data`, or None. Takes from the twin only as far
@@ -262,3 +246,37 @@ class SingleSource:
             self._twin.destroy_when_not_in_use()
             self._twin = None
             _libs()[1].rcutils_uint8_array_fini(ctypes.byref(self._buf))
+
+
+class SingleSource(Attributed):
+    """Subscribe `callback(msg) -> bool` to `topic`, from one publisher (module doc).
+
+    foreign: messages of other publishers (counted, dropped); unattributed: messages no
+    publisher could be named for (counted, dropped). source: the GID (bytes) of the
+    publisher taken, None until the first accepted message (or the owner sets it)."""
+
+    def __init__(self, node, msg_type, topic: str, qos, callback):
+        self.callback = callback
+        self.source = None
+        self.foreign = 0
+        self.unattributed = 0
+        self._warned = set()
+        super().__init__(node, msg_type, topic, qos, self._deliver)
+
+    def _deliver(self, data: bytes, gid) -> None:
+        if gid is None:
+            self.unattributed += 1
+            if self.unattributed == 1:
+                self.node.get_logger().warn(f"{self.topic}: a message no publisher can be named for "
+                                            "(two publishers, the twin missed it): refused")
+            return
+        if self.source is not None and gid != self.source:
+            self.foreign += 1
+            if gid not in self._warned:
+                self._warned.add(gid)
+                self.node.get_logger().warn(
+                    f"{self.topic}: ignoring messages of a second publisher "
+                    f"({self.publisher_name(gid)}); the source is {self.publisher_name(self.source)}")
+            return
+        if self.callback(deserialize_message(data, self.msg_type)) and self.source is None:
+            self.source = gid

@@ -39,6 +39,7 @@ from rclpy.clock import Clock as WallClock
 from rclpy.clock import ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 
 from rmfc_ros.bag.mcap_io import BagWriter, message_class, qos_yaml
@@ -58,6 +59,7 @@ from rmfc_ros.ros.qos import (
     overridable,
     view_topics,
 )
+from rmfc_ros.ros.source_lock import Attributed
 
 ARRAY_TYPES = ("tf2_msgs/msg/TFMessage", "visualization_msgs/msg/MarkerArray")
 
@@ -115,12 +117,21 @@ class RecorderNode(Node):
         if self.stop_with_plant:
             self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, LATCHED_MANY_QOS)
             self.create_timer(0.05, self.check_end, clock=wall)
+        self.status_owner = {}   # status name -> GID of the publisher that first sent it
+        self.forged = {}         # status name -> its statuses refused: another publisher's
+        self.diagnostics = None
         for t, tname in topics.items():
+            write = self._writer_for(names[t], tname in ARRAY_TYPES)
+            if t == "diagnostics":     # each status only from the publisher that first sent its name
+                # a few statuses a second: a copy the twin has not yet is waited for up to 20 ms
+                self.diagnostics = Attributed(self, DiagnosticArray, t, LATCHED_MANY_QOS, self._status_writer(write),
+                                              patience=0.02, event_callbacks=self._events(names[t]))
+                continue
             # /clock takes qos_overrides (qos.clock_subscription): best effort in realtime
             qos = (overridable(LOOP_QOS) if t == "/clock" else
                    {"qos_profile": LATCHED_MANY_QOS if t in LATCHED_TOPICS else LOOP_QOS})
-            self.create_subscription(message_class(tname), t, self._writer_for(names[t], tname in ARRAY_TYPES),
-                                     raw=True, event_callbacks=self._events(names[t]), **qos)
+            self.create_subscription(message_class(tname), t, write, raw=True,
+                                     event_callbacks=self._events(names[t]), **qos)
 
     def on_diagnostics(self, msg: DiagnosticArray) -> None:
         level, _, values = statuses(msg).get(self._plant, (None, None, {}))
@@ -179,6 +190,28 @@ class RecorderNode(Node):
                 progress.publish(msg)
         return cb
 
+    def _status_writer(self, write):
+        """The diagnostics writer: a status goes into the bag only from the publisher that
+        first sent a status of its name (a node's Health publisher: its GID, for the node's
+        life). A node that takes a dead plant's name cannot put a verdict in the bag: its
+        statuses are refused, counted (rmfc.forged_statuses) and warned once."""
+        def on_status(data: bytes, gid) -> None:
+            names = [st.name for st in deserialize_message(data, DiagnosticArray).status]
+            forged = [n for n in names if n in self.status_owner and self.status_owner[n] != gid]
+            if forged:
+                for n in forged:
+                    self.forged[n] = self.forged.get(n, 0) + 1
+                    if self.forged[n] == 1:
+                        who = self.diagnostics.publisher_name(gid) if gid else "a publisher no one can name"
+                        self.get_logger().warn(f"refused a status in the name of {n} from {who}: not the "
+                                               "publisher its statuses came from")
+                return
+            if gid is not None:
+                for n in names:
+                    self.status_owner.setdefault(n, gid)
+            write(data)
+        return on_status
+
     def on_write_error(self, why: str) -> None:
         self.get_logger().error(f"bag write failed ({why}): the flight goes on unrecorded; what was written "
                                 "stays readable")
@@ -214,11 +247,14 @@ class RecorderNode(Node):
 
     def close(self) -> None:
         self.flush()
+        if self.diagnostics is not None:
+            self.diagnostics.destroy()
         self.name_publishers()
         s = self.summary()
         custom = {"rmfc.lost_messages": str(s["lost_messages"]),
                   "rmfc.sample_gaps": str(sum(s["sample_gaps"].values())),
                   "rmfc.write_error": s["write_error"] or "",
+                  "rmfc.forged_statuses": json.dumps(dict(sorted(self.forged.items()))),
                   "rmfc.publishers": json.dumps({t: {"at_once": n, "nodes": sorted(names)}
                                                  for t, (n, names, _) in sorted(self.seen_publishers.items())})}
         try:
