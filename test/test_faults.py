@@ -1037,3 +1037,67 @@ def test_a_nan_command_in_a_bag_is_one_line(short_bag, tmp_path):
     # the sample cannot be scored: left out and said, never a NaN score or "corrupt"
     assert p.returncode == 1 and "Traceback" not in p.stderr and "1 samples could not be scored" in p.stdout
     assert "ISE=nan" not in p.stdout
+
+
+def _rmfc_run(tmp_path, *flags) -> tuple[subprocess.Popen, "Attacker"]:
+    """`rmfc run` flying a lockstep flight, and an attacker on its domain that hears it fly."""
+    atk = Attacker()
+    p = subprocess.Popen([sys.executable, "-m", "rmfc_ros.cli", "run", "--duration", str(DURATION), "--no-viz",
+                          "--bag", str(tmp_path / "bag"), *flags], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    atk.flight_over = lambda: p.poll() is not None
+    return p, atk
+
+
+def _gone(pids, within: float) -> list[int]:
+    """The pids still running (not a zombie) `within` s from now, waited for up to then."""
+    import psutil
+    end = time.monotonic() + within
+    while True:
+        alive = [pid for pid in pids if psutil.pid_exists(pid) and psutil.Process(pid).status() != psutil.STATUS_ZOMBIE]
+        if not alive or time.monotonic() > end:
+            return alive
+        time.sleep(0.05)
+
+
+@pytest.mark.parametrize("processes", [True, False], ids=["processes", "one-process"])
+def test_sigterm_to_rmfc_run_ends_every_node_closes_the_bag_and_exits_143(tmp_path, processes):
+    """What `timeout` or a CI runner sends: one line, exit 143, no node process left (the
+    orphans of a killed run made every later flight on the domain fail), and the bag
+    closed, scoring INCOMPLETE as interrupted. Before: exit -15 at once, all six nodes
+    still running 15 s later, the bag open."""
+    import psutil
+    p, atk = _rmfc_run(tmp_path, *(["--processes"] if processes else []))
+    try:
+        atk.wait_for_time(2.0)
+        children = [c.pid for c in psutil.Process(p.pid).children(recursive=True)]
+        p.send_signal(signal.SIGTERM)
+        out, err = p.communicate(timeout=30)
+    finally:
+        atk.close()
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 143 and err.strip().splitlines()[-1] == "rmfc: terminated (SIGTERM)", err
+    assert "Traceback" not in out + err, err
+    assert len(children) == (5 if processes else 0) and _gone(children, within=1.0) == []
+    s = score_cli(tmp_path / "bag")
+    assert s.returncode == 1 and "INCOMPLETE" in s.stdout and "interrupted by SIGTERM at t=" in s.stdout, s.stdout
+
+
+def test_the_nodes_of_a_killed_rmfc_end_with_it(tmp_path):
+    """kill -9 of `rmfc run --processes` (no handler can run): each node has the kernel's
+    SIGTERM for its parent's death (PR_SET_PDEATHSIG) and ends, its bag closed."""
+    import psutil
+    p, atk = _rmfc_run(tmp_path, "--processes")
+    try:
+        atk.wait_for_time(2.0)
+        children = [c.pid for c in psutil.Process(p.pid).children(recursive=True)]
+        p.kill()
+        p.communicate(timeout=30)
+    finally:
+        atk.close()
+    assert len(children) == 5 and _gone(children, within=SHUTDOWN_WAIT) == []
+    assert score_bag(tmp_path / "bag")["t_end"] >= 2.0       # closed: readable up to the kill
+
+
+SHUTDOWN_WAIT = 5.0   # [s] a node's bounded ending (lifetime.TEARDOWN_TIMEOUT) with margin for a loaded machine

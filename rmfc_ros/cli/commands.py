@@ -26,6 +26,7 @@ import argparse
 import json
 import logging
 import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -41,7 +42,7 @@ from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, PLANTS, available_vehicles, 
 from rmfc_ros.experiments import single
 from rmfc_ros.experiments.runs import DEFAULT_RUNS, DEFAULT_SEED, NOISE_LEVELS, NOISE_RUNS, PROFILES, TABLE_SCENARIOS
 from rmfc_ros.experiments.score import score_bag, score_line, score_vehicles
-from rmfc_ros.ros import EXECUTORS, default_environment
+from rmfc_ros.ros import EXECUTORS, Terminated, default_environment
 from rmfc_ros.stack.dependencies import missing_experiments
 
 
@@ -186,9 +187,9 @@ def cmd_replay(args) -> int:
         n = rep.play(args.rate)
         fleet = f" of {len(bags)} vehicles' bags" if len(bags) > 1 else ""
         print(f"replayed {n} messages on {len(rep.pubs)} topics{fleet} in {time.monotonic() - t0:.1f} s")
-    except KeyboardInterrupt:
-        print("rmfc replay: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:
+        print(f"rmfc replay: {'terminated (SIGTERM)' if isinstance(e, Terminated) else 'interrupted'}", file=sys.stderr)
+        return 143 if isinstance(e, Terminated) else 130
     finally:
         node.destroy_node()
         rclpy.shutdown()
@@ -417,11 +418,21 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     if getattr(args, "executor", None):
         os.environ["RMFC_EXECUTOR"] = args.executor   # this process, its workers and node processes
+    # SIGTERM (timeout, a CI runner) ends a command as Ctrl-C does: its run interrupted, its
+    # node processes ended, its bag closed; Python's default would kill it where it stands
+    signal.signal(signal.SIGTERM, _terminated)
     try:
         return args.func(args)
     except ConfigError as e:
         print(f"rmfc: error: {e}", file=sys.stderr)
         return 2
+    except Terminated:
+        print("rmfc: terminated (SIGTERM)", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print("rmfc: interrupted", file=sys.stderr)
         return 130
+
+
+def _terminated(signum, frame) -> None:
+    raise Terminated

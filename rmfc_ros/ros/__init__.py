@@ -20,8 +20,17 @@ and sets the environment without it)."""
 import os
 
 EXECUTORS = ("events", "single")
+# set by a command that starts node processes (stack.processes): its pid, so that each node
+# dies with it (lifetime.run_node: PR_SET_PDEATHSIG)
+PARENT_PID = "RMFC_PARENT_PID"
 
 
 def default_environment() -> None:
     """DDS stays on this machine unless the user says otherwise."""
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (what `timeout`, a CI runner or a process manager sends), raised where a
+    command takes its signals: like Ctrl-C the run ends as interrupted, its bag closed,
+    its node processes ended; the command exits 143 (128 + SIGTERM)."""

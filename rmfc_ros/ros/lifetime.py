@@ -15,6 +15,7 @@
 bounded teardown), and how a run's nodes leave the graph."""
 from __future__ import annotations
 
+import ctypes
 import gc
 import os
 import signal
@@ -27,7 +28,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
 from rmfc_ros.core.validation import ConfigError
-from rmfc_ros.ros import EXECUTORS, default_environment
+from rmfc_ros.ros import EXECUTORS, PARENT_PID, Terminated, default_environment
 from rmfc_ros.ros.realtime import RealtimeScheduling
 
 # After a node's own close() (bag closed, timing written) the middleware's teardown gets
@@ -105,14 +106,16 @@ def no_collection_in_flight():
 
 
 @contextmanager
-def sigint_between_spins():
-    """For a run whose nodes spin in this process (stack.inprocess): Ctrl-C is noted, and
-    the check() yielded raises KeyboardInterrupt where the run calls it (after each node is
-    made, between two spins, after the teardown). Python raises it wherever the
-    interpreter is when SIGINT comes: inside a callback the EventsExecutor's C++ called,
-    pybind turns it into "RuntimeError: Unable to convert call argument" (a traceback,
-    exit 1), or it is lost and the flight flies on to exit 0. Off the main thread, which
-    Python's signal handlers never run in, check() does nothing."""
+def signals_between_spins():
+    """For a run whose nodes spin in this process (stack.inprocess): SIGINT and SIGTERM
+    are noted, and the check() yielded raises where the run calls it (after each node is
+    made, between two spins, after the teardown): KeyboardInterrupt for SIGINT,
+    Terminated for SIGTERM. Python raises KeyboardInterrupt wherever the interpreter is
+    when SIGINT comes: inside a callback the EventsExecutor's C++ called, pybind turns it
+    into "RuntimeError: Unable to convert call argument" (a traceback, exit 1), or it is
+    lost and the flight flies on to exit 0; SIGTERM's default killed the process with the
+    bag cut short. Off the main thread, which Python's signal handlers never run in,
+    check() does nothing."""
     if threading.current_thread() is not threading.main_thread():
         yield lambda: None
         return
@@ -120,12 +123,14 @@ def sigint_between_spins():
 
     def check() -> None:
         if got:
-            raise KeyboardInterrupt
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: got.append(signum))
+            raise Terminated if got[0] == signal.SIGTERM else KeyboardInterrupt
+    previous = {sig: signal.signal(sig, lambda signum, frame: got.append(signum))
+                for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield check
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def _bounded_teardown(ex, node, rc: int, name: str) -> None:
@@ -173,6 +178,22 @@ class Interrupts:
         self.got = self.got or signal.Signals(signum).name
 
 
+PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent() -> None:
+    """Started by an rmfc command (PARENT_PID): the kernel sends this process SIGTERM when
+    that parent dies, however it died (kill -9 included), so no node outlives its run
+    with its bag open and its publishers on the domain. A parent already gone: SIGTERM now."""
+    parent = os.environ.get(PARENT_PID, "")
+    if not parent.isdigit():
+        return
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
+    if os.getppid() != int(parent):
+        os.kill(os.getpid(), signal.SIGTERM)
+
+
 def run_node(cls, args=None) -> int:
     """main() of a node: init, spin, destroy, shutdown; a bad parameter exits 2 in one line.
     Once the node exists its REALTIME_PARAMS schedule the process (RealtimeScheduling; a
@@ -182,12 +203,13 @@ def run_node(cls, args=None) -> int:
     name), if it has one, says how it ended (the plant: its run failed, exit 1), then its
     close() and the teardown, within TEARDOWN_TIMEOUT."""
     default_environment()
+    interrupts = Interrupts()
+    die_with_parent()
     try:
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as e:  # noqa: BLE001 -- a malformed --ros-args: rcl's message, no traceback
         print(f"{cls.__name__}: error: {str(e).splitlines()[0]}", file=sys.stderr)
         return 2
-    interrupts = Interrupts()
     node = ex = None
     rc = 0
     try:

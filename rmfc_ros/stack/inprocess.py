@@ -22,13 +22,13 @@ import rclpy
 from rclpy.parameter import Parameter
 
 from rmfc_ros.core.flight import Flight
-from rmfc_ros.ros import default_environment
+from rmfc_ros.ros import Terminated, default_environment
 from rmfc_ros.ros.lifetime import (
     close_nodes,
     executor_kind,
     make_executor,
     no_collection_in_flight,
-    sigint_between_spins,
+    signals_between_spins,
 )
 from rmfc_ros.ros.realtime import RealtimeScheduling
 from rmfc_ros.stack.nodes import node_class
@@ -45,9 +45,9 @@ def run_stack(flight: Flight, bag: str | Path, wall_timeout: float = 600.0, star
     default_environment()
     executor = executor_kind(executor)   # a bad choice fails before any node or bag exists
     file_args = params_file_args(params_files)
-    # Ctrl-C is taken between steps of the run (sigint_between_spins), from rclpy's init to
+    # Ctrl-C and SIGTERM are taken between steps of the run (signals_between_spins), from rclpy's init to
     # the teardown: anywhere in it rclpy may be calling back into Python
-    with sigint_between_spins() as check_interrupt:
+    with signals_between_spins() as check_interrupt:
         ctx = rclpy.Context()
         rclpy.init(context=ctx, args=file_args)
         nodes, ex = [], None
@@ -85,20 +85,31 @@ def run_stack(flight: Flight, bag: str | Path, wall_timeout: float = 600.0, star
 def _spin(ex, plant, recorder, mode: str, t0: float, wall_timeout: float, start_timeout: float,
           check_interrupt) -> None:
     """Spin until the plant has ended and the recorder holds its last command (lockstep);
-    check_interrupt() after each spin raises KeyboardInterrupt after a Ctrl-C."""
+    check_interrupt() after each spin raises KeyboardInterrupt after a Ctrl-C (Terminated
+    after SIGTERM): then the plant ends the run as interrupted, as a plant process does
+    (run_node), and the recorder takes that last status before the signal goes on."""
     n_cmd = plant.n_steps + 1
     last_topic = recorder.get_namespace().rstrip("/") + "/ground_truth/cmd_wrench"
     with no_collection_in_flight():
-        while time.monotonic() - t0 < wall_timeout:
-            ex.spin_once(timeout_sec=0.1)
-            check_interrupt()
-            if not plant.started and time.monotonic() - t0 > start_timeout:
-                break
-            if plant.done and (plant.failed or mode == "realtime" or recorder.write_error
-                               or recorder.count(last_topic) >= n_cmd):
-                break
-        # let the recorder take what is still queued (ground_truth/disturbance of the end)
-        end = time.monotonic() + 0.2
-        while time.monotonic() < end:
-            ex.spin_once(timeout_sec=0.02)
-            check_interrupt()
+        try:
+            while time.monotonic() - t0 < wall_timeout:
+                ex.spin_once(timeout_sec=0.1)
+                check_interrupt()
+                if not plant.started and time.monotonic() - t0 > start_timeout:
+                    break
+                if plant.done and (plant.failed or mode == "realtime" or recorder.write_error
+                                   or recorder.count(last_topic) >= n_cmd):
+                    break
+        except KeyboardInterrupt as e:
+            plant.interrupted("SIGTERM" if isinstance(e, Terminated) else "SIGINT")
+            _drain(ex, 0.2)
+            raise
+        _drain(ex, 0.2, check_interrupt)
+
+
+def _drain(ex, seconds: float, check_interrupt=lambda: None) -> None:
+    """Let the recorder take what is still queued (the last status, ground_truth/disturbance of the end)."""
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        ex.spin_once(timeout_sec=0.02)
+        check_interrupt()

@@ -26,7 +26,7 @@ from pathlib import Path
 
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.validation import ConfigError
-from rmfc_ros.ros import default_environment
+from rmfc_ros.ros import PARENT_PID, Terminated, default_environment
 from rmfc_ros.ros.lifetime import executor_kind
 from rmfc_ros.stack.params import node_params, ros_args
 
@@ -36,6 +36,7 @@ except ImportError:      # no ament index: not a ROS install, the console script
     get_package_prefix = None
 
 SHUTDOWN_TIMEOUT = 5.0   # [s] from SIGINT to every node gone; then SIGKILL
+PLANT_END_WAIT = 2.0     # [s] a signalled plant gets to put "interrupted" in the bag before the recorder closes it
 
 
 def node_executable(name: str) -> str:
@@ -77,7 +78,10 @@ def run_processes(flight: Flight, bag: str | Path, wall_timeout: float = 600.0, 
     specs[-1][1]["timing_file"] = str(timing_file)
     specs[-1][1].update(plant_params or {})
     procs = {} if procs is None else procs
+    # a node whose parent dies (kill -9 of rmfc) gets SIGTERM from the kernel (run_node)
+    env[PARENT_PID] = str(os.getpid())
     t0 = time.monotonic()
+    signum = signal.SIGINT
     try:
         for name, params in specs:
             with open(logs / f"{name}.log", "wb") as log:
@@ -85,8 +89,11 @@ def run_processes(flight: Flight, bag: str | Path, wall_timeout: float = 600.0, 
                                                stdout=log, stderr=subprocess.STDOUT)
         rc = _wait_for_plant(procs, t0, wall_timeout)
         return _result(procs, rc, logs, timing_file, time.monotonic() - t0)
+    except KeyboardInterrupt as e:      # Ctrl-C or SIGTERM (Terminated): the nodes get the same signal
+        signum = signal.SIGTERM if isinstance(e, Terminated) else signal.SIGINT
+        raise
     finally:
-        stop_processes(procs)
+        stop_processes(procs, first=signum)
 
 
 def _wait_for_plant(procs: dict, t0: float, wall_timeout: float) -> int | None:
@@ -118,13 +125,21 @@ def _result(procs: dict, rc: int | None, logs: Path, timing_file: Path, wall: fl
             "late_commands": timing.get("late_commands", 0)}
 
 
-def stop_processes(procs: dict, timeout: float = SHUTDOWN_TIMEOUT) -> list[str]:
-    """SIGINT every node still running, SIGKILL any that has not exited `timeout` s later
-    (saying which on stderr); returns the names of the killed ones."""
+def stop_processes(procs: dict, timeout: float = SHUTDOWN_TIMEOUT, first=signal.SIGINT) -> list[str]:
+    """`first` (SIGINT) to every node still running, SIGKILL to any that has not exited
+    `timeout` s later (saying which on stderr); returns the names of the killed ones. The
+    plant first: it ends the run as interrupted while the recorder still takes its status."""
+    end = time.monotonic() + timeout
+    plant = procs.get("plant_node")
+    if plant is not None and plant.poll() is None:
+        plant.send_signal(first)
+        try:
+            plant.wait(timeout=min(PLANT_END_WAIT, timeout))
+        except subprocess.TimeoutExpired:
+            pass
     for p in procs.values():
         if p.poll() is None:
-            p.send_signal(signal.SIGINT)
-    end = time.monotonic() + timeout
+            p.send_signal(first)
     killed = []
     for name, p in procs.items():
         try:
