@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
-from rmfc_ros.core.safety import FailsafeParams, Limits, failsafe_command, saturate_command
+from rmfc_ros.core.safety import FailsafeParams, Limits, failsafe_command, landed, saturate_command
 
 FLEW = "flew"
 VEHICLE = "vehicle failure"
@@ -106,8 +106,9 @@ class FlightSupervisor:
         if not (np.isfinite(x).all() and np.linalg.norm(x[0:3]) < self.abort_distance):
             return self.end(Outcome(VEHICLE, f"the vehicle diverged at t={t:.2f} s"))
         if self.state == FAILSAFE and t - self.failsafe_at >= self.failsafe_duration - 1e-9:
+            down = "; the vehicle landed" if landed(x[0:3], x[3:6], self.params) else ""
             return self.end(Outcome(self._failsafe_kind, f"failsafe at t = {self.failsafe_at:.2f} s: "
-                                                         f"{self.failsafe_reason}"))
+                                                         f"{self.failsafe_reason}{down}"))
         return None
 
     def failsafe_command(self, x: np.ndarray, mass: float, inertia: tuple, g: float) -> np.ndarray:

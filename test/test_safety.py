@@ -30,6 +30,7 @@ from rmfc_ros.core.safety import (
     check_estimate,
     check_state,
     failsafe_command,
+    landed,
     saturate_command,
 )
 from rmfc_ros.core.trajectories.base import Reference
@@ -111,6 +112,29 @@ def test_failsafe_brakes_levels_and_descends_the_true_plant(v0, tilt):
     assert abs(x[3]) < 0.05 and abs(x[4]) < 0.05                  # horizontal speed gone
     assert x[5] == pytest.approx(-FailsafeParams().descent_rate, abs=0.05)
     assert abs(x[6]) < 0.02 and abs(x[7]) < 0.02                  # level
+
+
+@pytest.mark.parametrize("z0, vz0", [(0.0, 0.0), (0.02, -0.05), (0.1, -0.2), (1.0, -0.5)])
+def test_the_failsafe_stops_at_the_ground_and_lands(z0, vz0):
+    """A failsafe near t = 0 (the square starts on the ground, z = 0): its 0.5 m/s descent
+    went through the ground (true z -0.139 m in every such run of a fault round, -0.9 m
+    after 2 s here). The descent slows as the ground nears and stops at it: z never below
+    -1 cm, landed. (The paper's plant has no ground contact: a vehicle still diving at the
+    ground when the failsafe engages passes below it before the brake holds.)"""
+    p = load_vehicle()
+    plant = Quadrotor(p)
+    plant.reset(position=(0.0, 0.0, z0), eta=(0.0, 0.0, 0.0))
+    plant.state[5] = vz0
+    zs = []
+    for k in range(400):
+        x = plant.state
+        q = np.concatenate((x[0:3], x[6:9]))
+        q_dot = np.concatenate((x[3:6], body_rates_to_euler_rates(x[6:9], x[9:12])))
+        plant.step(failsafe_command(q, q_dot, p.m, (p.Ix, p.Iy, p.Iz), p.g), k * 0.01, 0.01)
+        zs.append(plant.state[2])
+    x = plant.state
+    assert min(zs) > -0.01
+    assert landed(x[0:3], x[3:6])
 
 
 @pytest.mark.parametrize("scale, refused", [(1e6, True), (1e-3, True), (1.02, True), (1 + 1e-7, False)])

@@ -91,8 +91,10 @@ def test_the_supervisor_goes_waiting_flying_failsafe_ended_once():
     assert sup.state == FLYING
     sup.engage_failsafe(2.0, "the controller is gone", INFRASTRUCTURE)
     assert sup.state == FAILSAFE and sup.in_failsafe
-    assert sup.judge(2.2, np.zeros(16)) is None
-    o = sup.judge(2.5, np.zeros(16))
+    hover = np.zeros(16)
+    hover[2] = 1.0                                # 1 m up: not landed
+    assert sup.judge(2.2, hover) is None
+    o = sup.judge(2.5, hover)
     assert o == Outcome(INFRASTRUCTURE, "failsafe at t = 2.00 s: the controller is gone") and sup.state == ENDED
     assert sup.end(Outcome(FLEW)) == o            # the first ending stays
 
@@ -104,8 +106,8 @@ def test_a_failsafe_names_a_node_the_graph_named_late_but_an_outcome_stays():
     sup.start()
     sup.engage_failsafe(1.0, f"{UNNAMED} also publishes /cmd_wrench", INFRASTRUCTURE)
     sup.amend_reason(UNNAMED, "/attacker")
-    o = sup.judge(1.5, np.zeros(16))
-    assert o.reason == "failsafe at t = 1.00 s: /attacker also publishes /cmd_wrench"
+    o = sup.judge(1.5, np.zeros(16))                  # on the ground, at rest
+    assert o.reason == "failsafe at t = 1.00 s: /attacker also publishes /cmd_wrench; the vehicle landed"
     sup.amend_reason("/attacker", "/someone_else")
     assert sup.outcome.reason == o.reason
 

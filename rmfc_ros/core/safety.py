@@ -230,27 +230,41 @@ class OdomGate:
 class FailsafeParams:
     """The plant's failsafe (what a flight controller does when its offboard source is
     lost, like PX4's offboard-loss failsafe): level the vehicle, brake its horizontal
-    speed, descend at `descent_rate`. Gains are per unit mass/inertia."""
+    speed, descend at `descent_rate` and slow to a stop at the ground. Gains are per unit
+    mass/inertia."""
 
     descent_rate: float = 0.5     # [m/s]
+    ground: float = 0.0           # z of the ground in the odom frame [m]: the flights start on it
+    land_gain: float = 1.0        # height above the ground -> descent rate [1/s], at most descent_rate; with
+                                  # climb_gain 4 the approach is critically damped (no dip through the ground)
+    landed_height: float = 0.02   # [m] above the ground, at under landed_speed [m/s]: landed
+    landed_speed: float = 0.1
     brake_gain: float = 2.0       # horizontal speed -> acceleration [1/s]
     climb_gain: float = 4.0       # vertical speed error -> acceleration [1/s]
     attitude_wn: float = 15.0     # attitude loop natural frequency [rad/s], damping 1
     max_tilt: float = math.radians(20)
 
 
+def landed(q, q_dot, p: "FailsafeParams" = None) -> bool:
+    """On the ground: within landed_height of it, slower than landed_speed."""
+    p = p or FailsafeParams()
+    return float(q[2]) - p.ground <= p.landed_height and float(np.linalg.norm(q_dot[:3])) <= p.landed_speed
+
+
 def failsafe_command(q, q_dot, mass: float, inertia, g: float,
                      p: FailsafeParams = FailsafeParams()) -> np.ndarray:
     """The failsafe wrench (u1 [N], u2, u3, u4 [N m]) for the state (q, q') [(6,), (6,)].
 
-    Outer loop: world acceleration a = (-kb vx, -kb vy, kc (-descent_rate - vz)); eq. 4-5
+    Outer loop: world acceleration a = (-kb vx, -kb vy, kc (-w - vz)), w = min(descent_rate,
+    land_gain (z - ground)) (0 at and below the ground: it never descends through it); eq. 4-5
     turn m (a + g e3) into u1 and a roll/pitch reference of at most max_tilt; yaw is held
     (reference = the current yaw, zero rate). Inner loop: tau = I (wn^2 e - 2 wn e') per
     axis. inertia: (Ix, Iy, Iz) [kg m^2]."""
     v = q_dot[:3]
     # the vertical demand stays above -0.8 g so the thrust never has to point down
+    descent = min(p.descent_rate, max(0.0, p.land_gain * (float(q[2]) - p.ground)))
     a = np.array([-p.brake_gain * v[0], -p.brake_gain * v[1],
-                  max(-0.8 * g, p.climb_gain * (-p.descent_rate - v[2]))])
+                  max(-0.8 * g, p.climb_gain * (-descent - v[2]))])
     U = mass * (a + np.array([0.0, 0.0, g]))
     psi = float(q[5])
     u1, phi_r, theta_r = thrust_vector_to_attitude(U, psi, p.max_tilt)
