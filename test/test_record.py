@@ -48,6 +48,20 @@ def test_samples_are_written_at_their_last_message_and_gaps_counted(tmp_path):
     assert stamps == sorted(stamps) and len(stamps) == 10 and stamps[-1] == 6 * TS
 
 
+def test_one_stray_stamp_ahead_counts_as_one_and_a_real_gap_as_its_samples():
+    """warn mode lets a foreign /clock at +1000 s through to the bag: counted as 100,005
+    samples missing before; now one stamp off the timeline. A gap the timeline goes on
+    from (samples 3-4 lost) is still its samples."""
+    counts = Counter()
+    rec = Recording(BagWriter.__new__(BagWriter), TS, ["/clock"], "/last", lambda r, n=1: counts.update({r: n}),
+                    print)
+    rec.writer.counts = {}
+    for k in (0, 1, 2, 100_002, 3, 4, 7, 8):
+        rec.track("/clock", k * TS)
+    assert rec.gaps == {"/clock": 2}
+    assert +counts == {"samples missing on /clock": 2, "stamps off the timeline on /clock": 1}
+
+
 def test_a_failed_write_is_counted_and_the_rest_dropped(tmp_path):
     class FullDisk:
         counts = {}

@@ -52,6 +52,7 @@ class Recording:
         self.write_error = None
         self.gaps = {}                      # topic -> samples missing between stamps
         self._last = {}                     # topic -> newest stamp
+        self._jumps = {}                    # topic -> (stamp before its last gap, the gap) until the next stamp
         self._pending = []
 
     def add(self, topic: str, data: bytes, offset: int = 4) -> int | None:
@@ -66,12 +67,23 @@ class Recording:
         return stamp_of(data) if last else None
 
     def track(self, topic: str, ns: int) -> None:
-        """Count samples missing between consecutive stamps of a per-sample topic."""
+        """Count samples missing between consecutive stamps of a per-sample topic. A stamp
+        ahead of the timeline that the next stamp does not follow (it goes on from before
+        the jump) was one stray message, not lost samples: its gap is taken back and it
+        counts once, as off the timeline (a foreign /clock at +1000 s is 1, not 100,000)."""
         last = self._last.get(topic)
+        jump = self._jumps.pop(topic, None)
+        if jump is not None and ns <= jump[0] + self.Ts_ns:
+            before, missing = jump
+            self.gaps[topic] -= missing
+            self._count(f"samples missing on {topic}", -missing)
+            self._count(f"stamps off the timeline on {topic}", 1)
+            last = self._last[topic] = before
         if last is not None and ns > last + self.Ts_ns:
             missing = (ns - last) // self.Ts_ns - 1
             self.gaps[topic] = self.gaps.get(topic, 0) + missing
             self._count(f"samples missing on {topic}", missing)
+            self._jumps[topic] = (last, missing)
         if last is None or ns > last:
             self._last[topic] = ns
 

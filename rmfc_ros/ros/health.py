@@ -91,7 +91,10 @@ class Health:
             self.sources[src.doorbell.topic_name] = src
 
     def count(self, reason: str, n: int = 1) -> None:
+        """Add n (negative: take back what was counted) to a reason's count."""
         self.counts[reason] += n
+        if not self.counts[reason]:
+            del self.counts[reason]
 
     def refuse(self, what: str, reason: str) -> bool:
         """Count a refused `what` (a topic) by reason; log the 1st, 1000th, ... of each.
