@@ -87,3 +87,29 @@ def test_holm_bonferroni_adjusts_across_the_family():
     raw = [lines["bs"]["p_vs_rmfc"], lines["mfc"]["p_vs_rmfc"]]
     assert [lines["bs"]["p_holm"], lines["mfc"]["p_holm"]] == pytest.approx(holm(raw))
     assert lines["bs"]["p_holm"] == pytest.approx(2 * lines["bs"]["p_vs_rmfc"])
+
+
+def _series(offset_m: float, rejected=None, n: int = 4001) -> dict:
+    """A bag's series (score.bag_series' shape) of a 40 s flight `offset_m` off its reference."""
+    t = np.arange(n) * 0.01
+    ref = np.zeros((n, 3))
+    ref[:, 0] = offset_m
+    audit = {"rejected": rejected or {}, "complete": True, "problems": [], "foreign_commands": 0,
+             "duplicate_stamps": {}}
+    return {"t": t, "position": np.zeros((n, 3)), "reference": ref, "u1": np.full(n, 5.0), "audit": audit}
+
+
+@pytest.mark.parametrize("offset, rejected, why", [
+    (0.1, None, None),
+    (1.5, None, "RMS position error 1.50 m, over the tables' 1 m"),
+    (0.1, {"/controller_node": {"odom: stamp ahead of the clock": 2100}},
+     "the gates of /controller_node refused 2100 messages in 4001 samples"),
+    (0.1, {"/controller_node": {"cmd_wrench saturated: thrust": 4000}}, None)])
+def test_rmfc_score_applies_the_tables_loss_rule(offset, rejected, why):
+    """`ros2 param set /controller_node max_tilt 0.1` mid-flight gave ISE 680 m^2 s and a
+    clean score, exit 0: the tables count such a flight lost, and so does rmfc score."""
+    from rmfc_ros.experiments.score import score_line, score_series
+    r = score_series(_series(offset, rejected), "bag")
+    assert r["lost"] == ([why] if why else [])
+    assert ("-- LOST: " + why in score_line(r)) if why else "LOST" not in score_line(r)
+    assert lost({"diverged": False, "ise": r["ise"], "seconds": 40.0}) == (offset > LOST_RMS_M)

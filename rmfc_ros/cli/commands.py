@@ -97,6 +97,9 @@ def cmd_run(args) -> int:
     if not s["complete"]:
         print(f"rmfc: error: {bag} is INCOMPLETE: {'; '.join(s['problems'])}", file=sys.stderr)
         return 1
+    if s["lost"]:
+        print(f"rmfc: the law lost the flight: {'; '.join(s['lost'])}", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -106,7 +109,8 @@ def _bags(paths) -> list:
 
 
 def cmd_score(args) -> int:
-    """Exit 0 only if every bag holds a complete run; 1 if any is INCOMPLETE."""
+    """Exit 0 only if every bag holds a complete run its law did not lose; 1 if any is
+    INCOMPLETE or LOST."""
     bags = _bags(args.bags)
     rows = ([{**score_bag(b, args.namespace), "namespace": args.namespace} for b in bags] if args.namespace
             else [r for b in bags for r in score_vehicles(b)])
@@ -115,7 +119,7 @@ def cmd_score(args) -> int:
     else:
         for r in rows:
             print(score_line(r))
-    return 0 if all(r["complete"] for r in rows) else 1
+    return 0 if all(r["complete"] and not r["lost"] for r in rows) else 1
 
 
 def cmd_table(args) -> int:

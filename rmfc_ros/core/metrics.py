@@ -19,10 +19,19 @@ ISCI = int_0^tf u1^2 dt with u1 held over each period (ZOH): sum_k u1_k^2 (t_{k+
        Table 3's values (~716-729 for 40 s near hover; (m g)^2 40 = 708) only fit the
        square, although the paper prints u1.
 fitness (eq. 35) = 1/(tf - ti) int (|chi_r - chi|^2 + |eta_r - eta|^2) dt.
+The loss rule (the tables' and rmfc score's): a flight whose RMS position error
+sqrt(ISE / seconds) exceeds LOST_RMS_M has not tracked the paper's 2 m steps.
 """
 from __future__ import annotations
 
 import numpy as np
+
+LOST_RMS_M = 1.0     # [m] RMS position error beyond which a flight that flew on counts as lost
+
+
+def rms_error(ise_value: float, seconds: float) -> float:
+    """The RMS position error [m] of a flight of `seconds` [s] with ISE ise_value [m^2 s]."""
+    return float(np.sqrt(max(ise_value, 0.0) / seconds)) if seconds > 0 else float("inf")
 
 
 def _trapz(y: np.ndarray, t: np.ndarray) -> float:

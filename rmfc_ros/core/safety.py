@@ -235,8 +235,9 @@ class FailsafeParams:
 
     descent_rate: float = 0.5     # [m/s]
     ground: float = 0.0           # z of the ground in the odom frame [m]: the flights start on it
-    land_gain: float = 1.0        # height above the ground -> descent rate [1/s], at most descent_rate; with
-                                  # climb_gain 4 the approach is critically damped (no dip through the ground)
+    # height above the ground -> descent rate [1/s], at most descent_rate; with climb_gain 4
+    # the approach is critically damped (no dip through the ground)
+    land_gain: float = 1.0
     landed_height: float = 0.02   # [m] above the ground, at under landed_speed [m/s]: landed
     landed_speed: float = 0.1
     brake_gain: float = 2.0       # horizontal speed -> acceleration [1/s]

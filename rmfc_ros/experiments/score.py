@@ -231,10 +231,28 @@ def source_problems(custom: dict, status: dict, ns: str = "") -> list[str]:
 
 
 def score_series(s: dict, path="") -> dict:
-    """ISE, ISCI of bag_series output, with its audit."""
-    return {"bag": str(path), "ise": metrics.ise(s["t"], s["position"], s["reference"]),
-            "isci": metrics.isci(s["t"], s["u1"]), "samples": len(s["t"]),
-            "t_end": float(s["t"][-1]), "truncated": s.get("truncated", False), **s["audit"]}
+    """ISE, ISCI of bag_series output, with its audit, and whether the law lost the flight
+    (`lost`: why, by the tables' rule; empty if it did not)."""
+    out = {"bag": str(path), "ise": metrics.ise(s["t"], s["position"], s["reference"]),
+           "isci": metrics.isci(s["t"], s["u1"]), "samples": len(s["t"]),
+           "t_end": float(s["t"][-1]), "truncated": s.get("truncated", False), **s["audit"]}
+    out["lost"] = lost_because(out, float(s["t"][-1] - s["t"][0]))
+    return out
+
+
+def lost_because(r: dict, seconds: float) -> list[str]:
+    """Why the law lost this flight, as `rmfc table` counts it (rmfc_ros.experiments.stats):
+    its RMS position error over LOST_RMS_M, or a node's gates refused more messages than
+    half its samples (a saturated command is flown, not refused). Empty: not lost."""
+    out = []
+    rms = metrics.rms_error(r["ise"], seconds)
+    if not rms <= metrics.LOST_RMS_M:
+        out.append(f"RMS position error {rms:.2f} m, over the tables' {metrics.LOST_RMS_M:g} m")
+    for node, counts in sorted(r["rejected"].items()):
+        n = sum(v for k, v in counts.items() if "saturated" not in k)
+        if n > 0.5 * r["samples"]:
+            out.append(f"the gates of {node} refused {n} messages in {r['samples']} samples")
+    return out
 
 
 def score_bag(path, namespace: str = "") -> dict:
@@ -260,6 +278,8 @@ def score_line(r: dict) -> str:
         extras.append("duplicate stamps " + ", ".join(f"{k} {v}" for k, v in r["duplicate_stamps"].items()))
     if extras:
         line += " [" + "; ".join(extras) + "]"
+    if r.get("lost"):
+        line += " -- LOST: " + "; ".join(r["lost"])
     if not r["complete"]:
         line += " -- INCOMPLETE: " + "; ".join(r["problems"])
     return line

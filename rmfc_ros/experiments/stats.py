@@ -43,8 +43,9 @@ import math
 import numpy as np
 from scipy.stats import wilcoxon
 
+from rmfc_ros.core.metrics import LOST_RMS_M, rms_error
+
 REFERENCE = "rmfc"
-LOST_RMS_M = 1.0     # [m] RMS position error beyond which a flight that flew on counts as lost
 
 
 def lost(r: dict) -> bool:
@@ -53,7 +54,7 @@ def lost(r: dict) -> bool:
     ise = r["ise"]
     if r["diverged"] or ise is None or not math.isfinite(ise):
         return True
-    return math.sqrt(max(ise, 0.0) / r["seconds"]) > LOST_RMS_M
+    return rms_error(ise, r["seconds"]) > LOST_RMS_M
 
 
 def ranked(r: dict, metric: str) -> float:
