@@ -113,13 +113,15 @@ class PlantLoop:
         return why
 
     def resume(self) -> None:
-        """Send the sample that was waiting, once nothing holds it back."""
+        """Send the sample that was waiting, once nothing holds it back, and fly on if in the
+        failsafe. The sample goes out first in the failsafe too: flying it unsent lost one
+        sample of every failsafe that met the recorder window (its /clock, odom and ground
+        truth; the trajectory node then refused the next ticks as a jump)."""
         if self.blocked and not self.sup.ended and self.held_by() is None:
             self.blocked = False
-            if self.sup.in_failsafe:
+            self.send()
+            if self.sup.in_failsafe and not self.sup.ended:
                 self.fly_failsafe()
-            else:
-                self.send()
 
     def advance(self, cmd) -> None:
         """Apply cmd (4,) [N, N m] to the current sample: record it, integrate to the next,

@@ -83,10 +83,10 @@ def test_ros2_launch_flies_a_lockstep_flight_that_scores_as_rmfc_run(colcon_inst
     launched, solo = score_bag(bag), score_bag(tmp_path / "alone")
     assert launched["complete"] and launched["samples"] == 501
     assert launched["ise"] == solo["ise"] and launched["isci"] == solo["isci"]
-    # the launch ends by printing the bag's score, as `rmfc score` does, and every node ends
-    # by itself with the plant: none is signalled
+    # the launch's last line is the bag's score, as `rmfc score` prints it, and every node
+    # ends by itself with the plant: none is signalled
     out = p.stdout + p.stderr
-    assert f"[launch.user]: {score_line(score_vehicles(bag)[0])}" in out
+    assert p.stdout.strip().splitlines()[-1] == score_line(score_vehicles(bag)[0])
     assert "sending signal" not in out and out.count("process has finished cleanly") == 6, out[-3000:]
 
 
@@ -137,6 +137,54 @@ def test_ros2_launch_with_record_false_flies_without_a_bag(colcon_install, domai
     assert "recorder_node" not in out and list(tmp_path.iterdir()) == []
 
 
+def _wait_for_sim_time(t: float, timeout: float = 90.0) -> None:
+    """Until /clock on this test's domain passes t [s] (the flight flies)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    from rmfc_ros.ros.lifetime import close_nodes
+    from rmfc_ros.ros.qos import clock_subscription
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node("waiter", context=ctx)
+    now = [0.0]
+    clock_subscription(node, lambda m: now.__setitem__(0, m.clock.sec + m.clock.nanosec * 1e-9))
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    try:
+        end = time.monotonic() + timeout
+        while now[0] < t:
+            assert time.monotonic() < end, f"the flight never reached t = {t} s"
+            ex.spin_once(timeout_sec=0.05)
+    finally:
+        close_nodes(ex, [node], ctx)
+
+
+def test_ctrl_c_of_a_launch_mid_flight_records_the_interruption_and_ends_on_the_score(colcon_install, domain,
+                                                                                         tmp_path):
+    """Ctrl-C in the terminal of a launch mid-flight: every node gets SIGINT at once. The
+    recorder used to close first, and `rmfc score` said "no plant status in the bag: the
+    outcome of the run is unknown"; now it takes the plant's last status, which says
+    interrupted, and the launch ends on that score line, exit 1."""
+    _, env = colcon_install
+    bag = tmp_path / "b"
+    p = subprocess.Popen(["ros2", "launch", "rmfc_ros", "sim.launch.py", "duration:=40.0", "viz:=false",
+                          f"bag:={bag}"], env={**env, "ROS_DOMAIN_ID": str(domain)}, stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    try:
+        _wait_for_sim_time(1.0)
+        assert interrupt(p, timeout=20.0) < 20.0
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+    out = p.stdout.read()
+    assert p.returncode == 1, out[-3000:]
+    s = score_bag(bag)
+    assert not s["complete"] and "interrupted by SIGINT at t=" in s["reason"], s["problems"]
+    assert out.strip().splitlines()[-2] == score_line(score_vehicles(bag)[0]), out[-3000:]
+    assert "Caught exception in launch" not in out and "Traceback" not in out, out[-3000:]
+
+
 def test_ros2_launch_exits_1_when_the_flight_fails(colcon_install, domain, tmp_path):
     """A flight that fails (eq. 8's literal estimator with kappa = 0 diverges: the gates
     refuse what it makes, the failsafe ends the run) makes the launch exit 1 saying so; a
@@ -151,8 +199,14 @@ def test_ros2_launch_exits_1_when_the_flight_fails(colcon_install, domain, tmp_p
     p = subprocess.run(["ros2", "launch", "rmfc_ros", "sim.launch.py", "scenario:=payload", "controller:=rmfc",
                         "duration:=20.0", f"bag:={tmp_path / 'b'}", f"gains_file:={gains}", f"params_file:={params}"],
                        env=env, capture_output=True, text=True, timeout=180)
-    assert p.returncode != 0
-    assert "plant_node ended the run as failed" in p.stdout + p.stderr, p.stdout[-3000:]
+    # the score line and why, last, and the score's exit code; no exception in launch (a
+    # failed flight ended with "Caught exception in launch", then "Cannot shutdown a ROS
+    # adapter that is not running")
+    last = p.stdout.strip().splitlines()[-2:]
+    assert p.returncode == 1, p.stdout[-3000:]
+    assert "-- INCOMPLETE: the run failed: failsafe at t = " in last[0], last
+    assert last[1] == "the run failed: plant_node exited 1", last
+    assert "Caught exception in launch" not in p.stdout + p.stderr, p.stdout[-3000:]
     p = subprocess.run(["ros2", "launch", "rmfc_ros", "sim.launch.py", f"bag:={tmp_path / 'c'}",
                         "gains_file:=/no/such/gains.yaml"], env=env, capture_output=True, text=True, timeout=180)
     assert p.returncode == 2 and "gains file /no/such/gains.yaml does not exist" in p.stdout + p.stderr

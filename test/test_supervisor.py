@@ -271,6 +271,29 @@ def test_the_recorder_window_holds_a_sample_and_a_gone_recorder_ends_the_flight(
     assert out.outcomes[0].kind == INFRASTRUCTURE and "the recorder is gone" in out.outcomes[0].reason
 
 
+def test_a_failsafe_that_meets_the_recorder_window_sends_every_sample_it_flies():
+    """The controller lost while sample 3 waits for the recorder: the failsafe flies on
+    from there. Every sample it applies a command to went out first (the held one was
+    flown unsent: after a controller kill 5 of 6 bags missed samples)."""
+    window = RecorderWindow(TS, lambda: True, window=3)
+    loop, out = flight(n_steps=40, holds=[window])
+    loop.sup.start()
+    step = LockstepStepper(loop, 2.0, lambda: True, Peers("/plant_node", {}, list, lambda t: []), print)
+    step.start()
+    for k in range(3):
+        step.on_command(step_ns(k, TS), loop.sim.last_cmd.copy())
+    assert loop.blocked
+    loop.sup.engage_failsafe(loop.sim.t, "the controller is gone", INFRASTRUCTURE)
+    k = 0
+    while not loop.sup.ended:
+        window.record(step_ns(k, TS))          # the recorder takes one sample at a time
+        loop.resume()
+        k += 1
+    applied = [ns for ns, _ in out.commands]
+    assert out.samples == [step_ns(i, TS) for i in range(len(out.samples))]     # none skipped
+    assert set(applied) <= set(out.samples)
+
+
 def test_a_follower_waits_for_the_leaders_tick_and_a_leader_for_its_fleet():
     tick = LeaderClock(lambda: True)
     loop, out = flight(holds=[tick])

@@ -285,6 +285,7 @@ def score_line(r: dict) -> str:
     return line
 
 
-def report_lines(bag) -> list[str]:
-    """score_line of every vehicle of a bag (what a launch prints at its end)."""
-    return [score_line(r) for r in score_vehicles(bag)]
+def report_lines(bag) -> list[tuple[str, bool]]:
+    """(score_line, whether it counts: complete and not lost) of every vehicle of a bag:
+    what a launch prints at its end and exits by."""
+    return [(score_line(r), r["complete"] and not r["lost"]) for r in score_vehicles(bag)]

@@ -21,6 +21,7 @@ import os
 import signal
 import sys
 import threading
+import time
 from contextlib import contextmanager
 
 import rclpy
@@ -35,6 +36,8 @@ from rmfc_ros.ros.realtime import RealtimeScheduling
 # this long [s]; Fast DDS was seen to spin in rmw_destroy_node for over 40 s after a
 # peer vanished, so a node that must exit does so without it (README "Shutdown").
 TEARDOWN_TIMEOUT = 0.4
+# [s] after a signal, how long a node with a linger() (the recorder) may keep spinning for it
+LINGER = 1.5
 
 
 def executor_kind(kind: str | None = None) -> str:
@@ -200,8 +203,9 @@ def run_node(cls, args=None) -> int:
     refusal is one warning) and the collector is off for the flight (no_collection_in_flight).
     A node with a `done` attribute (the plant at the end of its flight) ends the spin.
     SIGINT or SIGTERM (Interrupts) end it the same way: the node's interrupted(signal
-    name), if it has one, says how it ended (the plant: its run failed, exit 1), then its
-    close() and the teardown, within TEARDOWN_TIMEOUT."""
+    name), if it has one, says how it ended (the plant: its run failed, exit 1); a node
+    with a linger() spins on while it says so (LINGER s at most, a second signal ends it);
+    then its close() and the teardown, within TEARDOWN_TIMEOUT."""
     default_environment()
     interrupts = Interrupts()
     die_with_parent()
@@ -226,6 +230,11 @@ def run_node(cls, args=None) -> int:
                 ex.spin_once(timeout_sec=0.1)
         if interrupts.got is not None and hasattr(node, "interrupted"):
             node.interrupted(interrupts.got)
+        if interrupts.got is not None and hasattr(node, "linger"):
+            # a node that still has something to take (the recorder, the plant's last status)
+            end = time.monotonic() + LINGER
+            while rclpy.ok() and node.linger() and time.monotonic() < end and interrupts.count < 2:
+                ex.spin_once(timeout_sec=0.05)
         if getattr(node, "failed", None):
             print(f"{cls.__name__}: error: {node.failed}", file=sys.stderr)
             rc = 1

@@ -22,6 +22,7 @@ name, a number, a bag path in use) is one line and exit 2 before any node starts
 """
 from __future__ import annotations
 
+import atexit
 import os
 import sys
 import threading
@@ -87,10 +88,11 @@ BRING_UP = {"unconfigured": Transition.TRANSITION_CONFIGURE, "inactive": Transit
 @dataclass
 class Ending:
     """How a launch ends, shared by a fleet's flights: once every flight's `enders` (its
-    plant, and its recorder if recorded) have exited, the scores are printed (report: bag
-    -> lines); once all their `nodes` have (each ends by itself with its plant:
-    stop_with_plant), the launch shuts down with nothing left to signal, or END_WAIT s
-    after the enders at the latest."""
+    plant, and its recorder if recorded) have exited, whatever their exit codes, the bags
+    are scored (report: bag -> [(line, counts)]); once all their `nodes` have (each ends
+    by itself with its plant: stop_with_plant), the launch shuts down with nothing left to
+    signal, or END_WAIT s after the enders at the latest. The score lines are the launch's
+    last lines and its exit code is theirs (verdict)."""
 
     vehicles: int = 1
     report: object = None
@@ -102,38 +104,65 @@ class Ending:
     shut: bool = False
 
     def exited(self, node: str, returncode: int, bag) -> list | None:
-        """The actions once `node` (with its namespace) has exited; FlightFailed for a plant
-        that failed its run or a recorder that could not record it all."""
+        """The actions once `node` (with its namespace) has exited."""
         self.exits[node] = returncode
-        if node.endswith("plant_node") and returncode != 0:
-            kept = f"; {bag} holds what was recorded" if bag else ""
-            raise FlightFailed(f"{node} ended the run as failed (exit {returncode}){kept}")
-        if node.endswith("recorder_node") and returncode != 0:
-            raise FlightFailed(f"{node} exited {returncode}: {bag} is not the whole flight (its log says why)")
         done = []
         if not self.announced and self.enders <= set(self.exits):
             self.announced = True
-            what = f"fleet of {self.vehicles} complete" if self.vehicles > 1 else \
-                f"flight complete: {bag}" if bag else "flight complete (not recorded)"
-            done += [LogInfo(msg=what), *_scores(self.bags, self.report),
+            lines = self._scores()
+            verdict(lines)
+            how = "complete" if all(ok for _, ok in lines) else "failed"
+            what = f"fleet of {self.vehicles} {how}" if self.vehicles > 1 else \
+                f"flight {how}: {bag}" if bag else f"flight {how} (not recorded)"
+            done += [LogInfo(msg=what + " (the score follows at the end)"),
                      TimerAction(period=END_WAIT, actions=[self.shutdown("nodes left after the flight")])]
         if self.nodes <= set(self.exits):
             done.append(self.shutdown("every node of the flight has ended"))
         return done or None
 
+    def _scores(self) -> list[tuple[str, bool]]:
+        """(line, counts) of each vehicle: its score, or why it has none; a plant or recorder
+        that exited non-zero never counts, whatever its bag says."""
+        failed = [f"{n} exited {rc}" for n, rc in sorted(self.exits.items()) if n in self.enders and rc != 0]
+        lines = []
+        for bag in self.bags:
+            try:
+                lines += self.report(bag) if self.report else [(f"flight ended: {bag}", True)]
+            except ConfigError as e:
+                lines.append((f"{bag}: not scored ({e})", False))
+        if not self.bags:
+            lines.append(("flight ended (not recorded)", True))
+        if failed:
+            lines = [(line, False) for line, _ in lines] + [(f"the run failed: {', '.join(failed)}", False)]
+        return lines
+
     def shutdown(self, reason: str) -> OpaqueFunction:
-        """A Shutdown, once: the timer's and the last node's may both come (a second one
-        fails the launch: "Cannot shutdown a ROS adapter that is not running")."""
+        """A Shutdown, once, and none if the launch is shutting down already (a Ctrl-C):
+        the timer's and the last node's may both come, and a second one fails the launch
+        ("Cannot shutdown a ROS adapter that is not running")."""
         def once(context):
-            if self.shut:
+            if self.shut or context.is_shutdown:
                 return None
             self.shut = True
             return [EmitEvent(event=Shutdown(reason=reason))]
         return OpaqueFunction(function=once)
 
 
-class FlightFailed(RuntimeError):
-    """The plant ended the run as failed: `ros2 launch` reports it and exits 1."""
+def verdict(lines: list[tuple[str, bool]]) -> None:
+    """Print the score lines when `ros2 launch` exits, as its last output, and exit 1
+    unless every one counts. launch's LaunchService returns 0 or, for an exception in
+    launch, 1 with "Caught exception in launch" as its last line (what a failed flight
+    used to end with, followed by a second shutdown's "Cannot shutdown a ROS adapter that
+    is not running"); it has no way to end with a code of the launch file's. So the lines
+    go out at interpreter exit (atexit), after launch has shut every process down, and a
+    failed flight's exit is 1 from there."""
+    def at_exit() -> None:
+        for line, _ in lines:
+            print(line, flush=True)
+        if not all(ok for _, ok in lines):
+            sys.stderr.flush()
+            os._exit(1)
+    atexit.register(at_exit)
 
 
 def flight_arguments() -> list:
@@ -179,18 +208,6 @@ def checked(build):
             print(f"ros2 launch rmfc_ros: error: {e}", file=sys.stderr, flush=True)
             os._exit(2)
     return run
-
-
-def _scores(bags: list, report) -> list:
-    """LogInfo of each line report(bag) gives (the launch files': each vehicle's ISE and
-    ISCI, as `rmfc score` prints them; scoring is a layer above this one)."""
-    lines = []
-    for bag in bags if report else ():
-        try:
-            lines += report(bag)
-        except ConfigError as e:
-            lines.append(f"{bag}: not scored ({e})")
-    return [LogInfo(msg=line) for line in lines]
 
 
 def flight_actions(v: dict, fleet: dict | None = None, ending: Ending | None = None, view: dict | None = None,
@@ -247,7 +264,18 @@ def _drive(node) -> list:
 def _bring_up(name: str, get_state, change_state, context) -> None:
     """Read the node's state and ask for the next transition, until it is active; a call
     unanswered within CALL_WAIT s is asked again, and a refused transition (a bad
-    parameter) is logged once and left to the plant's start gate, which names the node."""
+    parameter) is logged once and left to the plant's start gate, which names the node. A
+    node gone before it came up leaves the call waiting until the launch shuts down, whose
+    ROS node then goes under it ("cannot use Destroyable because destruction was
+    requested", an exception in launch): that ending is quiet."""
+    try:
+        _bring_up_until_active(name, get_state, change_state, context)
+    except Exception:   # noqa: BLE001 -- the launch's ROS node destroyed under a call at shutdown
+        if not context.is_shutdown:
+            raise
+
+
+def _bring_up_until_active(name: str, get_state, change_state, context) -> None:
     log = launch.logging.get_logger("rmfc_ros.launch")
     while not context.is_shutdown:
         got = _call(get_state, GetState.Request(), context)

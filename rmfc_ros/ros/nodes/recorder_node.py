@@ -117,15 +117,17 @@ class RecorderNode(Node):
         if self.stop_with_plant:
             self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, LATCHED_MANY_QOS)
             self.create_timer(0.05, self.check_end, clock=wall)
+        self.plant_outcome = False   # the plant's outcome is in the bag
         self.status_owner = {}   # status name -> GID of the publisher that first sent it
         self.forged = {}         # status name -> its statuses refused: another publisher's
         self.diagnostics = None
         for t, tname in topics.items():
             write = self._writer_for(names[t], tname in ARRAY_TYPES)
             if t == "diagnostics":     # each status only from the publisher that first sent its name
-                # a few statuses a second: a copy the twin has not yet is waited for up to 20 ms
+                # a copy the twin has not yet is waited for up to 2 ms: the recorder must keep up with
+                # every status, each node's writer keeping only its newest (HEALTH_QOS)
                 self.diagnostics = Attributed(self, DiagnosticArray, t, LATCHED_MANY_QOS, self._status_writer(write),
-                                              patience=0.02, event_callbacks=self._events(names[t]))
+                                              patience=0.002, event_callbacks=self._events(names[t]))
                 continue
             # /clock takes qos_overrides (qos.clock_subscription): best effort in realtime
             qos = (overridable(LOOP_QOS) if t == "/clock" else
@@ -196,7 +198,8 @@ class RecorderNode(Node):
         life). A node that takes a dead plant's name cannot put a verdict in the bag: its
         statuses are refused, counted (rmfc.forged_statuses) and warned once."""
         def on_status(data: bytes, gid) -> None:
-            names = [st.name for st in deserialize_message(data, DiagnosticArray).status]
+            array = deserialize_message(data, DiagnosticArray).status
+            names = [st.name for st in array]
             forged = [n for n in names if n in self.status_owner and self.status_owner[n] != gid]
             if forged:
                 for n in forged:
@@ -210,7 +213,18 @@ class RecorderNode(Node):
                 for n in names:
                     self.status_owner.setdefault(n, gid)
             write(data)
+            self.plant_outcome |= any(st.name == self._plant and any(kv.key == "outcome" for kv in st.values)
+                                      for st in array)
         return on_status
+
+    def linger(self) -> bool:
+        """After SIGINT or SIGTERM (run_node): keep taking messages while the plant is still
+        in the graph and its outcome is not in the bag yet. A launch's Ctrl-C signals every
+        node at once, and the recorder that closed first left a bag with no outcome."""
+        plant = self._plant.rsplit("/", 1)
+        there = (plant[1], plant[0] or "/") in {(n, ns.rstrip("/") or "/") for n, ns in
+                                                self.get_node_names_and_namespaces()}
+        return there and not self.plant_outcome
 
     def on_write_error(self, why: str) -> None:
         self.get_logger().error(f"bag write failed ({why}): the flight goes on unrecorded; what was written "
