@@ -18,8 +18,9 @@
 
 The parameters are rmfc_ros.stack.params.node_params's, the ones `rmfc run --processes`
 gives. The recorder closes its bag once the plant's samples are in (stop_with_plant);
-the launch ends when it has, prints the bag's ISE and ISCI, and fails (exit 1) if the
-plant reported a failed run. A bad argument: one line, exit 2, before any node starts.
+the launch ends when it has: its last line is the bag's score (`rmfc score`'s line), and
+its exit code is the score's (0 only for a complete flight its law did not lose). A bad
+argument: one line, exit 2, before any node starts.
 """
 from launch.actions import OpaqueFunction
 

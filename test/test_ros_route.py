@@ -160,8 +160,8 @@ def _wait_for_sim_time(t: float, timeout: float = 90.0) -> None:
         close_nodes(ex, [node], ctx)
 
 
-def test_ctrl_c_of_a_launch_mid_flight_records_the_interruption_and_ends_on_the_score(colcon_install, domain,
-                                                                                         tmp_path):
+def test_ctrl_c_of_a_launch_mid_flight_records_the_interruption_and_ends_on_the_score(
+        colcon_install, domain, tmp_path):
     """Ctrl-C in the terminal of a launch mid-flight: every node gets SIGINT at once. The
     recorder used to close first, and `rmfc score` said "no plant status in the bag: the
     outcome of the run is unknown"; now it takes the plant's last status, which says
