@@ -992,6 +992,63 @@ def test_bitflips_anywhere_in_a_closed_bag_are_corrupt_never_a_cut_file(short_ba
     assert set(kinds) <= {"corrupt", "read"} and kinds.count("corrupt") > len(kinds) // 2, kinds
 
 
+def _copy(src, dst):
+    import shutil
+    shutil.copytree(src, dst)
+    return dst, next(dst.glob("*.mcap"))
+
+
+def _edit_metadata(bag, change) -> None:
+    import yaml
+    meta = bag / "metadata.yaml"
+    data = yaml.safe_load(meta.read_text())
+    change(data["rosbag2_bagfile_information"])
+    meta.write_text(yaml.safe_dump(data, sort_keys=False))
+
+
+def _topic_count(info, topic: str, n: int) -> None:
+    for t in info["topics_with_message_count"]:
+        if t["topic_metadata"]["name"] == topic:
+            t["message_count"] = n
+
+
+@pytest.mark.parametrize("lie, why", [
+    (lambda i: i.update(message_count=i["message_count"] + 1), "metadata.yaml says {n1} messages, the bag holds {n}"),
+    (lambda i: _topic_count(i, "/ground_truth/odom", 701),
+     "metadata.yaml says 701 messages on /ground_truth/odom, the bag holds 301")])
+def test_a_bag_whose_metadata_claims_more_than_it_holds_is_incomplete(short_bag, tmp_path, lie, why):
+    """metadata.yaml claiming one message more than the MCAP holds, or 701 ground-truth
+    samples against 301: each scored clean, exit 0. Now INCOMPLETE, saying which."""
+    bag, _ = _copy(short_bag, tmp_path / "lie")
+    import yaml
+    n = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]["message_count"]
+    _edit_metadata(bag, lie)
+    p = score_cli(bag)
+    assert p.returncode == 1 and "INCOMPLETE" in p.stdout, p.stdout
+    assert why.format(n1=n + 1, n=n) in p.stdout, p.stdout
+    assert "is not metadata.yaml's" in p.stdout           # the MCAP's own record still says the truth
+
+
+@pytest.mark.parametrize("where", ["summary", "rosbag2 record"])
+def test_a_bit_flipped_in_the_summary_or_the_rosbag2_record_is_corrupt(short_bag, tmp_path, where):
+    """One bit flipped where no chunk CRC reaches: in the MCAP summary (its statistics),
+    or in the rosbag2 metadata record (outside every chunk): both scored clean, exit 0.
+    The summary's CRC and the data section's CRC find them: corrupt, one line, exit 2."""
+    from mcap.stream_reader import StreamReader
+    bag, f = _copy(short_bag, tmp_path / "flip")
+    data = bytearray(f.read_bytes())
+    if where == "summary":
+        footer = [r for r in StreamReader(open(f, "rb")).records][-1]
+        i = footer.summary_start + (footer.summary_offset_start - footer.summary_start) // 2
+    else:
+        i = data.index(b"rosbag2_bagfile_information" if b"rosbag2_bagfile_information" in data else b"message_count")
+    data[i] ^= 0x01
+    f.write_bytes(bytes(data))
+    p = score_cli(bag)
+    assert p.returncode == 2 and "corrupt" in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert "crc" in p.stderr.lower(), p.stderr
+
+
 def test_a_bag_cut_at_its_end_keeps_every_chunk(short_bag, tmp_path):
     import shutil
     bag = tmp_path / "cut"

@@ -232,9 +232,11 @@ def test_recorder_on_odometry_alone_holds_a_bounded_few_and_loses_none_at_close(
         for k in range(n):
             ns = k * 10_000_000
             pub.publish(M.odom_msg(odom_from_state(ns * 1e-9, (0, 0, k), (0, 0, 0), (0, 0, 0), (0, 0, 0)), ns))
-        assert _spin_until(ex, lambda: node.count("/odom") >= 2 * FLUSH_AT)
+        # the recorder's own statuses share the held batch: the odometry written is all
+        # but fewer than FLUSH_AT of it, whatever else came in between
+        assert _spin_until(ex, lambda: node.count("/odom") > n - FLUSH_AT)
         _spin_until(ex, lambda: False, timeout=0.5)   # the last few come in ...
-        assert node.count("/odom") == 2 * FLUSH_AT    # ... and are held, fewer than FLUSH_AT ...
+        assert n - FLUSH_AT < node.count("/odom") < n    # ... and are held, fewer than FLUSH_AT ...
     finally:                                   # ... and written at close
         close_nodes(ex, nodes, ctx)
     with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:

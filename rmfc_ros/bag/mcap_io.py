@@ -28,18 +28,22 @@ import json
 import os
 import re
 import sys
+import zlib
 from pathlib import Path
 
 import yaml
 import zstandard
 from mcap.exceptions import EndOfFile, InvalidMagic
-from mcap.records import Channel, DataEnd, Message, Schema
+from mcap.records import Channel, DataEnd, Footer, Message, Metadata, Schema, Statistics
 from mcap.stream_reader import CRCValidationError, StreamReader
 from mcap.writer import MCAP0_MAGIC as MCAP_MAGIC
 from mcap.writer import CompressionType, Writer
 from mcap_ros2.decoder import DecoderFactory
 
 from rmfc_ros.core.validation import ConfigError
+
+# the footer record: opcode (1), length (8), summary_start, summary_offset_start (8 each), summary_crc (4)
+FOOTER_RECORD = 1 + 8 + 8 + 8 + 4
 
 PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
               "int32", "uint32", "int64", "uint64", "string", "wstring"}
@@ -182,7 +186,9 @@ class BagWriter:
         # 1 MiB: closing a chunk stalls the write that fills it (measured uncompressed: max
         # 0.35 ms against 3.3 ms for 1 MiB, a missed realtime period's worth), and a
         # recorder killed outright loses at most the open chunk (~0.6 s of a run).
-        self._w = Writer(self._fh, chunk_size=128 * 1024, compression=self.compression)
+        # the data section's CRC too: a bit flipped outside every chunk (the rosbag2
+        # metadata record) is found then, as the summary's CRC finds one in the statistics
+        self._w = Writer(self._fh, chunk_size=128 * 1024, compression=self.compression, enable_data_crcs=True)
         self._w.start(profile="ros2", library="rmfc_ros")
         self.topics = topics
         self.counts = {t: 0 for t in topics}
@@ -292,12 +298,15 @@ def bags_under(path) -> list[Path]:
     return [p]
 
 
-def _read_file(f: Path, topics) -> tuple[list, bool]:
-    """(messages, complete) of one MCAP file, read front to back with every chunk's CRC
-    checked: a CRC mismatch or a record that is not MCAP raises ConfigError; a file cut
-    anywhere (a recorder killed outright, a disk that filled) gives every message of its
-    complete chunks, and complete=False if the data section's end was never reached."""
-    schemas, channels, out = {}, {}, []
+def _read_file(f: Path, topics) -> tuple[list, bool, dict]:
+    """(messages, complete, accounts) of one MCAP file, read front to back with every
+    chunk's CRC, the data section's (where written) and the summary's checked: a CRC
+    mismatch or a record that is not MCAP raises ConfigError; a file cut anywhere (a
+    recorder killed outright, a disk that filled) gives every message of its complete
+    chunks, and complete=False if the data section's end was never reached. accounts:
+    what the file says of itself, {"messages": its Statistics' message count, "rosbag2":
+    its rosbag2 metadata record's YAML text}, where it has them."""
+    schemas, channels, out, accounts = {}, {}, [], {}
     complete = False
     with open(f, "rb") as fh:
         try:
@@ -306,29 +315,51 @@ def _read_file(f: Path, topics) -> tuple[list, bool]:
                     schemas[r.id] = r
                 elif isinstance(r, Channel):
                     channels[r.id] = (r.topic, r.schema_id)
-                elif isinstance(r, Message):
+                elif isinstance(r, Message) and not complete:
                     if r.channel_id not in channels:
                         raise ConfigError(f"{f}: corrupt: a message of an unknown channel")
                     topic, sid = channels[r.channel_id]
                     if topics is None or topic in topics:
                         out.append((r.log_time, topic, schemas.get(sid), r.data))
+                elif isinstance(r, Metadata) and r.name == "rosbag2":
+                    accounts["rosbag2"] = r.metadata.get("serialized_metadata", "")
                 elif isinstance(r, DataEnd):
-                    complete = True
-                    break
+                    complete = True       # the summary follows: its records are the index's
+                elif isinstance(r, Statistics):
+                    accounts["messages"] = r.message_count
+                elif isinstance(r, Footer):
+                    _check_summary(f, r)
         except CRCValidationError as e:
             raise ConfigError(f"{f}: corrupt: {e}") from None
         except zstandard.ZstdError as e:   # a cut chunk ends the file; one that does not decompress is damaged
             raise ConfigError(f"{f}: corrupt: a chunk does not decompress ({e})") from None
         except InvalidMagic:
+            if complete:                  # the data section read whole, the summary or footer damaged
+                raise ConfigError(f"{f}: corrupt: its summary does not end in the MCAP magic") from None
             raise ConfigError(f"{f} is not a readable MCAP bag (no MCAP magic)") from None
         except ConfigError:
             raise
         except Exception as e:   # a record cut or mangled mid-file: keep what came before
             if _finished(f):     # the writer closed it: not cut, damaged
                 raise ConfigError(f"{f}: corrupt: a record that is not MCAP ({type(e).__name__})") from None
-            if not out and not isinstance(e, EndOfFile):
+            if not complete and not out and not isinstance(e, EndOfFile):   # (complete: only the summary cut)
                 raise ConfigError(f"{f} is not a readable MCAP bag ({type(e).__name__})") from None
-    return out, complete
+    return out, complete, accounts
+
+
+def _check_summary(f: Path, footer: Footer) -> None:
+    """The footer's summary CRC (MCAP spec: every byte from the summary's start through
+    the footer's summary_offset_start), where the writer set one: the summary holds the
+    statistics and indexes a reader that seeks believes."""
+    if not footer.summary_crc or not footer.summary_start:
+        return
+    with open(f, "rb") as fh:
+        fh.seek(0, 2)
+        footer_at = fh.tell() - len(MCAP_MAGIC) - FOOTER_RECORD
+        fh.seek(footer.summary_start)
+        covered = fh.read(footer_at + 1 + 8 + 8 + 8 - footer.summary_start)
+    if zlib.crc32(covered) != footer.summary_crc:
+        raise ConfigError(f"{f}: corrupt: its summary's CRC does not match (the statistics and index are damaged)")
 
 
 def _finished(f: Path) -> bool:
@@ -342,16 +373,62 @@ def _finished(f: Path) -> bool:
         return fh.read() == MCAP_MAGIC
 
 
-def _records(path, topics=None, truncated: list | None = None) -> list:
+def _records(path, topics=None, truncated: list | None = None, problems: list | None = None) -> list:
     """(log_time_ns, topic, Schema record or None, cdr bytes) of every message of a bag,
-    in log-time order (_read_file)."""
-    out = []
+    in log-time order (_read_file). problems, when every topic is read: filled with where
+    the bag's own accounts of itself (metadata.yaml, each file's statistics and rosbag2
+    record) disagree with what it holds (accounts_problems)."""
+    out, accounts = [], []
     for f in _mcap_files(path):
-        got, complete = _read_file(f, topics)
+        got, complete, said = _read_file(f, topics)
         if not complete and truncated is not None:
             truncated.append(str(f))
+        accounts.append((f, got, said))
         out += got
     out.sort(key=lambda m: m[0])
+    if problems is not None and topics is None:
+        problems += accounts_problems(path, accounts)
+    return out
+
+
+def accounts_problems(path, accounts: list) -> list[str]:
+    """Why a bag's accounts of itself are not what it holds: metadata.yaml's message
+    counts (in all and per topic) against the messages read, each file's MCAP statistics
+    against its own messages, and its rosbag2 metadata record against metadata.yaml. A
+    bag whose files were cut short has no summary to compare; a bag without metadata.yaml
+    (a split bag rosbag2 did not finish) is judged by its files alone."""
+    out = []
+    for f, got, said in accounts:
+        if "messages" in said and said["messages"] != len(got):
+            out.append(f"{f.name}'s statistics say {said['messages']} messages, it holds {len(got)}")
+    meta = Path(path) / "metadata.yaml"
+    if not meta.is_file():
+        return out
+    try:
+        info = yaml.safe_load(meta.read_text())["rosbag2_bagfile_information"]
+        claimed = {t["topic_metadata"]["name"]: int(t["message_count"]) for t in info["topics_with_message_count"]}
+        total = int(info["message_count"])
+    except Exception:   # noqa: BLE001 -- any shape but rosbag2's
+        return [*out, "metadata.yaml is not a rosbag2 metadata file"]
+    held = {}
+    for _, got, _ in accounts:
+        for _, topic, _, _ in got:
+            held[topic] = held.get(topic, 0) + 1
+    n = sum(held.values())
+    if total != n:
+        out.append(f"metadata.yaml says {total} messages, the bag holds {n}")
+    for topic in sorted(set(claimed) | set(held)):
+        if claimed.get(topic, 0) != held.get(topic, 0):
+            out.append(f"metadata.yaml says {claimed.get(topic, 0)} messages on {topic}, the bag holds "
+                       f"{held.get(topic, 0)}")
+    for f, _, said in accounts:
+        if "rosbag2" in said:
+            try:
+                same = yaml.safe_load(said["rosbag2"]) == info
+            except yaml.YAMLError:
+                same = False
+            if not same:
+                out.append(f"{f.name}'s rosbag2 metadata record is not metadata.yaml's")
     return out
 
 
@@ -364,14 +441,15 @@ def bag_messages(path, topics=None, truncated: list | None = None):
             _records(path, topics, truncated)]
 
 
-def read_bag(path: str | Path, topics=None, truncated: list | None = None) -> dict[str, list]:
+def read_bag(path: str | Path, topics=None, truncated: list | None = None,
+             problems: list | None = None) -> dict[str, list]:
     """{topic: [(log_time_ns, message), ...]} of a rosbag2 MCAP directory or .mcap file,
     each message decoded from its channel's ros2msg schema (attributes as the ROS message's:
     msg.header.stamp.sec, ...). A topic without a schema is left out when every topic is
-    read, and is a ConfigError when it is asked for."""
+    read, and is a ConfigError when it is asked for. problems: as _records'."""
     out: dict[str, list] = {}
     decoders, factory = {}, DecoderFactory()
-    for t, topic, schema, data in _records(path, topics, truncated):
+    for t, topic, schema, data in _records(path, topics, truncated, problems):
         if topic not in decoders:
             decoders[topic] = factory.decoder_for("cdr", schema) if schema is not None and schema.data else None
             if decoders[topic] is None and topics is not None:

@@ -80,21 +80,23 @@ def bag_series(path, namespace: str = "") -> dict:
     yaw_reference (n,) [rad], u1 (n,) [N], cmd (n, 4) [N, N m], q_true (n, 6) [m, rad],
     estimate and true_disturbance (n, 6) where recorded (else None), and `audit` (see
     audit())."""
-    truncated = []
-    return _series(path, read_bag(path, truncated=truncated), truncated, namespace)
+    truncated, accounts = [], []
+    return _series(path, read_bag(path, truncated=truncated, problems=accounts), truncated, namespace, accounts)
 
 
 def vehicle_series(path) -> list[tuple[str, dict]]:
     """(namespace, bag_series) of every vehicle in a bag, the bag read once."""
-    truncated = []
-    data = read_bag(path, truncated=truncated)
+    truncated, accounts = [], []
+    data = read_bag(path, truncated=truncated, problems=accounts)
     found = vehicles(data)
     if not found:
         raise ConfigError(f"{path}: no vehicle in the bag (no topic ending in {GROUND_TRUTH} has messages)")
-    return [(ns, _series(path, data, truncated, ns)) for ns in found]
+    return [(ns, _series(path, data, truncated, ns, accounts)) for ns in found]
 
 
-def _series(path, data: dict, truncated: list, namespace: str) -> dict:
+def _series(path, data: dict, truncated: list, namespace: str, accounts=()) -> dict:
+    """accounts: where the bag's accounts of itself disagree with what it holds
+    (mcap_io.accounts_problems): each makes it INCOMPLETE."""
     ns = namespace.rstrip("/")
     applied = f"{ns}/ground_truth/cmd_wrench" if data.get(f"{ns}/ground_truth/cmd_wrench") else f"{ns}/cmd_wrench"
     need = [f"{ns}/ground_truth/odom", f"{ns}/reference", applied]
@@ -136,6 +138,9 @@ def _series(path, data: dict, truncated: list, namespace: str) -> dict:
     if unscorable:
         out["audit"]["problems"].append(f"{unscorable} samples could not be scored (a message that does not "
                                         "decode, holds NaN, or a reference out of bounds)")
+        out["audit"]["complete"] = False
+    if accounts:
+        out["audit"]["problems"] += list(accounts)
         out["audit"]["complete"] = False
     return out
 
