@@ -61,8 +61,12 @@ class Peers:
 
     def start(self, topics, watched=()) -> None:
         """Remember who publishes each loop topic, and each of `watched` (the ground truth,
-        diagnostics), as the flight starts."""
-        self.loop = {t: sorted(self.publishers(t)) for t in topics}
+        diagnostics), as the flight starts. A loop topic has one publisher: a second one
+        already there (another stack on the domain and namespace, discovered between the
+        start gate's look and this one) is an intruder from the first watch on. It was
+        taken into the start, and a second `rmfc run` then waited forever for the first
+        stack's controller to answer its sample 0."""
+        self.loop = {t: sorted(self.publishers(t))[:1] for t in topics}
         self.sources = {**self.loop, **{t: sorted(self.publishers(t)) for t in watched if t not in self.loop}}
 
     def state(self, name: str) -> str | None:

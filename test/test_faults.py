@@ -1097,8 +1097,10 @@ def test_a_nan_command_in_a_bag_is_one_line(short_bag, tmp_path):
 
 
 def _rmfc_run(tmp_path, *flags) -> tuple[subprocess.Popen, "Attacker"]:
-    """`rmfc run` flying a lockstep flight, and an attacker on its domain that hears it fly."""
+    """`rmfc run` flying a flight (lockstep unless flags say), and an attacker on its domain
+    that hears it fly."""
     atk = Attacker()
+    tmp_path.mkdir(parents=True, exist_ok=True)
     p = subprocess.Popen([sys.executable, "-m", "rmfc_ros.cli", "run", "--duration", str(DURATION), "--no-viz",
                           "--bag", str(tmp_path / "bag"), *flags], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True)
@@ -1158,3 +1160,32 @@ def test_the_nodes_of_a_killed_rmfc_end_with_it(tmp_path):
 
 
 SHUTDOWN_WAIT = 5.0   # [s] a node's bounded ending (lifetime.TEARDOWN_TIMEOUT) with margin for a loaded machine
+
+
+@pytest.mark.parametrize("mode", ["lockstep", "realtime"])
+def test_a_second_rmfc_run_on_the_same_domain_ends_at_once_naming_the_other_stack(tmp_path, mode):
+    """A second in-process `rmfc run` on the same domain and namespace, started at the
+    first one's t = 2 s: it took the first stack's controller as its command source and
+    waited for its sample 0 for 144 s (2 of 5 tries, under load). Now each ends, exit 1 in
+    one line, naming the other stack's publisher or its clock; never a hang."""
+    flags = ["--mode", mode, *(["--realtime-priority", "20"] if mode == "realtime" else [])]
+    # 60 s: a lockstep flight flies 4-5x faster than real time, and the second takes seconds to start
+    first, atk = _rmfc_run(tmp_path / "a", *flags, "--duration", "60")
+    second = None
+    try:
+        atk.wait_for_time(2.0)
+        second = subprocess.Popen([sys.executable, "-m", "rmfc_ros.cli", "run", "--duration", "20", "--no-viz",
+                                   "--bag", str(tmp_path / "b" / "bag"), *flags], stdout=subprocess.PIPE,
+                                  stderr=subprocess.PIPE, text=True)
+        out2, err2 = second.communicate(timeout=60)
+        out1, err1 = first.communicate(timeout=60)
+    finally:
+        atk.close()
+        for p in (first, second):
+            if p is not None and p.poll() is None:
+                p.kill()
+    other = ("also publishes", "already has a publisher", "publishers on", "2 publishers")
+    for p, err in ((first, err1), (second, err2)):
+        assert p.returncode == 1, err
+        assert any(w in err for w in other), err
+        assert "Traceback" not in err

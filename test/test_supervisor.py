@@ -271,6 +271,18 @@ def test_the_recorder_window_holds_a_sample_and_a_gone_recorder_ends_the_flight(
     assert out.outcomes[0].kind == INFRASTRUCTURE and "the recorder is gone" in out.outcomes[0].reason
 
 
+def test_a_second_publisher_on_a_loop_topic_at_the_start_is_an_intruder_at_once():
+    """Another stack's controller discovered between the start gate and the start: two
+    publishers on cmd_wrench from the start. It was taken in (a second rmfc run then waited
+    for the first stack's controller for ever); now it is an intruder at the first watch."""
+    graph = {"/cmd_wrench": ["/controller_node", "/controller_node"], "/odom": ["/plant_node"],
+             "/diagnostics": ["/plant_node", "/controller_node", "/controller_node"]}
+    peers = Peers("/plant_node", {}, lambda: ["/plant_node", "/controller_node"], lambda t: graph.get(t, []))
+    peers.start(["/odom", "/cmd_wrench"], ["/diagnostics"])
+    assert peers.intruders() == [("/cmd_wrench", "/controller_node")]
+    assert peers.intruder() == "/controller_node also publishes /cmd_wrench"
+
+
 def test_a_failsafe_that_meets_the_recorder_window_sends_every_sample_it_flies():
     """The controller lost while sample 3 waits for the recorder: the failsafe flies on
     from there. Every sample it applies a command to went out first (the held one was
