@@ -301,9 +301,8 @@ class PlantNode(Node):
         if self.in_flight() and self.watch() and not self.sup.ended:
             self.stepper.on_timer()
 
-    def on_start_timer(self) -> None:
-        self.in_flight()
-        if self.started or self.sup.ended:
+    def on_start_timer(self) -> None:     # realtime, until the start: then the 100 Hz tick (start())
+        if not self.in_flight() and (self.started or self.sup.ended):
             self.destroy_timer(self.start_timer)
 
     def on_tick(self) -> None:
@@ -332,14 +331,6 @@ class PlantNode(Node):
     def n_steps(self) -> int:
         return self.loop.n_steps
 
-    @property
-    def publish_times(self) -> list:
-        return self.loop.publish_times
-
-    @property
-    def latencies(self) -> list:
-        return getattr(self.stepper, "latencies", [])
-
     def stepping_time(self) -> float:
         return self.loop.stepping_time()
 
@@ -349,10 +340,7 @@ class PlantNode(Node):
                 "stepping_s": self.stepping_time(), **self._counters()}
 
     def _counters(self) -> dict:
-        s = self.stepper
-        return {"deadline_misses": s.deadline_misses, "overruns": getattr(s, "overruns", 0),
-                "late_commands": getattr(s, "late_commands", 0), "late_periods": getattr(s, "late_periods", 0),
-                "foreign_commands": self.cmd_source.foreign,
+        return {**self.stepper.counters(), "foreign_commands": self.cmd_source.foreign,
                 "unattributed_commands": self.cmd_source.unattributed}
 
     def timing(self) -> dict:
@@ -361,8 +349,8 @@ class PlantNode(Node):
         o = self.sup.outcome
         return {"steps": self.sim.k, "stepping_s": self.stepping_time(), "failed": self.failed,
                 "outcome_kind": o.kind if o else None, "failsafe_t": self.sup.failsafe_at,
-                "rejected": dict(self.health.counts), "publish_times": self.publish_times,
-                "latencies": self.latencies, "duration": self.duration, **self._counters()}
+                "rejected": dict(self.health.counts), "publish_times": self.loop.publish_times,
+                "latencies": self.stepper.latencies, "duration": self.duration, **self._counters()}
 
     def interrupted(self, signal_name: str) -> None:
         """SIGINT or SIGTERM (run_node): the run ends here as an infrastructure failure,

@@ -232,7 +232,12 @@ class LockstepStepper:
         self.loop, self.step_timeout = loop, step_timeout
         self.controller_present, self.peers, self.warn, self.clock = controller_present, peers, warn, loop.clock
         self.deadline_misses = 0       # waits longer than step_timeout (each warned)
+        self.latencies = []            # realtime's; lockstep measures none
         self._wait = (None, None)      # (wall time the current wait began, its last warning's length)
+
+    def counters(self) -> dict:
+        """What the plant's last status and timing file say of the stepping."""
+        return {"deadline_misses": self.deadline_misses, "overruns": 0, "late_commands": 0, "late_periods": 0}
 
     def start(self) -> None:
         self.loop.send()
@@ -350,6 +355,11 @@ class RealtimeStepper:
         self._last_tick = None
         self._report = (None, 0, 0, 0)     # (wall time, late_periods, periods, latencies) at the last report
         loop.last_sample = self._judge
+
+    def counters(self) -> dict:
+        """What the plant's last status and timing file say of the stepping."""
+        return {"deadline_misses": self.deadline_misses, "overruns": self.overruns,
+                "late_commands": self.late_commands, "late_periods": self.late_periods}
 
     def start(self) -> None:
         self._last_tick = self.clock()
