@@ -123,7 +123,7 @@ class RealtimeScheduling:
             except ProcessLookupError:      # a thread that ended meanwhile
                 continue
             except OSError as e:
-                self.restore()
+                self._unschedule()
                 limit = resource.getrlimit(resource.RLIMIT_RTPRIO)[0]
                 notes.append(f"realtime_priority {self.priority} refused by the OS ({e.strerror}: needs "
                              f"CAP_SYS_NICE or RLIMIT_RTPRIO >= {self.priority}, which is {limit}); "
@@ -140,15 +140,8 @@ class RealtimeScheduling:
         return notes
 
     def restore(self) -> None:
-        if self._was:
-            # threads made since apply() inherited FIFO too: every thread goes back
-            pol, prio = self._was.get(threading.get_native_id(), next(iter(self._was.values())))
-            for tid in _threads():
-                try:
-                    os.sched_setscheduler(tid, pol, os.sched_param(prio))
-                except OSError:
-                    pass
-        self._was = None
+        """Every thread back to the policy it had, memory unlocked, the affinity it had."""
+        self._unschedule()
         if self._locked:
             _libc().munlockall()
             self._locked = False
@@ -159,6 +152,17 @@ class RealtimeScheduling:
                 except OSError:
                     pass
             self._affinity = None
+
+    def _unschedule(self) -> None:
+        if self._was:
+            # threads made since apply() inherited FIFO too: every thread goes back
+            pol, prio = self._was.get(threading.get_native_id(), next(iter(self._was.values())))
+            for tid in _threads():
+                try:
+                    os.sched_setscheduler(tid, pol, os.sched_param(prio))
+                except OSError:
+                    pass
+        self._was = None
 
     @classmethod
     def of_node(cls, node) -> "RealtimeScheduling":
