@@ -15,9 +15,7 @@
 nodes that block instead of spin at that priority, a refusal that is one line, and a
 realtime flight that holds its rate beside CPU burners. Every process a test starts is
 ended by its PID, whatever happens: a FIFO thread that spins owns its core."""
-import ctypes
 import os
-import resource
 import subprocess
 import sys
 import threading
@@ -35,7 +33,6 @@ from rmfc_ros.stack.params import node_params, ros_args
 from rmfc_ros.stack.processes import node_executable, run_processes, stop_processes
 
 PRIORITY = 20
-PR_CAPBSET_DROP, CAP_SYS_NICE = 24, 23
 
 
 @contextmanager
@@ -50,13 +47,9 @@ def burners(n: int):
             p.wait()
 
 
-def without_sys_nice():
-    """preexec_fn: the child (and its children) lose CAP_SYS_NICE and may not ask for any
-    real-time priority: what an unprivileged user has."""
-    libc = ctypes.CDLL(None, use_errno=True)
-    if libc.prctl(PR_CAPBSET_DROP, CAP_SYS_NICE, 0, 0, 0) != 0:
-        raise OSError(ctypes.get_errno(), "prctl(PR_CAPBSET_DROP)")
-    resource.setrlimit(resource.RLIMIT_RTPRIO, (0, 0))
+# what an unprivileged user has: RLIMIT_RTPRIO 0 and no CAP_SYS_NICE, for the command and
+# every process it starts (util-linux's prlimit and setpriv: no preexec_fn in a threaded runner)
+WITHOUT_SYS_NICE = ["prlimit", "--rtprio=0:0", "setpriv", "--bounding-set", "-sys_nice", "--"]
 
 
 def test_every_thread_goes_to_fifo_and_back():
@@ -88,13 +81,15 @@ def test_a_bad_cpu_list_is_one_line(cpus, why):
 
 def test_without_permission_the_refusal_is_one_line_and_the_flight_flies(tmp_path):
     """A user without CAP_SYS_NICE and RLIMIT_RTPRIO 0: every node says once that the OS
-    refused, and the flight flies at normal priority (exit 0, a complete bag)."""
+    refused, and the flight flies at normal priority (exit 0, a complete bag). Lockstep, so
+    that what it shows does not hang on the machine's load: at normal priority a realtime
+    flight beside the rest of the suite may not hold its rate, and says so."""
     bag = tmp_path / "bag"
-    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "run", "--processes", "--mode", "realtime",
+    p = subprocess.run([*WITHOUT_SYS_NICE, sys.executable, "-m", "rmfc_ros.cli", "run", "--processes",
                         "--realtime-priority", str(PRIORITY), "--duration", "2", "--no-viz", "--bag", str(bag)],
-                       preexec_fn=without_sys_nice, capture_output=True, text=True, timeout=120)
+                       capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stdout + p.stderr
-    assert "realtime, processes" in p.stdout and score_bag(bag)["complete"]
+    assert "lockstep, processes" in p.stdout and score_bag(bag)["complete"]
     logs = {f.stem: f.read_text() for f in (tmp_path / "bag.logs").glob("*.log")}
     for name in ("plant_node", "controller_node", "estimator_node", "trajectory_node", "recorder_node"):
         refused = [line for line in logs[name].splitlines() if "refused by the OS" in line]
