@@ -286,17 +286,18 @@ def pct(a, q):
     return float(np.percentile(a, q)) * 1e3
 
 
-def lockstep(n: int, executor: str, repeats: int, parts: set, tmp: Path) -> None:
+def lockstep(n: int, executor: str, repeats: int, parts: set, tmp: Path, viz: bool = True) -> None:
+    """The lockstep stack (with viz_node unless viz is False: the floor has none) beside its floor."""
     floors, ones, pfloors, procs = [], [], [], []     # (mean, median) step time of each run [s]
     for r in range(repeats):
         floors.append(floor_run(n, executor))
         if "one" in parts:
-            info = run_stack(Flight(duration=n * 0.01), tmp / f"one-{executor}{r}", executor=executor)
+            info = run_stack(Flight(duration=n * 0.01, viz=viz), tmp / f"one-{executor}{r}", executor=executor)
             # from the first sample to the last, as the floor is timed
             ones.append((info["step_wall_s"] / n, float(np.median(np.diff(info["publish_times"])))))
         if "proc" in parts:
             pfloors.append(floor_processes(n, executor))
-            info = run_processes(Flight(duration=n * 0.01), tmp / f"proc-{executor}{r}", executor=executor)
+            info = run_processes(Flight(duration=n * 0.01, viz=viz), tmp / f"proc-{executor}{r}", executor=executor)
             procs.append(info["step_wall_s"] / n)
     floor, floor_med = np.median(floors, axis=0)
     print(f"[{executor}] floor (do-nothing nodes, same topology)  {floor * 1e3:6.3f} ms/step  "
@@ -359,6 +360,7 @@ def main() -> None:
     ap.add_argument("--parts", default="one,proc,rt,rtproc", help="any of one, proc, rt, rtproc")
     ap.add_argument("--executors", default="single,events")
     ap.add_argument("--load", type=int, default=0, help="CPU-burning processes beside every run")
+    ap.add_argument("--no-viz", action="store_true", help="lockstep parts without viz_node, as the floor is")
     ap.add_argument("--priority", type=int, default=0, help="realtime parts: SCHED_FIFO priority of the "
                     "plant (floor and stack alike; the stack also without it)")
     args = ap.parse_args()
@@ -371,7 +373,7 @@ def main() -> None:
     try:
         for executor in args.executors.split(","):
             if parts & {"one", "proc"}:
-                lockstep(n, executor, args.repeats, parts, tmp)
+                lockstep(n, executor, args.repeats, parts, tmp, viz=not args.no_viz)
             if "rt" in parts:
                 realtime(n, executor, False, tmp, args.priority)
             if "rtproc" in parts:
