@@ -69,6 +69,9 @@ from sim_node.stepping import (
 from sim_node.supervisor import INFRASTRUCTURE, FlightSupervisor, Outcome
 
 CLOSE_WAIT = 0.15
+# [s] the same after a signal: the recorder, signalled with it (a launch's Ctrl-C), is still
+# there to take the "interrupted" status, and under load 0.15 s was too short for its ack
+INTERRUPTED_WAIT = 1.0
 # realtime: the graph is read for foreign publishers every this many ticks (lockstep: on
 # the watchdog timer, every 0.1 s wall at most); about 10 graph queries, 0.1 ms each
 WATCH_EVERY = 10
@@ -144,6 +147,7 @@ class PlantNode(Node):
                            self.gate.publishers)
         self.stepper = self._stepper(cfg, follows)
         self._warned = set()           # (topic, node) of foreign publishers warned about
+        self._signal = None            # the signal that interrupted the run (interrupted())
         self.create_subscription(DiagnosticArray, "diagnostics", self.gate.on_status, LATCHED_MANY_QOS)
         setters.update({"step_timeout": lambda v: setattr(self.stepper, "step_timeout", v),
                         "command_timeout": lambda v: setattr(self.stepper, "command_timeout", v),
@@ -255,13 +259,10 @@ class PlantNode(Node):
     # ---- timers ----------------------------------------------------------------------------
     def in_flight(self) -> bool:
         """True between sample 0 and the end; before it, one attempt to start the flight."""
-        if self.sup.ended:
+        if not self.started and not self.sup.ended and self.gate.ready():
+            self.start()
             return False
-        if not self.started:
-            if self.gate.ready():
-                self.start()
-            return False
-        return True
+        return self.started and not self.sup.ended
 
     def start(self) -> None:
         self.sup.start()
@@ -355,6 +356,7 @@ class PlantNode(Node):
     def interrupted(self, signal_name: str) -> None:
         """SIGINT or SIGTERM (run_node): the run ends here as an infrastructure failure,
         with its outcome in the last status and the timing file, as any other ending."""
+        self._signal = signal_name
         when = f"at t={self.sim.t:.2f} s" if self.started else "before the flight"
         self.loop.end(Outcome(INFRASTRUCTURE, f"interrupted by {signal_name} {when}"))
 
@@ -362,7 +364,7 @@ class PlantNode(Node):
         """Flush the last status and ground truth to their readers (CLOSE_WAIT s in all, so a
         failed run still exits at once: a reader that died never acknowledges), write the
         timing file."""
-        self.out.flush(CLOSE_WAIT)
+        self.out.flush(CLOSE_WAIT if self._signal is None else INTERRUPTED_WAIT)
         self.cmd_source.destroy()
         if self.cfg.timing_file:
             with open(self.cfg.timing_file, "w") as f:

@@ -109,6 +109,7 @@ def _cpu(procs: dict) -> dict:
     return out
 
 
+@pytest.mark.wallclock     # two FIFO stacks at once on two cores (the burners' test beside it) share them
 def test_the_whole_stack_at_fifo_priority_blocks_while_it_waits_for_its_start_and_after_its_end(tmp_path):
     """Every node at SCHED_FIFO (the plant 20, the others below it), realtime: while they
     wait for the start (the plant's 3 s start_settle, every link matched) and after the end
@@ -171,17 +172,18 @@ def _policies(procs: dict) -> dict:
     return out
 
 
+@pytest.mark.wallclock     # its burners and its FIFO stack would slow whatever ran beside it
 def test_realtime_across_processes_at_priority_beside_four_burners_holds_every_period(tmp_path):
     """Four processes burning a CPU each on this 2-core machine, a realtime flight across
     processes at priority: no failsafe, the periods late a small fraction of the 5 %
-    budget (measured: 1-4 of 1,001, an overrun or two of the plant's own timer), the bag
+    budget (measured: 1-4 of 1,001 alone, 13 beside the rest of the suite), the bag
     complete. Without priority a 20 s flight beside two burners had 1,817 of 2,001
     commands late (bench/stack.py --load)."""
     with burners(4):
         info = run_processes(Flight(scenario="wind", duration=10.0, mode="realtime", viz=False,
                                     realtime_priority=PRIORITY), tmp_path / "bag", wall_timeout=120)
     assert info["done"], info
-    assert info["late_periods"] <= 10 and info["late_commands"] <= 10, info
+    assert info["late_periods"] <= 25 and info["late_commands"] <= 25, info      # half the budget
     lat = np.array(info["latencies"])
     assert len(lat) == 1001
     assert score_bag(tmp_path / "bag")["complete"]

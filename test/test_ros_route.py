@@ -427,7 +427,7 @@ def test_a_fleet_of_three_has_one_clock_and_each_bag_scores_as_its_flight_alone(
         assert [len(msgs[t]) for t in msgs] == [301, 301, 301]     # one clock, one reference each
         odom = msgs[f"/uav{k}/odom"][0][1]
         assert (odom.header.frame_id, odom.child_frame_id) == (f"uav{k}/odom", f"uav{k}/base_link")
-        assert f"[launch.user]: {score_line(score_vehicles(bag)[0])}" in out     # its score, printed at the end
+        assert score_line(score_vehicles(bag)[0]) in p.stdout.strip().splitlines()[-3:]   # the launch's last lines
     # rmfc score finds the vehicles by itself: a fleet's root or one vehicle's bag, no --namespace
     for where, found in ((root, ["/uav1", "/uav2", "/uav3"]), (root / "uav2", ["/uav2"])):
         p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "score", "--json", str(where)],

@@ -87,14 +87,17 @@ def close_nodes(ex, nodes, context=None) -> None:
 
 
 @contextmanager
-def no_collection_in_flight():
+def no_collection_in_flight(resume: bool = True):
     """No cyclic garbage collection while the nodes spin: everything built so far
     (modules, nodes, parameters) is collected once and frozen out of the collector's
-    generations, and the collector is off until the end, when it is turned back on,
-    unfrozen and run (many runs in one process, tests and rmfc table workers, free their
-    nodes' cycles between flights). Measured: a full collection at start-up size pauses
-    15-20 ms, a missed 10 ms period in realtime; what the loop allocates is freed by
-    reference counting (messages are refilled, not built, each period)."""
+    generations, and the collector is off until the end. Measured: a full collection at
+    start-up size pauses 15-20 ms, a missed 10 ms period in realtime; what the loop
+    allocates is freed by reference counting (messages are refilled, not built, each
+    period). resume: at the end, the collector on again and the frozen objects back in its
+    generations, for a process that flies again (tests, rmfc table workers: the caller
+    collects once its nodes are destroyed); a node's process, which ends with its flight,
+    leaves it off through its teardown (a collection of the middleware's objects there was
+    the one segfault seen in destroy_node)."""
     was = gc.isenabled()
     gc.collect()
     gc.freeze()
@@ -102,10 +105,10 @@ def no_collection_in_flight():
     try:
         yield
     finally:
-        if was:
-            gc.enable()
-        gc.unfreeze()
-        gc.collect()
+        if resume:
+            if was:
+                gc.enable()
+            gc.unfreeze()
 
 
 @contextmanager
@@ -225,7 +228,7 @@ def run_node(cls, args=None) -> int:
         scheduling = RealtimeScheduling.of_node(node)
         for note in scheduling.apply():
             node.get_logger().warn(note)
-        with no_collection_in_flight():
+        with no_collection_in_flight(resume=False):
             while rclpy.ok() and not getattr(node, "done", False) and interrupts.got is None:
                 ex.spin_once(timeout_sec=0.1)
         if interrupts.got is not None and hasattr(node, "interrupted"):

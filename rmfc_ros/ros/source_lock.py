@@ -168,11 +168,13 @@ class Attributed:
     """Subscribe `on_message(cdr bytes, publisher GID or None)` to `topic`: every message
     with the GID of its publisher (module doc), None where none can be named (the twin
     missed it and the topic has several publishers). patience [s]: how long a doorbell
-    message waits for the twin's copy (a rare wait). kwargs go to the doorbell's
-    create_subscription (event callbacks)."""
+    message waits for the twin's copy (a rare wait). wanted(cdr bytes) -> bool: which
+    messages to attribute at all (default every one); the others come with None at once.
+    kwargs go to the doorbell's create_subscription (event callbacks)."""
 
-    def __init__(self, node, msg_type, topic: str, qos, on_message, patience: float = 1e-3, **kwargs):
-        self.node, self.msg_type, self.on_message = node, msg_type, on_message
+    def __init__(self, node, msg_type, topic: str, qos, on_message, patience: float = 1e-3, wanted=None,
+                 **kwargs):
+        self.node, self.msg_type, self.on_message, self.wanted = node, msg_type, on_message, wanted
         self._tries = max(1, int(round(patience / 50e-6)))
         self.topic = topic
         self._senders = OrderedDict()   # cdr bytes -> GIDs of the twin's copies not yet matched
@@ -196,6 +198,9 @@ class Attributed:
 
     def _ring(self, data) -> None:
         data = bytes(data)
+        if self.wanted is not None and not self.wanted(data):
+            self.on_message(data, None)
+            return
         gid = self._attribute(data)
         if gid is None:      # the twin's copy a few microseconds behind the doorbell's
             for _ in range(self._tries):

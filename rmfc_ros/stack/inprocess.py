@@ -14,6 +14,7 @@
 """A flight's nodes in one process on one executor, lockstep or realtime, recorded (`rmfc run`)."""
 from __future__ import annotations
 
+import gc
 import sys
 import time
 from pathlib import Path
@@ -78,6 +79,7 @@ def run_stack(flight: Flight, bag: str | Path, wall_timeout: float = 600.0, star
                       "counts": dict(recorder.writer.counts), "recorder": recorder.summary()}
         finally:
             close_nodes(ex, nodes, ctx)
+            gc.collect()         # the flight's cycles, once its nodes are destroyed (no_collection_in_flight)
         check_interrupt()        # a Ctrl-C during the teardown still ends the command as interrupted
         return result
 

@@ -66,6 +66,7 @@ ARRAY_TYPES = ("tf2_msgs/msg/TFMessage", "visualization_msgs/msg/MarkerArray")
 
 PROGRESS_EVERY = 10
 END_GRACE = 1.0   # [s] stop_with_plant: wall time after the plant's outcome to take its last messages
+LINGER_MIN = 0.5  # [s] after a signal, how long the recorder waits for the plant's outcome whatever the graph says
 SAMPLE_TOPICS = ("/clock", "odom", "ground_truth/odom", "reference", "disturbance", "cmd_wrench",
                  "ground_truth/disturbance", "ground_truth/cmd_wrench")
 
@@ -112,22 +113,24 @@ class RecorderNode(Node):
         self._outcome_at = None        # wall time the plant's outcome was heard
         self._plant_samples = None
         self._plant = f"{ns}/plant_node"
+        self._plant_key = self._plant.encode()
         wall = WallClock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.25, self.name_publishers, clock=wall)
         if self.stop_with_plant:
             self.create_subscription(DiagnosticArray, "diagnostics", self.on_diagnostics, LATCHED_MANY_QOS)
             self.create_timer(0.05, self.check_end, clock=wall)
         self.plant_outcome = False   # the plant's outcome is in the bag
-        self.status_owner = {}   # status name -> GID of the publisher that first sent it
-        self.forged = {}         # status name -> its statuses refused: another publisher's
+        self._linger_from = None     # wall time [s] linger() was first asked
+        self.status_owner, self.forged = {}, {}   # status name -> the GID its statuses come from; refused ones
         self.diagnostics = None
         for t, tname in topics.items():
             write = self._writer_for(names[t], tname in ARRAY_TYPES)
             if t == "diagnostics":     # each status only from the publisher that first sent its name
-                # a copy the twin has not yet is waited for up to 2 ms: the recorder must keep up with
-                # every status, each node's writer keeping only its newest (HEALTH_QOS)
+                # only the plant's statuses (the verdict) are attributed: with all of them the recorder
+                # fell behind a flood on another topic and lost a message
                 self.diagnostics = Attributed(self, DiagnosticArray, t, LATCHED_MANY_QOS, self._status_writer(write),
-                                              patience=0.002, event_callbacks=self._events(names[t]))
+                                              patience=0.002, wanted=self._verdict_bearing,
+                                              event_callbacks=self._events(names[t]))
                 continue
             # /clock takes qos_overrides (qos.clock_subscription): best effort in realtime
             qos = (overridable(LOOP_QOS) if t == "/clock" else
@@ -192,12 +195,20 @@ class RecorderNode(Node):
                 progress.publish(msg)
         return cb
 
+    def _verdict_bearing(self, data: bytes) -> bool:
+        """Might this diagnostics message (CDR) carry a status of this vehicle's plant?"""
+        return self._plant_key in data
+
     def _status_writer(self, write):
-        """The diagnostics writer: a status goes into the bag only from the publisher that
-        first sent a status of its name (a node's Health publisher: its GID, for the node's
-        life). A node that takes a dead plant's name cannot put a verdict in the bag: its
-        statuses are refused, counted (rmfc.forged_statuses) and warned once."""
+        """The diagnostics writer: a plant's status goes into the bag only from the
+        publisher that first sent a status of its name (its Health publisher: its GID, for
+        the node's life). A node that takes a dead plant's name cannot put a verdict in the
+        bag: its statuses are refused, counted (rmfc.forged_statuses) and warned once. The
+        other nodes' statuses are written as they come."""
         def on_status(data: bytes, gid) -> None:
+            if not self._verdict_bearing(data):
+                write(data)
+                return
             array = deserialize_message(data, DiagnosticArray).status
             names = [st.name for st in array]
             forged = [n for n in names if n in self.status_owner and self.status_owner[n] != gid]
@@ -218,13 +229,19 @@ class RecorderNode(Node):
         return on_status
 
     def linger(self) -> bool:
-        """After SIGINT or SIGTERM (run_node): keep taking messages while the plant is still
-        in the graph and its outcome is not in the bag yet. A launch's Ctrl-C signals every
-        node at once, and the recorder that closed first left a bag with no outcome."""
+        """After SIGINT or SIGTERM (run_node): keep taking messages until the plant's outcome
+        is in the bag, while the plant is still in the graph (and LINGER_MIN s in any case:
+        its last status may still be on its way as it leaves). A launch's Ctrl-C signals
+        every node at once, and the recorder that closed first left a bag with no outcome."""
+        if self.plant_outcome:
+            return False
+        now = time.monotonic()
+        self._linger_from = self._linger_from or now
+        if now - self._linger_from < LINGER_MIN:
+            return True
         plant = self._plant.rsplit("/", 1)
-        there = (plant[1], plant[0] or "/") in {(n, ns.rstrip("/") or "/") for n, ns in
-                                                self.get_node_names_and_namespaces()}
-        return there and not self.plant_outcome
+        return (plant[1], plant[0] or "/") in {(n, ns.rstrip("/") or "/") for n, ns in
+                                               self.get_node_names_and_namespaces()}
 
     def on_write_error(self, why: str) -> None:
         self.get_logger().error(f"bag write failed ({why}): the flight goes on unrecorded; what was written "
