@@ -807,6 +807,7 @@ def test_a_killed_controller_ends_a_lockstep_run_failed_within_2_s_naming_it(tmp
     assert s["outcome_kind"] == "infrastructure failure"
 
 
+@pytest.mark.wallclock     # the first plant must discover the second within its 3.5 s in the graph
 def test_a_second_plant_is_refused_in_one_line_and_ends_the_first_run(tmp_path):
     procs_of_attack = {}
 

@@ -159,6 +159,11 @@ class RecorderNode(Node):
         publishers matched: how many at once at most, and their node names (the graph's, at
         each match: a publisher's endpoint is in it before its first message can come)."""
         def on_lost(status) -> None:
+            if topic.endswith("/diagnostics"):
+                # each node's writer keeps only its newest status (HEALTH_QOS): one it replaced
+                # before the recorder took it is state superseded, not a sample lost; counted
+                self.health.count(f"statuses superseded (rmw) on {topic}", status.total_count_change)
+                return
             self.lost += status.total_count_change
             self.health.count(f"messages lost (rmw) on {topic}", status.total_count_change)
             self.get_logger().warn(f"rmw lost {status.total_count_change} message(s) on {topic}")
