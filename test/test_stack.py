@@ -301,8 +301,11 @@ def test_realtime_mode_steps_on_the_wall_clock_and_every_sample_is_answered(tmp_
     run = run_processes if processes else run_stack
     # the control stack alone: viz_node's sixth process takes a share of the two cores
     # (with it, 45 of 301 commands came after their next tick across processes; README Speed)
-    # at SCHED_FIFO, as a realtime flight beside other work flies (test_realtime.py)
-    info = run(Flight(duration=3.0, mode="realtime", viz=False, realtime_priority=20), tmp_path / "rt")
+    # across processes at SCHED_FIFO, as a realtime flight beside other work flies
+    # (test_realtime.py); in this process at normal priority: the test runner's own threads
+    # would go to FIFO with the flight's
+    info = run(Flight(duration=3.0, mode="realtime", viz=False, realtime_priority=20 if processes else 0),
+               tmp_path / "rt")
     assert info["done"] and info["steps"] == 300
     ticks = np.array(info["publish_times"])
     # the plant advanced by its 100 Hz timer, not as fast as the loop could go. When the VM
