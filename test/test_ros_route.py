@@ -248,10 +248,10 @@ def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_pat
     controller handing the vehicle to the plant's failsafe: the launch then fails."""
     _, env = colcon_install
     bag = tmp_path / "rt"
-    # each ros2 CLI start-up takes most of a core for a second: on 2 cores that can starve the
-    # realtime controller past the plant's 0.2 s command timeout, so this flight allows 1 s
+    # at priority the ros2 CLI start-ups beside the flight (most of a core for a second each)
+    # cannot starve it; the params file's command timeout is the one the failsafe names
     params = tmp_path / "plant.yaml"
-    params.write_text("plant_node:\n  ros__parameters:\n    command_timeout: 1.0\n")
+    params.write_text("plant_node:\n  ros__parameters:\n    command_timeout: 0.5\n")
     # the /tf listener is up before the flight is: its first transform is sample 0's
     echo = subprocess.Popen(["ros2", "topic", "echo", "--once", "--timeout", "90", "/tf", "tf2_msgs/msg/TFMessage"],
                             env={**env, "ROS_DOMAIN_ID": os.environ["ROS_DOMAIN_ID"]}, stdout=subprocess.PIPE,
@@ -259,7 +259,7 @@ def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_pat
     time.sleep(3.0)
     with open(tmp_path / "launch.log", "w") as log:
         launch = start(env, "ros2", "launch", "rmfc_ros", "sim.launch.py", "scenario:=basic", "mode:=realtime",
-                       "duration:=30.0", f"bag:={bag}", f"params_file:={params}", log=log)
+                       "duration:=30.0", "realtime_priority:=20", f"bag:={bag}", f"params_file:={params}", log=log)
         try:
             tf, _ = echo.communicate(timeout=100)   # the flight is on
             on = time.monotonic()
@@ -289,12 +289,12 @@ def test_a_realtime_flight_through_the_cli_tools(colcon_install, domain, tmp_pat
                 interrupt(launch)
     assert rc != 0, (tmp_path / "launch.log").read_text()
     s = score_bag(bag)
-    assert s["outcome"] == "failed" and "failsafe" in s["reason"] and "for 1.0 s" in s["reason"]   # the params file
+    assert s["outcome"] == "failed" and "failsafe" in s["reason"] and "for 0.5 s" in s["reason"]   # the params file
     series = bag_series(bag)
     t, q, cmd = series["t"], series["q_true"], series["cmd"]
     tilt = np.hypot(q[:, 3], q[:, 4])
-    # to the last command the controller sent: the failsafe comes command_timeout (1 s) later
-    after = (t > t_set + 0.5) & (t < float(s["failsafe_t"]) - 1.0)
+    # to the last command the controller sent: the failsafe comes command_timeout (0.5 s) later
+    after = (t > t_set + 0.5) & (t < float(s["failsafe_t"]) - 0.5)
     # where the controller kept up: the plant holds the last command while none newer has
     # come (up to command_timeout), and a command held through a stall of the controller
     # (a CLI start-up taking the cores) tilts the vehicle as no bound can; those stretches
