@@ -153,6 +153,17 @@ def test_a_shorter_table_flies_its_duration_and_is_never_set_beside_table_3(tmp_
     assert bad.returncode == 2 and "duration must be" in bad.stderr and "Traceback" not in bad.stderr
 
 
+def test_a_table_whose_panel_lost_every_flight_is_written_with_that_panel_saying_so(tmp_path):
+    """R-MFC with eq. 8 as printed loses every flight under eq. 38's gust: the table and its
+    box plot are written (the panel says every flight was lost), and nothing is a traceback."""
+    p = rmfc("table", "--headless", "--runs", "1", "--controllers", "rmfc", "--scenarios", "wind",
+             "--profiles", "as printed", "--noise-levels", "--out", str(tmp_path))
+    assert p.returncode == 0 and "Traceback" not in p.stderr, p.stderr[-2000:]
+    (cell,) = json.loads((tmp_path / "table.json").read_text())["cells"]
+    assert cell["failure_rate"] == 1.0
+    assert (tmp_path / "plots" / "box_as_printed.png").stat().st_size > 0
+
+
 def test_ros_table_values_equal_rmfc_score_on_its_bags_and_the_headless_flight(tmp_path):
     out = tmp_path / "t"
     args = ("--scenarios", "payload", "--controllers", "bs", "rmfc", "--runs", "2", "--profiles", "full",

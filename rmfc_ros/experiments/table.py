@@ -168,7 +168,8 @@ def _through_ros(ros: list[dict]) -> list[str]:
 
 def box_plots(runs: list[dict], out: Path) -> list[Path]:
     """plots/box_<profile>.png: per scenario a panel, per controller a box of the ISEs
-    of its flights that were not lost (stats.lost; their count in the tick label)."""
+    of its flights that were not lost (stats.lost; their count in the tick label). A panel
+    whose flights were all lost has no box and says so (a log axis needs a value)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -187,7 +188,10 @@ def box_plots(runs: list[dict], out: Path) -> list[Path]:
                 ticks.append(label(c) + (f"\n{len(rs) - len(ok)} lost" if len(ok) < len(rs) else ""))
             ax.boxplot(data)
             ax.set_xticks(range(1, len(laws) + 1), ticks, rotation=60, fontsize=7)
-            ax.set_yscale("log")
+            if np.isfinite(np.concatenate(data)).any():
+                ax.set_yscale("log")
+            else:
+                ax.text(0.5, 0.5, "every flight lost", transform=ax.transAxes, ha="center", fontsize=8)
             ax.set_title(s, fontsize=9)
             ax.grid(alpha=0.3, axis="y")
         axes[0][0].set_ylabel("ISE [m² s]")
