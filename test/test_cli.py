@@ -73,6 +73,14 @@ def test_unknown_scenario_is_a_clear_error():
     assert "unknown scenario 'windy'" in p.stderr and "Traceback" not in p.stderr
 
 
+def test_a_usage_error_is_one_line_naming_the_help():
+    for args, what in ((("table", "--out", "x", "--controllers", "foo"), "invalid choice: 'foo'"),
+                       (("run", "--duration", "x"), "invalid float value: 'x'"), ((), "required: command")):
+        p = rmfc(*args)
+        (line,) = p.stderr.strip().splitlines()
+        assert p.returncode == 2 and what in line and line.endswith("--help` lists the options)"), p.stderr
+
+
 def test_bad_gains_file_is_a_clear_error(tmp_path):
     bad = tmp_path / "g.yaml"
     bad.write_text("rmfc:\n  K_ES: [1, 2, 3]\n")

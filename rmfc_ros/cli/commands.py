@@ -406,8 +406,17 @@ def _study_parsers(sub) -> None:
     t.set_defaults(func=cmd_table)
 
 
+class _Parser(argparse.ArgumentParser):
+    """A usage error in one line, naming where the options are (argparse prints the whole
+    usage first, 9 lines for `rmfc table`); exit code 2 as argparse's. The subcommands'
+    parsers are of this class too (add_subparsers makes them of the parent's)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (`{self.prog} --help` lists the options)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="rmfc", description="Fly, record, score and compare quadrotor control laws "
+    p = _Parser(prog="rmfc", description="Fly, record, score and compare quadrotor control laws "
                                 "(R-MFC of Bouzid et al. 2017, MFC, backstepping, ...) headless or through the ROS 2 "
                                 "nodes. `rmfc COMMAND --help` says more.")
     sub = p.add_subparsers(dest="command", required=True)
