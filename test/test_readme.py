@@ -89,4 +89,4 @@ def test_the_readme_ros_route_runs_as_written(tmp_path, domain):
     assert (ws / "install" / "rmfc_ros" / "lib" / "rmfc_ros" / "plant_node").exists()
     assert "Summary:" in out and "0 errors, 0 failures" in out
     line = next(ln for ln in p.stdout.splitlines() if ln.startswith("bags/wind-rmfc: ISE="))
-    assert "(501 samples, 5.00 s)" in line and "Caught exception in launch" not in out
+    assert "(1501 samples, 15.00 s)" in line and "Caught exception in launch" not in out

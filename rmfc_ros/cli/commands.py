@@ -417,8 +417,8 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="rmfc", description="Fly, record, score and compare quadrotor control laws "
-                                "(R-MFC of Bouzid et al. 2017, MFC, backstepping, ...) headless or through the ROS 2 "
-                                "nodes. `rmfc COMMAND --help` says more.")
+                "(R-MFC of Bouzid et al. 2017, MFC, backstepping, ...) headless or through the ROS 2 "
+                "nodes. `rmfc COMMAND --help` says more.")
     sub = p.add_subparsers(dest="command", required=True)
     _run_parser(sub)
     _offline_parsers(sub)
