@@ -418,6 +418,38 @@ def test_a_bag_cut_short_reads_up_to_its_last_chunk(rmfc_bag, tmp_path):
     assert s["truncated"] and s["t_end"] < 40.0
 
 
+STALLED_TEARDOWN = """
+import re, sys
+from rclpy.node import Node
+from rmfc_ros.ros.lifetime import run_node
+
+class Stalled(Node):
+    def __init__(self):
+        super().__init__("stalled")
+        self.done = True          # its flight is over at once: straight to the teardown
+
+    def destroy_node(self):
+        # holds the GIL for ages, as Fast DDS's rmw_destroy_node was seen to, spinning
+        re.match(r"(a+)+$", "a" * 64 + "b")
+
+sys.exit(run_node(Stalled))
+"""
+
+
+def test_a_teardown_that_stalls_holding_the_gil_still_ends_the_process(domain):
+    """A node whose middleware teardown spins with the GIL held (no Python thread can run:
+    the teardown's own timer neither) exits within seconds, saying where it stood; it
+    spun at 100 % of a core for minutes, orphaned, after its launch was gone."""
+    p = subprocess.Popen([sys.executable, "-c", STALLED_TEARDOWN], stderr=subprocess.PIPE, text=True)
+    try:
+        _, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    assert p.returncode == 1 and "Timeout" in err and "destroy_node" in err, err
+
+
 @pytest.mark.wallclock
 def test_a_node_that_ignores_sigint_is_killed_after_the_shutdown_timeout(capfd):
     from rmfc_ros.stack.processes import stop_processes

@@ -16,6 +16,7 @@ bounded teardown), and how a run's nodes leave the graph."""
 from __future__ import annotations
 
 import ctypes
+import faulthandler
 import gc
 import os
 import signal
@@ -36,6 +37,8 @@ from rmfc_ros.ros.realtime import RealtimeScheduling
 # this long [s]; Fast DDS was seen to spin in rmw_destroy_node for over 40 s after a
 # peer vanished, so a node that must exit does so without it (README "Shutdown").
 TEARDOWN_TIMEOUT = 0.4
+# a teardown stalled with the GIL held ends this much later (_bounded_teardown) [s]
+STALL_EXIT = 3.0
 # [s] after a signal, how long a node with a linger() (the recorder) may keep spinning for it
 LINGER = 1.5
 
@@ -140,7 +143,11 @@ def signals_between_spins():
 
 
 def _bounded_teardown(ex, node, rc: int, name: str) -> None:
-    """close() the node, then shut the middleware down within TEARDOWN_TIMEOUT or _exit(rc)."""
+    """close() the node, then shut the middleware down within TEARDOWN_TIMEOUT or _exit(rc).
+    A stall inside the middleware that holds the GIL (seen: destroy_node spinning at 100 %
+    of a core for minutes, the timer below never running) is ended by faulthandler's
+    watchdog, a C thread that needs no GIL: it prints where the process stood and exits 1
+    (STALL_EXIT s later)."""
     close = getattr(node, "close", None) if node is not None else None
     if close:
         close()       # what must not be lost is written before anything can stall
@@ -153,12 +160,14 @@ def _bounded_teardown(ex, node, rc: int, name: str) -> None:
     t = threading.Timer(TEARDOWN_TIMEOUT, stalled)
     t.daemon = True
     t.start()
+    faulthandler.dump_traceback_later(STALL_EXIT, exit=True)
     if ex is not None:
         ex.shutdown(timeout_sec=TEARDOWN_TIMEOUT)
     if node is not None:
         node.destroy_node()
     if rclpy.ok():
         rclpy.shutdown()
+    faulthandler.cancel_dump_traceback_later()
     t.cancel()
 
 
