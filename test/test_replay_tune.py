@@ -37,9 +37,14 @@ def short_bag(tmp_path_factory):
     return bag
 
 
-def _wait_matched(ex, rep, timeout=10.0):
+def _wait_matched(ex, rep, node, timeout=30.0):
+    """Until the replay's publishers and `node`'s subscriptions to them have matched, both
+    sides: a subscription that has not yet seen its publisher drops what comes first
+    (a recorder missed stamp 0's message on a loaded machine)."""
+    subs = [s for s in node.subscriptions if s.topic_name in rep.pubs]
     end = time.monotonic() + timeout
-    while time.monotonic() < end and not rep.matched():
+    while not (rep.matched() and all(s.get_publisher_count() >= 1 for s in subs)):
+        assert time.monotonic() < end, "the replay's publishers and the node never matched"
         ex.spin_once(timeout_sec=0.05)
 
 
@@ -61,7 +66,7 @@ def test_controller_driven_by_replayed_odometry_repeats_its_commands(short_bag):
         ex = SingleThreadedExecutor(context=ctx)
         ex.add_node(ctrl)
         ex.add_node(player)
-        _wait_matched(ex, rep)
+        _wait_matched(ex, rep, ctrl)
 
         def wait_for(ns):   # as fast as the controller takes them, open loop
             end = time.monotonic() + 5
@@ -89,7 +94,7 @@ def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
         ex = SingleThreadedExecutor(context=ctx)
         ex.add_node(rec)
         ex.add_node(player)
-        _wait_matched(ex, rep)
+        _wait_matched(ex, rep, rec)
         # a stamp is ~13 messages (the loop's and viz_node's): each stamp is spun until the
         # recorder's callbacks took every one of them, or it falls behind the reliable queues'
         # depth of 100 and loses samples (spinning a fixed 40 times a stamp took 56 s)
@@ -118,8 +123,15 @@ def test_replayed_bag_recorded_again_scores_the_same(short_bag, tmp_path):
         rep.play(rate=0, after_each=taken_up_to)
     finally:
         close_nodes(ex, nodes, ctx)    # the recorder closes its bag
-    assert score_bag(tmp_path / "again")["ise"] == pytest.approx(score_bag(short_bag)["ise"], rel=1e-12)
-    assert rec.writer.counts == {t: n for t, n in rec.writer.counts.items()}  # closed cleanly
+    again, first = score_bag(tmp_path / "again"), score_bag(short_bag)
+    assert again["ise"] == pytest.approx(first["ise"], rel=1e-12)
+    # the plant's verdict is replayed too (diagnostics go out transient local, as the nodes
+    # publish them: volatile, the recorder matched none), and it is not taken as a flight's:
+    # the player, not a plant, published it
+    assert (first["outcome"], first["complete"], again["outcome"]) == ("completed", True, "completed")
+    assert again["problems"] == ["/player published diagnostics with no status of its own: "
+                                 "the run's outcome may not be the plant's"]
+    assert not again["truncated"] and (tmp_path / "again" / "metadata.yaml").exists()   # closed cleanly
     assert rec.count("/odom") == 1501
 
 

@@ -47,7 +47,7 @@ VIEW_TOPICS = {
     "/tf": "tf2_msgs/msg/TFMessage",
     "/tf_static": "tf2_msgs/msg/TFMessage",
 }
-LATCHED_TOPICS = ("reference_path", "/tf_static")
+LATCHED_TOPICS = ("reference_path", "/tf_static", "diagnostics")
 # /clock as rclcpp's ClockQoS publishes it (best effort, keep last 1): what `ros2 bag play
 # --clock` sends (the plant publishes /clock reliable, which any subscriber matches). A
 # subscriber takes it with qos_overrides./clock.subscription.reliability:=best_effort.

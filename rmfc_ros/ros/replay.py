@@ -69,9 +69,13 @@ class Replayer:
 
     def matched(self) -> bool:
         """Every publisher has a subscriber and is matched with each one the ROS graph
-        shows: a volatile subscriber matched later loses what came before."""
+        shows: a volatile subscriber matched later loses what came before. The replay's own
+        /clock waits only for the subscribers there are (no node may run on sim time)."""
         for topic, p in self.pubs.items():
-            if p.get_subscription_count() < max(1, self.node.count_subscribers(topic)):
+            wanted = self.node.count_subscribers(topic)
+            if not (topic == "/clock" and self.own_clock):
+                wanted = max(1, wanted)
+            if p.get_subscription_count() < wanted:
                 return False
         return True
 
