@@ -31,14 +31,15 @@ import sys
 import time
 from pathlib import Path
 
-from rmfc_ros.bag.mcap_io import bags_under
+from rmfc_ros.bag.mcap_io import bags_under, check_new_bag
 from rmfc_ros.core import disturbances
 from rmfc_ros.core.control.factory import controllers
-from rmfc_ros.core.flight import MODES, Flight
+from rmfc_ros.core.flight import EXTERNAL, EXTERNAL_WAIT, MODES, Flight
 from rmfc_ros.core.scenario import available_scenarios
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, available_trajectories
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, PLANTS, available_vehicles, load_vehicle
+from rmfc_ros.experiments import conformance as cf
 from rmfc_ros.experiments import single
 from rmfc_ros.experiments.runs import DEFAULT_RUNS, DEFAULT_SEED, NOISE_LEVELS, NOISE_RUNS, PROFILES, TABLE_SCENARIOS
 from rmfc_ros.experiments.score import score_bag, score_line, score_vehicles
@@ -62,15 +63,18 @@ def flight_of(args, **extra) -> Flight:
     if getattr(args, "estimator", None):
         opts["estimator_mode"] = args.estimator
     seed = args.seed if args.command == "run" else None     # table's and tune's --seed draw, not noise
-    return Flight(scenario=getattr(args, "scenario", "basic"), controller=getattr(args, "controller", "rmfc"),
+    fields = dict(scenario=getattr(args, "scenario", "basic"), controller=getattr(args, "controller", "rmfc"),
                   vehicle=args.vehicle or "", plant=args.plant, trajectory=args.trajectory, options=opts,
                   noise_seed=-1 if seed is None else seed, viz=not getattr(args, "no_viz", False),
-                  mode=getattr(args, "mode", "lockstep"), realtime_priority=getattr(args, "realtime_priority", 0),
-                  **extra)
+                  mode=getattr(args, "mode", "lockstep"), realtime_priority=getattr(args, "realtime_priority", 0))
+    return Flight(**{**fields, **extra})
 
 
 def cmd_run(args) -> int:
-    flight = flight_of(args, gains_file=args.gains or "", duration=args.duration)
+    external = {"controller": EXTERNAL} if args.external_controller else {}
+    if external and args.headless:
+        raise ConfigError("--external-controller flies through ROS: not with --headless")
+    flight = flight_of(args, gains_file=args.gains or "", duration=args.duration, **external)
     if args.gains:
         flight.gains()      # a bad file is refused before anything flies
     where = f"scenario={flight.scenario} controller={flight.controller} vehicle={flight.vehicle} " \
@@ -86,6 +90,10 @@ def cmd_run(args) -> int:
         return 1 if r["diverged"] else 0
     from rmfc_ros.experiments import ros_route  # deferred: `run --headless` runs without ROS
     bag = Path(args.bag) if args.bag else ros_route.default_bag(flight)
+    if flight.external:
+        print(f"rmfc: waiting up to {EXTERNAL_WAIT:g} s for your controller: one node subscribing odom and "
+              "reference, publishing cmd_wrench stamped with each odom's stamp (docs/controller-contract.md)",
+              file=sys.stderr, flush=True)
     got = ros_route.fly_one(flight, bag, args.processes, tuple(args.params_file or ()))
     r, s = got["run"], got["score"]
     if s is None:
@@ -101,6 +109,37 @@ def cmd_run(args) -> int:
         print(f"rmfc: the law lost the flight: {'; '.join(s['lost'])}", file=sys.stderr)
         return 1
     return 0
+
+
+def cmd_check(args) -> int:
+    """Exit 0 only if every flight of the battery flew complete with no contract breach."""
+    command = args.command_line[1:] if args.command_line[:1] == ["--"] else args.command_line
+    if not command:
+        raise ConfigError("no controller to check: rmfc check [OPTIONS] -- COMMAND (e.g. -- python my_node.py)")
+    out = Path(args.out or f"bags/check-{time.strftime('%Y%m%d-%H%M%S')}")
+    check_new_bag(out)
+    out.mkdir(parents=True, exist_ok=True)
+    names, modes = args.flights, args.modes
+    load_vehicle(args.vehicle or DEFAULT_VEHICLE)       # a bad name is refused before anything starts
+    print(f"rmfc check: {' '.join(command)}: {len(names) * len(modes)} flights ({', '.join(names)}; "
+          f"{', '.join(modes)}), bags in {out}", flush=True)
+    scores, broke = cf.built_in_scores(names, out, args.vehicle or ""), 0
+    for name in names:
+        for mode in modes:
+            got = cf.fly_checked(command, name, mode, out, args.vehicle or "", args.realtime_priority, args.timeout)
+            s = got.score
+            beside = ", ".join(f"{law} {ise:.6f}" for law, ise in scores[name].items())
+            late = f", {s['deadline_misses']} periods late" if s and mode == "realtime" else ""
+            flown = f"ISE={s['ise']:.6f} m^2 s ISCI={s['isci']:.3f} N^2 s{late}" if s else "no score"
+            verdict = "conforms" if not got.findings else f"{len(got.findings)} finding(s)"
+            print(f"{name} {mode}: {flown} (built-in ISE: {beside}): {verdict}", flush=True)
+            for f in got.findings:
+                print(f"  - {f.line()}", flush=True)
+            broke += bool(got.findings)
+    total = len(names) * len(modes)
+    print(f"rmfc check: {'every flight conforms' if not broke else f'{broke} of {total} flights broke the contract'}"
+          f" (bags and the controller's logs in {out})")
+    return 1 if broke else 0
 
 
 def _bags(paths) -> list:
@@ -319,11 +358,33 @@ def _run_parser(sub) -> None:
     r.add_argument("--realtime-priority", type=int, default=0, metavar="N",
                    help="SCHED_FIFO priority of the plant (1-98), the other nodes just below it, memory locked; "
                         "0 (default) = normal scheduling. Refused by the OS: one line, and the run goes on")
+    r.add_argument("--external-controller", action="store_true",
+                   help="your own controller node commands the vehicle: everything else starts and waits for it "
+                   "(docs/controller-contract.md)")
     r.add_argument("--executor", choices=EXECUTORS, default=None, help=EXECUTOR_HELP)
     r.add_argument("--no-viz", action="store_true", help="without viz_node (TF, paths, markers: 1.3x a lockstep step)")
     r.add_argument("--params-file", action="append", help="a ROS params file (keyed /**) every node "
                    "reads, under the run's own flags; repeatable")
     r.set_defaults(func=cmd_run)
+
+
+def _check_parser(sub) -> None:
+    ch = sub.add_parser("check", help="fly the stack around your own controller node (the command after --) and "
+                        "report every breach of the node contract (docs/controller-contract.md)")
+    ch.add_argument("--flights", nargs="+", default=list(cf.BATTERY), choices=list(cf.BATTERY),
+                    help="the battery's flights (default: all)")
+    ch.add_argument("--modes", nargs="+", default=list(MODES), choices=MODES,
+                    help="time modes (default: both)")
+    ch.add_argument("--vehicle", default=None, help=f"vehicle name or YAML (default {DEFAULT_VEHICLE})")
+    ch.add_argument("--realtime-priority", type=int, default=cf.CHECK_PRIORITY, metavar="N",
+                    help="SCHED_FIFO priority of the realtime flights' plant, your node just below (default "
+                    f"{cf.CHECK_PRIORITY}: a busy machine does not make your node late; 0: normal scheduling)")
+    ch.add_argument("--timeout", type=float, default=None, help="wall seconds a flight may take (default: 60 s "
+                    "plus 5 times its duration); a lockstep flight waits for every command until then")
+    ch.add_argument("--out", default=None, help="directory for the bags and logs (new; default bags/check-<time>)")
+    ch.add_argument("command_line", nargs=argparse.REMAINDER, metavar="-- COMMAND",
+                    help="the command that starts your controller node")
+    ch.set_defaults(func=cmd_check)
 
 
 def _offline_parsers(sub) -> None:
@@ -421,6 +482,7 @@ def build_parser() -> argparse.ArgumentParser:
                 "nodes. `rmfc COMMAND --help` says more.")
     sub = p.add_subparsers(dest="command", required=True)
     _run_parser(sub)
+    _check_parser(sub)
     _offline_parsers(sub)
     _study_parsers(sub)
     return p

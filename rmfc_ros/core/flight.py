@@ -34,6 +34,10 @@ from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import PLANTS, ROTORPY, Vehicle, load_vehicle
 
 MODES = ("lockstep", "realtime")
+# the controller name of a flight whose controller is the user's own node, outside the
+# stack (ROS only, docs/controller-contract.md): no controller_node or estimator_node starts
+EXTERNAL = "external"
+EXTERNAL_WAIT = 300.0   # [s] wall time the plant waits for an external controller to appear
 OPTIONS = tuple(f.name for f in fields(ControlOptions) if f.name != "controller")
 MAX_DURATION = 3600.0      # [s], plant_node's `duration` range
 
@@ -53,7 +57,8 @@ class FrozenDict(dict):
 @dataclass(frozen=True)
 class Flight:
     """scenario, vehicle, trajectory: registered names or YAML (CSV) paths; controller: a
-    registered law; options: ControlOptions fields (estimator_mode, feedforward, ...);
+    registered law, or EXTERNAL (a node of the user's, ROS only: nothing of ours
+    controls, so no gains and no options); options: ControlOptions fields (estimator_mode, feedforward, ...);
     gains_file: a gains YAML ("" = the vehicle's, Vehicle.gains_file, else
     config/gains/<controller>.yaml; `gains_path` is the one that flies, "" the latter);
     duration [s]: 0 = the trajectory's (`seconds` is the resolved one); noise_seed: -1 = the scenario's;
@@ -81,8 +86,11 @@ class Flight:
     gains_path: str = field(init=False, compare=False)
 
     def __post_init__(self):
-        if self.controller not in controllers():
-            raise ConfigError(f"unknown controller {self.controller!r}; registered: {', '.join(controllers())}")
+        if self.controller not in controllers() and not self.external:
+            raise ConfigError(f"unknown controller {self.controller!r}; registered: {', '.join(controllers())}, "
+                              f"or {EXTERNAL} (your own node)")
+        if self.external and (self.options or self.gains_file):
+            raise ConfigError("an external controller has its own gains and options: none can be given here")
         if self.mode not in MODES:
             raise ConfigError(f"mode {self.mode!r} must be one of {MODES}")
         rt = self.realtime_priority
@@ -114,9 +122,21 @@ class Flight:
         if self.plant == "rotorpy" and not body.rotorpy:
             raise ConfigError(f"plant rotorpy flies RotorPy's vehicles (e.g. crazyflie, hummingbird), "
                               f"not {self.vehicle!r}")
-        object.__setattr__(self, "gains_path", self.gains_file or body.gains_file(self.controller))
-        self.control_options()                      # the options name real fields with valid values
+        object.__setattr__(self, "gains_path", "" if self.external else
+                           self.gains_file or body.gains_file(self.controller))
+        if not self.external:
+            self.control_options()                  # the options name real fields with valid values
         object.__setattr__(self, "seconds", float(d) or self.load_trajectory().duration)
+
+    @property
+    def external(self) -> bool:
+        """The controller is the user's own node (EXTERNAL): the stack starts all but it."""
+        return self.controller == EXTERNAL
+
+    def _ours(self) -> None:
+        if self.external:
+            raise ConfigError("an external controller flies only through ROS, as its own node (no headless or "
+                              "batched flight, no gains of ours)")
 
     def replace(self, **changes) -> "Flight":
         """A copy with some fields changed, checked again."""
@@ -125,11 +145,13 @@ class Flight:
     def control_options(self) -> ControlOptions:
         """The options this flight flies with: its own, else its gains file's (or the
         default file's), else the built-in values (control.factory.ControlOptions)."""
+        self._ours()
         return ControlOptions(controller=self.controller, gains_file=self.gains_path or None, **self.options)
 
     def gains(self):
         """The gains of gains_file (the vehicle's when none was given), else the
         controller's default file."""
+        self._ours()
         return load_gains(self.controller, self.gains_path or None)
 
     def load_trajectory(self) -> Trajectory:

@@ -22,7 +22,7 @@ from pathlib import Path
 import rclpy
 from rclpy.parameter import Parameter
 
-from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight import EXTERNAL_WAIT, Flight
 from rmfc_ros.ros import Terminated, default_environment
 from rmfc_ros.ros.lifetime import (
     close_nodes,
@@ -41,10 +41,12 @@ def run_stack(flight: Flight, bag: str | Path, wall_timeout: float = 600.0, star
     """Fly `flight` through the ROS nodes on one executor (lifetime.make_executor),
     recording to `bag`. params_files: ROS params files every node reads (keyed /**),
     under the flight's own parameters. Returns the plant's timing and counters; `done`
-    is False if the nodes never connected (start_timeout) or the run outlived
-    wall_timeout -- never a hang."""
+    is False if the nodes never connected (start_timeout; EXTERNAL_WAIT s more for an
+    external controller) or the run outlived wall_timeout -- never a hang."""
     default_environment()
     executor = executor_kind(executor)   # a bad choice fails before any node or bag exists
+    if flight.external:                  # the plant waits for the user's node, and says why it ended
+        start_timeout += EXTERNAL_WAIT
     file_args = params_file_args(params_files)
     # Ctrl-C and SIGTERM are taken between steps of the run (signals_between_spins), from rclpy's init to
     # the teardown: anywhere in it rclpy may be calling back into Python

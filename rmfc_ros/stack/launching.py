@@ -42,7 +42,7 @@ from lifecycle_msgs.srv import ChangeState, GetState
 
 from rmfc_ros.bag.mcap_io import check_new_bag
 from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER
-from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight import EXTERNAL, EXTERNAL_WAIT, Flight
 from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
 from rmfc_ros.core.validation import ConfigError
@@ -52,7 +52,8 @@ from rmfc_ros.stack.params import checked_params_files, node_params
 # launch argument -> (default, description)
 ARGUMENTS = {
     "scenario": ("basic", "scenario name or YAML (config/scenarios)"),
-    "controller": (DEFAULT_CONTROLLER, "control law (rmfc list controllers)"),
+    "controller": (DEFAULT_CONTROLLER, f"control law (rmfc list controllers), or {EXTERNAL}: your own node "
+                   "commands, everything else starts and waits for it (docs/controller-contract.md)"),
     "mode": ("lockstep", "lockstep (every sample waits for its command) or realtime (100 Hz wall timer)"),
     "realtime_priority": ("0", "SCHED_FIFO priority of the plant (1-98), the other nodes just below it, memory "
                           "locked; 0 = normal scheduling"),
@@ -222,7 +223,8 @@ def flight_actions(v: dict, fleet: dict | None = None, ending: Ending | None = N
     if recorded:
         check_new_bag(bag)
     prefix = f"{v['namespace'].strip('/')}/" if fleet is not None else ""
-    specs = node_params(flight_of(v), bag, frame_prefix=prefix, fleet=fleet)
+    flight = flight_of(v)
+    specs = node_params(flight, bag, frame_prefix=prefix, fleet=fleet)
     files = checked_params_files([v["params_file"]] if v["params_file"] else [])
     ns = v["namespace"]
     managed = _flag(v, "managed")
@@ -247,7 +249,10 @@ def flight_actions(v: dict, fleet: dict | None = None, ending: Ending | None = N
     handlers = [RegisterEventHandler(OnProcessExit(
         target_action=node, on_exit=lambda event, _, name=where + name: ending.exited(name, event.returncode, bag)))
         for name, node in nodes.items()]
-    return [*nodes.values(), *driving, *handlers]
+    told = [LogInfo(msg=f"waiting up to {EXTERNAL_WAIT:g} s for your controller in namespace '{ns or '/'}': one "
+                    "node subscribing odom and reference, publishing cmd_wrench stamped with each odom's stamp "
+                    "(docs/controller-contract.md)")] if flight.external else []
+    return [*told, *nodes.values(), *driving, *handlers]
 
 
 def _drive(node) -> list:

@@ -21,7 +21,7 @@ import yaml
 
 from rmfc_ros.core.control.base import gains_to_dict
 from rmfc_ros.core.control.factory import controller_spec, file_options
-from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight import EXTERNAL_WAIT, Flight
 from rmfc_ros.core.scenario import scenario_to_dict
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle, vehicle_to_dict
@@ -34,7 +34,9 @@ def node_params(flight: Flight, bag, frame_prefix: str = "", fleet: dict | None 
     bag: the recorder's directory, None = no recorder (nothing waits for one); frame_prefix:
     the vehicle's frame ids' prefix (a fleet's uav1/); fleet: the plant's `clock` and
     `fleet` parameters in a fleet (plant_node). A flight with draws flies from files
-    (flight_files)."""
+    (flight_files). An external controller (Flight.external) is the user's node: neither
+    controller_node nor estimator_node starts, and the plant waits for one more odom
+    subscriber and one cmd_wrench publisher (StartGate) up to EXTERNAL_WAIT s."""
     if flight.draws:
         raise ConfigError("a flight with drawn parameters flies through ROS from files: "
                           "rmfc_ros.stack.params.flight_files writes them")
@@ -46,19 +48,22 @@ def node_params(flight: Flight, bag, frame_prefix: str = "", fleet: dict | None 
     clock = {CLOCK_RELIABILITY_PARAMETER: "best_effort"} if flight.mode == "realtime" else {}
     recorded = bag is not None
     nodes = [("recorder_node", {"bag": str(bag), **clock})] if recorded else []
-    nodes += [("trajectory_node", {"trajectory": flight.trajectory, **sim, **clock}),
-              ("controller_node", {**ctrl, **sim})]
+    nodes += [("trajectory_node", {"trajectory": flight.trajectory, **sim, **clock})]
+    if not flight.external:          # else the user's node commands: it subscribes odom as ours do
+        nodes.append(("controller_node", {**ctrl, **sim}))
     if flight.viz:
         nodes.insert(1, ("viz_node", {**sim, "arm": load_vehicle(flight.vehicle).arm or 0.18}))
-    estimated = bool(controller_spec(flight.controller).estimator_modes)
+    estimated = not flight.external and bool(controller_spec(flight.controller).estimator_modes)
     if estimated:
         nodes.append(("estimator_node", {**ctrl, **sim}))
+    # a user starts an external controller by hand: the plant waits for it EXTERNAL_WAIT s
+    waits = {"start_timeout": EXTERNAL_WAIT} if flight.external else {}
     nodes.append(("plant_node", {"scenario": flight.scenario, "vehicle": flight.vehicle, "plant": flight.plant,
                                  "trajectory": flight.trajectory, **frames, "duration": float(flight.duration),
                                  "noise_seed": flight.noise_seed, "mode": flight.mode, "wait_for_recorder": recorded,
                                  "wait_for_nodes": ",".join(name for name, _ in nodes if name != "viz_node"),
                                  # odom subscribers: the recorder if any, the controller, the estimator if any
-                                 "wait_for_subscribers": 1 + recorded + estimated, **(fleet or {})}))
+                                 "wait_for_subscribers": 1 + recorded + estimated, **waits, **(fleet or {})}))
     if flight.realtime_priority:
         for name, params in nodes:
             params["realtime_priority"] = node_priority(name, flight.realtime_priority)

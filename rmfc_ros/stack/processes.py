@@ -28,6 +28,7 @@ from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import PARENT_PID, Terminated, default_environment
 from rmfc_ros.ros.lifetime import executor_kind
+from rmfc_ros.stack.nodes import NODES
 from rmfc_ros.stack.params import node_params, ros_args
 
 try:
@@ -97,14 +98,21 @@ def run_processes(flight: Flight, bag: str | Path, wall_timeout: float = 600.0, 
 
 
 def _wait_for_plant(procs: dict, t0: float, wall_timeout: float) -> int | None:
-    """The plant's exit status, or None: it outlived wall_timeout, or a node refused a
-    parameter (exit 2: no flight). The plant decides how the run ends: a node that dies
-    (a lost controller) is the plant's to handle, and it never hangs (plant_node)."""
-    plant = procs["plant_node"]
+    """The plant's exit status, or None: it outlived wall_timeout, a node refused a
+    parameter (exit 2: no flight), or a process of the user's (an external controller,
+    not a node of NODES) exited and the plant did not end within PLANT_END_WAIT s of it
+    (before the start, it would wait its start_timeout). The plant decides how the run
+    ends: a node of ours that dies (a lost controller) is the plant's to handle, and it
+    never hangs (plant_node)."""
+    plant, outside_gone = procs["plant_node"], None
     while time.monotonic() - t0 < wall_timeout:
         rc = plant.poll()
         if rc is not None or any(p.poll() == 2 for p in procs.values()):
             return rc
+        if outside_gone is None and any(n not in NODES and p.poll() is not None for n, p in procs.items()):
+            outside_gone = time.monotonic()
+        if outside_gone is not None and time.monotonic() - outside_gone > PLANT_END_WAIT:
+            return None
         time.sleep(0.05)
     return None
 
