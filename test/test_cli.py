@@ -303,3 +303,12 @@ def test_ctrl_c_while_rmfc_starts_or_flies_is_one_line_and_exit_130(tmp_path):
         out, err = p.communicate(timeout=30)
         assert p.returncode == 130 and err.strip().splitlines()[-1] == "rmfc: interrupted", (after, err)
         assert "Traceback" not in out + err, (after, err)
+
+
+def test_a_yaml_mistake_is_one_line_naming_its_line_and_column(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("m: 0.4\n  Ix: [1\n")
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "run", "--headless", "--vehicle", str(bad)],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and p.stderr.splitlines() == [
+        f"rmfc: error: vehicle file {bad} is not valid YAML at line 2, column 5: mapping values are not allowed here"]

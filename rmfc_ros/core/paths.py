@@ -33,6 +33,12 @@ def config_dir() -> Path:
         return here
 
 
+def yaml_where(e: Exception) -> str:
+    """ at line L, column C of a PyYAML error (1-based, as editors count), else ""."""
+    mark = getattr(e, "problem_mark", None)
+    return f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+
+
 def read_mapping(path: Path, what: str) -> dict:
     """The mapping a YAML file holds (empty file: {}); ConfigError naming `what` (e.g.
     "scenario file") for unreadable, invalid or non-mapping content."""
@@ -41,7 +47,8 @@ def read_mapping(path: Path, what: str) -> dict:
     except OSError as e:
         raise ConfigError(f"{what} {path}: {e.strerror}") from None
     except yaml.YAMLError as e:
-        raise ConfigError(f"{what} {path} is not valid YAML: {str(e).splitlines()[0]}") from None
+        raise ConfigError(f"{what} {path} is not valid YAML{yaml_where(e)}: "
+                          f"{getattr(e, 'problem', None) or str(e).splitlines()[0]}") from None
     if not isinstance(data, dict):
         raise ConfigError(f"{what} {path} must hold a mapping")
     return data

@@ -195,16 +195,23 @@ def batch_key(flight: Flight) -> tuple:
 
 
 def fly_batch(flights: list[Flight], gains: list | None = None, log: bool = False) -> BatchResult:
-    """Fly Flights as one batch. They share controller, options, trajectory and duration
-    (else ConfigError); gains: one gains object per flight (None: each flight's, Flight.gains)."""
+    """Fly Flights as one batch: one law (two laws are two batches), its options,
+    trajectory and duration shared (else a ConfigError naming what differs); scenarios,
+    vehicles, seeds and draws may differ. gains: one gains object per flight (None: each
+    flight's, Flight.gains)."""
     if not flights:
         raise ConfigError("a batch needs at least one flight")
     if any(f.plant != "paper" for f in flights):
         raise ConfigError("the batched core flies the paper plant; fly another plant's flights one by one "
                           "(experiments.closed_loop.fly)")
-    if len({batch_key(f) for f in flights}) != 1:
-        raise ConfigError("a batch's flights share controller, options (their own or their gains file's), "
-                          "trajectory and duration")
+    keys = {batch_key(f) for f in flights}
+    if len(keys) != 1:
+        differ = [what for what, values in zip(("controller", "options", "trajectory", "duration"), zip(*keys))
+                  if len(set(values)) > 1]
+        laws = sorted({f.controller for f in flights})
+        raise ConfigError(f"a batch flies one law with one set of options, one trajectory and one duration; these "
+                          f"flights differ in {', '.join(differ)}" + (f" ({', '.join(laws)}): fly a batch per law"
+                                                                      if len(laws) > 1 else ""))
     gains = [f.gains() if g is None else g for f, g in zip(flights, gains or [None] * len(flights))]
     first = flights[0]
     return simulate_batch([Case.of(f, g) for f, g in zip(flights, gains)], first.control_options(),

@@ -22,6 +22,7 @@ import yaml
 from rmfc_ros.core.control.base import gains_to_dict
 from rmfc_ros.core.control.factory import controller_spec, file_options
 from rmfc_ros.core.flight import EXTERNAL_WAIT, Flight
+from rmfc_ros.core.paths import yaml_where
 from rmfc_ros.core.scenario import scenario_to_dict
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle, vehicle_to_dict
@@ -128,8 +129,8 @@ def check_params_file(path) -> None:
     try:
         data = yaml.safe_load(Path(path).read_text())
     except yaml.YAMLError as e:
-        where = f" at line {e.problem_mark.line + 1}" if getattr(e, "problem_mark", None) else ""
-        raise ConfigError(f"params file {path}: not YAML ({getattr(e, 'problem', None) or e}{where})") from None
+        raise ConfigError(f"params file {path}: not YAML ({getattr(e, 'problem', None) or e}{yaml_where(e)})") \
+            from None
     if not isinstance(data, dict) or not data:
         got = "an empty file" if data is None else f"a {type(data).__name__}" if data != {} else "{}"
         raise ConfigError(f"params file {path}: must map node names (or /**) to ros__parameters, got {got}")

@@ -96,7 +96,8 @@ class VizNode(Node):
             from tf2_msgs.msg import TFMessage
         except ImportError:
             self.tf_pub = None
-            self.get_logger().info("tf2_msgs is not installed: /tf is off (paths and markers are published)")
+            self.get_logger().info("tf2_msgs is not installed: /tf is off (paths and markers are published; "
+                                   "`make ros2-tools` or a ROS install has it)")
         else:
             self.tf_pub = self.create_publisher(TFMessage, "/tf", LOOP_QOS)
             self._tf = TFMessage(transforms=[TransformStamped()])
