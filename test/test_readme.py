@@ -90,3 +90,16 @@ def test_the_readme_ros_route_runs_as_written(tmp_path, domain):
     assert "Summary:" in out and "0 errors, 0 failures" in out
     line = next(ln for ln in p.stdout.splitlines() if ln.startswith("bags/wind-rmfc: ISE="))
     assert "(1501 samples, 15.00 s)" in line and "Caught exception in launch" not in out
+
+
+def test_the_readme_is_short_and_links_every_docs_page_and_only_what_exists():
+    import re
+    text = (REPO / "README.md").read_text()
+    assert len(text.splitlines()) <= 250
+    links = set(re.findall(r"\]\(([^)#]+)", text))
+    assert {f"docs/{p.name}" for p in (REPO / "docs").glob("*.md")} <= links
+    assert [link for link in links if not link.startswith("http") and not (REPO / link).exists()] == []
+    for page in (REPO / "docs").glob("*.md"):        # what moved there links from where it is now
+        broken = [link for link in re.findall(r"\]\(([^)#]+)", page.read_text())
+                  if not link.startswith("http") and not (page.parent / link).exists()]
+        assert broken == [], page.name
