@@ -38,7 +38,7 @@ def cases(controller, kind):
         sc = scenario_from_dict({"name": kind, "seed": 10 + i, "payload_mass_factor": payload,
                                  "model_inertia_factor": inertia, **DISTURBANCES[kind]})
         tuned = controller_spec(controller).tuned
-        g = type(base)(**{k: tuple(np.asarray(getattr(base, k)) * (1 + 0.05 * i if k in tuned else 1.0))
+        g = type(base)(**{k: (np.asarray(getattr(base, k)) * (1 + 0.05 * i if k in tuned else 1.0)).tolist()
                           for k in vars(base)})
         # the AR.Drone's gains on the F450's 50 ms motor lag near divergence, where rounding
         # parts the routes: the lag has its own test (test_motor_lag_in_a_batch_is_the_scalar_run)

@@ -154,3 +154,57 @@ def test_the_rotorpy_plant_through_the_ros_nodes_equals_headless(tmp_path, domai
     np.testing.assert_allclose(s["q_true"], log.q_true, atol=1e-9, rtol=0)
     np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)
     np.testing.assert_allclose(s["estimate"], log.estimate, atol=1e-9, rtol=0)
+
+
+class OurReference:
+    """A RotorPy trajectory that gives RotorPy's controller our trajectory's samples."""
+
+    def __init__(self, traj):
+        self.traj = traj
+
+    def update(self, t):
+        r = self.traj.sample(t)
+        return {"x": np.array(r.position), "x_dot": np.array(r.velocity), "x_ddot": np.array(r.acceleration),
+                "x_dddot": np.zeros(3), "x_ddddot": np.zeros(3), "yaw": float(r.yaw), "yaw_dot": float(r.yaw_rate),
+                "yaw_ddot": float(r.yaw_acceleration)}
+
+
+def test_se3_without_angular_velocity_feedforward_is_rotorpys_se3control_on_rotorpys_simulator(tmp_path):
+    """RotorPy's published SE(3) gains in RotorPy's own form of the law (SE3Control: e_W = W -
+    (0, 0, psi_d'), no Wd' term): our law with angular_velocity_feedforward 0, on the
+    rotorpy plant, flies the states RotorPy's simulate() flies with RotorPy's SE3Control
+    on the same reference, to 1e-9, over 10 s of the square. With Lee et al.'s feed-forward
+    (the default) the flight differs."""
+    from rotorpy.controllers.quadrotor_control import SE3Control
+
+    from rmfc_ros.core.control.factory import load_gains
+    from rmfc_ros.core.paths import config_dir
+    lee = load_gains("se3", config_dir() / "gains" / "published" / "crazyflie" / "se3.yaml")
+    rotorpys = type(lee)(**{**vars(lee), "angular_velocity_feedforward": 0.0})
+    vehicle, scenario = load_vehicle("rotorpy:crazyflie"), scenario_from_dict({"name": "calm"})
+    flight = Flight(plant="rotorpy", vehicle="crazyflie", controller="se3", duration=10.0)
+    traj = flight.load_trajectory()
+
+    def ours(gains):
+        sim = Simulator(scenario, vehicle, 0.01, "rotorpy")
+        side = ControlSide(scenario, flight.control_options(), gains, vehicle)
+        states = [dict(sim.plant.rp)]
+        for _ in range(1000):
+            odom, _ = sim.measure()
+            cmd, _, _ = side.step(odom, traj.sample(sim.t))
+            sim.step(cmd)
+            states.append(dict(sim.plant.rp))
+        return states
+
+    fresh = Simulator(scenario, vehicle, 0.01, "rotorpy").plant
+    t, state, *_ = simulate(World.empty((-50, 50, -50, 50, -50, 50)), dict(fresh.rp), fresh.body,
+                            SE3Control(fresh.quad_params), OurReference(traj), fresh.wind, Imu(),
+                            MotionCapture(100.0), NullEstimator(), 9.995, 0.01, 0.25, use_mocap=False,
+                            terminate=False)
+    assert len(t) == 1001 and np.max(np.abs(state["x"][:, 0] - 2.0)) < 2.5    # it flew the square's x leg
+    mine = ours(rotorpys)
+    for key in ("x", "v", "q", "w", "rotor_speeds"):
+        got = np.array([s[key] for s in mine])
+        assert np.max(np.abs(got - state[key])) <= 1e-9 * max(1.0, np.max(np.abs(got))), key
+    assert float(lee.angular_velocity_feedforward) == 1.0           # the default: Lee et al.'s form
+    assert np.max(np.abs(np.array([s["x"] for s in ours(lee)]) - state["x"])) > 1e-6

@@ -88,9 +88,11 @@ def gains_from_dict(cls, d: dict | None):
 
 
 def gains_to_dict(gains) -> dict:
-    """A gains object as plain lists, the mapping a gains YAML holds (None entries left out)."""
-    return {f.name: [round(float(x), 9) for x in getattr(gains, f.name)]
-            for f in fields(gains) if getattr(gains, f.name) is not None}
+    """A gains object as plain lists (a scalar field, a float), the mapping a gains YAML
+    holds (None entries left out)."""
+    def plain(v):
+        return round(float(v), 9) if np.ndim(v) == 0 else [round(float(x), 9) for x in v]
+    return {f.name: plain(getattr(gains, f.name)) for f in fields(gains) if getattr(gains, f.name) is not None}
 
 
 class CommandFilter:

@@ -31,6 +31,7 @@ from rmfc_ros.core.control.base import (
     state_on_se3,
 )
 from rmfc_ros.core.rotations import euler_of_rotation
+from rmfc_ros.core.validation import ConfigError
 
 
 @dataclass
@@ -43,10 +44,19 @@ class SE3Gains:
     k_v: tuple = TABLE2_K_DI[:3]
     k_R: tuple = TABLE2_K_ES[3:]
     k_W: tuple = TABLE2_K_DI[3:]
+    # 1: Lee et al.'s desired angular velocity and its rate (Wd, Wd' from differencing Rd);
+    # 0: RotorPy's SE3Control (3.0.0), which takes Wd = (0, 0, yaw rate) in the body frame
+    # and no Wd' term. Not tuned: a choice of law, kept with the gains it was flown with.
+    angular_velocity_feedforward: float = 1.0
 
     def __post_init__(self):
         for k in ("k_x", "k_v", "k_R", "k_W"):
             setattr(self, k, gain_vector(k, getattr(self, k), n=3))
+        a = np.asarray(self.angular_velocity_feedforward, float)
+        if not (np.all(a == 0.0) or np.all(a == 1.0) or (a.ndim == 1 and np.isin(a, (0.0, 1.0)).all())):
+            raise ConfigError(f"angular_velocity_feedforward is 1 (Lee et al.) or 0 (RotorPy's SE3Control), "
+                              f"got {self.angular_velocity_feedforward!r}")
+        self.angular_velocity_feedforward = a
 
 
 def _vee(S):
@@ -64,6 +74,8 @@ class SE3(Controller):
         b3d = F / |F|, b2d = b3d x b1c / |.|, b1d = b2d x b3d, b1c = (cos psi_d, sin psi_d, 0),
         e_R = vee(Rd^T R - R^T Rd) / 2,   e_W = W - R^T Rd Wd,
         M = J (-k_R e_R - k_W e_W) + W x J W - J (hat(W) R^T Rd Wd - R^T Rd Wd').
+    With angular_velocity_feedforward 0 it is RotorPy's SE3Control: e_W = W - (0, 0, psi_d'),
+    and no Wd' term.
     Wd and Wd' come from differencing Rd at the control period (Wd^ = Rd^T (Rd - Rd_prev)
     / Ts, skew part), smoothed by the command filter (command_filter_wn), the job the
     filter does for the cascade's eta_r', eta_r''."""
@@ -98,12 +110,15 @@ class SE3(Controller):
         Wd, Wd_dot, _ = (a.reshape(Wd_raw.shape) for a in self.filter.update(Wd_raw.reshape(-1)))
         RtRd = np.swapaxes(R, -1, -2) @ Rd
         eR = 0.5 * _vee(np.swapaxes(Rd, -1, -2) @ R - RtRd)
-        Wd_b = (RtRd @ Wd[..., None])[..., 0]
+        a = G.angular_velocity_feedforward[..., None]
+        yaw_rate = np.zeros_like(W)
+        yaw_rate[..., 2] = ref.yaw_rate
+        Wd_b = a * (RtRd @ Wd[..., None])[..., 0] + (1.0 - a) * yaw_rate
         eW = W - Wd_b
         J = md[..., 3:]
         JW = J * W
         M = (J * (-G.k_R * eR - G.k_W * eW) + np.cross(W, JW)
-             - J * (np.cross(W, Wd_b) - (RtRd @ Wd_dot[..., None])[..., 0]))
+             - a * J * (np.cross(W, Wd_b) - (RtRd @ Wd_dot[..., None])[..., 0]))
         f = np.sum(F * R[..., :, 2], -1)
         eta_d = euler_of_rotation(Rd)        # logged (eq. 35); yaw as the reference gives it,
         eta_d[..., 2] = ref.yaw                # unwrapped like the measured one
