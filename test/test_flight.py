@@ -134,3 +134,19 @@ def test_a_vehicles_own_gains_fly_where_no_gains_file_is_given(tmp_path, gains_f
     assert spec.flight.gains_path == str(own)
     ctrl = dict(node_params(f, None))["controller_node"]
     assert ctrl["gains_file"] == str(own)
+
+
+def test_a_vehicle_whose_gains_directory_lacks_a_law_says_so_once_and_flies_the_default(tmp_path, caplog):
+    import logging
+
+    from rmfc_ros.core.paths import config_dir
+    (tmp_path / "gains").mkdir()
+    (tmp_path / "gains" / "bs.yaml").write_text((config_dir() / "gains" / "bs.yaml").read_text())
+    d = {**vehicle_to_dict(load_vehicle("crazyflie")), "name": "cf_once", "gains": str(tmp_path / "gains")}
+    (tmp_path / "cf_once.yaml").write_text(yaml.safe_dump(d))
+    with caplog.at_level(logging.WARNING, logger="rmfc_ros.gains"):
+        flights = [Flight(vehicle=str(tmp_path / "cf_once.yaml"), controller=law) for law in ("rmfc", "rmfc", "bs")]
+    assert [f.gains_path for f in flights] == ["", "", str(tmp_path / "gains" / "bs.yaml")]
+    assert [r.getMessage() for r in caplog.records] == [
+        f"vehicle cf_once: {tmp_path / 'gains'} has no rmfc.yaml; rmfc flies config/gains/rmfc.yaml, tuned on the "
+        "AR.Drone (rmfc tune writes one for this vehicle)"]

@@ -35,6 +35,7 @@ motor lag). RotorPy's vehicles take config/gains/robust-rotorpy-<name> where it 
 from __future__ import annotations
 
 import importlib
+import logging
 import math
 import pkgutil
 from dataclasses import dataclass, fields
@@ -150,10 +151,23 @@ class Vehicle:
             return ""
         where = Path(self.gains) if Path(self.gains).is_absolute() else config_dir() / "gains" / self.gains
         path = where / f"{controller}.yaml"
-        return str(path) if path.is_file() else ""
+        if not path.is_file():
+            _say_fallback(self.name, str(where), controller)
+            return ""
+        return str(path)
 
     def replace(self, **changes) -> "Vehicle":
         return vehicle_from_dict({**vehicle_to_dict(self), **changes})
+
+
+@lru_cache(maxsize=None)
+def _say_fallback(vehicle: str, where: str, controller: str) -> None:
+    """Once per process and case, in one line: a vehicle's gains directory that lacks a law
+    flies the AR.Drone's file for it (a law that diverged on another vehicle this way did
+    so silently)."""
+    logging.getLogger("rmfc_ros.gains").warning(
+        f"vehicle {vehicle}: {where} has no {controller}.yaml; {controller} flies config/gains/{controller}.yaml, "
+        "tuned on the AR.Drone (rmfc tune writes one for this vehicle)")
 
 
 def vehicle_to_dict(v: Vehicle) -> dict:
