@@ -136,6 +136,8 @@ class PlantNode(Node):
         self.sim, self.duration = self._simulator(cfg)
         self.sup = FlightSupervisor(cfg.failsafe_duration, cfg.abort_distance, self.limits)
         self.health = Health(self, stamp=lambda: self.loop.ns())
+        for what in ("scenario", "vehicle", "trajectory"):    # what flew, for the bag's readers (plots)
+            self.health.set(what, getattr(cfg, what))
         self.out = PlantOutputs(self, self.sim, self.frames, follows, self.summary)
         self.cmd_source = SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)
         self.health.watch(self.cmd_source)

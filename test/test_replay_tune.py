@@ -172,6 +172,11 @@ def test_plots_come_from_the_bag_alone(short_bag, tmp_path):
     # the layout's panes: thrust and torques each on their own axes (u2..u4 are 1e-2 N m, u1 4 N)
     panes = drawn["flight_view.png"]
     assert panes["Applied thrust u1 [N]"] == ["u1"] and panes["Applied torques u2-u4 [N m]"] == ["u2", "u3", "u4"]
+    # the titles say what flew, as the nodes' statuses in the bag say it
+    from rmfc_ros.experiments.plots import flown
+    assert s["flight"] == {"controller": "rmfc", "scenario": "wind", "vehicle": "ardrone", "trajectory": "square"}
+    assert flown([s]) == ": rmfc, scenario wind, vehicle ardrone"
+    assert flown([s, {**s, "flight": {**s["flight"], "controller": "bs"}}]) == ": scenario wind, vehicle ardrone"
 
 
 def test_the_animation_is_a_gif_of_the_flight_from_its_bag(short_bag, tmp_path):

@@ -63,6 +63,17 @@ def _vehicle_label(bag, ns: str) -> str:
     return name if ns.strip("/") in ("", name) else f"{name}{ns}".replace("/", "_")
 
 
+def flown(series: list) -> str:
+    """What the figures show, for their titles: the law, scenario and vehicle the bags'
+    nodes said flew, where every series agrees on it ("" when they say nothing)."""
+    parts = []
+    for key, what in (("controller", ""), ("scenario", "scenario "), ("vehicle", "vehicle ")):
+        values = {s.get("flight", {}).get(key) for s in series}
+        if len(values) == 1 and None not in values:
+            parts.append(what + values.pop())
+    return ": " + ", ".join(parts) if parts else ""
+
+
 def plot_bags(bags, out, labels=None, animated: bool = False) -> dict:
     """The figures of `bags`, one line per vehicle (every vehicle of a fleet's bags), or
     one per bag with `labels` (single-vehicle bags); with `animated`, a GIF per vehicle.
@@ -76,7 +87,7 @@ def plot_bags(bags, out, labels=None, animated: bool = False) -> dict:
         found = [(b, ns, s) for b in bags for ns, s in vehicle_series(b)]
         labels = [_vehicle_label(b, ns) for b, ns, _ in found]
         series = [s for _, _, s in found]
-    drawn = {}
+    drawn, what = {}, flown(series)
 
     fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
     for s, lab in zip(series, labels):
@@ -84,7 +95,7 @@ def plot_bags(bags, out, labels=None, animated: bool = False) -> dict:
         for i, ax in enumerate(axes):
             ax.plot(s["t"], e[:, i], label=lab, lw=0.9)
     drawn["figure3_errors.png"] = _save_time_panels(fig, axes, [f"Error {n} [m]" for n in AXES[:3]],
-                                                    "Tracking errors (Figure 3)", out / "figure3_errors.png")
+                                                    f"Tracking errors (Figure 3){what}", out / "figure3_errors.png")
 
     fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
     for s, lab in zip(series, labels):
@@ -92,7 +103,7 @@ def plot_bags(bags, out, labels=None, animated: bool = False) -> dict:
             ax.plot(s["t"], s["cmd"][:, i], label=lab, lw=0.9)
     drawn["figure4_inputs.png"] = _save_time_panels(
         fig, axes, ["Thrust u1 [N]", "u2 [N m]", "u3 [N m]", "u4 [N m]"],
-        "Control inputs (Figure 4)", out / "figure4_inputs.png")
+        f"Control inputs (Figure 4){what}", out / "figure4_inputs.png")
 
     fig, ax = plt.subplots(figsize=(5, 5))
     ax.plot(series[0]["reference"][:, 0], series[0]["reference"][:, 1], "k--", label="reference", lw=1)
@@ -117,7 +128,7 @@ def plot_bags(bags, out, labels=None, animated: bool = False) -> dict:
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
     ax.legend(fontsize=7, loc="upper left")
-    ax.set_title("3D path (odom frame)")
+    ax.set_title(f"3D path (odom frame){what}")
     fig.tight_layout()
     fig.savefig(out / "path_3d.png", dpi=110)
     drawn["path_3d.png"] = {f"0:{ln.get_label()}": tuple(ln.get_data_3d()) for ln in ax.get_lines()}
@@ -131,7 +142,7 @@ def plot_bags(bags, out, labels=None, animated: bool = False) -> dict:
             ax.plot(s["t"], np.degrees(s["q_true"][:, 3 + i]), label=lab, lw=0.9)
         axes[2].plot(s["t"], np.degrees(s["yaw_reference"]), "k--", lw=0.8, label=f"{lab} psi_r")
     drawn["attitude.png"] = _save_time_panels(fig, axes, ["phi [deg]", "theta [deg]", "psi [deg]"],
-                                              "Attitude (yaw against its reference)", out / "attitude.png")
+                                              f"Attitude, yaw against its reference{what}", out / "attitude.png")
 
     for s, lab in zip(series, labels):
         if s["estimate"] is None or s["true_disturbance"] is None:
@@ -142,8 +153,10 @@ def plot_bags(bags, out, labels=None, animated: bool = False) -> dict:
             ax.plot(s["t"], s["estimate"][:, i], lw=0.8, label="estimate")
             ax.set_ylabel(AXES[i] + (" [m/s²]" if i < 3 else " [rad/s²]"))
             ax.grid(alpha=0.3)
-        axes[0, 0].legend(fontsize=7)
-        fig.suptitle(f"{lab}: estimated vs applied disturbance")
+        axes[0, 0].legend(fontsize=8)
+        for ax in axes[-1]:
+            ax.set_xlabel("Time [s]")
+        fig.suptitle(f"{lab}: estimated vs applied disturbance{flown([s])}")
         fig.tight_layout()
         name = f"disturbance_{lab}.png"
         fig.savefig(out / name, dpi=110)
@@ -204,7 +217,7 @@ def flight_view(bag, path) -> dict | None:
             ax.plot(t, np.array([_field(m, field) for _, m in msgs]), lw=0.8, label=label)
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("time [s]", fontsize=8)
-        ax.legend(fontsize=6, ncol=4, loc="lower left", bbox_to_anchor=(1.0, 0.0), frameon=False)
+        ax.legend(fontsize=8, ncol=4, loc="lower left", bbox_to_anchor=(1.0, 0.0), frameon=False)
         ax.grid(alpha=0.3)
     fig.suptitle(f"{Path(bag).name}: the panes of config/foxglove/rmfc_flight.json, from the bag")
     fig.tight_layout()

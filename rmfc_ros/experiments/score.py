@@ -78,8 +78,9 @@ def vehicles(data: dict) -> list[str]:
 def bag_series(path, namespace: str = "") -> dict:
     """Time-aligned arrays of a run: t (n,) [s], position and reference (n, 3) [m],
     yaw_reference (n,) [rad], u1 (n,) [N], cmd (n, 4) [N, N m], q_true (n, 6) [m, rad],
-    estimate and true_disturbance (n, 6) where recorded (else None), and `audit` (see
-    audit())."""
+    estimate and true_disturbance (n, 6) where recorded (else None), `flight` (what the
+    nodes' statuses say flew: controller, scenario, vehicle, trajectory, those recorded)
+    and `audit` (see audit())."""
     truncated, accounts = [], []
     return _series(path, read_bag(path, truncated=truncated, problems=accounts), truncated, namespace, accounts)
 
@@ -130,8 +131,11 @@ def _series(path, data: dict, truncated: list, namespace: str, accounts=()) -> d
         except ValueError:
             out[key] = None
     out["odom_count"] = len(data.get(f"{ns}/odom", []))
+    statuses = _statuses(data, f"{ns}/diagnostics")
+    out["flight"] = {k: v[2][k] for k in ("controller", "scenario", "vehicle", "trajectory")
+                     for name, v in statuses.items() if k in v[2] and name.startswith(f"{ns}/")}
     out["truncated"] = bool(truncated)
-    out["audit"] = audit(stamps, _statuses(data, f"{ns}/diagnostics"), _custom_data(path), bool(truncated),
+    out["audit"] = audit(stamps, statuses, _custom_data(path), bool(truncated),
                          {"ground_truth/odom": d_truth, "reference": d_ref, "cmd_wrench": d_cmd,
                           "cmd_wrench (on the wire)": _first_per_stamp(data.get(f"{ns}/cmd_wrench", []))[1]},
                          ns)

@@ -74,6 +74,7 @@ class ControllerNode(ManagedNode):
         except ConfigError as e:
             raise ValueError(str(e)) from None
         self.needs_estimate = opts.estimator_mode is not None
+        self.health.set("controller", opts.controller)       # the law that flew, for the bag's readers
         Ts_ns = M.step_ns(1, opts.Ts)
         self.clock = SimClock(self, Ts_ns, self.health)
         self.health.stamp = self.clock.now_ns
