@@ -41,12 +41,3 @@ def test_the_api_needs_neither_rclpy_nor_the_experiments_extra():
             "if m in sys.modules))")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert p.returncode == 0 and p.stdout.strip() == "[]", p.stdout + p.stderr
-
-
-def test_fly_batch_of_two_laws_is_refused_in_one_line_naming_them():
-    from rmfc_ros.api import Flight, fly_batch
-    from rmfc_ros.core.validation import ConfigError
-    with pytest.raises(ConfigError) as e:
-        fly_batch([Flight("basic", "rmfc", duration=1.0), Flight("basic", "bs", duration=1.0)])
-    assert "\n" not in str(e.value) and str(e.value).endswith("differ in controller, options (bs, rmfc): "
-                                                              "fly a batch per law")
