@@ -12,12 +12,15 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """A disturbance template: copy to rmfc_ros/core/disturbances/<name>.py; a scenario YAML
-then names it by KEY under `disturbances:` with its parameters (each checked: an unknown
-key is one line). KIND: "acceleration" (accel(t) -> (3,) [m/s^2], world), "air"
-(air(t) -> air velocity (3,) [m/s], world: the vehicle's friction acts on the velocity
-relative to it) or "sensor" (reset(); measure(position, eta, v_world, omega) -> the same
-four, as the odometry reports them). A `batch` form serves the batched core (see
-steady_wind.py); without one the disturbance flies in the scalar loop and the nodes."""
+then names it by KEY as a top-level key with its parameters (`push: {force: 0.5}`, as
+config/scenarios/wind.yaml names `wind:`; each checked: an unknown key is one line).
+KIND: "acceleration" (accel(t) -> (3,) [m/s^2], world), "air" (air(t) -> air velocity
+(3,) [m/s], world: the vehicle's friction acts on the velocity relative to it) or
+"sensor" (reset(); measure(position, eta, v_world, omega) -> the same four, as the
+odometry reports them); a class that misses its KIND's methods is refused, one line
+naming its file. A `batch` form serves the batched core (see steady_wind.py: a class
+attribute `batch`, taking the N flights' instances); without one the disturbance flies
+in the scalar loop and the nodes, and the batched core says so in one line."""
 from __future__ import annotations
 
 from dataclasses import dataclass

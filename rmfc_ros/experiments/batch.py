@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rmfc_ros.core.control.factory import ControlOptions, load_gains, make_controller, make_estimator
+from rmfc_ros.core.disturbances import batch_form
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
@@ -84,7 +85,7 @@ class _Sensors:
 
     def __init__(self, per_vehicle: list[list]):
         kinds = [[e for e in effects if e.KIND == "sensor"] for effects in per_vehicle]
-        self.chain = [type(col[0]).batch(list(col)) for col in zip(*kinds)] if kinds[0] else []
+        self.chain = [batch_form(type(col[0]))(list(col)) for col in zip(*kinds)] if kinds[0] else []
 
     def measure(self, *m):
         for s in self.chain:
@@ -121,8 +122,8 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
     N, n, Ts = len(cases), n_samples(duration, opts.Ts), opts.Ts
     effects = [c.scenario.build() for c in cases]
     cols = [list(col) for col in zip(*effects)]      # one disturbance of every vehicle each
-    acc = [type(col[0]).batch(col) for col in cols if col[0].KIND == "acceleration"]
-    air = [type(col[0]).batch(col) for col in cols if col[0].KIND == "air"]
+    acc = [batch_form(type(col[0]))(col) for col in cols if col[0].KIND == "acceleration"]
+    air = [batch_form(type(col[0]))(col) for col in cols if col[0].KIND == "air"]
     sensors = _Sensors(effects)
     plant = BatchPlant([c.vehicle for c in cases], [c.vehicle.m * c.scenario.payload_mass_factor for c in cases],
                        accel=_sum(acc, "accel"), air=_sum(air, "air"))

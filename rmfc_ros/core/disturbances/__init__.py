@@ -30,6 +30,33 @@ from dataclasses import fields
 
 from rmfc_ros.core.validation import ConfigError
 
+# KIND -> the methods a disturbance of that kind has (the template's contract)
+KINDS = {"acceleration": ("accel",), "air": ("air",), "sensor": ("reset", "measure")}
+
+
+def check_contract(cls, where: str) -> None:
+    """A ConfigError in one line naming the file and what is missing, for a disturbance
+    class that does not meet the template (a KIND, from_dict, its KIND's methods)."""
+    kind = getattr(cls, "KIND", None)
+    if kind not in KINDS:
+        raise ConfigError(f"{where}: disturbance {cls.__name__} (KEY {cls.KEY!r}) has KIND {kind!r}; expected one "
+                          f"of {list(KINDS)}")
+    missing = [m for m in ("from_dict", *KINDS[kind]) if not callable(getattr(cls, m, None))]
+    if missing:
+        raise ConfigError(f"{where}: disturbance {cls.__name__} (KEY {cls.KEY!r}, KIND {kind}) has no "
+                          f"{', '.join(missing)} (docs/templates/disturbance_template.py)")
+
+
+def batch_form(cls):
+    """The batched core's form of a disturbance class (its `batch`), or a ConfigError in
+    one line: without it the disturbance flies in the scalar loop and the nodes only."""
+    form = getattr(cls, "batch", None)
+    if not callable(form):
+        raise ConfigError(f"disturbance {cls.KEY!r} ({cls.__module__}) has no batch form: the batched core "
+                          "(rmfc table, sweep, tune, fly_batch) cannot fly it; fly it with closed_loop.fly, or give "
+                          "it `batch` (see steady_wind.py)")
+    return form
+
 
 def _discover() -> dict:
     found = {}
@@ -39,6 +66,7 @@ def _discover() -> dict:
         mod = importlib.import_module(f"{__name__}.{m.name}")
         for obj in vars(mod).values():
             if isinstance(obj, type) and getattr(obj, "KEY", None) and obj.__module__ == mod.__name__:
+                check_contract(obj, mod.__file__)
                 found[obj.KEY] = obj
     return found
 
