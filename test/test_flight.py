@@ -83,7 +83,7 @@ def test_fly_is_simulate_of_the_flights_models():
 
 
 def test_a_batch_refuses_flights_that_do_not_share_a_law_and_a_trajectory():
-    with pytest.raises(ConfigError, match="share controller"):
+    with pytest.raises(ConfigError, match=r"differ in controller, options \(bs, rmfc\): fly a batch per law$"):
         fly_batch([Flight(duration=1.0), Flight(controller="bs", duration=1.0)])
 
 
@@ -102,7 +102,7 @@ def test_the_options_of_a_given_gains_file_are_flown(tmp_path, gains_file_with):
     ise = fly(flown).ise()
     assert ise != pytest.approx(fly(plain).ise(), rel=1e-3)
     assert float(fly_batch([flown]).ise[0]) == pytest.approx(ise, rel=1e-9)
-    with pytest.raises(ConfigError, match="share controller, options"):
+    with pytest.raises(ConfigError, match="these flights differ in options$"):
         fly_batch([flown, plain])
     gains_file_with(tmp_path / "dir" / "rmfc.yaml", OWN_OPTIONS)
     spec, = table_runs(["basic"], ["rmfc"], runs=1, profiles=("full",), noise_levels=(), gains=tmp_path / "dir")

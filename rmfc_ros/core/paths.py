@@ -34,7 +34,7 @@ def config_dir() -> Path:
 
 
 def yaml_where(e: Exception) -> str:
-    """ at line L, column C of a PyYAML error (1-based, as editors count), else ""."""
+    """Where a PyYAML error is, as " at line L, column C" (1-based, as editors count), else ""."""
     mark = getattr(e, "problem_mark", None)
     return f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
 
