@@ -1127,7 +1127,9 @@ def test_sigterm_to_rmfc_run_ends_every_node_closes_the_bag_and_exits_143(tmp_pa
     closed, scoring INCOMPLETE as interrupted. Before: exit -15 at once, all six nodes
     still running 15 s later, the bag open."""
     import psutil
-    p, atk = _rmfc_run(tmp_path, *(["--processes"] if processes else []))
+    # 20 s: a 6 s lockstep flight in one process was over in 1.7 s of wall time, at times
+    # before the attacker had matched the plant's odom and heard any sample of it
+    p, atk = _rmfc_run(tmp_path, *(["--processes"] if processes else []), "--duration", "20")
     try:
         atk.wait_for_time(2.0)
         children = [c.pid for c in psutil.Process(p.pid).children(recursive=True)]
