@@ -240,3 +240,40 @@ def test_rmfc_run_reads_a_params_file(tmp_path):
     assert np.abs(s["q_true"][:, 3:5]).max() < 0.08
     log = simulate(load_scenario("basic"), ControlOptions(controller="rmfc", max_tilt=0.05), duration=8.0)
     np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)
+
+
+def lost_defaults(law: str) -> dict:
+    """{(vehicle, scenario): why} of every shipped scenario `law` loses on every shipped
+    vehicle's default gains (Flight's: the vehicle's file, else config/gains/<law>.yaml),
+    40 s of the square on the batched core, by the tables' rule: diverged, or RMS error
+    over 1 m. One batch per set of disturbance keys (basic, payload, ... share one)."""
+    from collections import defaultdict
+
+    from rmfc_ros.core import metrics
+    from rmfc_ros.core.scenario import available_scenarios
+    from rmfc_ros.experiments.batch import batch_key, fly_batch
+    groups = defaultdict(list)
+    for v in VEHICLES:
+        for sc in available_scenarios():
+            f = Flight(scenario=sc, controller=law, vehicle=v)
+            groups[(batch_key(f), tuple(load_scenario(sc).disturbances))].append(f)
+    out = {}
+    for fs in groups.values():
+        r = fly_batch(fs)
+        for f, ise, diverged, t_end in zip(fs, r.ise, r.diverged, r.t_end):
+            rms = metrics.rms_error(float(ise), f.seconds)
+            if diverged or not rms <= metrics.LOST_RMS_M:
+                out[(f.vehicle, f.scenario)] = (f"diverged at t={float(t_end):.1f} s" if diverged else
+                                                f"RMS error {rms:.2f} m")
+    return out
+
+
+@pytest.mark.parametrize("law", CONTROLLERS)
+def test_every_default_flies_every_shipped_scenario_or_its_vehicle_file_says_it_loses_it(law):
+    """A user's first try of a law on a shipped scenario and vehicle never diverges
+    unannounced: each vehicle file's `loses:` names every case its default gains lose,
+    with why; a case that starts or stops losing fails here until the file says so."""
+    lost = lost_defaults(law)
+    listed = {(v, sc): why for v in VEHICLES for name, sc, why in load_vehicle(v).loses if name == law}
+    assert set(lost) == set(listed), {"lost, not listed": {k: lost[k] for k in sorted(set(lost) - set(listed))},
+                                      "listed, flies": sorted(set(listed) - set(lost))}

@@ -23,3 +23,33 @@ rotor_inertia: 0.0
 max_speed_factor: 1.473      # 2500 rad/s / 1697 rad/s hover
 motor_time_constant: 0.072   # [s], RotorPy crazyflie_params tau_m
 gains: robust-crazyflie       # config/gains/robust-crazyflie: tuned on this file
+loses:     # the shipped scenarios a law's default gains lose here, and why (test_registries)
+  ibs:
+    payload100: "twice the flying mass; diverged"
+  indi:
+    payload100: "twice the flying mass; diverged"
+    uncertainty: "diverged"
+  mfc:
+    basic: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+    combined: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+    gusty: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+    inertia_over: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+    light: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+    noise: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+    noise3: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+    noise5: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+    payload100: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+    uncertainty: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+    wind: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+    wind2: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
+  pd:
+    gusty: "Dryden turbulence in a 3 m/s wind with noise and a 10 ms delay; diverged"
+  rmfc:
+    gusty: "Dryden turbulence in a 3 m/s wind with noise and a 10 ms delay; diverged"
+    inertia_over: "diverged"
+    light: "diverged"
+    noise5: "measurement noise Nc = 0.05 (eq. 37), beyond what these gains tolerate (docs/results.md, B); diverged"
+    payload100: "twice the flying mass; diverged"
+    wind2: "twice eq. 38's gust; diverged"
+  se3:
+    gusty: "Dryden turbulence in a 3 m/s wind with noise and a 10 ms delay; diverged"

@@ -23,3 +23,30 @@ rotor_inertia: 6.0e-5        # estimate
 max_speed_factor: 1.5        # estimate
 motor_time_constant: 0.05    # [s], PX4 SIH_T_TAU default (estimate for this class)
 gains: robust-f450            # config/gains/robust-f450: tuned on this file
+loses:     # the shipped scenarios a law's default gains lose here, and why (test_registries)
+  bs:
+    inertia_over: "diverged"
+  indi:
+    payload100: "twice the flying mass; diverged"
+    wind2: "twice eq. 38's gust; diverged"
+  mfc:
+    combined: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
+    gusty: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
+    light: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
+    noise: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
+    noise3: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
+    noise5: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
+    payload100: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
+    wind: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
+    wind2: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
+  pd:
+    gusty: "Dryden turbulence in a 3 m/s wind with noise and a 10 ms delay; diverged"
+  rmfc:
+    combined: "diverged"
+    gusty: "Dryden turbulence in a 3 m/s wind with noise and a 10 ms delay; diverged"
+    inertia_over: "diverged"
+    noise: "diverged"
+    noise3: "measurement noise Nc = 0.03 (eq. 37), beyond what these gains tolerate (docs/results.md, B); diverged"
+    noise5: "measurement noise Nc = 0.05 (eq. 37), beyond what these gains tolerate (docs/results.md, B); diverged"
+    payload100: "twice the flying mass; diverged"
+    wind2: "twice eq. 38's gust; diverged"

@@ -14,3 +14,11 @@ spins: [1, -1, 1, -1]    # rotor spin directions (+1 counter-clockwise seen from
 motor_time_constant: 0.0 # [s] first-order rotor-speed lag (0: the rotors follow at once)
 # gains: <dir>           # config/gains/<dir>/<law>.yaml tuned on this vehicle: what a flight
 #                        # naming no gains file flies (`rmfc tune --vehicle <name> --out ...`)
+# Kft: [0, 0, 0]         # translational friction [N s/m] (also the air-relative drag)
+# Kfa: [0, 0, 0]         # rotational friction [N m s/rad]
+# rotor_inertia: 0.0     # Jr [kg m^2] (the gyroscopic term; gyroscopic: false drops it)
+# max_speed_factor: 2.0  # rotor speed limit / hover speed
+# rotors: [[x, y, spin], ...]   # instead of arm/layout/spins: any 4-rotor geometry [m]
+# substeps: 2            # RK4 steps per control period
+# loses:                 # the shipped scenarios a law's default gains lose here, and why:
+#   mfc: {noise5: "measurement noise Nc = 0.05; diverged"}   # test_registries holds it to the flights

@@ -85,6 +85,10 @@ class Vehicle:
     source: str = ""
     rotorpy: str = ""             # the RotorPy parameter file it was read from (rotorpy_vehicle)
     gains: str = ""               # its tuned gains: a directory of <law>.yaml (gains_file)
+    # ((law, scenario, why), ...): the shipped scenarios a law loses on this vehicle's
+    # default gains, and why (test_registries flies every one and holds the list to it);
+    # in the file a mapping law -> {scenario: why}
+    loses: tuple = ()
 
     def __post_init__(self):
         for k in ("m", "Ix", "Iy", "Iz", "g", "thrust_coeff", "drag_coeff", "max_speed_factor"):
@@ -174,7 +178,24 @@ def vehicle_to_dict(v: Vehicle) -> dict:
     """The YAML mapping (lists, not tuples) that vehicle_from_dict reads back to v."""
     def plain(x):
         return [plain(y) for y in x] if isinstance(x, tuple) else x
-    return {f.name: plain(getattr(v, f.name)) for f in fields(v)}
+    out = {f.name: plain(getattr(v, f.name)) for f in fields(v)}
+    out["loses"] = {}
+    for law, scenario, why in v.loses:
+        out["loses"].setdefault(law, {})[scenario] = why
+    return out
+
+
+def _loses(value, where: str) -> tuple:
+    """A vehicle file's `loses:` (law -> {scenario: why}) as sorted (law, scenario, why)."""
+    if not isinstance(value, dict) or not all(isinstance(v, dict) for v in value.values()):
+        raise ConfigError(f"{where}: loses must map a law to {{scenario: why}}, got {value!r}")
+    out = []
+    for law, cases in value.items():
+        for scenario, why in cases.items():
+            if not (isinstance(why, str) and why.strip()):
+                raise ConfigError(f"{where}: loses.{law}.{scenario} must say why, in words")
+            out.append((str(law), str(scenario), why.strip()))
+    return tuple(sorted(out))
 
 
 # the long names a vehicle file may use instead: mass [kg] for m, inertia [kg m^2] for Ix, Iy, Iz
@@ -204,6 +225,8 @@ def vehicle_from_dict(d: dict, where: str = "vehicle") -> Vehicle:
     for k in ("spins", "rotors"):
         if k in d:
             d[k] = tuple(tuple(x) if isinstance(x, list) else x for x in d[k])
+    if "loses" in d:
+        d["loses"] = _loses(d["loses"] or {}, where)
     return Vehicle(**d)
 
 
