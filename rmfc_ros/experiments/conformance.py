@@ -25,9 +25,12 @@ from __future__ import annotations
 
 import math
 import os
+import resource
 import shlex
+import shutil
 import signal
 import subprocess
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -159,17 +162,21 @@ def battery_flight(name: str, mode: str, where: Path, vehicle: str = "", scenari
 
 def start_command(command: list[str], log: Path, priority: int = 0) -> subprocess.Popen:
     """The user's controller, its output in `log`, in its own session (it never takes our
-    terminal's Ctrl-C before the stack does); at SCHED_FIFO `priority` (0: normal), set
-    before it starts, so every thread it makes has it."""
-    def fifo() -> None:
-        try:
-            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-        except OSError:          # refused (no CAP_SYS_NICE): the stack's nodes say so, this one flies as it is
-            pass
+    terminal's Ctrl-C before the stack does); at SCHED_FIFO `priority` (0: normal) through
+    chrt, which sets it before the command starts, so every thread the node makes has it
+    (a preexec_fn is not safe beside this process's threads). Where the OS would refuse it
+    (not root, RLIMIT_RTPRIO below it), the node flies at normal priority, as the stack's
+    nodes do, saying so."""
+    if priority and shutil.which("chrt"):
+        if os.geteuid() == 0 or resource.getrlimit(resource.RLIMIT_RTPRIO)[0] >= priority:
+            command = ["chrt", "-f", str(priority), *command]
+        else:
+            print(f"rmfc check: SCHED_FIFO {priority} is refused here: your node flies at normal priority",
+                  file=sys.stderr)
     try:
         with open(log, "wb") as out:
             return subprocess.Popen(command, stdout=out, stderr=subprocess.STDOUT, env=dict(os.environ),
-                                    start_new_session=True, preexec_fn=fifo if priority else None)
+                                    start_new_session=True)
     except OSError as e:
         raise ConfigError(f"cannot start {shlex.join(command)}: {e.strerror}") from None
 
