@@ -32,24 +32,33 @@ EXAMPLE = ROOT / "examples" / "outside_node" / "pd_controller.py"
 RMFC = [sys.executable, "-m", "rmfc_ros.cli"]
 
 
-def start_example(*args, path=EXAMPLE, env=None):
-    return subprocess.Popen([sys.executable, str(path), *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True, start_new_session=True, env=env)
+def start_example(log: Path, env=None):
+    """The example node, its output in `log` (a pipe nobody reads until the end could fill
+    and stall it)."""
+    with open(log, "wb") as out:
+        p = subprocess.Popen([sys.executable, str(EXAMPLE)], stdout=out, stderr=subprocess.STDOUT,
+                             start_new_session=True, env=env)
+    p.log = log
+    return p
 
 
 def ended(p, timeout=10.0) -> str:
     """The output of a node once it is gone (SIGINT to its group if still up)."""
     if p.poll() is None:
         os.killpg(p.pid, signal.SIGINT)
-    out, _ = p.communicate(timeout=timeout)
-    return out
+    try:
+        p.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+    return p.log.read_text(errors="replace")
 
 
 def test_the_example_controller_flies_through_rmfc_run_external_controller_and_scores(tmp_path):
     bag = tmp_path / "ext"
     run = subprocess.Popen([*RMFC, "run", "--external-controller", "--scenario", "wind", "--duration", "12",
                             "--bag", str(bag)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    node = start_example()        # after rmfc: the stack waits for it, not it for the stack
+    node = start_example(tmp_path / "node.log")   # after rmfc: the stack waits for it, not it for the stack
     try:
         out, err = run.communicate(timeout=240)
     finally:
@@ -80,15 +89,18 @@ def test_ros2_launch_controller_external_starts_all_but_the_controller(colcon_in
     _, env = colcon_install
     env = {**env, "ROS_DOMAIN_ID": str(domain)}
     bag = tmp_path / "launched"
+    # the plant gives up after 90 s and says on what, well within this test's wait
+    params = tmp_path / "plant.yaml"
+    params.write_text("plant_node:\n  ros__parameters:\n    start_timeout: 90.0\n")
     launch = subprocess.Popen(["ros2", "launch", "rmfc_ros", "sim.launch.py", "controller:=external",
-                               "duration:=5.0", "viz:=false", f"bag:={bag}"], env=env, stdout=subprocess.PIPE,
-                              stderr=subprocess.STDOUT, text=True, start_new_session=True)
-    node = start_example(env=env)
+                               "duration:=5.0", "viz:=false", f"bag:={bag}", f"params_file:={params}"], env=env,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    node = start_example(tmp_path / "node.log", env=env)
     try:
         out, _ = launch.communicate(timeout=240)
     finally:
-        ended(node)
-    assert launch.returncode == 0, out[-3000:]
+        told = ended(node)
+    assert launch.returncode == 0, out[-3000:] + told[-2000:]
     assert "waiting up to 300 s for your controller" in out
     assert "controller_node" not in out and "estimator_node" not in out      # not started
     assert out.strip().splitlines()[-1] == score_line(score_vehicles(bag)[0])
