@@ -107,7 +107,23 @@ class StartGate:
                 return f"the follower {f}/plant_node ({st[1] if st else 'no status yet'})"
         reports = {name: reported_endpoints(self.peers[name][2]) for name in names}
         reports[full_name(node)] = node.health.endpoints()
-        return topology_waiting(reports)
+        return topology_waiting(reports, self.silent_endpoints(reports))
+
+    def silent_endpoints(self, reports: dict) -> dict:
+        """{node name: {"pub /topic" or "sub /topic": endpoints}} of the nodes this plant's
+        graph shows on the reported topics that report no status: an outside controller,
+        whose cmd_wrench the recorder must have matched before the flight, as it must
+        every node's."""
+        node, out = self.node, {}
+        topics = {key.split(" ", 1)[1] for eps in reports.values() for key in eps}
+        for topic in sorted(topics):
+            for kind, infos in (("pub", node.get_publishers_info_by_topic(topic)),
+                                ("sub", node.get_subscriptions_info_by_topic(topic))):
+                for name in map(endpoint_name, infos):
+                    if name not in reports:
+                        eps = out.setdefault(name, {})
+                        eps[f"{kind} {topic}"] = eps.get(f"{kind} {topic}", 0) + 1
+        return out
 
     def ready(self) -> bool:
         """One attempt to open the gate: True once the flight may start. Fails the run

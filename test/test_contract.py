@@ -18,6 +18,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -105,6 +106,41 @@ def test_ros2_launch_controller_external_starts_all_but_the_controller(colcon_in
     assert "controller_node" not in out and "estimator_node" not in out      # not started
     assert out.strip().splitlines()[-1] == score_line(score_vehicles(bag)[0])
     assert score_bag(bag)["complete"]
+
+
+def test_the_plant_waits_for_the_recorder_to_match_an_outside_controller_that_reports_nothing():
+    """The outside node publishes no status, so only the plant's graph shows its endpoints:
+    a recorder that had not yet matched its cmd_wrench recorded none of a lockstep step's
+    501 commands (fresh clone), while the plant, matched, flew them."""
+    import rclpy
+    from geometry_msgs.msg import WrenchStamped
+    from nav_msgs.msg import Odometry
+
+    from rmfc_ros.ros.health import topology_waiting
+    from sim_node.start_gate import StartGate
+    reports = {"/recorder": {"sub /cmd_wrench": (1, 0), "sub /odom": (1, 1)},
+               "/plant_node": {"sub /cmd_wrench": (2, 1), "pub /odom": (1, 2)}}
+    assert topology_waiting(reports) is None          # what it was told: nobody publishes
+    outside = {"/my_controller": {"pub /cmd_wrench": 1, "sub /odom": 1}}
+    assert topology_waiting(reports, outside) == "/recorder: sub /cmd_wrench matched with 0 of 1"
+    reports["/recorder"]["sub /cmd_wrench"] = (1, 1)
+    assert topology_waiting(reports, outside) is None
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        mine = rclpy.create_node("my_controller", context=ctx)
+        mine.create_publisher(WrenchStamped, "cmd_wrench", 10)
+        mine.create_subscription(Odometry, "odom", lambda m: None, 10)
+        plant = rclpy.create_node("plant_node", context=ctx)
+        plant.create_subscription(WrenchStamped, "cmd_wrench", lambda m: None, 10)
+        gate = type("Gate", (), {"node": plant})()
+        got, deadline = {}, time.monotonic() + 10.0
+        while got != outside and time.monotonic() < deadline:
+            got = StartGate.silent_endpoints(gate, reports)
+            time.sleep(0.05)
+        assert got == outside          # the plant's own endpoints are its report's, not counted twice
+    finally:
+        rclpy.shutdown(context=ctx)
 
 
 def _broken(tmp_path, name: str, body: str) -> list[str]:

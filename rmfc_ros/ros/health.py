@@ -196,14 +196,18 @@ class Health:
         self.pub.publish(m)
 
 
-def topology_waiting(reports: dict) -> str | None:
+def topology_waiting(reports: dict, outside: dict | None = None) -> str | None:
     """Why the reported topology is not matched yet, or None. reports: {node name:
-    endpoints() of that node}. Each endpoint must be matched with every endpoint of the
-    other kind that any node reports on its topic: each node alone only knows the peers
-    its graph shows, and two nodes that have not discovered each other both say matched
-    (measured: a recorder's disturbance subscription matched at t = 2.1 s, 211 samples late)."""
+    endpoints() of that node}; outside: {node name: {"pub /topic" or "sub /topic":
+    endpoints}} of the nodes on those topics that report nothing (a controller of the
+    user's own: docs/controller-contract.md), counted as peers but not checked. Each
+    endpoint must be matched with every endpoint of the other kind that any node has on
+    its topic: each node alone only knows the peers its graph shows, and two nodes that
+    have not discovered each other both say matched (measured: a recorder's disturbance
+    subscription matched at t = 2.1 s, 211 samples late; a recorder that had not matched
+    an outside controller recorded none of a 5 s lockstep flight's commands)."""
     total = {}
-    for eps in reports.values():
+    for eps in [*reports.values(), *({k: (n, 0) for k, n in o.items()} for o in (outside or {}).values())]:
         for key, (n, _) in eps.items():
             total[key] = total.get(key, 0) + n
     for name, eps in reports.items():
