@@ -4,7 +4,7 @@
 # the others are fixed for the run.
 /**:
   ros__parameters:
-    controller: rmfc                     # control law; bs | ibs | indi | mfc | pd | rmfc | se3
+    controller: rmfc                     # control law; any of `rmfc list`'s controllers
     estimator_mode: default              # estimator mode; default = the controller's
     window_position: 31                  # differentiator window, position rows (odd); [5, 401]
     window_attitude: 11                  # differentiator window, attitude rows (odd); [5, 401]

@@ -140,11 +140,20 @@ def test_cli_choices_and_table_labels_come_from_the_registry():
         assert label(c) == controllers()[c].label
 
 
-def test_the_readme_lists_every_registered_name():
+def test_every_name_the_readme_lists_is_registered():
+    """The README names the shipped pieces; `rmfc list` (from the registries) is the whole
+    list, so a new law's file needs no README line, and a name dropped from a registry
+    cannot stay in the README."""
+    import re
     from pathlib import Path
+
+    from rmfc_ros.core.disturbances import registry as disturbances
+    from rmfc_ros.core.scenario import available_scenarios
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
-    for name in CONTROLLERS + VEHICLES + available_trajectories():
-        assert f"`{name}`" in readme, name
+    listed = readme.split("## What is in it", 1)[1].split("\n\n", 2)[1]
+    names = {n for n in re.findall(r"`([a-z0-9_]+)`", listed)}
+    registered = {*CONTROLLERS, *VEHICLES, *available_trajectories(), *disturbances(), *available_scenarios()}
+    assert len(names) > 20 and names <= registered, sorted(names - registered)
 
 
 def test_a_namespaced_node_takes_a_params_file():

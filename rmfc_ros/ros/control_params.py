@@ -29,7 +29,7 @@ from rmfc_ros.ros.params import Param, declare, declare_params
 # control_params declares those with the chosen law's)
 _BASE = ControlOptions()
 CONTROL_PARAMS = (
-    Param("controller", _BASE.controller, "control law", choices=tuple(controllers())),
+    Param("controller", _BASE.controller, "control law", choices=tuple(controllers()), registry="controllers"),
     Param("estimator_mode", "default", "estimator mode; default = the controller's"),
     Param("window_position", _BASE.window_position,
           "differentiator window, position rows (odd)", (5, 401)),

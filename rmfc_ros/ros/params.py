@@ -41,7 +41,9 @@ _KINDS = {bool: "true or false", int: "an integer", float: "a floating-point num
 @dataclass(frozen=True)
 class Param:
     """One parameter of a node: name, default (bool, int, float or str: the type),
-    description (with its unit), range (lo, hi) for numbers or choices, live."""
+    description (with its unit), range (lo, hi) for numbers or choices, live. registry:
+    the `rmfc list` heading its choices come from, when a plug-in's file adds to them: the
+    generated files then name the registry, not its entries, so a new law is its own file."""
 
     name: str
     default: bool | int | float | str
@@ -49,6 +51,7 @@ class Param:
     range: tuple | None = None
     choices: tuple | None = None
     live: bool = False
+    registry: str = ""
 
     def descriptor(self) -> ParameterDescriptor:
         d = ParameterDescriptor(description=self.description + (f" (one of {self.choices})" if self.choices else ""))

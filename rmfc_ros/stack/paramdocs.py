@@ -46,6 +46,8 @@ def _value(v) -> str:
 
 
 def _bounds(p, sep: str = " \\| ") -> str:
+    if p.registry:
+        return f"any of `rmfc list`'s {p.registry}"
     if p.choices:
         return sep.join(map(str, p.choices))
     return f"[{_value(p.range[0])}, {_value(p.range[1])}]" if p.range else ""
