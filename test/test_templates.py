@@ -87,6 +87,29 @@ def test_the_disturbance_template_pushes_the_vehicle(monkeypatch):
         scenario_from_dict({"name": "pushed", "push": {"strength": 1.0}})
 
 
+def test_a_disturbance_without_a_batch_form_flies_in_the_batched_core_as_in_the_scalar_loop(monkeypatch, tmp_path):
+    """The template has no `batch`: rmfc table, sweep and tune fly it anyway (each flight's
+    instance called in turn), to the bit what closed_loop.fly gives; a sensor disturbance
+    stripped of its batch form too. It stopped the batched core with a ConfigError."""
+    from rmfc_ros.core.disturbances.noise import SensorNoise
+    from rmfc_ros.core.flight import Flight
+    from rmfc_ros.experiments.batch import fly_batch
+    from rmfc_ros.experiments.closed_loop import fly
+    push = _load("disturbance_template").Push
+    monkeypatch.setattr(disturbances, "_REGISTRY", {**disturbances.registry(), push.KEY: push})
+    monkeypatch.delattr(SensorNoise, "batch")
+    flights = []
+    for i, force in enumerate((0.5, 2.0)):
+        f = tmp_path / f"pushed{i}.yaml"
+        f.write_text(yaml.safe_dump({"name": f"pushed{i}", "seed": i, "push": {"force": force},
+                                     "noise": {"amplitude": 0.001}}))
+        flights.append(Flight(scenario=str(f), controller="bs", duration=12.0))
+    batch = fly_batch(flights)
+    for i, f in enumerate(flights):
+        assert batch.ise[i] == pytest.approx(fly(f).ise(), rel=1e-12, abs=0)
+    assert batch.ise[1] > 2 * batch.ise[0]
+
+
 def test_the_vehicle_template_loads_and_flies():
     data = yaml.safe_load((TEMPLATES / "vehicle_template.yaml").read_text())
     vehicle = vehicle_from_dict({**data, "name": "template"})

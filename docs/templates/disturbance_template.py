@@ -18,9 +18,9 @@ KIND: "acceleration" (accel(t) -> (3,) [m/s^2], world), "air" (air(t) -> air vel
 (3,) [m/s], world: the vehicle's friction acts on the velocity relative to it) or
 "sensor" (reset(); measure(position, eta, v_world, omega) -> the same four, as the
 odometry reports them); a class that misses its KIND's methods is refused, one line
-naming its file. A `batch` form serves the batched core (see steady_wind.py: a class
-attribute `batch`, taking the N flights' instances); without one the disturbance flies
-in the scalar loop and the nodes, and the batched core says so in one line."""
+naming its file. The batched core (rmfc table, sweep, tune) calls each flight's instance
+in turn; a `batch` class attribute (a class over the N flights' instances, see
+steady_wind.py) is its fast form."""
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -17,6 +17,7 @@ Template (every module defines one class with):
     KEY  = "<scenario YAML key>"
     KIND = "acceleration" | "air" | "sensor"
     from_dict(params, seed) -> instance    (validated key by key: an unknown key is an error)
+    EXAMPLE = {params}  (optional; {} = the defaults): what the contract tests fly it with
 and, by KIND: accel(t) -> (ax, ay, az) [m/s^2] in the world; air(t) -> air velocity (3,)
 [m/s] in the world (the vehicle's friction acts on the velocity relative to it);
 sensor: reset(), measure(position, eta, v_world, omega) -> the same four, what the
@@ -27,6 +28,8 @@ from __future__ import annotations
 import importlib
 import pkgutil
 from dataclasses import fields
+
+import numpy as np
 
 from rmfc_ros.core.validation import ConfigError
 
@@ -47,15 +50,31 @@ def check_contract(cls, where: str) -> None:
                           f"{', '.join(missing)} (docs/templates/disturbance_template.py)")
 
 
+class EachOf:
+    """The batched form of N disturbances that have none of their own: each vehicle's
+    scalar instance, called in turn (accel/air -> (N, 3); measure on (N, 3) arrays row by
+    row). Equal to the scalar loop to the bit, at N Python calls a sample: a `batch` class
+    (steady_wind.py) is the fast form, not a requirement."""
+
+    def __init__(self, items: list):
+        self.items = items
+
+    def accel(self, t: float) -> np.ndarray:
+        return np.array([d.accel(t) for d in self.items], float)
+
+    def air(self, t: float) -> np.ndarray:
+        return np.array([d.air(t) for d in self.items], float)
+
+    def measure(self, position, eta, v_world, omega):
+        rows = [d.measure(*m) for d, *m in zip(self.items, position, eta, v_world, omega)]
+        return tuple(np.array(col, float) for col in zip(*rows))
+
+
 def batch_form(cls):
-    """The batched core's form of a disturbance class (its `batch`), or a ConfigError in
-    one line: without it the disturbance flies in the scalar loop and the nodes only."""
+    """The batched core's form of a disturbance class: its `batch` (a class over the N
+    flights' instances), else EachOf."""
     form = getattr(cls, "batch", None)
-    if not callable(form):
-        raise ConfigError(f"disturbance {cls.KEY!r} ({cls.__module__}) has no batch form: the batched core "
-                          "(rmfc table, sweep, tune, fly_batch) cannot fly it; fly it with closed_loop.fly, or give "
-                          "it `batch` (see steady_wind.py)")
-    return form
+    return form if callable(form) else EachOf
 
 
 def _discover() -> dict:
