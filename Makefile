@@ -55,12 +55,12 @@ test: ros2-tools
 	@set -e; \
 	if [ -f $(VENV)/ros2-tools/setup.sh ]; then . $(VENV)/ros2-tools/setup.sh; fi; \
 	if ! command -v ros2 >/dev/null; then \
-	  $(PY) -m pytest -q -n $(TEST_JOBS) -m "not wallclock" test && $(PY) -m pytest -q -m wallclock test; exit; fi; \
+	  $(PY) -m pytest -q -n $(TEST_JOBS) --dist loadgroup -m "not wallclock" test && $(PY) -m pytest -q -m wallclock test; exit; fi; \
 	ws=$$(mktemp -d /tmp/rmfc_ros-colcon.XXXXXX); cd $$ws; \
 	colcon build --base-paths $(CURDIR) --packages-select rmfc_ros >build.log 2>&1 || { tail -30 build.log; exit 1; }; \
 	. install/setup.sh; rc=0; \
 	colcon test --base-paths $(CURDIR) --packages-select rmfc_ros --return-code-on-test-failure \
-	  --event-handlers console_direct+ --pytest-args -q --durations=25 -n $(TEST_JOBS) -m "not wallclock" || rc=1; \
+	  --event-handlers console_direct+ --pytest-args -q --durations=25 -n $(TEST_JOBS) --dist loadgroup -m "not wallclock" || rc=1; \
 	colcon test-result --all --verbose || rc=1; \
 	colcon test --base-paths $(CURDIR) --packages-select rmfc_ros --return-code-on-test-failure \
 	  --event-handlers console_direct+ --pytest-args -q --durations=6 -m wallclock || rc=1; \

@@ -17,6 +17,7 @@ documented, and the params files hold the declared defaults."""
 import subprocess
 import sys
 import textwrap
+from functools import lru_cache
 
 import numpy as np
 import pytest
@@ -44,7 +45,21 @@ def test_the_registries_hold_what_the_issue_names():
 
 
 # the laws that lose the undisturbed 1 m step on a lagged vehicle's own gains (README, Extending)
-STEP_LOSES = {"crazyflie": {"mfc"}, "f450": {"rmfc", "mfc", "indi"}}
+
+
+def listed_losses(law: str) -> dict:
+    """{(vehicle, case): why} of what `law`'s default gains are said to lose: each
+    vehicle file's `loses:` for the law, and the law's gains file's for each vehicle (a
+    new law lists its own, a new vehicle its own: each is one file). A case: a shipped
+    scenario, "step", or "step+<disturbance key>"."""
+    from rmfc_ros.core.control.factory import file_loses
+    out = {}
+    for vehicle, case, why in [(v, c, w) for v in VEHICLES for name, c, w in load_vehicle(v).loses if name == law]:
+        out[(vehicle, case)] = why
+    for vehicle, case, why in file_loses(law):
+        assert (vehicle, case) not in out, f"{law} on {vehicle}, {case}: in both files"
+        out[(vehicle, case)] = why
+    return out
 
 
 def flown(controller, vehicle, traj, scenario=None, duration=None):
@@ -61,15 +76,15 @@ def test_every_controller_flies_every_vehicle_in_hover_and_a_step(controller, ve
         log = flown(controller, vehicle, traj)
         error = np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max()
         flies = not log.diverged and np.isfinite(log.cmd).all() and error < bound
-        assert flies != (traj is STEP and controller in STEP_LOSES.get(vehicle, ())), (controller, vehicle, error)
+        assert flies != (traj is STEP and (vehicle, "step") in listed_losses(controller)), (controller, vehicle, error)
 
 
 @pytest.mark.parametrize("trajectory", [t for t in available_trajectories()])
 @pytest.mark.parametrize("vehicle", VEHICLES)
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_every_controller_tracks_every_trajectory_on_every_vehicle(controller, vehicle, trajectory):
-    if (controller, vehicle) == ("mfc", "crazyflie"):
-        pytest.skip("no MFC gains fly the lagged Crazyflie (README, Tuning; the step test asserts it loses)")
+    if (vehicle, "basic") in listed_losses(controller):
+        pytest.skip(f"{controller}'s default gains lose basic on the {vehicle} (its file says why)")
     log = flown(controller, vehicle, load_trajectory(trajectory), duration=8.0)
     assert not log.diverged
     assert np.isfinite(log.cmd).all()
@@ -194,30 +209,33 @@ def test_a_new_kind_through_ros_equals_headless(tmp_path, controller, trajectory
     np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)
 
 
-DISTURBANCE_CASES = {"wind": {}, "turbulence": {"w20": 15.4, "mean_wind": [2.0, 1.0, 0.0]},
-                     "air_wind": {"velocity": [4.0, 0.0, 0.0]},
-                     "noise": {"amplitude": 0.005, "velocity": 0.02, "rates": 0.01},
-                     "delay": {"samples": 2}}
-
-
-def test_every_registered_disturbance_has_a_contract_case():
+def _disturbance_cases() -> dict:
     from rmfc_ros.core import disturbances
-    assert set(disturbances.registry()) == set(DISTURBANCE_CASES)
+    return {k: getattr(cls, "EXAMPLE", {}) for k, cls in disturbances.registry().items()}
 
 
-# (vehicle, disturbance kind) -> the laws that lose the 1 m step there on the gains tuned on
-# the vehicle (more than 0.5 m of error): the README's table (Extending). The AR.Drone flies
-# every case; the motor lags (Crazyflie 72 ms, F450 50 ms) are what the others lose to.
-LOSES = {
-    ("crazyflie", "air_wind"): {"mfc"},
-    ("crazyflie", "delay"): {"rmfc", "mfc", "pd", "ibs"},
-    ("crazyflie", "noise"): {"mfc"},
-    ("crazyflie", "turbulence"): {"rmfc", "mfc"},
-    ("crazyflie", "wind"): {"mfc"},
-    # on the F450 R-MFC, MFC and INDI lose the step itself, undisturbed
-    **{("f450", k): {"rmfc", "mfc", "indi"} for k in ("air_wind", "noise", "turbulence", "wind")},
-    ("f450", "delay"): set(CONTROLLERS),
-}
+DISTURBANCE_CASES = _disturbance_cases()
+
+
+def test_every_registered_disturbance_builds_from_its_example():
+    from rmfc_ros.core.scenario import scenario_from_dict
+    for key, params in DISTURBANCE_CASES.items():
+        sc = scenario_from_dict({"name": key, key: params})
+        assert list(sc.disturbances) == [key] and len(sc.build()) == 1
+
+
+def test_every_listed_loss_is_a_case_the_tests_fly():
+    """A misspelt case in a `loses:` would be held to no flight: each names a registered
+    law, a shipped vehicle, and a shipped scenario, the step, or the step through a
+    registered disturbance."""
+    from rmfc_ros.core.scenario import available_scenarios
+    cases = {*available_scenarios(), "step", *(f"step+{k}" for k in DISTURBANCE_CASES)}
+    for v in VEHICLES:
+        for law, case, _ in load_vehicle(v).loses:
+            assert law in CONTROLLERS and case in cases, (v, law, case)
+    for law in CONTROLLERS:
+        for vehicle, case in listed_losses(law):
+            assert vehicle in VEHICLES and case in cases, (law, vehicle, case)
 
 
 @pytest.mark.parametrize("key", sorted(DISTURBANCE_CASES))
@@ -229,7 +247,9 @@ def test_every_controller_flies_through_every_disturbance_or_is_listed_as_losing
         log = flown(controller, vehicle, STEP, sc)
         error = float(np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max())
         flies = not log.diverged and np.isfinite(log.cmd).all() and error < 0.5
-        assert flies != (controller in LOSES.get((vehicle, key), ())), (controller, key, vehicle, error)
+        listed = listed_losses(controller)    # one that loses the step loses it through anything
+        loses = (vehicle, "step") in listed or (vehicle, f"step+{key}") in listed
+        assert flies != loses, (controller, key, vehicle, error)
 
 
 def test_rmfc_run_reads_a_params_file(tmp_path):
@@ -251,6 +271,7 @@ def test_rmfc_run_reads_a_params_file(tmp_path):
     np.testing.assert_allclose(s["cmd"], log.cmd, atol=1e-9, rtol=0)
 
 
+@lru_cache(maxsize=None)
 def lost_defaults(law: str) -> dict:
     """{(vehicle, scenario): why} of every shipped scenario `law` loses on every shipped
     vehicle's default gains (Flight's: the vehicle's file, else config/gains/<law>.yaml),
@@ -277,12 +298,14 @@ def lost_defaults(law: str) -> dict:
     return out
 
 
-@pytest.mark.parametrize("law", CONTROLLERS)
-def test_every_default_flies_every_shipped_scenario_or_its_vehicle_file_says_it_loses_it(law):
+@pytest.mark.parametrize("vehicle", VEHICLES)
+@pytest.mark.parametrize("law", [pytest.param(c, marks=pytest.mark.xdist_group(f"defaults-{c}")) for c in CONTROLLERS])
+def test_every_default_flies_every_shipped_scenario_or_its_vehicle_file_says_it_loses_it(law, vehicle):
     """A user's first try of a law on a shipped scenario and vehicle never diverges
-    unannounced: each vehicle file's `loses:` names every case its default gains lose,
-    with why; a case that starts or stops losing fails here until the file says so."""
-    lost = lost_defaults(law)
-    listed = {(v, sc): why for v in VEHICLES for name, sc, why in load_vehicle(v).loses if name == law}
+    unannounced: the vehicle's file (or the law's gains file) names every case its
+    default gains lose, with why; a case that starts or stops losing fails here until the
+    file says so."""
+    lost = {k: why for k, why in lost_defaults(law).items() if k[0] == vehicle}   # one batch a law
+    listed = {k: why for k, why in listed_losses(law).items() if k[0] == vehicle and not k[1].startswith("step")}
     assert set(lost) == set(listed), {"lost, not listed": {k: lost[k] for k in sorted(set(lost) - set(listed))},
                                       "listed, flies": sorted(set(listed) - set(lost))}

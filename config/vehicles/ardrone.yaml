@@ -15,7 +15,7 @@ Kfa: [5.567e-4, 5.567e-4, 6.354e-4]
 rotor_inertia: 2.03e-5
 max_speed_factor: 2.0
 motor_time_constant: 0.0     # the paper's model (eq. 1-3): the rotors follow at once
-loses:     # the shipped scenarios a law's default gains lose here, and why (test_registries)
+loses:     # the shipped cases (scenarios; step, step+<disturbance>) a law's default gains lose here, and why (test_registries)
   bs:
     noise5: "measurement noise Nc = 0.05 (eq. 37), beyond what these gains tolerate (docs/results.md, B); diverged"
   indi:

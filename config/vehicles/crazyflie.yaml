@@ -23,13 +23,15 @@ rotor_inertia: 0.0
 max_speed_factor: 1.473      # 2500 rad/s / 1697 rad/s hover
 motor_time_constant: 0.072   # [s], RotorPy crazyflie_params tau_m
 gains: robust-crazyflie       # config/gains/robust-crazyflie: tuned on this file
-loses:     # the shipped scenarios a law's default gains lose here, and why (test_registries)
+loses:     # the shipped cases (scenarios; step, step+<disturbance>) a law's default gains lose here, and why (test_registries)
   ibs:
+    step+delay: "the 1 m step through a 2-sample odometry delay: over 0.5 m of error, on the 72 ms motor lag"
     payload100: "twice the flying mass; diverged"
   indi:
     payload100: "twice the flying mass; diverged"
     uncertainty: "diverged"
   mfc:
+    step: "the 1 m step, undisturbed: over 0.3 m of error, on the 72 ms motor lag"
     basic: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
     combined: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
     gusty: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
@@ -43,8 +45,11 @@ loses:     # the shipped scenarios a law's default gains lose here, and why (tes
     wind: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
     wind2: "no MFC gains within the bounds fly the Crazyflie's 72 ms motor lag (docs/guide.md, Tuning); diverged"
   pd:
+    step+delay: "the 1 m step through a 2-sample odometry delay: over 0.5 m of error, on the 72 ms motor lag"
     gusty: "Dryden turbulence in a 3 m/s wind with noise and a 10 ms delay; diverged"
   rmfc:
+    step+delay: "the 1 m step through a 2-sample odometry delay: over 0.5 m of error, on the 72 ms motor lag"
+    step+turbulence: "the 1 m step through Dryden turbulence in a 2.2 m/s wind: over 0.5 m of error, on the 72 ms motor lag"
     gusty: "Dryden turbulence in a 3 m/s wind with noise and a 10 ms delay; diverged"
     inertia_over: "diverged"
     light: "diverged"

@@ -23,13 +23,18 @@ rotor_inertia: 6.0e-5        # estimate
 max_speed_factor: 1.5        # estimate
 motor_time_constant: 0.05    # [s], PX4 SIH_T_TAU default (estimate for this class)
 gains: robust-f450            # config/gains/robust-f450: tuned on this file
-loses:     # the shipped scenarios a law's default gains lose here, and why (test_registries)
+loses:     # the shipped cases (scenarios; step, step+<disturbance>) a law's default gains lose here, and why (test_registries)
   bs:
+    step+delay: "the 1 m step through a 2-sample odometry delay: over 0.5 m of error, on the 50 ms motor lag"
     inertia_over: "diverged"
+  ibs:
+    step+delay: "the 1 m step through a 2-sample odometry delay: over 0.5 m of error, on the 50 ms motor lag"
   indi:
+    step: "the 1 m step, undisturbed: over 0.3 m of error, on the 50 ms motor lag"
     payload100: "twice the flying mass; diverged"
     wind2: "twice eq. 38's gust; diverged"
   mfc:
+    step: "the 1 m step, undisturbed: over 0.3 m of error, on the 50 ms motor lag"
     combined: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
     gusty: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
     light: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
@@ -40,8 +45,10 @@ loses:     # the shipped scenarios a law's default gains lose here, and why (tes
     wind: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
     wind2: "MFC on the F450's 50 ms motor lag: its robust gains lose 4 of the 7 tuning flights (docs/guide.md, Tuning); diverged"
   pd:
+    step+delay: "the 1 m step through a 2-sample odometry delay: over 0.5 m of error, on the 50 ms motor lag"
     gusty: "Dryden turbulence in a 3 m/s wind with noise and a 10 ms delay; diverged"
   rmfc:
+    step: "the 1 m step, undisturbed: over 0.3 m of error, on the 50 ms motor lag"
     combined: "diverged"
     gusty: "Dryden turbulence in a 3 m/s wind with noise and a 10 ms delay; diverged"
     inertia_over: "diverged"
@@ -50,3 +57,5 @@ loses:     # the shipped scenarios a law's default gains lose here, and why (tes
     noise5: "measurement noise Nc = 0.05 (eq. 37), beyond what these gains tolerate (docs/results.md, B); diverged"
     payload100: "twice the flying mass; diverged"
     wind2: "twice eq. 38's gust; diverged"
+  se3:
+    step+delay: "the 1 m step through a 2-sample odometry delay: over 0.5 m of error, on the 50 ms motor lag"

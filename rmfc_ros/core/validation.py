@@ -60,3 +60,17 @@ def require_vector(name: str, values, n: int, check=require_finite) -> list[floa
     if len(values) != n:
         raise ConfigError(f"{name} must have {n} entries, got {len(values)}")
     return [check(f"{name}[{i}]", v) for i, v in enumerate(values)]
+
+
+def losses(value, where: str, outer: str) -> tuple:
+    """A `loses:` mapping ({outer name: {case: why}}: a vehicle file's by law, a law's
+    gains file's by vehicle) as sorted (outer name, case, why); the why in words."""
+    if not isinstance(value, dict) or not all(isinstance(v, dict) for v in value.values()):
+        raise ConfigError(f"{where}: loses must map a {outer} to {{case: why}}, got {value!r}")
+    out = []
+    for name, cases in value.items():
+        for case, why in cases.items():
+            if not (isinstance(why, str) and why.strip()):
+                raise ConfigError(f"{where}: loses.{name}.{case} must say why, in words")
+            out.append((str(name), str(case), why.strip()))
+    return tuple(sorted(out))

@@ -46,7 +46,7 @@ import numpy as np
 
 from rmfc_ros.core.model import GRAVITY, ModelParams
 from rmfc_ros.core.paths import config_dir, read_mapping
-from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive, require_vector
+from rmfc_ros.core.validation import ConfigError, losses, require_nonnegative, require_positive, require_vector
 
 DEFAULT_VEHICLE = "ardrone"
 # rotor angles [deg] about +z from +x, in rotor order, and the spins of a 4-rotor layout
@@ -85,9 +85,11 @@ class Vehicle:
     source: str = ""
     rotorpy: str = ""             # the RotorPy parameter file it was read from (rotorpy_vehicle)
     gains: str = ""               # its tuned gains: a directory of <law>.yaml (gains_file)
-    # ((law, scenario, why), ...): the shipped scenarios a law loses on this vehicle's
-    # default gains, and why (test_registries flies every one and holds the list to it);
-    # in the file a mapping law -> {scenario: why}
+    # ((law, case, why), ...): the shipped cases a law loses on this vehicle's default
+    # gains, and why (test_registries flies every one and holds the list to it): a
+    # scenario's name, "step" (the 1 m step) or "step+<disturbance key>" (the step through
+    # that disturbance's EXAMPLE; a law that loses the step loses these too); in the
+    # file a mapping law -> {case: why}
     loses: tuple = ()
 
     def __post_init__(self):
@@ -185,19 +187,6 @@ def vehicle_to_dict(v: Vehicle) -> dict:
     return out
 
 
-def _loses(value, where: str) -> tuple:
-    """A vehicle file's `loses:` (law -> {scenario: why}) as sorted (law, scenario, why)."""
-    if not isinstance(value, dict) or not all(isinstance(v, dict) for v in value.values()):
-        raise ConfigError(f"{where}: loses must map a law to {{scenario: why}}, got {value!r}")
-    out = []
-    for law, cases in value.items():
-        for scenario, why in cases.items():
-            if not (isinstance(why, str) and why.strip()):
-                raise ConfigError(f"{where}: loses.{law}.{scenario} must say why, in words")
-            out.append((str(law), str(scenario), why.strip()))
-    return tuple(sorted(out))
-
-
 # the long names a vehicle file may use instead: mass [kg] for m, inertia [kg m^2] for Ix, Iy, Iz
 ALIASES = {"mass": ("m",), "inertia": ("Ix", "Iy", "Iz")}
 
@@ -226,7 +215,7 @@ def vehicle_from_dict(d: dict, where: str = "vehicle") -> Vehicle:
         if k in d:
             d[k] = tuple(tuple(x) if isinstance(x, list) else x for x in d[k])
     if "loses" in d:
-        d["loses"] = _loses(d["loses"] or {}, where)
+        d["loses"] = losses(d["loses"] or {}, where, "law")
     return Vehicle(**d)
 
 

@@ -32,7 +32,7 @@ from rmfc_ros.core.control.base import ControllerSpec, gains_from_dict
 from rmfc_ros.core.estimation.estimator import DisturbanceEstimator
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.paths import config_dir, read_mapping
-from rmfc_ros.core.validation import ConfigError, require_nonnegative, require_positive
+from rmfc_ros.core.validation import ConfigError, losses, require_nonnegative, require_positive
 
 DEFAULT_CONTROLLER = "rmfc"
 
@@ -134,6 +134,15 @@ class ControlOptions:
 
 def gains_path(controller: str) -> Path:
     return config_dir() / "gains" / f"{controller}.yaml"
+
+
+def file_loses(controller: str) -> tuple:
+    """((vehicle, case, why), ...) of config/gains/<controller>.yaml's `loses:` (vehicle ->
+    {case: why}, cases as in Vehicle.loses): where a law's default gains lose on a vehicle
+    that came before it, so that a new law is its own files; a vehicle's own losses are in
+    its file."""
+    p = gains_path(controller)
+    return losses(read_mapping(p, "gains file").get("loses") or {}, str(p), "vehicle") if p.is_file() else ()
 
 
 def load_gains(controller: str, path: str | Path | None = None):

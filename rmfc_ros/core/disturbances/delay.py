@@ -31,6 +31,7 @@ class MeasurementDelay:
 
     KEY = "delay"
     KIND = "sensor"
+    EXAMPLE = {"samples": 2}   # the contract flights' parameters (test_registries)
     samples: int = 1
 
     def __post_init__(self):

@@ -35,6 +35,7 @@ class SensorNoise:
 
     KEY = "noise"
     KIND = "sensor"
+    EXAMPLE = {"amplitude": 0.005, "velocity": 0.02, "rates": 0.01}   # the contract flights' (test_registries)
     amplitude: float = 0.0
     velocity: float = 0.0
     rates: float = 0.0

@@ -31,6 +31,7 @@ class SteadyWind:
 
     KEY = "air_wind"
     KIND = "air"
+    EXAMPLE = {"velocity": [4.0, 0.0, 0.0]}   # the contract flights' parameters (test_registries)
     velocity: tuple = (3.0, 0.0, 0.0)
     t_start: float = 0.0
     t_end: float = 1e9

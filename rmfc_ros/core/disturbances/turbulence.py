@@ -86,6 +86,7 @@ class DrydenTurbulence:
 
     KEY = "turbulence"
     KIND = "air"
+    EXAMPLE = {"w20": 15.4, "mean_wind": [2.0, 1.0, 0.0]}   # the contract flights' parameters (test_registries)
     w20: float = 7.7
     altitude: float = 2.0
     mean_wind: tuple = (0.0, 0.0, 0.0)
