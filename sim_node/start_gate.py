@@ -24,6 +24,7 @@ import time
 from rmfc_ros.ros.decode import statuses
 from rmfc_ros.ros.health import READY, endpoint_name, full_name, reported_endpoints, topology_waiting
 from rmfc_ros.ros.qos import PROGRESS_TOPIC
+from rmfc_ros.ros.sim_clock import FIRST_TICK
 
 # Wall seconds a plant listens to the graph before its flight may start (two plants on
 # one domain: the second must see the first; localhost discovery takes ~0.1 s).
@@ -131,6 +132,8 @@ class StartGate:
         now = self.clock()
         if self.refuse_second_plant(started=False):
             return False
+        if self.heard_another_clock():
+            return False
         why = self.waiting_for()
         if why is not None:
             self.ready_at = None
@@ -173,6 +176,20 @@ class StartGate:
                 self.linger_until = self.clock() + REFUSAL_LINGER
                 self.fail(f"{topic} already has a publisher ({', '.join(others)}): one plant per "
                           "namespace and one clock")
+                return True
+        return False
+
+    def heard_another_clock(self) -> bool:
+        """Before the flight: fail if a peer already took a /clock tick. This plant's first
+        tick is its flight's, so that tick was another plant's: a stack started while
+        another flew took its clock, and the ticks from 0 of its own plant were then older
+        than its last and refused, and the flight hung at its second sample."""
+        if self.follows:
+            return False
+        for name, (_, _, values) in sorted(self.peers.items()):
+            if FIRST_TICK in values:
+                self.fail(f"{name} took a /clock tick at t={values[FIRST_TICK]} s before this plant's flight: "
+                          "another plant's clock (one plant per namespace and one clock)")
                 return True
         return False
 

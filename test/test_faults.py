@@ -1181,8 +1181,13 @@ def test_a_second_rmfc_run_on_the_same_domain_ends_at_once_naming_the_other_stac
         atk.wait_for_time(2.0)
         second = subprocess.Popen([sys.executable, "-m", "rmfc_ros.cli", "run", "--duration", "20", "--no-viz",
                                    "--bag", str(tmp_path / "b" / "bag"), *flags], stdout=subprocess.PIPE,
-                                  stderr=subprocess.PIPE, text=True)
-        out2, err2 = second.communicate(timeout=60)
+                                  stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONFAULTHANDLER": "1"})
+        try:
+            out2, err2 = second.communicate(timeout=60)
+        except subprocess.TimeoutExpired:           # say where it hung: its lines, and every thread's stack
+            second.send_signal(signal.SIGABRT)      # PYTHONFAULTHANDLER: the stacks on stderr
+            out2, err2 = second.communicate()
+            pytest.fail(f"the second rmfc run did not end within 60 s:\n{out2[-2000:]}\n{err2[-4000:]}")
         out1, err1 = first.communicate(timeout=60)
     finally:
         atk.close()
@@ -1194,3 +1199,40 @@ def test_a_second_rmfc_run_on_the_same_domain_ends_at_once_naming_the_other_stac
     assert second.returncode in (0, 1) and "Traceback" not in err1 + err2, err2
     if second.returncode == 1:
         assert err2.strip().splitlines()[-1].startswith("rmfc: error: "), err2
+
+
+def test_a_plant_whose_peer_took_another_plants_clock_refuses_before_its_flight():
+    """A second stack started while another flew: its nodes took the first plant's /clock
+    (t = 4.2 s), its own plant's ticks from 0 were then older than their last and refused,
+    and the flight hung at its second sample ("waiting for cmd_wrench at t=0.01 s; every
+    peer is running", 60 s). A plant's first tick is its flight's, so a peer that reports
+    one before it is a refusal in one line."""
+    from types import SimpleNamespace
+
+    from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+
+    from rmfc_ros.ros.health import READY
+    from rmfc_ros.ros.sim_clock import FIRST_TICK
+    from sim_node.start_gate import StartGate
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        node = rclpy.create_node("plant_node", context=ctx)
+        node.out = SimpleNamespace(odom_pub=node.create_publisher(Odometry, "odom", LOOP_QOS))
+        cfg = SimpleNamespace(wait_for_nodes="", start_timeout=30.0, start_settle=0.0, wait_for_subscribers=0,
+                              wait_for_recorder=False, foreign_publishers="stop")
+        failed = []
+        gate = StartGate(node, cfg, [], False, failed.append)
+
+        def status(**values):
+            return DiagnosticArray(status=[DiagnosticStatus(name="/controller_node", message=READY, values=[
+                KeyValue(key=k, value=v) for k, v in values.items()])])
+        gate.on_status(status())
+        assert not gate.heard_another_clock() and failed == []     # a peer that took no tick
+        gate.on_status(status(**{FIRST_TICK: "4.210"}))
+        assert gate.heard_another_clock() and failed == [
+            "/controller_node took a /clock tick at t=4.210 s before this plant's flight: another plant's clock "
+            "(one plant per namespace and one clock)"]
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)

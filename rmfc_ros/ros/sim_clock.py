@@ -30,6 +30,8 @@ from rmfc_ros.ros.qos import clock_subscription
 
 # ticks in a row a best-effort clock may lose (realtime): the gate lets them pass
 LOST_TICKS = 10
+# status key: the sim time [s] of the first tick a node took (StartGate: none before its plant's flight)
+FIRST_TICK = "first_tick_s"
 
 
 class SimClock:
@@ -67,6 +69,8 @@ class SimClock:
         why = self.gate.check(ns)
         if why:
             return self.health.refuse("/clock", why)
+        if self.gate.last is None:     # the plant's start gate refuses a peer that heard another plant's clock
+            self.health.set(FIRST_TICK, f"{ns * 1e-9:.3f}")
         self.gate.accept(ns)
         self.ns = ns
         if self.on_tick is not None:
