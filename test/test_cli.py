@@ -312,3 +312,13 @@ def test_a_yaml_mistake_is_one_line_naming_its_line_and_column(tmp_path):
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 2 and p.stderr.splitlines() == [
         f"rmfc: error: vehicle file {bad} is not valid YAML at line 2, column 5: mapping values are not allowed here"]
+
+
+def test_rmfc_list_into_a_pipe_whose_reader_left_ends_quietly():
+    """`rmfc list | head -1`: the reader leaves after one line; rmfc printed a
+    BrokenPipeError traceback. Now it ends at once, exit 141 (128 + SIGPIPE), saying nothing."""
+    p = subprocess.Popen([sys.executable, "-m", "rmfc_ros.cli", "list"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE)
+    p.stdout.close()                        # the reader is gone before rmfc writes
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=60) == 141 and err == "", err

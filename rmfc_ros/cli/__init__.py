@@ -13,7 +13,8 @@
 # limitations under the License.
 """The `rmfc` command: its commands are in commands.py. main() is the console script:
 Ctrl-C during its imports (numpy, matplotlib, rclpy: a second or two) prints one line and
-exits 130, as it does once a command runs; Python would print a traceback."""
+exits 130, as it does once a command runs; Python would print a traceback. Output into a
+pipe whose reader left (`rmfc list | head`) ends quietly, exit 141, as other tools do."""
 from __future__ import annotations
 
 import os
@@ -29,4 +30,8 @@ def main(argv=None) -> int:
     previous = signal.signal(signal.SIGINT, _interrupted_at_start)
     from rmfc_ros.cli import commands  # deferred: what the handler above covers
     signal.signal(signal.SIGINT, previous)
-    return commands.main(argv)
+    try:
+        return commands.main(argv)
+    except BrokenPipeError:      # `rmfc list | head`: the reader left; what it read is all it wanted
+        os.dup2(os.open(os.devnull, os.O_WRONLY), 1)    # no second error at exit's flush
+        return 141               # 128 + SIGPIPE, as a shell reports it
