@@ -66,14 +66,10 @@ test: ros2-tools
 	  --event-handlers console_direct+ --pytest-args -q --durations=6 -m wallclock || rc=1; \
 	colcon test-result --all --verbose || rc=1; rm -rf $$ws; exit $$rc
 
-# the inner loop: the tests that start no ROS node (core, batch, statistics, layers,
-# templates' headless flights, the bag bookkeeping), plain pytest
-FAST_TESTS ?= test/test_layers.py test/test_closed_loop.py test/test_baselines.py test/test_batch.py \
-	test/test_differentiator_estimator.py test/test_disturbances.py test/test_model_and_plant.py \
-	test/test_safety.py test/test_stats.py test/test_trajectory.py test/test_record.py test/test_flight.py \
-	test/test_supervisor.py
+# the inner loop: the tests that start no ROS node (marked core: the math, the batched core,
+# statistics, layers, the bags' bookkeeping), plain pytest
 test-fast: setup
-	$(PY) -m pytest -q -p no:cacheprovider -n 2 $(FAST_TESTS)
+	$(PY) -m pytest -q -p no:cacheprovider -n 2 -m core test
 
 # ruff (ruff.toml) and flake8 (what ament_flake8 checks) over the tree, and the generated
 # parameter files current

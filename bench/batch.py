@@ -38,7 +38,7 @@ from rmfc_ros.core.trajectories.square import SquareTrajectory
 from rmfc_ros.core.vehicles import load_vehicle
 from rmfc_ros.experiments.batch import Case, simulate_batch
 from rmfc_ros.experiments.closed_loop import simulate
-from sim_node.batch import BatchPlant
+from rmfc_ros.plant.paper_batch import BatchPlant
 
 
 def make_cases(n: int, offset: int = 0) -> list[Case]:

@@ -29,7 +29,7 @@ import numpy as np
 from rmfc_ros.core.control.factory import ControlOptions, controllers
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.experiments.closed_loop import simulate
-from sim_node.simulator import Simulator
+from rmfc_ros.plant.simulator import Simulator
 
 DURATION = 40.0
 

@@ -17,7 +17,7 @@ pub: /clock, odom (measured), ground_truth/odom, ground_truth/disturbance,
 ground_truth/cmd_wrench (the command applied to each sample), diagnostics;
 sub: cmd_wrench (from one publisher, source_lock.py), recorder/progress, diagnostics.
 
-The node is wiring: parameters from PARAMS, the physics in sim_node.simulator, the
+The node is wiring: parameters from PARAMS, the physics in rmfc_ros.plant.simulator, the
 flight's state machine and outcome in sim_node.supervisor, how it steps in
 sim_node.stepping (one stepper per time mode, chosen once: lockstep, realtime, fleet
 leader, fleet follower), when it may start in sim_node.start_gate. The outcome goes into
@@ -32,10 +32,11 @@ from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.core.scenario import DEFAULT_SCENARIO, load_scenario
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, PLANTS, load_vehicle
+from rmfc_ros.plant.simulator import Simulator
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.decode import UNNAMED
 from rmfc_ros.ros.health import Health, full_name
@@ -55,7 +56,6 @@ from rmfc_ros.ros.qos import LATCHED_MANY_QOS, LOOP_QOS, PROGRESS_TOPIC, clock_s
 from rmfc_ros.ros.source_lock import SingleSource
 from sim_node.outputs import PlantOutputs
 from sim_node.peers import Peers
-from sim_node.simulator import Simulator
 from sim_node.start_gate import StartGate
 from sim_node.stepping import (
     FleetHold,
@@ -78,7 +78,7 @@ WATCH_EVERY = 10
 NAME_WAIT = 1.0      # [s] wall: how long lockstep waits for the graph to name an intruder
 
 PARAMS = (
-    Param("scenario", "basic", "scenario name or YAML path"),
+    Param("scenario", DEFAULT_SCENARIO, "scenario name or YAML path"),
     Param("vehicle", DEFAULT_VEHICLE, "vehicle name or YAML path (config/vehicles), or rotorpy:<name>"),
     Param("plant", "paper", "the body that flies: the paper's model, or RotorPy's Multirotor (a rotorpy: "
           "vehicle)", choices=tuple(PLANTS)),

@@ -61,7 +61,7 @@ WAIT_CHECK = 0.25
 
 
 class PlantLoop:
-    """The sample loop of one flight. sim: sim_node.simulator.Simulator; n_steps: the
+    """The sample loop of one flight. sim: rmfc_ros.plant.simulator.Simulator; n_steps: the
     flight's last sample index; out: the node's side, with sample(ns) (publish /clock and
     odom of the current sample), applied(cmd, ns) (record the command applied to it),
     release() (send what was held back) and ended(outcome)."""

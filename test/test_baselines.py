@@ -23,6 +23,8 @@ from rmfc_ros.core.trajectories import load_trajectory
 from rmfc_ros.core.trajectories.square import SquareTrajectory
 from rmfc_ros.experiments.closed_loop import simulate
 
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
+
 HOVER = SquareTrajectory(Lr=0.0, duration=20.0)
 
 
@@ -64,7 +66,7 @@ def test_indi_knows_the_wrench_its_lagging_rotors_give():
     vehicle when INDI took its last command for the applied one now flies."""
     from rmfc_ros.core.vehicles import load_vehicle
     from rmfc_ros.experiments.closed_loop import ControlSide
-    from sim_node.simulator import Simulator
+    from rmfc_ros.plant.simulator import Simulator
     vehicle = load_vehicle("crazyflie").replace(motor_time_constant=0.072)    # RotorPy's tau_m
     scenario, opts, traj = load_scenario("basic"), ControlOptions(controller="indi"), load_trajectory("square")
     sim, side = Simulator(scenario, vehicle, opts.Ts), ControlSide(scenario, opts, None, vehicle)

@@ -24,6 +24,8 @@ from rmfc_ros.core.vehicles import load_vehicle
 from rmfc_ros.experiments.batch import Case, simulate_batch
 from rmfc_ros.experiments.closed_loop import simulate
 
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
+
 DISTURBANCES = {"none": {}, "wind": {"wind": {}}, "turbulence": {"turbulence": {"w20": 15.4, "mean_wind": [2.0, 0, 0]}},
                 "air_wind": {"air_wind": {"velocity": [4.0, 1.0, 0.0]}},
                 "noise": {"noise": {"amplitude": 0.001, "velocity": 0.005, "rates": 0.002, "distribution": "normal"}},

@@ -23,9 +23,12 @@ import pytest
 
 from rmfc_ros.core.control.factory import ControlOptions, controller_spec
 from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.core.trajectories.square import SquareTrajectory
 from rmfc_ros.experiments.closed_loop import simulate
 from rmfc_ros.experiments.paper import PAPER_SCENARIOS as SCENARIOS
 from rmfc_ros.experiments.paper import paper_value
+
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
 
 
 @functools.lru_cache(maxsize=None)
@@ -97,3 +100,11 @@ def test_the_as_printed_profile_takes_its_kappa_from_the_vehicle_flown():
                                          vehicle=vehicle)]
         bc = NominalModel(load_vehicle(vehicle).model_params()).input_gain
         assert np.allclose(spec.gains.kappa, 3.0 * bc, rtol=1e-12), vehicle
+
+
+def test_a_fast_square_flies_instead_of_climbing_away():
+    """T = 2.5 s asks to decelerate downward faster than g; |U| made it climb and diverge
+    at 3.3 s."""
+    log = simulate(load_scenario("basic"), ControlOptions(controller="rmfc"), trajectory=SquareTrajectory(T=2.5))
+    assert not log.diverged
+    assert np.abs(log.q_true[:, :3] - log.q_ref[:, :3]).max() < 1.5

@@ -14,14 +14,13 @@
 """A controller of the user's, outside the package (docs/controller-contract.md): the
 example node flown through the documented switches (`rmfc run --external-controller`,
 `ros2 launch ... controller:=external`), and `rmfc check` on it and on broken ones."""
-import os
-import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import pytest
+from processes import interrupt
 
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.validation import ConfigError
@@ -44,14 +43,8 @@ def start_example(log: Path, env=None):
 
 
 def ended(p, timeout=10.0) -> str:
-    """The output of a node once it is gone (SIGINT to its group if still up)."""
-    if p.poll() is None:
-        os.killpg(p.pid, signal.SIGINT)
-    try:
-        p.wait(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        os.killpg(p.pid, signal.SIGKILL)
-        p.wait()
+    """The output of a node once it is gone (Ctrl-C to its group if still up)."""
+    interrupt(p, timeout)
     return p.log.read_text(errors="replace")
 
 

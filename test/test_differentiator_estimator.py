@@ -28,6 +28,8 @@ from rmfc_ros.core.rotations import thrust_direction
 from rmfc_ros.core.trajectories.base import Reference
 from rmfc_ros.core.vehicles import load_vehicle
 
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
+
 Ts = 0.01
 
 

@@ -12,6 +12,9 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """Disturbances beyond the paper and vehicles as data."""
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from scipy.integrate import quad
@@ -20,12 +23,14 @@ from rmfc_ros.core.disturbances.delay import MeasurementDelay
 from rmfc_ros.core.disturbances.gust import GustBatch, WindGust
 from rmfc_ros.core.disturbances.noise import SensorNoise
 from rmfc_ros.core.disturbances.turbulence import DrydenTurbulence, dryden_scales
-from rmfc_ros.core.scenario import scenario_from_dict
+from rmfc_ros.core.scenario import load_scenario, scenario_from_dict
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle, vehicle_from_dict
-from sim_node.batch import BatchPlant
-from sim_node.dynamics import Quadrotor
-from sim_node.simulator import Simulator
+from rmfc_ros.plant.paper import Quadrotor
+from rmfc_ros.plant.paper_batch import BatchPlant
+from rmfc_ros.plant.simulator import Simulator
+
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
 
 
 def test_dryden_field_has_its_standard_deviations_and_is_seeded():
@@ -140,3 +145,29 @@ def test_a_gust_is_integrated_over_every_step_it_covers_and_no_other(batched):
     exact = quad(gust.magnitude, 10.0, 10.01, epsabs=1e-14)[0] * np.asarray(gust.sign)
     assert np.allclose(dv(gust.accel, 10.0) - dv(None, 10.0), exact, rtol=1e-5, atol=1e-12)
     assert np.allclose(dv(gust.accel, 20.0) - dv(None, 20.0), 0.0, atol=1e-12)
+
+
+def test_the_gust_starts_after_t_10_not_one_rk4_stage_before():
+    wind, calm = Simulator(load_scenario("wind")), Simulator(load_scenario("basic"))
+    hover = np.array([0.429 * 9.81, 0.0, 0.0, 0.0])
+    for _ in range(1000):                       # to t = 10.0 s exactly
+        wind.step(hover)
+        calm.step(hover)
+    assert wind.t == 10.0
+    np.testing.assert_array_equal(wind.plant.state, calm.plant.state)
+    wind.step(hover)
+    calm.step(hover)
+    assert not np.array_equal(wind.plant.state, calm.plant.state)
+
+
+def test_a_misspelt_scenario_key_is_one_line_naming_it(tmp_path):
+    f = tmp_path / "windy.yaml"
+    f.write_text("name: windy\nwind:\n  t_strat: 10.0\n")
+    with pytest.raises(ConfigError, match="t_strat"):
+        load_scenario(str(f))
+    f.write_text("name: windy\nwnd: {}\n")
+    with pytest.raises(ConfigError, match="wnd"):
+        load_scenario(str(f))
+    p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "run", "--headless", "--scenario", str(f)],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1

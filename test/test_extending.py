@@ -83,7 +83,8 @@ def test_a_new_law_trajectory_vehicle_and_disturbance_are_each_one_file(tmp_path
     before = _digest(tree)
     scenario = tmp_path / "shoved.yaml"        # a user's scenario, outside the tree
     scenario.write_text("name: shoved\nshove: {force: 0.5, t_start: 2.0, t_end: 4.0}\n")
-    env = {**os.environ, "PYTHONPATH": str(tree)}
+    # the copy's own pytest, without the options colcon hands this one (-q, -n, --durations)
+    env = {**{k: v for k, v in os.environ.items() if not k.startswith("PYTEST_")}, "PYTHONPATH": str(tree)}
 
     def run(*args, timeout=600):
         p = subprocess.run([sys.executable, *args], cwd=tree, env=env, capture_output=True, text=True,

@@ -31,6 +31,8 @@ from rmfc_ros.experiments.closed_loop import fly, simulate
 from rmfc_ros.experiments.runs import table_runs
 from rmfc_ros.stack.params import node_params
 
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
+
 OWN_OPTIONS = {"window_position": 15, "window_attitude": 7, "command_filter_wn": 20.0}
 
 

@@ -23,6 +23,7 @@ import yaml
 
 from rmfc_ros.core.control.factory import controller_spec, controllers, load_gains
 from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments.tuning import Evaluator, bounds, encode, evaluate, published, published_path
 
 pytest.importorskip("deap")
@@ -118,3 +119,51 @@ def test_a_search_on_another_plant_flies_each_candidate_there():
     gains = published("se3", flight.vehicle)[0]
     (f,) = Evaluator(flight)([encode("se3", gains)])
     assert f == pytest.approx(fly(flight.replace(scenario="basic"), gains).fitness(), rel=1e-12)
+
+
+def test_tuning_refuses_an_unknown_controller_and_penalises_only_divergence(monkeypatch):
+    from rmfc_ros.core.flight import Flight
+    from rmfc_ros.experiments.tuning import PENALTY, Evaluator, bounds, decode
+    with pytest.raises(ConfigError):
+        decode("pid", [1.0] * 12)
+    with pytest.raises(ConfigError):
+        Evaluator(Flight(controller="pid", duration=1.0))([[1.0] * 12])
+    with pytest.raises(ConfigError):     # a configuration error is not a bad genome
+        Evaluator(Flight(duration=1.0, vehicle="no_such_vehicle"))([list(bounds("rmfc")[0])])
+    lo, _ = bounds("rmfc")
+    assert Evaluator(Flight(duration=2.0))([list(lo)])[0] < PENALTY
+    import rmfc_ros.experiments.batch as batch
+
+    def fails(exc):
+        def simulate_batch(*a, **k):
+            raise exc
+        return simulate_batch
+    monkeypatch.setattr(batch, "simulate_batch", fails(ValueError("non-finite measurement or estimate")))
+    assert Evaluator(Flight(duration=2.0))([list(lo)]) == [PENALTY]     # a numerical failure: diverged
+    monkeypatch.setattr(batch, "simulate_batch", fails(TypeError("a bug")))
+    with pytest.raises(TypeError):                                     # a bug is not a bad genome
+        Evaluator(Flight(duration=2.0))([list(lo)])
+
+
+def test_populations_evaluated_together_score_as_each_alone_and_a_failure_stays_its_own(monkeypatch):
+    """tuning.evaluate flies several Evaluators' flights in shared batches: each population
+    scores what its Evaluator gives alone, and a numerical failure in one job's flights
+    costs that job alone (the other keeps its real score)."""
+    from rmfc_ros.core.flight import Flight
+    from rmfc_ros.experiments.tuning import PENALTY, Evaluator, bounds, evaluate
+    lo, hi = bounds("rmfc")
+    genomes = [list(lo), list((lo + hi) / 2)]
+    jobs = [(Evaluator(Flight(duration=2.0, vehicle=v), ("basic", "noise"), (1, 2)), genomes)
+            for v in ("ardrone", "crazyflie")]
+    alone = [ev(g) for ev, g in jobs]
+    assert np.allclose(evaluate(jobs), alone, rtol=1e-12, atol=0)
+    import rmfc_ros.experiments.batch as batch
+    real = batch.simulate_batch
+
+    def fails_on_the_crazyflie(cases, *a, **k):
+        if any(c.vehicle.name == "crazyflie" for c in cases):
+            raise FloatingPointError("overflow")
+        return real(cases, *a, **k)
+    monkeypatch.setattr(batch, "simulate_batch", fails_on_the_crazyflie)
+    ardrone, crazyflie = evaluate(jobs)
+    assert np.allclose(ardrone, alone[0], rtol=1e-12, atol=0) and crazyflie == [PENALTY, PENALTY]

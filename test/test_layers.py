@@ -24,18 +24,20 @@ import pytest
 
 from rmfc_ros.stack.dependencies import EXPERIMENTS
 
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
+
 REPO = Path(__file__).resolve().parents[1]
 PACKAGES = ("rmfc_ros", "sim_node")
 # lowest first: a module may import its own layer and the ones before it
-LAYERS = (("core", ("rmfc_ros.core", "rmfc_ros")), ("bag", ("rmfc_ros.bag",)),
-          ("ros runtime", ("rmfc_ros.ros",)), ("nodes and plant", ("rmfc_ros.ros.nodes", "sim_node")),
+LAYERS = (("core", ("rmfc_ros.core", "rmfc_ros")), ("plant", ("rmfc_ros.plant",)), ("bag", ("rmfc_ros.bag",)),
+          ("ros runtime", ("rmfc_ros.ros",)), ("nodes", ("rmfc_ros.ros.nodes", "sim_node")),
           ("stack", ("rmfc_ros.stack",)), ("experiments", ("rmfc_ros.experiments",)), ("api", ("rmfc_ros.api",)),
           ("cli", ("rmfc_ros.cli",)))
 # what a function may import where it is used: dependencies a user may lack (the experiments
 # extra, tf2_msgs, a ROS install's ament index, rclpy's experimental executor)
 OPTIONAL = (*(d.module for d in EXPERIMENTS), "dask", "tf2_msgs", "ament_index_python", "rclpy.experimental")
 DEFERRED = "# deferred:"     # an import kept out of the module top on purpose, saying why
-SMALL = ("sim_node", "rmfc_ros/ros", "rmfc_ros/stack")
+SMALL = ("sim_node", "rmfc_ros/plant", "rmfc_ros/ros", "rmfc_ros/stack")
 MAX_CLASS, MAX_FUNCTION = 250, 60
 
 
@@ -161,7 +163,8 @@ def test_the_check_finds_an_upward_import_a_cycle_and_an_inner_import(tmp_path):
                                     "rmfc_ros.experiments.batch", "rmfc_ros.experiments.runs",
                                     "rmfc_ros.experiments.table_run", "rmfc_ros.experiments.tuning",
                                     "rmfc_ros.experiments.sweep", "rmfc_ros.experiments.plots", "rmfc_ros.cli.commands",
-                                    "sim_node.supervisor", "sim_node.stepping", "rmfc_ros.stack.nodes"])
+                                    "sim_node.supervisor", "sim_node.stepping", "rmfc_ros.stack.nodes",
+                                    "rmfc_ros.plant.simulator", "rmfc_ros.plant.paper_batch"])
 def test_the_core_the_bag_tools_and_the_headless_route_import_no_rclpy(module):
     """A user without ROS flies, tunes, sweeps and scores (only the ROS route needs rclpy)."""
     code = f"import sys, {module}; print(sorted(m for m in sys.modules if m.split('.')[0] == 'rclpy'))"

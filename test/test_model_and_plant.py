@@ -26,7 +26,9 @@ from rmfc_ros.core.rotations import thrust_direction
 from rmfc_ros.core.trajectories.base import Reference
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle
-from sim_node.dynamics import Quadrotor
+from rmfc_ros.plant.paper import Quadrotor
+
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
 
 NOMINAL = load_vehicle().model_params()
 
@@ -133,3 +135,34 @@ def test_nan_measurement_is_refused_not_a_nan_command():
     ref = Reference(0.0, np.zeros(3), np.zeros(3), np.zeros(3))
     with pytest.raises(ValueError):
         ctrl.compute(np.array([0, 0, float("nan"), 0, 0, 0]), np.zeros(6), ref)
+
+
+def test_eq5_never_turns_a_downward_demand_into_thrust():
+    u1, phi, theta = thrust_vector_to_attitude([0.3, 0.0, -2.0])
+    assert u1 == 0.0 and np.isfinite([phi, theta]).all()
+    assert thrust_vector_to_attitude([0.0, 0.0, 4.0])[0] == pytest.approx(4.0)
+
+
+def test_rotor_gyroscopic_torque_is_minus_omega_cross_h():
+    """Rotors 1 and 3 turn about +z (the yaw row [-d, d, -d, d]): h = Jr (W1 - W2 + W3 - W4) e3,
+    torque on the body -omega x h = (-q h, p h, 0)."""
+    v = load_vehicle().replace(Kfa=0.0)
+    on, off = Quadrotor(v), Quadrotor(v.replace(gyroscopic=False))
+    x = on.state.copy()
+    x[9:12] = (0.3, -0.2, 0.0)                       # p, q, r
+    rotors = np.array([300.0, 250.0, 300.0, 250.0])
+    d_on, d_off = on.derivative(x, 0.0, rotors), off.derivative(x, 0.0, rotors)
+    h = v.rotor_inertia * (300.0 - 250.0 + 300.0 - 250.0)
+    assert d_on[9] - d_off[9] == pytest.approx(-x[10] * h / v.Ix)
+    assert d_on[10] - d_off[10] == pytest.approx(x[9] * h / v.Iy)
+
+
+def test_every_plant_a_flight_names_has_a_body_with_the_body_interface():
+    from rmfc_ros.core.vehicles import PLANTS
+    from rmfc_ros.plant import BODIES, Body
+    assert set(BODIES) == set(PLANTS)
+    wanted = [m for m in vars(Body) if not m.startswith("_")] + ["state"]
+    for name, cls in BODIES.items():
+        body = cls(load_vehicle(PLANTS[name] if name == "paper" else "rotorpy:" + PLANTS[name]))
+        assert all(hasattr(body, m) for m in wanted), (name, [m for m in wanted if not hasattr(body, m)])
+        assert np.asarray(body.state).shape == (16,)

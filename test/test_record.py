@@ -17,10 +17,13 @@ counted, not fatal; the bag reads back with an independent reader (rosbags)."""
 import struct
 from collections import Counter
 
+import pytest
 from rosbags.rosbag2 import Reader
 
 from rmfc_ros.bag.mcap_io import BagWriter, qos_yaml
 from rmfc_ros.bag.record import FLUSH_AT, Recording, stamp_of
+
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
 
 TS = 10_000_000
 

@@ -133,7 +133,7 @@ def test_the_core_and_the_headless_route_import_without_rclpy(tmp_path):
         import rmfc_ros.core
         for m in pkgutil.walk_packages(rmfc_ros.core.__path__, 'rmfc_ros.core.'):
             importlib.import_module(m.name)
-        import sim_node.dynamics, sim_node.simulator
+        import rmfc_ros.plant.paper, rmfc_ros.plant.simulator
         import rmfc_ros.experiments.closed_loop, rmfc_ros.experiments.runs, rmfc_ros.experiments.tuning
         from rmfc_ros.cli import main
         sys.exit(main(['run', '--headless', '--trajectory', {str(csv)!r}]))
@@ -309,3 +309,73 @@ def test_every_default_flies_every_shipped_scenario_or_its_vehicle_file_says_it_
     listed = {k: why for k, why in listed_losses(law).items() if k[0] == vehicle and not k[1].startswith("step")}
     assert set(lost) == set(listed), {"lost, not listed": {k: lost[k] for k in sorted(set(lost) - set(listed))},
                                       "listed, flies": sorted(set(listed) - set(lost))}
+
+
+def _plugins(tmp_path, monkeypatch, name: str, files: dict):
+    """A package of plug-in modules, importable, as a kind's folder is."""
+    pkg = tmp_path / name
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    for mod, text in files.items():
+        (pkg / f"{mod}.py").write_text(textwrap.dedent(text))
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import importlib
+    return importlib.import_module(name)
+
+
+LAW = """
+    from dataclasses import dataclass
+    from rmfc_ros.core.control.base import CascadeController, ControllerSpec
+    @dataclass
+    class G:
+        kp: float = 1.0
+    class L(CascadeController):
+        name = "bad"
+        def position_law(self, e, e_dot, acc_r, est):
+            return e
+        def attitude_law(self, e, e_dot, acc_r, eta_dot, est):
+            return e
+    SPEC = ControllerSpec("bad", "Bad", L, G, tuned=("kp",))
+"""
+NO_ATTITUDE = LAW.replace("def attitude_law", "def attitude_lw")
+
+
+@pytest.mark.parametrize("case, text, says", [
+    ("no attitude law", NO_ATTITUDE, "controller L does not implement attitude_law"),
+    ("a gain without a default", LAW.replace("kp: float = 1.0", "kp: float"), "field 'kp' has no default"),
+    ("a tuned field it lacks", LAW.replace('tuned=("kp",)', 'tuned=("kd",)'), "tunes 'kd', not a field of G"),
+    ("a syntax error", "def f(:\n", "cannot be imported: SyntaxError"),
+])
+def test_a_broken_law_file_is_one_line_naming_the_file_and_what_it_lacks(tmp_path, monkeypatch, case, text, says):
+    from rmfc_ros.core.control.factory import check_spec
+    from rmfc_ros.core.registry import discover
+    from rmfc_ros.core.validation import ConfigError
+    pkg = _plugins(tmp_path, monkeypatch, f"laws_{abs(hash(case))}", {"bad": text})
+    pick = lambda mod: [(mod.SPEC.name, mod.SPEC)]   # noqa: E731
+    with pytest.raises(ConfigError) as e:
+        discover(pkg, pick, check_spec)
+    assert str(e.value).startswith(str(tmp_path)) and "bad.py" in str(e.value) and says in str(e.value)
+    assert "\n" not in str(e.value)
+
+
+def test_a_trajectory_without_sample_and_two_entries_of_one_name_are_refused_naming_the_files(tmp_path, monkeypatch):
+    from rmfc_ros.core.registry import defined_here, discover
+    from rmfc_ros.core.trajectories import check_trajectory
+    from rmfc_ros.core.trajectories.base import Trajectory
+    from rmfc_ros.core.validation import ConfigError
+    body = """
+        from dataclasses import dataclass
+        from rmfc_ros.core.trajectories.base import Trajectory
+        @dataclass(frozen=True)
+        class T(Trajectory):
+            KIND = "wobble"
+            duration: float = 10.0
+    """
+    pick = lambda mod: [(c.KIND, c) for c in defined_here(mod, lambda c: issubclass(c, Trajectory) and c.KIND)]  # noqa
+    pkg = _plugins(tmp_path, monkeypatch, "traj_a", {"wobble": body})
+    with pytest.raises(ConfigError, match=r"wobble\.py: trajectory T \(KIND 'wobble'\) does not implement sample"):
+        discover(pkg, pick, check_trajectory)
+    good = body.rstrip(" ") + "            def sample(self, t):\n                return None\n"
+    pkg = _plugins(tmp_path, monkeypatch, "traj_b", {"a": good, "b": good})
+    with pytest.raises(ConfigError, match=r"b\.py: 'wobble' is registered by .*a\.py already"):
+        discover(pkg, pick, check_trajectory)

@@ -14,7 +14,6 @@
 """The ROS 2 user's route through the real tools, on a colcon build of the package:
 `ros2 launch`, `ros2 run`, `ros2 topic`, `ros2 param`, `ros2 lifecycle`, Ctrl-C."""
 import json
-import math
 import os
 import re
 import signal
@@ -26,6 +25,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from processes import interrupt
 
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.experiments.score import bag_series, score_bag, score_line, score_vehicles
@@ -55,19 +55,6 @@ def run_for(env, seconds: float, *cmd) -> str:
     os.killpg(p.pid, signal.SIGINT)
     out, _ = p.communicate(timeout=10)
     return out
-
-
-def interrupt(p, timeout=5.0) -> float:
-    """Ctrl-C to p's group; the seconds until it exited (at most timeout, then it is killed)."""
-    t0 = time.monotonic()
-    os.killpg(p.pid, signal.SIGINT)
-    try:
-        p.wait(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        os.killpg(p.pid, signal.SIGKILL)
-        p.wait()
-        return math.inf
-    return time.monotonic() - t0
 
 
 def test_ros2_launch_flies_a_lockstep_flight_that_scores_as_rmfc_run(colcon_install, domain, tmp_path):

@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """The second plant: RotorPy's Multirotor behind the paper plant's interface
-(sim_node.rotorpy_plant), checked against RotorPy's own simulate()."""
+(rmfc_ros.plant.rotorpy_plant), checked against RotorPy's own simulate()."""
 import math
 
 import numpy as np
@@ -24,7 +24,8 @@ from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle
 from rmfc_ros.experiments.batch import fly_batch
 from rmfc_ros.experiments.closed_loop import ControlSide, fly
-from sim_node.simulator import BODIES, Simulator
+from rmfc_ros.plant import BODIES
+from rmfc_ros.plant.simulator import Simulator
 
 rotorpy = pytest.importorskip("rotorpy")
 from rotorpy.estimators.nullestimator import NullEstimator  # noqa: E402

@@ -36,9 +36,11 @@ from rmfc_ros.core.safety import (
 from rmfc_ros.core.trajectories.base import Reference
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import load_vehicle
+from rmfc_ros.plant.paper import Quadrotor
 from rmfc_ros.ros import messages as M
 from rmfc_ros.ros.inputs import odom_input, reference_input
-from sim_node.dynamics import Quadrotor
+
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
 
 TS = 10_000_000   # 10 ms in ns
 

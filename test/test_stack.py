@@ -468,3 +468,44 @@ def test_a_node_that_ignores_sigint_is_killed_after_the_shutdown_timeout(capfd):
     assert killed == ["stubborn"] and 1.0 <= time.monotonic() - t0 < 3.0
     assert stubborn.returncode == -9 and polite.returncode != 0 and polite.returncode != -9
     assert "stubborn did not exit within 1 s of SIGINT: killed" in capfd.readouterr().err
+
+
+def test_a_signal_after_a_node_ended_cannot_kill_its_exit():
+    """A second Ctrl-C that came while a node was exiting killed it (exit -2, not its own
+    exit code): CPython's finalization puts SIG_DFL back where a Python handler was. Once
+    run_node has ended, the node ignores SIGINT and SIGTERM, so its exit code stands."""
+    code = ("import os, signal, sys\n"
+            "from rclpy.node import Node\n"
+            "from rmfc_ros.ros.lifetime import run_node\n"
+            "class Done(Node):\n"
+            "    done, failed = True, 'the flight failed'\n"
+            "    def __init__(self):\n"
+            "        super().__init__('done_node')\n"
+            "rc = run_node(Done)\n"
+            "print(*(signal.getsignal(s) is signal.SIG_IGN for s in (signal.SIGINT, signal.SIGTERM)))\n"
+            "os.kill(os.getpid(), signal.SIGINT)\n"
+            "sys.exit(rc)\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 1 and p.stdout.split() == ["True", "True"], p.stdout + p.stderr
+
+
+def test_a_clock_qos_override_stays_on_the_clock_subscription():
+    """rclpy writes qos_overrides into the profile it is handed: with the shared LOOP_QOS,
+    one realtime run in a process made every later endpoint best effort (a plant then
+    never heard recorder/progress)."""
+    import rclpy
+    from rclpy.parameter import Parameter
+    from rclpy.qos import ReliabilityPolicy
+
+    from rmfc_ros.ros.qos import CLOCK_RELIABILITY_PARAMETER, LOOP_QOS, clock_subscription
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        node = rclpy.create_node("qos_check", context=ctx,
+                                 parameter_overrides=[Parameter(CLOCK_RELIABILITY_PARAMETER, value="best_effort")])
+        sub = clock_subscription(node, lambda m: None)
+        assert sub.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
+        assert LOOP_QOS.reliability == ReliabilityPolicy.RELIABLE
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)

@@ -21,6 +21,8 @@ import pytest
 from rmfc_ros.experiments.stats import LOST_RMS_M, holm, lost, paired_p, quartiles, summarize
 from rmfc_ros.experiments.table import _cell
 
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
+
 
 def flights(law, ises, diverged=(), seconds=40.0):
     return [{"controller": law, "scenario": "s", "run": i, "ise": v, "isci": 1.0, "diverged": i in diverged,

@@ -26,9 +26,9 @@ from rmfc_ros.core.safety import Limits
 from rmfc_ros.core.scenario import load_scenario
 from rmfc_ros.core.timebase import step_ns
 from rmfc_ros.core.vehicles import load_vehicle
+from rmfc_ros.plant.simulator import Simulator
 from rmfc_ros.ros.decode import UNNAMED
 from sim_node.peers import GONE, RUNNING, STOPPED, Peers, process_state
-from sim_node.simulator import Simulator
 from sim_node.stepping import (
     WAIT_CHECK,
     FleetHold,
@@ -39,6 +39,8 @@ from sim_node.stepping import (
     RecorderWindow,
 )
 from sim_node.supervisor import ENDED, FAILSAFE, FLEW, FLYING, INFRASTRUCTURE, VEHICLE, FlightSupervisor, Outcome
+
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
 
 TS = 0.01
 

@@ -61,6 +61,8 @@ def test_bad_trajectory_refused():
 from rmfc_ros.core.trajectories import available_trajectories, load_trajectory  # noqa: E402
 from rmfc_ros.core.trajectories.waypoints import WaypointsTrajectory  # noqa: E402
 
+pytestmark = pytest.mark.core      # starts no ROS node: `make test-fast`
+
 
 @pytest.mark.parametrize("name", available_trajectories())
 def test_every_trajectory_starts_at_rest_and_its_derivatives_are_consistent(name):

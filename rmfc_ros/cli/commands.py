@@ -35,6 +35,7 @@ from rmfc_ros.bag.mcap_io import bags_under, check_new_bag
 from rmfc_ros.core import disturbances
 from rmfc_ros.core.control.factory import controllers
 from rmfc_ros.core.flight import EXTERNAL, EXTERNAL_WAIT, MODES, Flight
+from rmfc_ros.core.flight import FLIGHT_DEFAULTS as D
 from rmfc_ros.core.scenario import available_scenarios
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, available_trajectories
 from rmfc_ros.core.validation import ConfigError
@@ -63,10 +64,11 @@ def flight_of(args, **extra) -> Flight:
     if getattr(args, "estimator", None):
         opts["estimator_mode"] = args.estimator
     seed = args.seed if args.command == "run" else None     # table's and tune's --seed draw, not noise
-    fields = dict(scenario=getattr(args, "scenario", "basic"), controller=getattr(args, "controller", "rmfc"),
+    fields = dict(scenario=getattr(args, "scenario", D["scenario"]),
+                  controller=getattr(args, "controller", D["controller"]),
                   vehicle=args.vehicle or "", plant=args.plant, trajectory=args.trajectory, options=opts,
                   noise_seed=-1 if seed is None else seed, viz=not getattr(args, "no_viz", False),
-                  mode=getattr(args, "mode", "lockstep"), realtime_priority=getattr(args, "realtime_priority", 0))
+                  mode=getattr(args, "mode", D["mode"]), realtime_priority=getattr(args, "realtime_priority", 0))
     return Flight(**{**fields, **extra})
 
 
@@ -330,7 +332,7 @@ def _flight_args(p, controller_default: str | None = "rmfc") -> None:
     if controller_default is not None:
         p.add_argument("--controller", default=controller_default, choices=list(controllers()),
                        help=f"the control law (default {controller_default})")
-    p.add_argument("--plant", default="paper", choices=list(PLANTS),
+    p.add_argument("--plant", default=D["plant"], choices=list(PLANTS),
                    help="the body that flies: the paper's model, or RotorPy's Multirotor (default paper)")
     p.add_argument("--vehicle", default=None,
                    help=f"{' | '.join(available_vehicles())} or a vehicle YAML (default {DEFAULT_VEHICLE}); with "
@@ -342,7 +344,7 @@ def _flight_args(p, controller_default: str | None = "rmfc") -> None:
 
 def _run_parser(sub) -> None:
     r = sub.add_parser("run", help="fly one scenario with one controller and print ISE/ISCI")
-    r.add_argument("--scenario", default="basic", help=SCENARIO_HELP)
+    r.add_argument("--scenario", default=D["scenario"], help=SCENARIO_HELP)
     _flight_args(r)
     r.add_argument("--duration", type=float, default=0.0, help=DURATION_HELP)
     r.add_argument("--headless", action="store_true", help="the core loop without ROS (no bag)")
@@ -353,7 +355,7 @@ def _run_parser(sub) -> None:
                    "else config/gains/<controller>.yaml)")
     r.add_argument("--estimator", default=None, help="aligned|literal (rmfc), mfc|mfc_literal (mfc)")
     r.add_argument("--no-feedforward", action="store_true", help="eq. 31 as printed (no chi_r'')")
-    r.add_argument("--mode", choices=MODES, default="lockstep", help="lockstep (the default: deterministic, the "
+    r.add_argument("--mode", choices=MODES, default=D["mode"], help="lockstep (the default: deterministic, the "
                    "wall clock decides nothing) or realtime (the plant steps on a 100 Hz wall timer)")
     r.add_argument("--realtime-priority", type=int, default=0, metavar="N",
                    help="SCHED_FIFO priority of the plant (1-98), the other nodes just below it, memory locked; "
@@ -432,7 +434,7 @@ def _study_parsers(sub) -> None:
     tu.add_argument("--duration", type=float, default=None, help="flight horizon [s] (default: the trajectory's)")
     tu.add_argument("--gains", default=None, help="gains YAML the search starts from, its options kept (default: "
                     "the vehicle's, else config/gains/<controller>.yaml)")
-    tu.add_argument("--scenarios", nargs="+", default=["basic"], help="the fitness is the mean over these "
+    tu.add_argument("--scenarios", nargs="+", default=[D["scenario"]], help="the fitness is the mean over these "
                     "(default basic, the paper's protocol)")
     tu.add_argument("--seeds", type=int, default=1, help="noise seeds 1..N of each random scenario")
     tu.add_argument("--out", default=None, help="gains YAML to write (default tuned/<controller>.yaml); "

@@ -24,10 +24,10 @@ one line, before anything flies.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import MISSING, dataclass, field, fields, replace
 
 from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER, ControlOptions, controllers, load_gains
-from rmfc_ros.core.scenario import DRAWN, Scenario, load_scenario, with_draws
+from rmfc_ros.core.scenario import DEFAULT_SCENARIO, DRAWN, Scenario, load_scenario, with_draws
 from rmfc_ros.core.timebase import MAX_PRIORITY
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, Trajectory, load_trajectory
 from rmfc_ros.core.validation import ConfigError
@@ -54,6 +54,16 @@ class FrozenDict(dict):
         return FrozenDict, (dict(self),)
 
 
+def resolve_gains(controller: str, vehicle: Vehicle, given: str = "") -> str:
+    """The one decision of which gains file a flight of `controller` on `vehicle` flies,
+    for every route (Flight for headless, batch, table, sweep, tune and the launch files;
+    the controller node's parameters for `ros2 run`): the file `given`, else the one tuned
+    on the vehicle (Vehicle.gains_file, which says once in one line when its directory
+    lacks the law), else "": config/gains/<controller>.yaml, else the law's built-in
+    defaults (control.factory.load_gains)."""
+    return given or vehicle.gains_file(controller)
+
+
 @dataclass(frozen=True)
 class Flight:
     """scenario, vehicle, trajectory: registered names or YAML (CSV) paths; controller: a
@@ -69,7 +79,7 @@ class Flight:
     viz: with viz_node (ROS only); plant: one of PLANTS (with rotorpy a bare vehicle
     name is RotorPy's: "crazyflie" is "rotorpy:crazyflie")."""
 
-    scenario: str = "basic"
+    scenario: str = DEFAULT_SCENARIO
     controller: str = DEFAULT_CONTROLLER
     vehicle: str = ""                 # "" = the plant's default: PLANTS
     trajectory: str = DEFAULT_TRAJECTORY
@@ -123,7 +133,7 @@ class Flight:
             raise ConfigError(f"plant rotorpy flies RotorPy's vehicles (e.g. crazyflie, hummingbird), "
                               f"not {self.vehicle!r}")
         object.__setattr__(self, "gains_path", "" if self.external else
-                           self.gains_file or body.gains_file(self.controller))
+                           resolve_gains(self.controller, body, self.gains_file))
         if not self.external:
             self.control_options()                  # the options name real fields with valid values
         object.__setattr__(self, "seconds", float(d) or self.load_trajectory().duration)
@@ -164,3 +174,7 @@ class Flight:
             sc = sc.with_seed(self.noise_seed)
         return with_draws(sc, load_vehicle(self.vehicle), dict(self.draws)) if self.draws else \
             (sc, load_vehicle(self.vehicle))
+
+
+# field -> its default: what the CLI, the launch files and the nodes take when given nothing
+FLIGHT_DEFAULTS = {f.name: f.default for f in fields(Flight) if f.init and f.default is not MISSING}

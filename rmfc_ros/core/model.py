@@ -18,7 +18,7 @@
 
 u = (Ux, Uy, Uz, u2, u3, u4): the thrust vector in the world, u1 R(eta) e3 [N], and the body
 torques [N m]. Units: SI throughout, angles in rad. This is the controller's model: the
-simulated plant (sim_node.dynamics) is a different, richer body.
+simulated plant (rmfc_ros.plant.paper) is a different, richer body.
 """
 from __future__ import annotations
 

@@ -98,6 +98,9 @@ def available_scenarios() -> list[str]:
     return sorted(p.stem for p in (config_dir() / "scenarios").glob("*.yaml"))
 
 
+DEFAULT_SCENARIO = "basic"      # the paper's nominal case: what a flight that names none flies
+
+
 def load_scenario(name_or_path: str) -> Scenario:
     """A scenario by name (config/scenarios/<name>.yaml) or by the path of a YAML file."""
     path = scenario_path(name_or_path)

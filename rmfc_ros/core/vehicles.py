@@ -25,7 +25,7 @@ replaces layout and arm.
 "rotorpy:<name>" is a vehicle of RotorPy's own parameter files
 (rotorpy/vehicles/<name>_params.py, e.g. crazyflie, hummingbird): the same data read
 into a Vehicle (rotorpy_vehicle()), so the controllers' nominal model and the rotorpy
-plant (sim_node.rotorpy_plant) come from one file; `rotorpy` names it.
+plant (rmfc_ros.plant.rotorpy_plant) come from one file; `rotorpy` names it.
 
 `gains` names the directory of the gains tuned on the vehicle (config/gains/<gains>/<law>.yaml):
 a flight that names no gains file flies those (Vehicle.gains_file), because a law's gains
@@ -54,8 +54,8 @@ LAYOUTS = {"plus": (0.0, -90.0, 180.0, 90.0), "x": (45.0, -45.0, -135.0, 135.0)}
 DEFAULT_SPINS = (1, -1, 1, -1)
 ROTORPY = "rotorpy:"     # the prefix of RotorPy's vehicles
 # the plants a flight may fly on, each with its default vehicle: the paper's model
-# (sim_node.dynamics), RotorPy's Multirotor (sim_node.rotorpy_plant, RotorPy's vehicles
-# only); sim_node.simulator.BODIES has their classes
+# (rmfc_ros.plant.paper), RotorPy's Multirotor (rmfc_ros.plant.rotorpy_plant, RotorPy's vehicles
+# only); rmfc_ros.plant.BODIES has their classes
 PLANTS = {"paper": DEFAULT_VEHICLE, "rotorpy": "crazyflie"}
 
 

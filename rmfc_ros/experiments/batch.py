@@ -11,7 +11,7 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""The closed loop of N flights at once: the batched plant (sim_node.batch), the same
+"""The closed loop of N flights at once: the batched plant (rmfc_ros.plant.paper_batch), the same
 estimator and control laws as one flight (their arrays take a leading vehicle axis),
 one trajectory sampled once per step, in the order closed_loop.simulate calls them.
 
@@ -42,7 +42,7 @@ from rmfc_ros.core.trajectories import Trajectory, load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import Vehicle, load_vehicle
 from rmfc_ros.experiments.closed_loop import DIVERGED_M
-from sim_node.batch import BatchPlant
+from rmfc_ros.plant.paper_batch import BatchPlant
 
 
 @dataclass

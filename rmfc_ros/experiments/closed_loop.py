@@ -33,7 +33,7 @@ from rmfc_ros.core.scenario import Scenario
 from rmfc_ros.core.timebase import n_samples, step_time
 from rmfc_ros.core.trajectories import Trajectory, load_trajectory
 from rmfc_ros.core.vehicles import Vehicle, load_vehicle
-from sim_node.simulator import Simulator
+from rmfc_ros.plant.simulator import Simulator
 
 
 @dataclass

@@ -38,6 +38,7 @@ import yaml
 
 from rmfc_ros.bag.mcap_io import read_bag
 from rmfc_ros.core.flight import EXTERNAL, Flight
+from rmfc_ros.core.scenario import DEFAULT_SCENARIO
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments.closed_loop import fly
 from rmfc_ros.experiments.score import score_bag
@@ -151,7 +152,7 @@ def _run_findings(score: dict | None, run: dict) -> list[Finding]:
     return out
 
 
-def battery_flight(name: str, mode: str, where: Path, vehicle: str = "", scenario: str = "basic",
+def battery_flight(name: str, mode: str, where: Path, vehicle: str = "", scenario: str = DEFAULT_SCENARIO,
                    controller: str = EXTERNAL) -> Flight:
     """The Flight of the battery's `name` in `mode`, its trajectory a file in `where`."""
     path = where / f"{name}.trajectory.yaml"

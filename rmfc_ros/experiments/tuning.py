@@ -48,7 +48,7 @@ from rmfc_ros.core.control.base import TABLE2_K_DI, TABLE2_K_ES, gains_to_dict
 from rmfc_ros.core.control.factory import controller_spec, file_options, load_gains
 from rmfc_ros.core.flight import Flight
 from rmfc_ros.core.paths import config_dir, read_mapping
-from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.core.scenario import DEFAULT_SCENARIO, load_scenario
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments.batch import batch_key, fly_batch
 from rmfc_ros.experiments.closed_loop import fly
@@ -118,7 +118,7 @@ class Evaluator:
     population. evaluator(genomes) -> list of floats."""
 
     flight: Flight
-    scenarios: tuple = ("basic",)
+    scenarios: tuple = (DEFAULT_SCENARIO,)
     seeds: tuple = (None,)              # noise seeds (scenarios with random disturbances)
 
     @property
@@ -212,7 +212,7 @@ def _exit_on_term(signum, frame):
 
 def tune(flight: Flight, generations: int = 12, population: int = 24, seed: int = 1,
          workers: int = 1, initial=None, elite: int = 2, spread: float = 0.3, progress=None,
-         scenarios: tuple = ("basic",), seeds: tuple = (None,)) -> dict:
+         scenarios: tuple = (DEFAULT_SCENARIO,), seeds: tuple = (None,)) -> dict:
     """Run the GA for flight's controller (on its vehicle, trajectory and duration).
     initial: a genome the first population spreads around (+-spread, relative), default
     the flight's gains file; or a list of genomes used as they are.

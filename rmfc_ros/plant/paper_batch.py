@@ -11,7 +11,7 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
-"""N simulated vehicles stepped at once: the plant of sim_node.dynamics with a leading
+"""N simulated vehicles stepped at once: the plant of rmfc_ros.plant.paper with a leading
 vehicle axis, each vehicle with its own body (mass, inertia, rotors, friction) and
 disturbances. State (N, 16) as Quadrotor's; one RK4 with the same substeps and the same
 stage times (integer ns).

@@ -27,7 +27,7 @@ moments), held over the period. Scenarios map onto it (README "Two plants"):
 - eq. 38's gust, an acceleration in the paper, becomes the air velocity whose drag at
   hover gives the vehicle that acceleration: w = m a / D, D per axis the linear drag of
   the four rotors at hover speed (4 k_d Omega_h horizontally, 4 k_z Omega_h vertically);
-- noise and delay act on the odometry (sim_node.simulator), as on the paper plant.
+- noise and delay act on the odometry (rmfc_ros.plant.simulator), as on the paper plant.
 As rotorpy.simulate does, the air velocity of a step is sampled at the step's end (its
 new time) at the position it starts from, and held over it.
 
@@ -90,7 +90,7 @@ class ScenarioWind:
 
 
 class RotorpyQuadrotor:
-    """RotorPy's Multirotor with the paper plant's interface (sim_node.dynamics.Quadrotor):
+    """RotorPy's Multirotor with the paper plant's interface (rmfc_ros.plant.paper.Quadrotor):
     state (16,), reset(), step(cmd, t, dt), generalized_acceleration(cmd, t), energy().
 
     params: a Vehicle with `rotorpy` set; mass: the flying mass [kg]; accel, air: callables

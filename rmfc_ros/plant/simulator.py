@@ -18,8 +18,8 @@
     sim.step(cmd)                       # hold cmd over [t, t + Ts], t += Ts
 
 Time is integer nanoseconds of steps (timebase), so stamps match across nodes exactly.
-The plant is one of BODIES (core.flight.PLANTS): the paper's model (sim_node.dynamics) or
-RotorPy's Multirotor (sim_node.rotorpy_plant).
+The body is one of rmfc_ros.plant.BODIES (the names of core.vehicles.PLANTS): the paper's
+model (rmfc_ros.plant.paper) or RotorPy's Multirotor (rmfc_ros.plant.rotorpy_plant).
 """
 from __future__ import annotations
 
@@ -32,10 +32,7 @@ from rmfc_ros.core.scenario import Scenario
 from rmfc_ros.core.timebase import step_time
 from rmfc_ros.core.validation import ConfigError, require_positive
 from rmfc_ros.core.vehicles import Vehicle, load_vehicle
-from sim_node.dynamics import Quadrotor
-from sim_node.rotorpy_plant import RotorpyQuadrotor
-
-BODIES = {"paper": Quadrotor, "rotorpy": RotorpyQuadrotor}
+from rmfc_ros.plant import BODIES
 
 
 def _sum(fns):

@@ -18,8 +18,9 @@ start without the control laws and their estimator (scipy.signal)."""
 from __future__ import annotations
 
 from rmfc_ros.core.control.factory import ControlOptions, controllers, load_gains
+from rmfc_ros.core.flight import resolve_gains
 from rmfc_ros.core.model import NominalModel
-from rmfc_ros.core.scenario import load_scenario
+from rmfc_ros.core.scenario import DEFAULT_SCENARIO, load_scenario
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, load_vehicle
 from rmfc_ros.ros.params import Param, declare, declare_params
@@ -42,7 +43,7 @@ CONTROL_PARAMS = (
     Param("period", _BASE.Ts, "control period [s]", (0.001, 0.1)),
     Param("gains_file", "", "gains YAML; empty = the vehicle's (its gains: directory), else "
           "config/gains/<controller>.yaml"),
-    Param("scenario", "basic", "scenario whose model error the controller has"),
+    Param("scenario", DEFAULT_SCENARIO, "scenario whose model error the controller has"),
     Param("vehicle", DEFAULT_VEHICLE, "vehicle name or YAML whose nominal model the controller has"),
 )
 # the vehicle (whose gains are the default) and the gains file are read before the windows
@@ -62,7 +63,7 @@ def control_params(node) -> tuple:
     vehicle, gains_file = declare(node, _VEHICLE), declare(node, _GAINS_FILE)
     try:
         body = load_vehicle(vehicle)
-        gains_file = gains_file or body.gains_file(c) or None
+        gains_file = resolve_gains(c, body, gains_file) or None
         chosen = ControlOptions(controller=c, gains_file=gains_file)
     except ConfigError as e:
         raise ValueError(str(e)) from None

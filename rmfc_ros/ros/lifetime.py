@@ -24,6 +24,7 @@ import sys
 import threading
 import time
 from contextlib import contextmanager
+from typing import Protocol
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -41,6 +42,28 @@ TEARDOWN_TIMEOUT = 0.4
 STALL_EXIT = 3.0
 # [s] after a signal, how long a node with a linger() (the recorder) may keep spinning for it
 LINGER = 1.5
+
+
+class StackNode(Protocol):
+    """What run_node and run_stack ask of a node: a plain rclpy Node, and each of these
+    where it has one (every hook is optional; the plant has them all, the recorder
+    close and linger). A node that has none just spins until a signal or shutdown.
+
+    done: the node's work is over (the plant, after its flight's last sample): the spin
+    ends. failed: why the run failed ("" or None: it did not); run_node prints it and
+    exits 1. interrupted(signal name): a SIGINT or SIGTERM ended the spin; the plant
+    records it as the run's outcome. linger() -> bool: keep spinning after a signal
+    while True, LINGER s at most (the recorder, for the plant's last status). close():
+    the node's own end (bag closed, timing written), before the middleware's teardown."""
+
+    done: bool
+    failed: str | None
+
+    def interrupted(self, signal_name: str) -> None: ...
+
+    def linger(self) -> bool: ...
+
+    def close(self) -> None: ...
 
 
 def executor_kind(kind: str | None = None) -> str:

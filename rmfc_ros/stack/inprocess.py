@@ -53,17 +53,18 @@ def run_stack(flight: Flight, bag: str | Path, wall_timeout: float = 600.0, star
     with signals_between_spins() as check_interrupt:
         ctx = rclpy.Context()
         rclpy.init(context=ctx, args=file_args)
-        nodes, ex = [], None
+        nodes, by_name, ex = [], {}, None
         try:
             # Created plant first, recorder last: DDS hands a message to its readers in the
             # order they were created, and the one executor runs their callbacks in that order,
             # so the plant takes cmd_wrench before the estimator and recorder do (measured in
             # 15 s realtime runs: odom->cmd_wrench latency p50 1.80 -> 1.66 ms, p99 2.42 -> 2.29 ms).
             for name, params in reversed(node_params(flight, bag)):
-                nodes.append(node_class(name)(context=ctx, parameter_overrides=[Parameter(k, value=v)
-                                                                                for k, v in params.items()]))
+                by_name[name] = node_class(name)(context=ctx, parameter_overrides=[Parameter(k, value=v)
+                                                                                   for k, v in params.items()])
+                nodes.append(by_name[name])
                 check_interrupt()
-            plant, recorder = nodes[0], nodes[-1]
+            plant, recorder = by_name["plant_node"], by_name["recorder_node"]   # lifetime.StackNode
             ex = make_executor(ctx, executor)
             for n in nodes:
                 ex.add_node(n)

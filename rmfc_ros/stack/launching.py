@@ -41,34 +41,33 @@ from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 
 from rmfc_ros.bag.mcap_io import check_new_bag
-from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER
 from rmfc_ros.core.flight import EXTERNAL, EXTERNAL_WAIT, Flight
+from rmfc_ros.core.flight import FLIGHT_DEFAULTS as D
 from rmfc_ros.core.paths import config_dir, read_mapping
-from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, PLANTS
 from rmfc_ros.stack.params import checked_params_files, node_params
 
 # launch argument -> (default, description)
 ARGUMENTS = {
-    "scenario": ("basic", "scenario name or YAML (config/scenarios)"),
-    "controller": (DEFAULT_CONTROLLER, f"control law (rmfc list controllers), or {EXTERNAL}: your own node "
+    "scenario": (D["scenario"], "scenario name or YAML (config/scenarios)"),
+    "controller": (D["controller"], f"control law (rmfc list controllers), or {EXTERNAL}: your own node "
                    "commands, everything else starts and waits for it (docs/controller-contract.md)"),
-    "mode": ("lockstep", "lockstep (every sample waits for its command) or realtime (100 Hz wall timer)"),
-    "realtime_priority": ("0", "SCHED_FIFO priority of the plant (1-98), the other nodes just below it, memory "
-                          "locked; 0 = normal scheduling"),
+    "mode": (D["mode"], "lockstep (every sample waits for its command) or realtime (100 Hz wall timer)"),
+    "realtime_priority": (str(D["realtime_priority"]), "SCHED_FIFO priority of the plant (1-98), the other nodes "
+                          "just below it, memory locked; 0 = normal scheduling"),
     "bag": ("", "output bag directory (absent or empty); empty = bags/<scenario>-<controller>-<time>"),
     "record": ("true", "record the flight into its bag; false: no recorder, no bag"),
-    "duration": ("0.0", "flight time [s]; 0 = the trajectory's"),
+    "duration": (str(D["duration"]), "flight time [s]; 0 = the trajectory's"),
     "namespace": ("", "vehicle namespace, e.g. uav1"),
-    "trajectory": (DEFAULT_TRAJECTORY, "trajectory name or file (config/trajectories)"),
+    "trajectory": (D["trajectory"], "trajectory name or file (config/trajectories)"),
     "vehicle": ("", f"vehicle name or YAML (config/vehicles); empty = the plant's: {DEFAULT_VEHICLE}, or "
                 f"RotorPy's {PLANTS['rotorpy']} with plant:=rotorpy"),
-    "plant": ("paper", "the body that flies: paper (the paper's model) or rotorpy (RotorPy's Multirotor, "
+    "plant": (D["plant"], "the body that flies: paper (the paper's model) or rotorpy (RotorPy's Multirotor, "
               "on RotorPy's vehicles)"),
-    "gains_file": ("", "gains YAML; empty = the vehicle's, else config/gains/<controller>.yaml"),
-    "noise_seed": ("-1", "noise seed; -1 = the scenario's"),
-    "viz": ("true", "with viz_node: /tf, paths, markers, tracking_error"),
+    "gains_file": (D["gains_file"], "gains YAML; empty = the vehicle's, else config/gains/<controller>.yaml"),
+    "noise_seed": (str(D["noise_seed"]), "noise seed; -1 = the scenario's"),
+    "viz": (str(D["viz"]).lower(), "with viz_node: /tf, paths, markers, tracking_error"),
     "params_file": ("", "a ROS params file every node reads after the flight's parameters (keys /** or "
                     "/<namespace>/<node>)"),
     "managed": ("true", "controller and estimator as lifecycle nodes that this launch configures and "

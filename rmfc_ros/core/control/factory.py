@@ -20,32 +20,53 @@ source of them (README "Choices"): the nodes declare their parameters from it.
 """
 from __future__ import annotations
 
-import importlib
 import math
-import pkgutil
-from dataclasses import InitVar, dataclass, fields
+from dataclasses import MISSING, InitVar, dataclass, fields, is_dataclass
 from functools import lru_cache
 from pathlib import Path
 
 from rmfc_ros.core.control import laws
-from rmfc_ros.core.control.base import ControllerSpec, gains_from_dict
+from rmfc_ros.core.control.base import CascadeController, Controller, ControllerSpec, gains_from_dict
 from rmfc_ros.core.estimation.estimator import DisturbanceEstimator
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.paths import config_dir, read_mapping
+from rmfc_ros.core.registry import discover
 from rmfc_ros.core.validation import ConfigError, losses, require_nonnegative, require_positive
 
 DEFAULT_CONTROLLER = "rmfc"
 
 
+def check_spec(spec: ControllerSpec, where: str) -> None:
+    """A law module's SPEC against the controller contract (docs/templates/
+    controller_template.py): cls a Controller that implements compute (a cascade: its
+    position and attitude laws), gains a dataclass whose every field has a default (the
+    law flies without a gains file), tuned a subset of the gains fields."""
+    if not (isinstance(spec.cls, type) and issubclass(spec.cls, Controller)):
+        raise ConfigError(f"{where}: SPEC {spec.name!r}: cls must be a Controller (control.base), got {spec.cls!r}")
+    need = ("position_law", "attitude_law") if issubclass(spec.cls, CascadeController) else ("compute",)
+    base = CascadeController if issubclass(spec.cls, CascadeController) else Controller
+    missing = [m for m in need if getattr(spec.cls, m) is getattr(base, m)]
+    if missing:
+        raise ConfigError(f"{where}: controller {spec.cls.__name__} does not implement {', '.join(missing)} "
+                          "(docs/templates/controller_template.py)")
+    if not is_dataclass(spec.gains):
+        raise ConfigError(f"{where}: SPEC {spec.name!r}: gains must be a dataclass, got {spec.gains!r}")
+    bare = [f.name for f in fields(spec.gains) if f.default is MISSING and f.default_factory is MISSING]
+    if bare:
+        raise ConfigError(f"{where}: gains {spec.gains.__name__} field {bare[0]!r} has no default")
+    unknown = sorted(set(spec.tuned) - {f.name for f in fields(spec.gains)})
+    if unknown:
+        raise ConfigError(f"{where}: SPEC {spec.name!r} tunes {unknown[0]!r}, not a field of {spec.gains.__name__}")
+
+
 @lru_cache(maxsize=1)
 def controllers() -> dict[str, ControllerSpec]:
-    """name -> ControllerSpec of every law module in rmfc_ros.core.control.laws."""
-    found = {}
-    for m in sorted(pkgutil.iter_modules(laws.__path__), key=lambda m: m.name):
-        spec = getattr(importlib.import_module(f"{laws.__name__}.{m.name}"), "SPEC", None)
-        if isinstance(spec, ControllerSpec):
-            found[spec.name] = spec
-    return found
+    """name -> ControllerSpec of every law module in rmfc_ros.core.control.laws, each
+    checked (check_spec)."""
+    def pick(mod):
+        spec = getattr(mod, "SPEC", None)
+        return [(spec.name, spec)] if isinstance(spec, ControllerSpec) else []
+    return discover(laws, pick, check_spec)
 
 
 def controller_spec(name: str) -> ControllerSpec:

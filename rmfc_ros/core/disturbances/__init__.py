@@ -25,12 +25,12 @@ odometry reports (noise, delay). Times t [s].
 """
 from __future__ import annotations
 
-import importlib
-import pkgutil
+import sys
 from dataclasses import fields
 
 import numpy as np
 
+from rmfc_ros.core.registry import defined_here, discover
 from rmfc_ros.core.validation import ConfigError
 
 # KIND -> the methods a disturbance of that kind has (the template's contract)
@@ -78,16 +78,8 @@ def batch_form(cls):
 
 
 def _discover() -> dict:
-    found = {}
-    for m in pkgutil.iter_modules(__path__):
-        if m.name.startswith("_"):
-            continue
-        mod = importlib.import_module(f"{__name__}.{m.name}")
-        for obj in vars(mod).values():
-            if isinstance(obj, type) and getattr(obj, "KEY", None) and obj.__module__ == mod.__name__:
-                check_contract(obj, mod.__file__)
-                found[obj.KEY] = obj
-    return found
+    return discover(sys.modules[__name__], lambda mod: [(c.KEY, c) for c in defined_here(
+        mod, lambda c: getattr(c, "KEY", None))], check_contract)
 
 
 _REGISTRY: dict | None = None

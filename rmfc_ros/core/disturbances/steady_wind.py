@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 """A steady wind as air velocity (scenario key `air_wind`): the vehicle's friction acts on
-its velocity relative to the air (sim_node.dynamics), so the force grows with the drag
+its velocity relative to the air (rmfc_ros.plant.paper), so the force grows with the drag
 coefficients of the vehicle file, not a prescribed acceleration as eq. (38)."""
 from __future__ import annotations
 

@@ -20,11 +20,12 @@ YAML presets in config/trajectories/ (`kind:` and that kind's parameters), plus 
 """
 from __future__ import annotations
 
-import importlib
-import pkgutil
+import sys
+from dataclasses import fields, is_dataclass
 from pathlib import Path
 
 from rmfc_ros.core.paths import config_dir, read_mapping
+from rmfc_ros.core.registry import defined_here, discover
 from rmfc_ros.core.trajectories.base import Reference, Trajectory  # noqa: F401 (the interface)
 from rmfc_ros.core.trajectories.samples import SampledTrajectory
 from rmfc_ros.core.validation import ConfigError
@@ -33,17 +34,23 @@ DEFAULT_TRAJECTORY = "square"
 _KINDS: dict | None = None
 
 
+def check_trajectory(cls, where: str) -> None:
+    """A trajectory class against the template (docs/templates/trajectory_template.py): a
+    dataclass with a `duration` field that implements sample(t)."""
+    if not is_dataclass(cls) or "duration" not in {f.name for f in fields(cls)}:
+        raise ConfigError(f"{where}: trajectory {cls.__name__} (KIND {cls.KIND!r}) must be a dataclass with a "
+                          "`duration` field (docs/templates/trajectory_template.py)")
+    if cls.sample is Trajectory.sample:
+        raise ConfigError(f"{where}: trajectory {cls.__name__} (KIND {cls.KIND!r}) does not implement sample(t) "
+                          "(docs/templates/trajectory_template.py)")
+
+
 def kinds() -> dict:
-    """kind name -> trajectory class, from the modules of this package."""
+    """kind name -> trajectory class, from the modules of this package, each checked."""
     global _KINDS
     if _KINDS is None:
-        _KINDS = {}
-        for m in pkgutil.iter_modules(__path__):
-            mod = importlib.import_module(f"{__name__}.{m.name}")
-            for obj in vars(mod).values():
-                if (isinstance(obj, type) and issubclass(obj, Trajectory) and obj.KIND
-                        and obj.__module__ == mod.__name__):
-                    _KINDS[obj.KIND] = obj
+        _KINDS = discover(sys.modules[__name__], lambda mod: [(c.KIND, c) for c in defined_here(
+            mod, lambda c: issubclass(c, Trajectory) and c.KIND)], check_trajectory)
     return _KINDS
 
 
