@@ -167,7 +167,8 @@ def test_ctrl_c_of_a_launch_mid_flight_records_the_interruption_and_ends_on_the_
     out = p.stdout.read()
     assert p.returncode == 1, out[-3000:]
     s = score_bag(bag)
-    assert not s["complete"] and "interrupted by SIGINT at t=" in s["reason"], s["problems"]
+    assert not s["complete"] and "interrupted by SIGINT at t=" in (s["reason"] or ""), \
+        (s["outcome"], s["reason"], s["problems"], out[-3000:])
     assert out.strip().splitlines()[-2] == score_line(score_vehicles(bag)[0]), out[-3000:]
     assert "Caught exception in launch" not in out and "Traceback" not in out, out[-3000:]
 
