@@ -117,3 +117,23 @@ def test_a_new_law_trajectory_vehicle_and_disturbance_are_each_one_file(tmp_path
         "--out", str(tmp_path / "tuned.yaml"))
     assert set(yaml.safe_load((tmp_path / "tuned.yaml").read_text())["mylaw"]) >= {"kp", "kd"}
     assert _digest(tree) == before          # nothing in the tree was edited or written
+
+
+def test_a_broken_plug_in_file_stops_rmfc_in_one_line_naming_it(tmp_path):
+    """A law file that does not parse and a trajectory without sample(t): `rmfc` says which
+    file and what is wrong, exit 2, where it printed a traceback from its imports."""
+    tree = tmp_path / "tree"
+    shutil.copytree(ROOT, tree, ignore=JUNK)
+    env = {**os.environ, "PYTHONPATH": str(tree)}
+    cases = {"rmfc_ros/core/control/laws/mylaw.py": ("def f(:\n", "mylaw.py:1: cannot be imported: SyntaxError"),
+             "rmfc_ros/core/trajectories/sway.py": (
+                 _renamed("trajectory_template.py", ('KIND = "bob"', 'KIND = "sway"'), ("def sample", "def smple")),
+                 "sway.py: trajectory BobTrajectory (KIND 'sway') does not implement sample(t)")}
+    for rel, (text, says) in cases.items():
+        (tree / rel).write_text(text)
+        p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "list"], cwd=tree, env=env, capture_output=True,
+                           text=True, timeout=120)
+        (tree / rel).unlink()
+        lines = p.stderr.strip().splitlines()
+        assert p.returncode == 2 and len(lines) == 1 and lines[0].startswith("rmfc: error: ") and says in lines[0], \
+            p.stderr

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import os
 import signal
+import sys
 
 
 def _interrupted_at_start(signum, frame) -> None:
@@ -28,10 +29,18 @@ def _interrupted_at_start(signum, frame) -> None:
 
 def main(argv=None) -> int:
     previous = signal.signal(signal.SIGINT, _interrupted_at_start)
-    from rmfc_ros.cli import commands  # deferred: what the handler above covers
+    from rmfc_ros.core.validation import ConfigError
+    try:
+        from rmfc_ros.cli import commands  # deferred: what the handler above covers
+    except ConfigError as e:     # a plug-in file the registries refuse: one line naming it
+        print(f"rmfc: error: {e}", file=sys.stderr)
+        return 2
     signal.signal(signal.SIGINT, previous)
     try:
         return commands.main(argv)
+    except ConfigError as e:     # a plug-in refused while the parser's choices are read
+        print(f"rmfc: error: {e}", file=sys.stderr)
+        return 2
     except BrokenPipeError:      # `rmfc list | head`: the reader left; what it read is all it wanted
         os.dup2(os.open(os.devnull, os.O_WRONLY), 1)    # no second error at exit's flush
         return 141               # 128 + SIGPIPE, as a shell reports it
