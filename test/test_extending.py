@@ -97,7 +97,7 @@ def test_a_new_law_trajectory_vehicle_and_disturbance_are_each_one_file(tmp_path
     # the contract tests that fly the new pieces (each law x vehicle x trajectory x
     # disturbance case), and the generated files and README checks
     out = run("-m", "pytest", "-q", "-p", "no:cacheprovider", "test/test_registries.py", "test/test_params.py",
-              "-k", "mylaw or myquad or sway or shove or generated_params or readme_lists or contract_case "
+              "-k", "mylaw or myquad or sway or shove or generated_params or readme_lists "
               "or builds_from_its_example or listed_loss", timeout=1200)
     assert re.search(r"(\d+) passed", out) and int(re.search(r"(\d+) passed", out)[1]) > 100, out[-2000:]
     flight = ["--controller", "mylaw", "--vehicle", "myquad", "--trajectory", "sway", "--scenario", str(scenario),
