@@ -34,6 +34,33 @@ DISCOVERY_S = 1.0
 # refused at once could leave before a loaded peer discovered it, which then flew on.
 # Longer than a missed discovery announcement's wait for the next (3 s).
 REFUSAL_LINGER = 3.5
+# Wall seconds a topic's endpoint names are kept while its endpoint count stays the same.
+GRAPH_REFRESH_S = 1.0
+
+
+class GraphNames:
+    """The full node names behind a topic's publishers or subscriptions, as the plant's
+    graph shows them. A list costs ~50 us per topic and endpoint, a count ~6 us: asked
+    at 10 Hz the lists took half the plant's CPU while it waited for its start. So a list
+    is read again when its count changes or GRAPH_REFRESH_S passed (one node leaving as
+    another joins keeps the count), and forget() makes the next reads fresh."""
+
+    def __init__(self, node, clock=time.monotonic):
+        self.node, self.clock, self._seen = node, clock, {}
+
+    def names(self, kind: str, topic: str) -> list[str]:
+        """kind "pub" or "sub": one name per endpoint, so a node with two counts twice."""
+        node = self.node
+        count = node.count_publishers(topic) if kind == "pub" else node.count_subscribers(topic)
+        had, now = self._seen.get((kind, topic)), self.clock()
+        if had is None or had[0] != count or now - had[1] > GRAPH_REFRESH_S:
+            read = node.get_publishers_info_by_topic if kind == "pub" else node.get_subscriptions_info_by_topic
+            infos = read(topic)
+            had = self._seen[kind, topic] = (count, now, [endpoint_name(i) for i in infos])
+        return list(had[2])
+
+    def forget(self) -> None:
+        self._seen.clear()
 
 
 class StartGate:
@@ -54,6 +81,7 @@ class StartGate:
         self.plants_started = set()    # wall time [s] each plant heard of started its flight
         self.started_at = None
         self.linger_until = 0.0        # clock() until which a refusing plant stays in the graph
+        self.graph = GraphNames(node, clock)
 
     # ---- what the plant hears ---------------------------------------------------------------
     def on_status(self, msg) -> dict:
@@ -67,7 +95,7 @@ class StartGate:
 
     def publishers(self, topic: str) -> list[str]:
         """The full names of the nodes publishing `topic`, this one included."""
-        return [endpoint_name(i) for i in self.node.get_publishers_info_by_topic(topic)]
+        return self.graph.names("pub", topic)
 
     def other_publishers(self, topic: str) -> list[str]:
         """Nodes publishing `topic`, less this node's own publisher: by count, not by name,
@@ -115,12 +143,11 @@ class StartGate:
         graph shows on the reported topics that report no status: an outside controller,
         whose cmd_wrench the recorder must have matched before the flight, as it must
         every node's."""
-        node, out = self.node, {}
+        out = {}
         topics = {key.split(" ", 1)[1] for eps in reports.values() for key in eps}
         for topic in sorted(topics):
-            for kind, infos in (("pub", node.get_publishers_info_by_topic(topic)),
-                                ("sub", node.get_subscriptions_info_by_topic(topic))):
-                for name in map(endpoint_name, infos):
+            for kind in ("pub", "sub"):
+                for name in self.graph.names(kind, topic):
                     if name not in reports:
                         eps = out.setdefault(name, {})
                         eps[f"{kind} {topic}"] = eps.get(f"{kind} {topic}", 0) + 1
@@ -130,18 +157,13 @@ class StartGate:
         """One attempt to open the gate: True once the flight may start. Fails the run
         beside a second plant, with two command sources, or after start_timeout."""
         now = self.clock()
-        if self.refuse_second_plant(started=False):
-            return False
-        if self.heard_another_clock():
-            return False
-        why = self.waiting_for()
-        if why is not None:
-            self.ready_at = None
-            if now - self.created > self.cfg.start_timeout:
-                self.fail(f"not started after {self.cfg.start_timeout} s: waiting for {why}")
+        if self.held(now):
             return False
         self.ready_at = self.ready_at or now
         if now - self.ready_at < self.cfg.start_settle or now - self.created < DISCOVERY_S:
+            return False
+        self.graph.forget()            # the start itself is decided on a fresh read of the graph
+        if self.held(now):
             return False
         sources = self.node.get_publishers_info_by_topic(self.node.cmd_source.doorbell.topic_name)
         if len(sources) > 1:
@@ -159,6 +181,18 @@ class StartGate:
             self.node.cmd_source.source = bytes(sources[0].endpoint_gid)
         self.started_at = time.time()
         return True
+
+    def held(self, now: float) -> bool:
+        """True while the flight may not start: refused (the run failed) or waiting_for."""
+        if self.refuse_second_plant(started=False) or self.heard_another_clock():
+            return True
+        why = self.waiting_for()
+        if why is not None:
+            self.ready_at = None
+            if now - self.created > self.cfg.start_timeout:
+                self.fail(f"not started after {self.cfg.start_timeout} s: waiting for {why}")
+            return True
+        return False
 
     # ---- in flight ------------------------------------------------------------------------------
     def earlier_plant(self) -> bool:

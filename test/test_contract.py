@@ -110,7 +110,7 @@ def test_the_plant_waits_for_the_recorder_to_match_an_outside_controller_that_re
     from nav_msgs.msg import Odometry
 
     from rmfc_ros.ros.health import topology_waiting
-    from sim_node.start_gate import StartGate
+    from sim_node.start_gate import GraphNames, StartGate
     reports = {"/recorder": {"sub /cmd_wrench": (1, 0), "sub /odom": (1, 1)},
                "/plant_node": {"sub /cmd_wrench": (2, 1), "pub /odom": (1, 2)}}
     assert topology_waiting(reports) is None          # what it was told: nobody publishes
@@ -126,12 +126,20 @@ def test_the_plant_waits_for_the_recorder_to_match_an_outside_controller_that_re
         mine.create_subscription(Odometry, "odom", lambda m: None, 10)
         plant = rclpy.create_node("plant_node", context=ctx)
         plant.create_subscription(WrenchStamped, "cmd_wrench", lambda m: None, 10)
-        gate = type("Gate", (), {"node": plant})()
-        got, deadline = {}, time.monotonic() + 10.0
-        while got != outside and time.monotonic() < deadline:
-            got = StartGate.silent_endpoints(gate, reports)
-            time.sleep(0.05)
-        assert got == outside          # the plant's own endpoints are its report's, not counted twice
+        gate = type("Gate", (), {"graph": GraphNames(plant)})()
+
+        def settled(want):
+            got, deadline = {}, time.monotonic() + 10.0
+            while got != want and time.monotonic() < deadline:
+                got = StartGate.silent_endpoints(gate, reports)
+                time.sleep(0.05)
+            return got
+        assert settled(outside) == outside      # the plant's own endpoints are its report's, not counted twice
+        # the names are read again when a topic's count changes: a node that joins is seen
+        late = rclpy.create_node("late_listener", context=ctx)
+        late.create_subscription(WrenchStamped, "cmd_wrench", lambda m: None, 10)
+        both = {**outside, "/late_listener": {"sub /cmd_wrench": 1}}
+        assert settled(both) == both
     finally:
         rclpy.shutdown(context=ctx)
 

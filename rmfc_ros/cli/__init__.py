@@ -21,6 +21,8 @@ import os
 import signal
 import sys
 
+from rmfc_ros.core.validation import ConfigError  # no numpy: the handler below covers the heavy imports
+
 
 def _interrupted_at_start(signum, frame) -> None:
     os.write(2, b"rmfc: interrupted\n")
@@ -29,7 +31,6 @@ def _interrupted_at_start(signum, frame) -> None:
 
 def main(argv=None) -> int:
     previous = signal.signal(signal.SIGINT, _interrupted_at_start)
-    from rmfc_ros.core.validation import ConfigError
     try:
         from rmfc_ros.cli import commands  # deferred: what the handler above covers
     except ConfigError as e:     # a plug-in file the registries refuse: one line naming it
