@@ -5,8 +5,9 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.rmfc-installed
 OUT    ?= bags/table
-# every law with the gains of one robust tuning protocol (README "Tuning")
-GAINS  ?= config/gains/robust
+# a directory of <law>.yaml gains files; empty: each law's default on the AR.Drone,
+# config/gains/<law>.yaml, one robust tuning protocol (docs/guide.md, "Tuning")
+GAINS  ?=
 # the parts of ROS 2 no registry ships (ros2cli, launch, tf2_msgs, ament lint), built into the venv
 ROS2_TOOLS ?= ../shared/ros2-tools
 # DDS stays on this machine unless the caller says otherwise.
@@ -36,10 +37,10 @@ first: setup
 # the full table through the ROS 2 nodes (lockstep, recorded), one bag per flight under $(OUT):
 # 20 paired flights per cell, both profiles, the noise curve; statistics and plots from the bags
 run: setup
-	$(VENV)/bin/rmfc table --gains $(GAINS) --out $(OUT)
+	$(VENV)/bin/rmfc table $(if $(GAINS),--gains $(GAINS)) --out $(OUT)
 
 table-headless: setup
-	$(VENV)/bin/rmfc table --headless --gains $(GAINS) --out $(OUT)-headless
+	$(VENV)/bin/rmfc table --headless $(if $(GAINS),--gains $(GAINS)) --out $(OUT)-headless
 
 ros2-tools: setup
 	@if [ -x $(ROS2_TOOLS)/install.sh ]; then $(ROS2_TOOLS)/install.sh $(VENV); \

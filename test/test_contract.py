@@ -72,7 +72,7 @@ def test_an_external_controller_flies_only_through_ros_and_takes_no_gains():
     with pytest.raises(ConfigError, match="only through ROS"):
         fly(Flight(controller="external"))
     with pytest.raises(ConfigError, match="its own gains and options"):
-        Flight(controller="external", gains_file="config/gains/robust/bs.yaml")
+        Flight(controller="external", gains_file="config/gains/paper/bs.yaml")
     p = subprocess.run([*RMFC, "run", "--external-controller", "--headless"], capture_output=True, text=True,
                        timeout=60)
     assert p.returncode == 2 and p.stderr.strip().splitlines() == [

@@ -1,14 +1,10 @@
-# mfc gains tuned by the paper's protocol (GA on basic, fitness eq. 35)
-# command: rmfc tune --controller mfc --workers 2
-# seed 1, 12 generations x 24, 40 s horizon, 133 s wall on 2 workers
-# best fitness per generation: 0.000009, 0.000009, 0.000009, 0.000008, 0.000008, 0.000008, 0.000008, 0.000008, 0.000008, 0.000008, 0.000007, 0.000007
+# mfc gains tuned by the robust protocol (GA, fitness eq. 35 over basic, uncertainty, payload, noise, wind; noise seeds 1-3; vehicle ardrone, trajectory square)
+# command: rmfc tune --controller mfc --workers 2 --scenarios basic uncertainty payload noise wind --seeds 3 --out config/gains/mfc.yaml
+# seed 1, 12 generations x 24, the trajectory's horizon, 102 s wall on 2 workers
+# best fitness per generation: 0.000673, 0.000533, 0.000490, 0.000474, 0.000465, 0.000433, 0.000432, 0.000432, 0.000416, 0.000413, 0.000410, 0.000400
 mfc:
-  K_P: [26.112884242, 23.980995826, 24.489448942, 16.899194221, 21.82694099, 23.984615141]
-  K_D: [6.264057532, 5.237197782, 7.070784602, 5.364135575, 6.536879378, 4.219772955]
-  # alpha as multiples of Bc (1/m, 1/I of the vehicle): the tuned 1.953652097 kg^-1 and
-  # (379.27, 287.72, 173.83) kg^-1 m^-2 of the AR.Drone, divided by its Bc
-  alpha_scale: [0.838116749613, 0.838116749613, 0.838116749613, 0.834400251194, 0.834400251195, 0.834400251197]
-options:
-  command_filter_wn: 60.0
-  window_position: 31
-  window_attitude: 11
+  K_P: [16.539205291, 20.495013387, 23.210288511, 17.640467238, 24.483064574, 25.822229562]
+  K_D: [7.233249299, 5.954299131, 6.995792334, 6.495675858, 5.848596565, 3.409868747]
+  alpha_scale: [0.997858597, 0.866700425, 0.733696864, 0.973523684, 1.002290277, 0.873237819]
+tuned: {plant: paper, vehicle: ardrone, trajectory: square, duration: 0.0, scenarios: [basic, uncertainty, payload, noise, wind], seeds: 3}
+options: {command_filter_wn: 60.0, window_position: 31, window_attitude: 11}

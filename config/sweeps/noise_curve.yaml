@@ -5,6 +5,6 @@ controllers: [rmfc, mfc, bs, se3, ibs, indi, pd]
 scenarios: [basic]
 runs: 100
 seed: 37
-gains: ../gains/robust
+gains: ../gains
 distributions:
   noise_amplitude: {uniform: [0.0, 0.06]}

@@ -457,7 +457,7 @@ def _study_parsers(sub) -> None:
                    help="Nc of the noise curve (basic scenario); none: no curve")
     t.add_argument("--noise-runs", type=int, default=NOISE_RUNS, help="flights per controller and Nc")
     t.add_argument("--gains", default=None, help="a directory of <controller>.yaml gains files, e.g. "
-                   "config/gains/robust (default: config/gains, the paper's protocol)")
+                   "config/gains/paper, the paper's protocol (default: each flight's, its vehicle's)")
     t.add_argument("--scenarios", nargs="+", default=list(TABLE_SCENARIOS),
                    help=f"the table's rows (default {' '.join(TABLE_SCENARIOS)})")
     t.add_argument("--controllers", nargs="+", default=list(controllers()), choices=list(controllers()),
