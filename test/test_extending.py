@@ -120,15 +120,18 @@ def test_a_new_law_trajectory_vehicle_and_disturbance_are_each_one_file(tmp_path
 
 
 def test_a_broken_plug_in_file_stops_rmfc_in_one_line_naming_it(tmp_path):
-    """A law file that does not parse and a trajectory without sample(t): `rmfc` says which
-    file and what is wrong, exit 2, where it printed a traceback from its imports."""
+    """A law file that does not parse, a trajectory without sample(t), a vehicle file short
+    of keys, a scenario with a misspelt key: `rmfc list` says which file and what is
+    wrong, exit 2 (the first two printed a traceback from rmfc's imports)."""
     tree = tmp_path / "tree"
     shutil.copytree(ROOT, tree, ignore=JUNK)
     env = {**os.environ, "PYTHONPATH": str(tree)}
     cases = {"rmfc_ros/core/control/laws/mylaw.py": ("def f(:\n", "mylaw.py:1: cannot be imported: SyntaxError"),
              "rmfc_ros/core/trajectories/sway.py": (
                  _renamed("trajectory_template.py", ('KIND = "bob"', 'KIND = "sway"'), ("def sample", "def smple")),
-                 "sway.py: trajectory BobTrajectory (KIND 'sway') does not implement sample(t)")}
+                 "sway.py: trajectory BobTrajectory (KIND 'sway') does not implement sample(t)"),
+             "config/vehicles/myquad.yaml": ("m: 0.5\nIx: 0.01\n", "myquad.yaml: missing keys ['Iy', 'Iz'"),
+             "config/scenarios/shoved.yaml": ("name: shoved\nshvoe: {}\n", "shoved.yaml: unknown key 'shvoe'")}
     for rel, (text, says) in cases.items():
         (tree / rel).write_text(text)
         p = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "list"], cwd=tree, env=env, capture_output=True,

@@ -162,13 +162,30 @@ def test_every_name_the_readme_lists_is_registered():
     import re
     from pathlib import Path
 
-    from rmfc_ros.core.disturbances import registry as disturbances
-    from rmfc_ros.core.scenario import available_scenarios
+    from rmfc_ros.stack.registries import REGISTRIES
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     listed = readme.split("## What is in it", 1)[1].split("\n\n", 2)[1]
     names = {n for n in re.findall(r"`([a-z0-9_]+)`", listed)}
-    registered = {*CONTROLLERS, *VEHICLES, *available_trajectories(), *disturbances(), *available_scenarios()}
+    registered = {n for r in REGISTRIES.values() for n in r.entries()}
     assert len(names) > 20 and names <= registered, sorted(names - registered)
+
+
+def test_rmfc_list_shows_every_entry_of_every_registry_once_with_a_line_each():
+    """One table of registries (stack.registries) is what `rmfc list` prints and what its
+    `kind` argument accepts: a kind added there is listed, a kind dropped is refused."""
+    import subprocess
+    import sys
+
+    from rmfc_ros.stack.registries import REGISTRIES
+    out = subprocess.run([sys.executable, "-m", "rmfc_ros.cli", "list"], capture_output=True, text=True,
+                         timeout=120, check=True).stdout
+    kinds = [line[:-1] for line in out.splitlines() if not line.startswith(" ")]
+    assert kinds == list(REGISTRIES) and {"plants", "nodes"} <= set(kinds)
+    for kind, reg in REGISTRIES.items():
+        block = out.split(f"{kind}:\n", 1)[1].split("\n", len(reg.entries()))[:len(reg.entries())]
+        assert [line.split()[0] for line in block] == list(reg.entries()), (kind, block)
+        assert all(len(line.split()) >= 2 for line in block), (kind, block)   # a line about each
+    assert "rotorpy" in out.split("plants:", 1)[1] and "plant_node" in out.split("nodes:", 1)[1]
 
 
 def test_a_namespaced_node_takes_a_params_file():

@@ -32,7 +32,6 @@ import time
 from pathlib import Path
 
 from rmfc_ros.bag.mcap_io import bags_under, check_new_bag
-from rmfc_ros.core import disturbances
 from rmfc_ros.core.control.factory import controllers
 from rmfc_ros.core.flight import EXTERNAL, EXTERNAL_WAIT, MODES, Flight
 from rmfc_ros.core.flight import FLIGHT_DEFAULTS as D
@@ -46,6 +45,7 @@ from rmfc_ros.experiments.runs import DEFAULT_RUNS, DEFAULT_SEED, NOISE_LEVELS, 
 from rmfc_ros.experiments.score import score_bag, score_line, score_vehicles
 from rmfc_ros.ros import EXECUTORS, Terminated, default_environment
 from rmfc_ros.stack.dependencies import missing_experiments
+from rmfc_ros.stack.registries import REGISTRIES
 
 
 def _experiments(command: str) -> None:
@@ -304,21 +304,19 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_list(args) -> int:
-    """Print every registered name, by kind: what --controller, --trajectory, --vehicle
-    and a scenario's disturbance keys accept."""
-    kinds = {"controllers": lambda: [f"{n:10s} {s.label:8s} {s.reference}" for n, s in controllers().items()],
-             "trajectories": available_trajectories,
-             "vehicles": lambda: [f"{n:10s} {load_vehicle(n).source}" for n in available_vehicles()],
-             "disturbances": lambda: sorted(disturbances.registry()),
-             "scenarios": available_scenarios}
-    for kind in ([args.kind] if args.kind else kinds):
+    """Print every registered name, by kind, with a line about each (stack.registries):
+    what --controller, --trajectory, --vehicle, --scenario, --plant and a scenario's
+    disturbance keys accept, and the nodes `ros2 run` starts."""
+    for kind in ([args.kind] if args.kind else REGISTRIES):
+        reg = REGISTRIES[kind]
+        entries = reg.entries()          # checked before a line is printed: a broken file is one line
         print(f"{kind}:")
-        for line in kinds[kind]():
-            print(f"  {line}")
+        for name, entry in entries.items():
+            print(f"  {name:16s} {reg.line(name, entry)}".rstrip())
     return 0
 
 
-SCENARIO_HELP = f"{' | '.join(available_scenarios())} or a scenario YAML (default basic)"
+SCENARIO_HELP = f"{' | '.join(available_scenarios())} or a scenario YAML (default {D['scenario']})"
 WORKERS_HELP = "worker processes (default: the number of CPUs)"
 EXECUTOR_HELP = ("rclpy executor of the nodes: events (EventsExecutor, the default) or single "
                  "(SingleThreadedExecutor); sets RMFC_EXECUTOR. Results are the same, speed is not")
@@ -390,9 +388,9 @@ def _check_parser(sub) -> None:
 
 
 def _offline_parsers(sub) -> None:
-    ls = sub.add_parser("list", help="the registered controllers, trajectories, vehicles, disturbances, scenarios")
-    ls.add_argument("kind", nargs="?", choices=("controllers", "trajectories", "vehicles", "disturbances",
-                                                "scenarios"), help="only this registry (default: all)")
+    ls = sub.add_parser("list", help=f"what is registered: {', '.join(REGISTRIES)}")
+    ls.add_argument("kind", nargs="?", choices=list(REGISTRIES), help="only this registry (default: all); "
+                    + "; ".join(f"{k}: {r.what}" for k, r in REGISTRIES.items()))
     ls.set_defaults(func=cmd_list)
     sc = sub.add_parser("score", help="ISE/ISCI from bags alone")
     sc.add_argument("bags", nargs="+", help="bag directories (or .mcap files) recorded by recorder_node, or a "

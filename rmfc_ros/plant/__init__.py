@@ -19,7 +19,8 @@ Flight.plant takes (core.vehicles.PLANTS names the same ones with their default 
 - rotorpy (rotorpy_plant.py): RotorPy's Multirotor, bit for bit RotorPy's own.
 The Simulator (simulator.py) puts a body, a scenario's disturbances and its sensors
 together, one control period a call; paper_batch.py flies N paper bodies at once (the
-batched core). A new backend is one module with a Body class, and a line here.
+batched core). A new backend is one module with a Body class, a line here and its
+default vehicle in core.vehicles.PLANTS (Flight validates --plant below this layer).
 """
 from __future__ import annotations
 
@@ -27,7 +28,8 @@ from typing import Protocol
 
 import numpy as np
 
-from rmfc_ros.core.vehicles import Vehicle
+from rmfc_ros.core.validation import ConfigError
+from rmfc_ros.core.vehicles import PLANTS, Vehicle
 from rmfc_ros.plant.paper import Quadrotor
 from rmfc_ros.plant.rotorpy_plant import RotorpyQuadrotor
 
@@ -54,3 +56,6 @@ class Body(Protocol):
 
 
 BODIES: dict[str, type[Body]] = {"paper": Quadrotor, "rotorpy": RotorpyQuadrotor}
+if set(BODIES) != set(PLANTS):     # core's table (Flight.plant, each plant's default vehicle) names the same
+    raise ConfigError(f"rmfc_ros/plant/__init__.py: BODIES {sorted(BODIES)} and core.vehicles.PLANTS "
+                      f"{sorted(PLANTS)} must name the same plants")
