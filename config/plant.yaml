@@ -6,15 +6,15 @@
   ros__parameters:
     scenario: basic                      # scenario name or YAML path
     vehicle: ardrone                     # vehicle name or YAML path (config/vehicles), or rotorpy:<name>
-    plant: paper                         # the body that flies: the paper's model, or RotorPy's Multirotor (a rotorpy: vehicle); paper | rotorpy
+    plant: paper                         # the body that flies: paper (the paper's model) or rotorpy (RotorPy's Multirotor, on RotorPy's vehicles); paper | rotorpy
     trajectory: square                   # the flight's trajectory (its duration is the flight's unless `duration` is set)
-    mode: lockstep                       # time mode; lockstep | realtime
-    duration: 0.0                        # flight time [s]; 0 = the trajectory's; [0.0, 3600.0]
+    mode: lockstep                       # lockstep (every sample waits for its command: the wall clock decides nothing) or realtime (the plant steps on a 100 Hz wall timer); lockstep | realtime
+    duration: 0.0                        # flight time [s]; 0 = the trajectory's (40 s for the square); [0.0, 3600.0]
     period: 0.01                         # control period [s]; [0.001, 0.1]
     step_timeout: 2.0                    # lockstep: wall seconds of waiting (for a command or the recorder) after which the plant warns, naming stopped peers, and again every as many; realtime: wall seconds sample 0 waits for the first command; [0.001, 60.0]; live
     command_timeout: 0.2                 # realtime: sim seconds a command stays valid after its stamp; [0.001, 10.0]; live
     failsafe_duration: 0.5               # sim seconds flown on the failsafe before the run ends; [0.0, 600.0]; live
-    noise_seed: -1                       # noise seed, -1 = the scenario's; [-1, 2147483647]
+    noise_seed: -1                       # noise seed; -1 = the scenario's; [-1, 2147483647]
     wait_for_subscribers: 1              # odom subscribers to wait for; [0, 100]
     wait_for_nodes: ''                   # comma-separated nodes (relative to this namespace) whose diagnostics must say their links are matched before the flight
     clock: publish                       # publish: this plant's /clock; follow: step on the fleet leader's (lockstep); publish | follow

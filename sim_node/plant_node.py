@@ -32,6 +32,9 @@ from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
+from rmfc_ros.core.flight import FLIGHT_DEFAULTS as D
+from rmfc_ros.core.flight import FLIGHT_HELP as H
+from rmfc_ros.core.flight import MAX_DURATION, MODES
 from rmfc_ros.core.scenario import DEFAULT_SCENARIO, load_scenario
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.validation import ConfigError
@@ -80,12 +83,11 @@ NAME_WAIT = 1.0      # [s] wall: how long lockstep waits for the graph to name a
 PARAMS = (
     Param("scenario", DEFAULT_SCENARIO, "scenario name or YAML path"),
     Param("vehicle", DEFAULT_VEHICLE, "vehicle name or YAML path (config/vehicles), or rotorpy:<name>"),
-    Param("plant", "paper", "the body that flies: the paper's model, or RotorPy's Multirotor (a rotorpy: "
-          "vehicle)", choices=tuple(PLANTS)),
+    Param("plant", D["plant"], H["plant"], choices=tuple(PLANTS)),
     Param("trajectory", DEFAULT_TRAJECTORY, "the flight's trajectory (its duration is the flight's unless "
           "`duration` is set)"),
-    Param("mode", "lockstep", "time mode", choices=("lockstep", "realtime")),
-    Param("duration", 0.0, "flight time [s]; 0 = the trajectory's", (0.0, 3600.0)),
+    Param("mode", D["mode"], H["mode"], choices=MODES),
+    Param("duration", D["duration"], H["duration"], (0.0, MAX_DURATION)),
     Param("period", 0.01, "control period [s]", (0.001, 0.1)),
     Param("step_timeout", 2.0, "lockstep: wall seconds of waiting (for a command or the recorder) after "
           "which the plant warns, naming stopped peers, and again every as many; realtime: wall seconds "
@@ -97,7 +99,7 @@ PARAMS = (
           (0.001, 10.0), live=True),
     Param("failsafe_duration", 0.5, "sim seconds flown on the failsafe before the run ends", (0.0, 600.0),
           live=True),
-    Param("noise_seed", -1, "noise seed, -1 = the scenario's", (-1, 2 ** 31 - 1)),
+    Param("noise_seed", D["noise_seed"], H["noise_seed"], (-1, 2 ** 31 - 1)),
     Param("wait_for_subscribers", 1, "odom subscribers to wait for", (0, 100)),
     Param("wait_for_nodes", "", "comma-separated nodes (relative to this namespace) whose diagnostics "
           "must say their links are matched before the flight"),

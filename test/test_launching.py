@@ -148,3 +148,23 @@ def test_a_bad_fleet_file_is_one_line_naming_the_file_and_the_vehicle(tmp_path, 
     with pytest.raises(launching.ConfigError) as e:
         read()
     assert why in str(e.value) and str(f) in str(e.value) and "\n" not in str(e.value)
+
+
+def test_the_launch_arguments_of_a_flight_are_its_fields_with_their_defaults_and_help():
+    """A flight's launch arguments come from Flight, declared once there: the launch's
+    defaults make the default Flight, and each argument says what the CLI's option and the
+    plant's parameter say (they were three texts, and "basic" a default in seven places)."""
+    from rmfc_ros.cli.commands import build_parser
+    from rmfc_ros.core.flight import FLIGHT_HELP, Flight
+    from sim_node.plant_node import PARAMS
+    assert set(FLIGHT_HELP) <= set(launching.ARGUMENTS) and len(FLIGHT_HELP) >= 10
+    for name, text in FLIGHT_HELP.items():
+        assert launching.ARGUMENTS[name][1] == text, name
+    assert launching.flight_of({k: d for k, (d, _) in launching.ARGUMENTS.items()}) == Flight()
+    run = build_parser()._subparsers._group_actions[0].choices["run"]
+    helps = {a.dest: a.help for a in run._actions}
+    for name in ("scenario", "plant", "vehicle", "trajectory", "duration", "mode", "realtime_priority"):
+        assert helps[name].startswith(FLIGHT_HELP[name]), (name, helps[name])
+    plant = {p.name: p for p in PARAMS}
+    for name in ("plant", "mode", "duration", "noise_seed"):
+        assert plant[name].description == FLIGHT_HELP[name], name

@@ -35,6 +35,7 @@ from rmfc_ros.bag.mcap_io import bags_under, check_new_bag
 from rmfc_ros.core.control.factory import controllers
 from rmfc_ros.core.flight import EXTERNAL, EXTERNAL_WAIT, MODES, Flight
 from rmfc_ros.core.flight import FLIGHT_DEFAULTS as D
+from rmfc_ros.core.flight import FLIGHT_HELP as H
 from rmfc_ros.core.scenario import available_scenarios
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, available_trajectories
 from rmfc_ros.core.validation import ConfigError
@@ -316,28 +317,28 @@ def cmd_list(args) -> int:
     return 0
 
 
-SCENARIO_HELP = f"{' | '.join(available_scenarios())} or a scenario YAML (default {D['scenario']})"
+SCENARIO_HELP = f"{H['scenario']}; names: {' | '.join(available_scenarios())} (default {D['scenario']})"
 WORKERS_HELP = "worker processes (default: the number of CPUs)"
 EXECUTOR_HELP = ("rclpy executor of the nodes: events (EventsExecutor, the default) or single "
                  "(SingleThreadedExecutor); sets RMFC_EXECUTOR. Results are the same, speed is not")
 
 
-DURATION_HELP = "flight length [s] (default 0: the trajectory's own, 40 s for the square)"
+DURATION_HELP = f"{H['duration']} (default {D['duration']:g})"
 
 
 def _flight_args(p, controller_default: str | None = "rmfc") -> None:
     """--controller, --vehicle, --trajectory, each with the registry's names."""
     if controller_default is not None:
         p.add_argument("--controller", default=controller_default, choices=list(controllers()),
-                       help=f"the control law (default {controller_default})")
+                       help=f"the control law, one of rmfc list's (default {controller_default})")
     p.add_argument("--plant", default=D["plant"], choices=list(PLANTS),
-                   help="the body that flies: the paper's model, or RotorPy's Multirotor (default paper)")
+                   help=f"{H['plant']} (default {D['plant']})")
     p.add_argument("--vehicle", default=None,
-                   help=f"{' | '.join(available_vehicles())} or a vehicle YAML (default {DEFAULT_VEHICLE}); with "
-                        f"--plant rotorpy RotorPy's: {PLANTS['rotorpy']} (default) | hummingbird")
+                   help=f"{H['vehicle']}; names: {' | '.join(available_vehicles())}; RotorPy's: "
+                        f"{PLANTS['rotorpy']} | hummingbird")
     p.add_argument("--trajectory", default=DEFAULT_TRAJECTORY,
-                   help=f"{' | '.join(available_trajectories())} or a .yaml / .csv file "
-                        f"(default {DEFAULT_TRAJECTORY})")
+                   help=f"{H['trajectory']}; names: {' | '.join(available_trajectories())} (default "
+                        f"{D['trajectory']})")
 
 
 def _run_parser(sub) -> None:
@@ -349,15 +350,13 @@ def _run_parser(sub) -> None:
     r.add_argument("--processes", action="store_true", help="each node its own OS process")
     r.add_argument("--bag", default=None, help="output bag directory (default bags/<scenario>-<controller>-<time>)")
     r.add_argument("--seed", type=int, default=None, help="noise seed (default: the scenario's)")
-    r.add_argument("--gains", default=None, help="gains YAML (default: the vehicle's, config/gains/<its gains>/, "
-                   "else config/gains/<controller>.yaml)")
+    r.add_argument("--gains", default=None, help=H["gains_file"].replace("empty =", "default:"))
     r.add_argument("--estimator", default=None, help="aligned|literal (rmfc), mfc|mfc_literal (mfc)")
     r.add_argument("--no-feedforward", action="store_true", help="eq. 31 as printed (no chi_r'')")
-    r.add_argument("--mode", choices=MODES, default=D["mode"], help="lockstep (the default: deterministic, the "
-                   "wall clock decides nothing) or realtime (the plant steps on a 100 Hz wall timer)")
-    r.add_argument("--realtime-priority", type=int, default=0, metavar="N",
-                   help="SCHED_FIFO priority of the plant (1-98), the other nodes just below it, memory locked; "
-                        "0 (default) = normal scheduling. Refused by the OS: one line, and the run goes on")
+    r.add_argument("--mode", choices=MODES, default=D["mode"], help=f"{H['mode']} (default {D['mode']})")
+    r.add_argument("--realtime-priority", type=int, default=D["realtime_priority"], metavar="N",
+                   help=f"{H['realtime_priority']} (default {D['realtime_priority']}). Refused by the OS: one line, "
+                   "and the run goes on")
     r.add_argument("--external-controller", action="store_true",
                    help="your own controller node commands the vehicle: everything else starts and waits for it "
                    "(docs/controller-contract.md)")

@@ -64,34 +64,42 @@ def resolve_gains(controller: str, vehicle: Vehicle, given: str = "") -> str:
     return given or vehicle.gains_file(controller)
 
 
+def _field(default, help: str):
+    return field(default=default, metadata={"help": help})
+
+
 @dataclass(frozen=True)
 class Flight:
-    """scenario, vehicle, trajectory: registered names or YAML (CSV) paths; controller: a
-    registered law, or EXTERNAL (a node of the user's, ROS only: nothing of ours
-    controls, so no gains and no options); options: ControlOptions fields (estimator_mode, feedforward, ...);
-    gains_file: a gains YAML ("" = the vehicle's, Vehicle.gains_file, else
-    config/gains/<controller>.yaml; `gains_path` is the one that flies, "" the latter);
-    duration [s]: 0 = the trajectory's (`seconds` is the resolved one); noise_seed: -1 = the scenario's;
-    draws: Monte Carlo draws (rmfc_ros.core.scenario.with_draws: mass_factor,
-    inertia_factor, noise_amplitude, ..., noise_seed); mode: lockstep or realtime (ROS
-    only); realtime_priority: SCHED_FIFO priority of the plant's process, the other nodes
-    below it (rmfc_ros.stack.nodes), 0 = normal scheduling (ROS only: rmfc_ros.ros.realtime);
-    viz: with viz_node (ROS only); plant: one of PLANTS (with rotorpy a bare vehicle
-    name is RotorPy's: "crazyflie" is "rotorpy:crazyflie")."""
+    """Each field says what it is beside it (its help, FLIGHT_HELP). options: ControlOptions
+    fields (estimator_mode, feedforward, ...); draws: Monte Carlo draws
+    (rmfc_ros.core.scenario.with_draws: mass_factor, inertia_factor, noise_amplitude, ...,
+    noise_seed). Resolved when made: `seconds` [s], the duration that flies; `gains_path`,
+    the gains file that flies (resolve_gains; "" = config/gains/<controller>.yaml, else the
+    built-ins); an empty vehicle is the plant's default (PLANTS), and with rotorpy a bare
+    name is RotorPy's ("crazyflie" is "rotorpy:crazyflie"). EXTERNAL flies through ROS
+    only, with no gains or options of ours; mode, realtime_priority and viz are ROS only."""
 
-    scenario: str = DEFAULT_SCENARIO
-    controller: str = DEFAULT_CONTROLLER
-    vehicle: str = ""                 # "" = the plant's default: PLANTS
-    trajectory: str = DEFAULT_TRAJECTORY
-    duration: float = 0.0
-    noise_seed: int = -1
-    gains_file: str = ""
+    # each field's help is what the CLI's options, the launch arguments and the nodes'
+    # parameters say about it (FLIGHT_HELP), written once here
+    scenario: str = _field(DEFAULT_SCENARIO, "scenario: a name (rmfc list scenarios) or a YAML file")
+    controller: str = _field(DEFAULT_CONTROLLER, f"control law (rmfc list controllers), or {EXTERNAL}: your own "
+                             "node commands, everything else starts and waits for it (docs/controller-contract.md)")
+    vehicle: str = _field("", f"vehicle: a name (rmfc list vehicles) or a YAML file; empty = the plant's: "
+                          f"{PLANTS['paper']}, or RotorPy's {PLANTS['rotorpy']} on plant rotorpy")
+    trajectory: str = _field(DEFAULT_TRAJECTORY, "trajectory: a name (rmfc list trajectories) or a .yaml / .csv file")
+    duration: float = _field(0.0, "flight time [s]; 0 = the trajectory's (40 s for the square)")
+    noise_seed: int = _field(-1, "noise seed; -1 = the scenario's")
+    gains_file: str = _field("", "gains YAML; empty = the vehicle's (its gains: directory), else "
+                             "config/gains/<controller>.yaml")
     options: dict = field(default_factory=dict)
     draws: dict = field(default_factory=dict)
-    mode: str = "lockstep"
-    realtime_priority: int = 0
-    viz: bool = True
-    plant: str = "paper"
+    mode: str = _field("lockstep", "lockstep (every sample waits for its command: the wall clock decides "
+                       "nothing) or realtime (the plant steps on a 100 Hz wall timer)")
+    realtime_priority: int = _field(0, "SCHED_FIFO priority of the plant (1-98), the other nodes just below it, "
+                                    "memory locked; 0 = normal scheduling")
+    viz: bool = _field(True, "with viz_node: /tf, paths, markers, tracking_error")
+    plant: str = _field("paper", "the body that flies: paper (the paper's model) or rotorpy (RotorPy's "
+                        "Multirotor, on RotorPy's vehicles)")
     seconds: float = field(init=False, compare=False)
     gains_path: str = field(init=False, compare=False)
 
@@ -178,3 +186,5 @@ class Flight:
 
 # field -> its default: what the CLI, the launch files and the nodes take when given nothing
 FLIGHT_DEFAULTS = {f.name: f.default for f in fields(Flight) if f.init and f.default is not MISSING}
+# field -> what it is, for the CLI's help, the launch arguments' descriptions and node parameters
+FLIGHT_HELP = {f.name: f.metadata["help"] for f in fields(Flight) if "help" in f.metadata}

@@ -41,33 +41,20 @@ from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 
 from rmfc_ros.bag.mcap_io import check_new_bag
-from rmfc_ros.core.flight import EXTERNAL, EXTERNAL_WAIT, Flight
+from rmfc_ros.core.flight import EXTERNAL_WAIT, Flight
 from rmfc_ros.core.flight import FLIGHT_DEFAULTS as D
+from rmfc_ros.core.flight import FLIGHT_HELP as H
 from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.validation import ConfigError
-from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, PLANTS
 from rmfc_ros.stack.params import checked_params_files, node_params
 
-# launch argument -> (default, description)
+# launch argument -> (default, description): every Flight field with a help is one, with
+# its default and help (FLIGHT_DEFAULTS, FLIGHT_HELP) as strings; then the launch's own
 ARGUMENTS = {
-    "scenario": (D["scenario"], "scenario name or YAML (config/scenarios)"),
-    "controller": (D["controller"], f"control law (rmfc list controllers), or {EXTERNAL}: your own node "
-                   "commands, everything else starts and waits for it (docs/controller-contract.md)"),
-    "mode": (D["mode"], "lockstep (every sample waits for its command) or realtime (100 Hz wall timer)"),
-    "realtime_priority": (str(D["realtime_priority"]), "SCHED_FIFO priority of the plant (1-98), the other nodes "
-                          "just below it, memory locked; 0 = normal scheduling"),
+    **{k: (str(D[k]).lower() if isinstance(D[k], bool) else str(D[k]), H[k]) for k in H},
     "bag": ("", "output bag directory (absent or empty); empty = bags/<scenario>-<controller>-<time>"),
     "record": ("true", "record the flight into its bag; false: no recorder, no bag"),
-    "duration": (str(D["duration"]), "flight time [s]; 0 = the trajectory's"),
     "namespace": ("", "vehicle namespace, e.g. uav1"),
-    "trajectory": (D["trajectory"], "trajectory name or file (config/trajectories)"),
-    "vehicle": ("", f"vehicle name or YAML (config/vehicles); empty = the plant's: {DEFAULT_VEHICLE}, or "
-                f"RotorPy's {PLANTS['rotorpy']} with plant:=rotorpy"),
-    "plant": (D["plant"], "the body that flies: paper (the paper's model) or rotorpy (RotorPy's Multirotor, "
-              "on RotorPy's vehicles)"),
-    "gains_file": (D["gains_file"], "gains YAML; empty = the vehicle's, else config/gains/<controller>.yaml"),
-    "noise_seed": (str(D["noise_seed"]), "noise seed; -1 = the scenario's"),
-    "viz": (str(D["viz"]).lower(), "with viz_node: /tf, paths, markers, tracking_error"),
     "params_file": ("", "a ROS params file every node reads after the flight's parameters (keys /** or "
                     "/<namespace>/<node>)"),
     "managed": ("true", "controller and estimator as lifecycle nodes that this launch configures and "
@@ -190,10 +177,10 @@ def _flag(v: dict, name: str) -> bool:
 
 def flight_of(v: dict) -> Flight:
     """The Flight of the ARGUMENTS' values (strings); a bad one is a ConfigError."""
-    return Flight(scenario=v["scenario"], controller=v["controller"], vehicle=v["vehicle"], plant=v["plant"],
-                  trajectory=v["trajectory"], duration=_number(v, "duration", float),
-                  noise_seed=_number(v, "noise_seed", int), gains_file=v["gains_file"], mode=v["mode"],
-                  realtime_priority=_number(v, "realtime_priority", int), viz=_flag(v, "viz"))
+    def value(name):
+        kind = type(D[name])
+        return _flag(v, name) if kind is bool else _number(v, name, kind) if kind in (int, float) else v[name]
+    return Flight(**{name: value(name) for name in H})
 
 
 def checked(build):
