@@ -34,8 +34,9 @@ from rosgraph_msgs.msg import Clock
 
 from rmfc_ros.core.flight import FLIGHT_DEFAULTS as D
 from rmfc_ros.core.flight import FLIGHT_HELP as H
-from rmfc_ros.core.flight import MAX_DURATION, MODES
+from rmfc_ros.core.flight import MAX_DURATION, MODES, flight_seconds
 from rmfc_ros.core.scenario import DEFAULT_SCENARIO, load_scenario
+from rmfc_ros.core.timebase import n_samples
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import DEFAULT_VEHICLE, PLANTS, load_vehicle
@@ -143,7 +144,7 @@ class PlantNode(Node):
         self.out = PlantOutputs(self, self.sim, self.frames, follows, self.summary)
         self.cmd_source = SingleSource(self, WrenchStamped, "cmd_wrench", LOOP_QOS, self.on_cmd)
         self.health.watch(self.cmd_source)
-        self.loop = PlantLoop(self.sim, int(round(self.duration / cfg.period)), self.sup, self.out)
+        self.loop = PlantLoop(self.sim, n_samples(self.duration, cfg.period) - 1, self.sup, self.out)
         self.gate = StartGate(self, cfg, self.followers, follows,      # a failed start, a second plant:
                               lambda why: self.loop.end(Outcome(INFRASTRUCTURE, why)))     # the stack's failure
         self.peers = Peers(full_name(self), self.gate.peers,
@@ -171,7 +172,7 @@ class PlantNode(Node):
         try:
             sc = load_scenario(cfg.scenario)
             sc = sc.with_seed(cfg.noise_seed) if cfg.noise_seed >= 0 else sc
-            duration = cfg.duration or load_trajectory(cfg.trajectory).duration
+            duration = flight_seconds(cfg.duration, load_trajectory(cfg.trajectory))
             return Simulator(sc, load_vehicle(cfg.vehicle), cfg.period, cfg.plant), duration
         except ConfigError as e:
             raise ValueError(str(e)) from None

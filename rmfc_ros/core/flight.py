@@ -64,6 +64,12 @@ def resolve_gains(controller: str, vehicle: Vehicle, given: str = "") -> str:
     return given or vehicle.gains_file(controller)
 
 
+def flight_seconds(duration: float, trajectory: Trajectory) -> float:
+    """[s] how long a flight flies: `duration`, 0 (or None) = the trajectory's own. With
+    timebase.n_samples, when every route's flight is over."""
+    return float(duration) if duration else float(trajectory.duration)
+
+
 def _field(default, help: str):
     return field(default=default, metadata={"help": help})
 
@@ -144,7 +150,7 @@ class Flight:
                            resolve_gains(self.controller, body, self.gains_file))
         if not self.external:
             self.control_options()                  # the options name real fields with valid values
-        object.__setattr__(self, "seconds", float(d) or self.load_trajectory().duration)
+        object.__setattr__(self, "seconds", flight_seconds(d, self.load_trajectory()))
 
     @property
     def external(self) -> bool:

@@ -36,7 +36,8 @@ def step_time(k: int, Ts: float) -> float:
 
 def n_samples(duration: float, Ts: float) -> int:
     """Samples of a flight of `duration` [s] at period Ts [s], both ends included: the
-    plant publishes t_0 .. t_n, n = round(duration / Ts)."""
+    plant publishes t_0 .. t_n, n = round(duration / Ts). The one rule of when a flight
+    is over, for every route (the headless and batched loops, the plant node, rmfc score)."""
     return int(round(duration / Ts)) + 1
 
 

@@ -33,7 +33,7 @@ import numpy as np
 
 from rmfc_ros.core.control.factory import ControlOptions, load_gains, make_controller, make_estimator
 from rmfc_ros.core.disturbances import batch_form
-from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight import Flight, flight_seconds
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
 from rmfc_ros.core.scenario import Scenario
@@ -115,7 +115,7 @@ def simulate_batch(cases: list[Case], opts: ControlOptions = ControlOptions(),
     if not cases:
         raise ConfigError("a batch needs at least one case")
     trajectory = trajectory or load_trajectory()
-    duration = trajectory.duration if duration is None else duration
+    duration = flight_seconds(duration, trajectory)
     keys = {tuple(c.scenario.disturbances) for c in cases}
     if len(keys) != 1:
         raise ConfigError(f"a batch shares its disturbance keys; got {sorted(keys)}")

@@ -26,7 +26,7 @@ import numpy as np
 
 from rmfc_ros.core import metrics
 from rmfc_ros.core.control.factory import ControlOptions, make_controller, make_estimator
-from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight import Flight, flight_seconds
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.odometry import generalized_from_odom
 from rmfc_ros.core.scenario import Scenario
@@ -98,11 +98,12 @@ def simulate(scenario: Scenario, opts: ControlOptions = ControlOptions(), gains=
              duration: float | None = None, stop_on_divergence: bool = True, plant: str = "paper") -> RunLog:
     """Fly one run headless and log it: the vehicle (default ardrone) is both the body
     flown (by `plant`, core.flight.PLANTS) and, with the scenario's model errors, the
-    controller's nominal model. duration defaults to the trajectory's (default: the
-    square, 40 s)."""
+    controller's nominal model. duration [s]: None or 0 = the trajectory's (default: the
+    square, 40 s). gains None: config/gains/<controller>.yaml's, the file ControlOptions
+    took its options from; fly(Flight) flies the vehicle's own (flight.resolve_gains)."""
     vehicle = vehicle or load_vehicle()
     trajectory = trajectory or load_trajectory()
-    duration = trajectory.duration if duration is None else duration
+    duration = flight_seconds(duration, trajectory)
     n = n_samples(duration, opts.Ts)
     sim = Simulator(scenario, vehicle, opts.Ts, plant)
     side = ControlSide(scenario, opts, gains, vehicle)

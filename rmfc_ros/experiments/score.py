@@ -30,7 +30,7 @@ import yaml
 from rmfc_ros.bag.mcap_io import read_bag
 from rmfc_ros.core import metrics
 from rmfc_ros.core.safety import Limits, check_reference
-from rmfc_ros.core.timebase import REALTIME_BUDGET
+from rmfc_ros.core.timebase import REALTIME_BUDGET, n_samples
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.ros import decode as M
 from rmfc_ros.ros.decode import statuses
@@ -163,7 +163,7 @@ def audit(stamps, status: dict, custom: dict, truncated: bool, duplicates: dict,
     step = int(round(period * 1e9))
     expected = int(plant.get("samples", 0)) or None
     if expected is None and outcome is not None:
-        expected = int(round(float(plant.get("duration", 0)) / period)) + 1
+        expected = n_samples(float(plant.get("duration", 0)), period)
     gaps = int(sum((b - a) // step - 1 for a, b in zip(stamps, stamps[1:]) if b - a > step))
     if gaps:
         problems.append(f"{gaps} samples missing between the first and the last")
