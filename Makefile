@@ -13,7 +13,7 @@ ROS2_TOOLS ?= ../shared/ros2-tools
 # DDS stays on this machine unless the caller says otherwise.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
-.PHONY: setup first ros2-tools run table-headless test test-fast lint params bench clean
+.PHONY: setup first ros2-tools run table-headless test test-fast contract lint params bench clean
 
 setup: $(STAMP)
 
@@ -71,6 +71,12 @@ test: ros2-tools
 # statistics, layers, the bags' bookkeeping), plain pytest
 test-fast: setup
 	$(PY) -m pytest -q -p no:cacheprovider -n 2 -m core test
+
+# what a new piece must pass: the contract tests (marked contract), only the cases that take
+# one of PIECE's names (a law, vehicle, trajectory or disturbance key; several: PIECE="a b")
+contract: setup
+	@test -n "$(PIECE)" || { echo "make contract: say which piece, e.g. make contract PIECE=mylaw" >&2; exit 2; }
+	$(PY) -m pytest -q -p no:cacheprovider -n 2 --dist loadgroup -m contract $(addprefix --piece=,$(PIECE)) test
 
 # ruff (ruff.toml) and flake8 (what ament_flake8 checks) over the tree, and the generated
 # parameter files current

@@ -115,3 +115,24 @@ def no_ros2_daemon_left():
             i = cmd.index("--ros-domain-id")
             if i + 1 < len(cmd) and cmd[i + 1].isdigit() and int(cmd[i + 1]) in _used:
                 p.terminate()
+
+
+def pytest_addoption(parser):
+    parser.addoption("--piece", action="append", default=[], metavar="NAME",
+                     help="only the parametrized cases that take this registered piece (a law, vehicle, trajectory "
+                     "or disturbance key), and every test that takes none: with -m contract, what a new piece must "
+                     "pass (repeatable)")
+
+
+def pytest_collection_modifyitems(config, items):
+    """--piece: keep a parametrized test only where one of its parameters is a piece named."""
+    pieces = set(config.getoption("piece"))
+    if not pieces:
+        return
+    keep, drop = [], []
+    for item in items:
+        params = getattr(getattr(item, "callspec", None), "params", None)
+        (keep if params is None or pieces & {str(v) for v in params.values()} else drop).append(item)
+    if drop:
+        config.hook.pytest_deselected(items=drop)
+        items[:] = keep

@@ -27,6 +27,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 TEMPLATES = ROOT / "docs" / "templates"
+NEW = ("mylaw", "sway", "myquad", "shove")      # the law, trajectory, vehicle and disturbance key added
 JUNK = shutil.ignore_patterns(".git", ".venv", "build", "install", "log", "__pycache__", "*.egg-info",
                               ".pytest_cache", ".ruff_cache")
 
@@ -37,9 +38,8 @@ MYLAW_LOSES = {"ardrone": {"payload100": "twice the flying mass"},
                "crazyflie": {c: "AR.Drone gains on the 72 ms motor lag" for c in
                              ("inertia_over", "light", "payload100", "gusty", "wind2", "step+delay")},
                "f450": {c: "AR.Drone gains on the 50 ms motor lag" for c in ("payload100", "gusty", "step+delay")}}
-MYQUAD_LOSES = {"bs": ["gusty", "noise3", "noise5"], "ibs": ["noise5"], "indi": ["noise5"],
-                "mfc": ["gusty", "noise", "noise3", "noise5"], "pd": ["payload100"],
-                "rmfc": ["gusty", "noise", "noise3", "noise5"], "se3": ["uncertainty", "noise5"]}
+MYQUAD_LOSES = {"bs": ["noise5"], "ibs": ["noise5"], "indi": ["noise5"], "mfc": ["gusty", "noise3", "noise5"],
+                "rmfc": ["gusty", "noise3", "noise5"], "se3": ["noise5"]}
 
 
 def _renamed(template: str, *pairs) -> str:
@@ -93,12 +93,11 @@ def test_a_new_law_trajectory_vehicle_and_disturbance_are_each_one_file(tmp_path
         return p.stdout
 
     listed = run("-m", "rmfc_ros.cli", "list")
-    assert all(re.search(rf"^\s+{n}\b", listed, re.M) for n in ("mylaw", "sway", "myquad", "shove")), listed
+    assert all(re.search(rf"^\s+{n}\b", listed, re.M) for n in NEW), listed
     # the contract tests that fly the new pieces (each law x vehicle x trajectory x
     # disturbance case), and the generated files and README checks
-    out = run("-m", "pytest", "-q", "-p", "no:cacheprovider", "test/test_registries.py", "test/test_params.py",
-              "-k", "mylaw or myquad or sway or shove or generated_params or readme_lists "
-              "or builds_from_its_example or listed_loss", timeout=1200)
+    out = run("-m", "pytest", "-q", "-p", "no:cacheprovider", "-m", "contract", *(f"--piece={n}" for n in NEW),
+              "test", timeout=1200)
     assert re.search(r"(\d+) passed", out) and int(re.search(r"(\d+) passed", out)[1]) > 100, out[-2000:]
     flight = ["--controller", "mylaw", "--vehicle", "myquad", "--trajectory", "sway", "--scenario", str(scenario),
               "--duration", "6"]

@@ -53,6 +53,7 @@ def _node(name, ctx, tmp_path, **kw):
     return node_class(name)(context=ctx, parameter_overrides=params, **kw)
 
 
+@pytest.mark.contract
 def test_the_generated_params_files_and_readme_tables_are_current():
     assert paramdocs.outdated() == [], "run `make params`"
 

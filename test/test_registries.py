@@ -69,6 +69,7 @@ def flown(controller, vehicle, traj, scenario=None, duration=None):
                     vehicle=load_vehicle(vehicle), trajectory=traj, duration=duration)
 
 
+@pytest.mark.contract
 @pytest.mark.parametrize("vehicle", VEHICLES)
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_every_controller_flies_every_vehicle_in_hover_and_a_step(controller, vehicle):
@@ -79,6 +80,7 @@ def test_every_controller_flies_every_vehicle_in_hover_and_a_step(controller, ve
         assert flies != (traj is STEP and (vehicle, "step") in listed_losses(controller)), (controller, vehicle, error)
 
 
+@pytest.mark.contract
 @pytest.mark.parametrize("trajectory", [t for t in available_trajectories()])
 @pytest.mark.parametrize("vehicle", VEHICLES)
 @pytest.mark.parametrize("controller", CONTROLLERS)
@@ -143,6 +145,7 @@ def test_the_core_and_the_headless_route_import_without_rclpy(tmp_path):
     assert "ISE=" in p.stdout
 
 
+@pytest.mark.contract
 def test_cli_choices_and_table_labels_come_from_the_registry():
     from rmfc_ros.cli.commands import build_parser
     from rmfc_ros.experiments.runs import table_runs
@@ -155,6 +158,7 @@ def test_cli_choices_and_table_labels_come_from_the_registry():
         assert label(c) == controllers()[c].label
 
 
+@pytest.mark.contract
 def test_every_name_the_readme_lists_is_registered():
     """The README names the shipped pieces; `rmfc list` (from the registries) is the whole
     list, so a new law's file needs no README line, and a name dropped from a registry
@@ -170,6 +174,7 @@ def test_every_name_the_readme_lists_is_registered():
     assert len(names) > 20 and names <= registered, sorted(names - registered)
 
 
+@pytest.mark.contract
 def test_rmfc_list_shows_every_entry_of_every_registry_once_with_a_line_each():
     """One table of registries (stack.registries) is what `rmfc list` prints and what its
     `kind` argument accepts: a kind added there is listed, a kind dropped is refused."""
@@ -234,6 +239,7 @@ def _disturbance_cases() -> dict:
 DISTURBANCE_CASES = _disturbance_cases()
 
 
+@pytest.mark.contract
 def test_every_registered_disturbance_builds_from_its_example():
     from rmfc_ros.core.scenario import scenario_from_dict
     for key, params in DISTURBANCE_CASES.items():
@@ -241,6 +247,7 @@ def test_every_registered_disturbance_builds_from_its_example():
         assert list(sc.disturbances) == [key] and len(sc.build()) == 1
 
 
+@pytest.mark.contract
 def test_every_listed_loss_is_a_case_the_tests_fly():
     """A misspelt case in a `loses:` would be held to no flight: each names a registered
     law, a shipped vehicle, and a shipped scenario, the step, or the step through a
@@ -255,6 +262,7 @@ def test_every_listed_loss_is_a_case_the_tests_fly():
             assert vehicle in VEHICLES and case in cases, (law, vehicle, case)
 
 
+@pytest.mark.contract
 @pytest.mark.parametrize("key", sorted(DISTURBANCE_CASES))
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_every_controller_flies_through_every_disturbance_or_is_listed_as_losing_it(controller, key):
@@ -315,6 +323,7 @@ def lost_defaults(law: str) -> dict:
     return out
 
 
+@pytest.mark.contract
 @pytest.mark.parametrize("vehicle", VEHICLES)
 @pytest.mark.parametrize("law", [pytest.param(c, marks=pytest.mark.xdist_group(f"defaults-{c}")) for c in CONTROLLERS])
 def test_every_default_flies_every_shipped_scenario_or_its_vehicle_file_says_it_loses_it(law, vehicle):
