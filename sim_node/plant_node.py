@@ -32,9 +32,9 @@ from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from rmfc_ros.core.flight import FLIGHT_DEFAULTS as D
-from rmfc_ros.core.flight import FLIGHT_HELP as H
-from rmfc_ros.core.flight import MAX_DURATION, MODES, flight_seconds
+from rmfc_ros.core.flight_args import FLIGHT_DEFAULTS as D
+from rmfc_ros.core.flight_args import FLIGHT_HELP as H
+from rmfc_ros.core.flight_args import MAX_DURATION, MODES, flight_seconds
 from rmfc_ros.core.scenario import DEFAULT_SCENARIO, load_scenario
 from rmfc_ros.core.timebase import n_samples
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, load_trajectory

@@ -151,12 +151,16 @@ def test_a_bad_fleet_file_is_one_line_naming_the_file_and_the_vehicle(tmp_path, 
 
 
 def test_the_launch_arguments_of_a_flight_are_its_fields_with_their_defaults_and_help():
-    """A flight's launch arguments come from Flight, declared once there: the launch's
+    """A flight's launch arguments are Flight's fields, declared once (flight_args.ARGS): the launch's
     defaults make the default Flight, and each argument says what the CLI's option and the
     plant's parameter say (they were three texts, and "basic" a default in seven places)."""
+    from dataclasses import fields
+
     from rmfc_ros.cli.commands import build_parser
-    from rmfc_ros.core.flight import FLIGHT_HELP, Flight
+    from rmfc_ros.core.flight import Flight
+    from rmfc_ros.core.flight_args import FLIGHT_HELP
     from sim_node.plant_node import PARAMS
+    assert set(FLIGHT_HELP) == {f.name for f in fields(Flight) if "help" in f.metadata}
     assert set(FLIGHT_HELP) <= set(launching.ARGUMENTS) and len(FLIGHT_HELP) >= 10
     for name, text in FLIGHT_HELP.items():
         assert launching.ARGUMENTS[name][1] == text, name

@@ -33,9 +33,10 @@ from pathlib import Path
 
 from rmfc_ros.bag.mcap_io import bags_under, check_new_bag
 from rmfc_ros.core.control.factory import controllers
-from rmfc_ros.core.flight import EXTERNAL, EXTERNAL_WAIT, MODES, Flight
-from rmfc_ros.core.flight import FLIGHT_DEFAULTS as D
-from rmfc_ros.core.flight import FLIGHT_HELP as H
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight_args import EXTERNAL, EXTERNAL_WAIT, MODES
+from rmfc_ros.core.flight_args import FLIGHT_DEFAULTS as D
+from rmfc_ros.core.flight_args import FLIGHT_HELP as H
 from rmfc_ros.core.scenario import available_scenarios
 from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, available_trajectories
 from rmfc_ros.core.validation import ConfigError

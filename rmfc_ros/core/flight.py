@@ -24,22 +24,17 @@ one line, before anything flies.
 from __future__ import annotations
 
 import math
-from dataclasses import MISSING, dataclass, field, fields, replace
+from dataclasses import dataclass, field, fields, replace
 
-from rmfc_ros.core.control.factory import DEFAULT_CONTROLLER, ControlOptions, controllers, load_gains
-from rmfc_ros.core.scenario import DEFAULT_SCENARIO, DRAWN, Scenario, load_scenario, with_draws
+from rmfc_ros.core.control.factory import ControlOptions, controllers, load_gains
+from rmfc_ros.core.flight_args import ARGS, EXTERNAL, MAX_DURATION, MODES, flight_seconds
+from rmfc_ros.core.scenario import DRAWN, Scenario, load_scenario, with_draws
 from rmfc_ros.core.timebase import MAX_PRIORITY
-from rmfc_ros.core.trajectories import DEFAULT_TRAJECTORY, Trajectory, load_trajectory
+from rmfc_ros.core.trajectories import Trajectory, load_trajectory
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.core.vehicles import PLANTS, ROTORPY, Vehicle, load_vehicle
 
-MODES = ("lockstep", "realtime")
-# the controller name of a flight whose controller is the user's own node, outside the
-# stack (ROS only, docs/controller-contract.md): no controller_node or estimator_node starts
-EXTERNAL = "external"
-EXTERNAL_WAIT = 300.0   # [s] wall time the plant waits for an external controller to appear
 OPTIONS = tuple(f.name for f in fields(ControlOptions) if f.name != "controller")
-MAX_DURATION = 3600.0      # [s], plant_node's `duration` range
 
 
 class FrozenDict(dict):
@@ -64,14 +59,10 @@ def resolve_gains(controller: str, vehicle: Vehicle, given: str = "") -> str:
     return given or vehicle.gains_file(controller)
 
 
-def flight_seconds(duration: float, trajectory: Trajectory) -> float:
-    """[s] how long a flight flies: `duration`, 0 (or None) = the trajectory's own. With
-    timebase.n_samples, when every route's flight is over."""
-    return float(duration) if duration else float(trajectory.duration)
-
-
-def _field(default, help: str):
-    return field(default=default, metadata={"help": help})
+def _field(name: str):
+    """A Flight field declared by its argument (flight_args.ARGS: its default and help)."""
+    default, text = ARGS[name]
+    return field(default=default, metadata={"help": text})
 
 
 @dataclass(frozen=True)
@@ -85,27 +76,20 @@ class Flight:
     name is RotorPy's ("crazyflie" is "rotorpy:crazyflie"). EXTERNAL flies through ROS
     only, with no gains or options of ours; mode, realtime_priority and viz are ROS only."""
 
-    # each field's help is what the CLI's options, the launch arguments and the nodes'
-    # parameters say about it (FLIGHT_HELP), written once here
-    scenario: str = _field(DEFAULT_SCENARIO, "scenario: a name (rmfc list scenarios) or a YAML file")
-    controller: str = _field(DEFAULT_CONTROLLER, f"control law (rmfc list controllers), or {EXTERNAL}: your own "
-                             "node commands, everything else starts and waits for it (docs/controller-contract.md)")
-    vehicle: str = _field("", f"vehicle: a name (rmfc list vehicles) or a YAML file; empty = the plant's: "
-                          f"{PLANTS['paper']}, or RotorPy's {PLANTS['rotorpy']} on plant rotorpy")
-    trajectory: str = _field(DEFAULT_TRAJECTORY, "trajectory: a name (rmfc list trajectories) or a .yaml / .csv file")
-    duration: float = _field(0.0, "flight time [s]; 0 = the trajectory's (40 s for the square)")
-    noise_seed: int = _field(-1, "noise seed; -1 = the scenario's")
-    gains_file: str = _field("", "gains YAML; empty = the vehicle's (its gains: directory), else "
-                             "config/gains/<controller>.yaml")
+    # each field's default and help are its argument's (flight_args.ARGS), declared once there
+    scenario: str = _field("scenario")
+    controller: str = _field("controller")
+    vehicle: str = _field("vehicle")
+    trajectory: str = _field("trajectory")
+    duration: float = _field("duration")
+    noise_seed: int = _field("noise_seed")
+    gains_file: str = _field("gains_file")
     options: dict = field(default_factory=dict)
     draws: dict = field(default_factory=dict)
-    mode: str = _field("lockstep", "lockstep (every sample waits for its command: the wall clock decides "
-                       "nothing) or realtime (the plant steps on a 100 Hz wall timer)")
-    realtime_priority: int = _field(0, "SCHED_FIFO priority of the plant (1-98), the other nodes just below it, "
-                                    "memory locked; 0 = normal scheduling")
-    viz: bool = _field(True, "with viz_node: /tf, paths, markers, tracking_error")
-    plant: str = _field("paper", "the body that flies: paper (the paper's model) or rotorpy (RotorPy's "
-                        "Multirotor, on RotorPy's vehicles)")
+    mode: str = _field("mode")
+    realtime_priority: int = _field("realtime_priority")
+    viz: bool = _field("viz")
+    plant: str = _field("plant")
     seconds: float = field(init=False, compare=False)
     gains_path: str = field(init=False, compare=False)
 
@@ -188,9 +172,3 @@ class Flight:
             sc = sc.with_seed(self.noise_seed)
         return with_draws(sc, load_vehicle(self.vehicle), dict(self.draws)) if self.draws else \
             (sc, load_vehicle(self.vehicle))
-
-
-# field -> its default: what the CLI, the launch files and the nodes take when given nothing
-FLIGHT_DEFAULTS = {f.name: f.default for f in fields(Flight) if f.init and f.default is not MISSING}
-# field -> what it is, for the CLI's help, the launch arguments' descriptions and node parameters
-FLIGHT_HELP = {f.name: f.metadata["help"] for f in fields(Flight) if "help" in f.metadata}

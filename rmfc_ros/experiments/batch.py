@@ -33,7 +33,8 @@ import numpy as np
 
 from rmfc_ros.core.control.factory import ControlOptions, load_gains, make_controller, make_estimator
 from rmfc_ros.core.disturbances import batch_form
-from rmfc_ros.core.flight import Flight, flight_seconds
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight_args import flight_seconds
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.rotations import body_rates_to_euler_rates
 from rmfc_ros.core.scenario import Scenario

@@ -26,7 +26,8 @@ import numpy as np
 
 from rmfc_ros.core import metrics
 from rmfc_ros.core.control.factory import ControlOptions, make_controller, make_estimator
-from rmfc_ros.core.flight import Flight, flight_seconds
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight_args import flight_seconds
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.odometry import generalized_from_odom
 from rmfc_ros.core.scenario import Scenario

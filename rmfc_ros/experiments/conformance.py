@@ -37,7 +37,8 @@ from pathlib import Path
 import yaml
 
 from rmfc_ros.bag.mcap_io import read_bag
-from rmfc_ros.core.flight import EXTERNAL, Flight
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight_args import EXTERNAL
 from rmfc_ros.core.scenario import DEFAULT_SCENARIO
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments.closed_loop import fly

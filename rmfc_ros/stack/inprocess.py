@@ -22,7 +22,8 @@ from pathlib import Path
 import rclpy
 from rclpy.parameter import Parameter
 
-from rmfc_ros.core.flight import EXTERNAL_WAIT, Flight
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight_args import EXTERNAL_WAIT
 from rmfc_ros.ros import Terminated, default_environment
 from rmfc_ros.ros.lifetime import (
     close_nodes,

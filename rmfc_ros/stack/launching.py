@@ -41,9 +41,10 @@ from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 
 from rmfc_ros.bag.mcap_io import check_new_bag
-from rmfc_ros.core.flight import EXTERNAL_WAIT, Flight
-from rmfc_ros.core.flight import FLIGHT_DEFAULTS as D
-from rmfc_ros.core.flight import FLIGHT_HELP as H
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight_args import EXTERNAL_WAIT
+from rmfc_ros.core.flight_args import FLIGHT_DEFAULTS as D
+from rmfc_ros.core.flight_args import FLIGHT_HELP as H
 from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.stack.params import checked_params_files, node_params

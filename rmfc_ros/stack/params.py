@@ -21,7 +21,8 @@ import yaml
 
 from rmfc_ros.core.control.base import gains_to_dict
 from rmfc_ros.core.control.factory import controller_spec, file_options
-from rmfc_ros.core.flight import EXTERNAL_WAIT, Flight
+from rmfc_ros.core.flight import Flight
+from rmfc_ros.core.flight_args import EXTERNAL_WAIT
 from rmfc_ros.core.paths import yaml_where
 from rmfc_ros.core.scenario import scenario_to_dict
 from rmfc_ros.core.validation import ConfigError

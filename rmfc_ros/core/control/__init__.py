@@ -11,3 +11,6 @@
 # WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
 # See the License for the specific language governing permissions and
 # limitations under the License.
+"""The control laws (laws/, their registry in factory), and what a flight flies when it names none."""
+
+DEFAULT_CONTROLLER = "rmfc"     # R-MFC, the paper's law

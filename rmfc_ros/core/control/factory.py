@@ -25,15 +25,13 @@ from dataclasses import MISSING, InitVar, dataclass, fields, is_dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from rmfc_ros.core.control import laws
+from rmfc_ros.core.control import DEFAULT_CONTROLLER, laws
 from rmfc_ros.core.control.base import CascadeController, Controller, ControllerSpec, gains_from_dict
 from rmfc_ros.core.estimation.estimator import DisturbanceEstimator
 from rmfc_ros.core.model import NominalModel
 from rmfc_ros.core.paths import config_dir, read_mapping
 from rmfc_ros.core.registry import discover
 from rmfc_ros.core.validation import ConfigError, losses, require_nonnegative, require_positive
-
-DEFAULT_CONTROLLER = "rmfc"
 
 
 def check_spec(spec: ControllerSpec, where: str) -> None:
