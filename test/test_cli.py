@@ -22,6 +22,8 @@ from pathlib import Path
 
 import pytest
 
+ROOT = Path(__file__).resolve().parents[1]
+
 
 def rmfc(*args, **kw):
     return subprocess.run([sys.executable, "-m", "rmfc_ros.cli", *args], capture_output=True,
@@ -90,8 +92,10 @@ def test_bad_gains_file_is_a_clear_error(tmp_path):
 
 def test_table_cells_are_medians_of_paired_flights_beside_the_paper(tmp_path):
     import numpy as np
+    # the paper's protocol (its gains), where BS has no integral action to hold a payload with
     p = rmfc("table", "--headless", "--out", str(tmp_path), "--runs", "3", "--scenarios", "basic", "payload",
-             "--controllers", "rmfc", "bs", "ibs", "--noise-levels", "0.01", "0.05", "--noise-runs", "2")
+             "--controllers", "rmfc", "bs", "ibs", "--noise-levels", "0.01", "0.05", "--noise-runs", "2",
+             "--gains", str(ROOT / "config" / "gains" / "paper"))
     assert p.returncode == 0, p.stderr
     t = json.loads((tmp_path / "table.json").read_text())
     runs, cells = t["runs"], {(c["scenario"], c["controller"], c["profile"]): c for c in t["cells"]}

@@ -61,8 +61,10 @@ def registered(monkeypatch):
 
 
 def test_the_controller_template_flies_the_square_as_the_pd_law_it_restates(registered):
+    # each on its built-in gains (the template has no gains file; pd's default file is tuned)
     mine = simulate(load_scenario("basic"), ControlOptions(controller="template"), duration=12.0)
-    pd = simulate(load_scenario("basic"), ControlOptions(controller="pd"), duration=12.0)
+    pd = simulate(load_scenario("basic"), ControlOptions(controller="pd"), factory.controller_spec("pd").gains(),
+                  duration=12.0)
     assert not mine.diverged and mine.ise() < 0.05
     assert mine.ise() == pytest.approx(pd.ise(), rel=1e-12)
 
