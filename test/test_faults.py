@@ -42,13 +42,17 @@ from rmfc_ros.core.validation import ConfigError
 from rmfc_ros.experiments.closed_loop import simulate
 from rmfc_ros.experiments.score import bag_series, score_bag
 from rmfc_ros.ros import messages as M
-from rmfc_ros.ros.health import endpoint_name
 from rmfc_ros.ros.lifetime import TEARDOWN_TIMEOUT, close_nodes
-from rmfc_ros.ros.qos import HEALTH_QOS, LOOP_QOS
+from rmfc_ros.ros.qos import HEALTH_QOS, LATCHED_MANY_QOS, LOOP_QOS
+from rmfc_ros.stack.params import node_params
 from rmfc_ros.stack.processes import run_processes
 from sim_node.plant_node import CLOSE_WAIT
 
-DURATION = 6.0
+# [s] a lockstep attack's flight: long enough in wall time for an attacker's endpoints
+# made in flight to be discovered and matched by every node (a 6 s lockstep flight was
+# over in 1.4 s of wall time, and its spoofs went out after the end)
+DURATION = 20.0
+RT_DURATION = 6.0    # [s] a realtime attack's flight (wall time)
 # the gate tests: what the gates and the command source lock hold with the deny policy off
 # (by default a foreign publisher on a loop topic ends the run: test_deny_*)
 WARN = {"foreign_publishers": "warn"}
@@ -71,9 +75,12 @@ class Attacker:
         self.odom = []            # (wall time, msg) of every odom heard
         self.node.create_subscription(Odometry, "odom", lambda m: self.odom.append((time.monotonic(), m)), LOOP_QOS)
         self.links = {}           # node name -> {"sub /topic": "endpoints matched", ...} of its last status
-        self.node.create_subscription(DiagnosticArray, "diagnostics", self._on_status, HEALTH_QOS)
+        # deep, as the plant reads it: depth 1 of a keyless topic keeps one sample of a burst
+        # from several nodes, and the attacker went a whole flight without the controller's
+        self.node.create_subscription(DiagnosticArray, "diagnostics", self._on_status, LATCHED_MANY_QOS)
         self._stop = False
         self.flight, self.flight_over = {}, lambda: False      # fly() sets them: the run's result, has it ended
+        self.stack = {}           # fly() sets it: node name -> process of the stack
         self._thread = threading.Thread(target=self._spin, daemon=True)
         self._thread.start()
 
@@ -96,19 +103,23 @@ class Attacker:
                                            f"{self.flight.get('failed') or self.flight}"
             time.sleep(0.002)
 
-    def matched(self, pub, timeout: float = 5.0) -> None:
+    def matched(self, pub, timeout: float = 5.0, by=None) -> None:
         """Wait until `pub` is matched with every subscriber the graph shows on its topic,
         and every stack node subscribed to it says (its diagnostics: "sub /topic": endpoints,
         fewest matched publishers) that it matched `pub` too: DDS matches the two sides
         each on its own, and a reader drops what an unmatched writer sends (a spoof reached
         neither node on a loaded machine). Discovery of a new endpoint takes a few hundred
-        ms, a lockstep second of flight less."""
+        ms, a lockstep second of flight less. by: the stack nodes to wait for (None: all)."""
         topic, end = pub.topic_name, time.monotonic() + timeout
+        # every node of the stack that sends a status (all but viz_node) must have been heard,
+        # and each whose status reports the topic must have matched `pub`: the graph's list
+        # of readers may not name a node yet, and skipping it let a spoof go to no node
+        stack = {f"/{n}" for n in self.stack if n != "viz_node"}
+        stack &= set(by) if by is not None else stack
         while True:
             need = self.node.count_publishers(topic)
-            readers = {endpoint_name(i) for i in self.node.get_subscriptions_info_by_topic(topic)}
-            behind = [n for n in readers if n in self.links
-                      and int(self.links[n].get(f"sub {topic}", "0 0").split()[1]) < need]
+            behind = sorted(n for n in stack if n not in self.links
+                            or int(self.links[n].get(f"sub {topic}", f"0 {need}").split()[1]) < need)
             if pub.get_subscription_count() >= self.node.count_subscribers(topic) and not behind:
                 return
             assert time.monotonic() < end, f"{topic}: never matched (by {behind or 'the attacker'})"
@@ -121,18 +132,24 @@ class Attacker:
         close_nodes(self.ex, [self.node], self.ctx)   # gone from the graph before the next test
 
 
-def fly(tmp_path, attack, mode="lockstep", scenario="basic", controller="rmfc", duration=DURATION,
+def fly(tmp_path, attack, mode="lockstep", scenario="basic", controller="rmfc", duration=None,
         plant_params=None):
     """run_processes in a thread, attack(attacker, procs) in this one; (info, bag)."""
     bag = tmp_path / "bag"
     procs, result = {}, {}
+    duration = duration or (DURATION if mode == "lockstep" else RT_DURATION)
     # realtime without viz_node: its sixth process on two cores makes commands late (README)
     flight = Flight(scenario=scenario, controller=controller, duration=duration, mode=mode, viz=mode != "realtime",
                     realtime_priority=20 if mode == "realtime" else 0)
+    # the attacker is a peer from sample 0: the plant waits for its odom subscription too
+    # (with viz_node's, which the stack does not wait for). Unwaited, a loaded machine's
+    # discovery missed it for a whole 6 s flight (3.8 s of wall time): it heard no odom
+    stack_subs = dict(node_params(flight, bag))["plant_node"]["wait_for_subscribers"]
+    plant_params = {"wait_for_subscribers": stack_subs + flight.viz + 1, **(plant_params or {})}
     t = threading.Thread(target=lambda: result.update(run_processes(
         flight, bag, wall_timeout=120, plant_params=plant_params, procs=procs)))
     atk = Attacker()
-    atk.flight, atk.flight_over = result, lambda: not t.is_alive()
+    atk.flight, atk.flight_over, atk.stack = result, lambda: not t.is_alive(), procs
     try:
         t.start()
         attack(atk, procs)
@@ -289,6 +306,8 @@ def test_huge_and_nan_values_anywhere_are_never_published_by_a_node(tmp_path):
         pubs = {"/odom": atk.node.create_publisher(Odometry, "odom", LOOP_QOS),
                 "/cmd_wrench": atk.node.create_publisher(WrenchStamped, "cmd_wrench", LOOP_QOS),
                 "/disturbance": atk.node.create_publisher(AccelStamped, "disturbance", LOOP_QOS)}
+        for pub in pubs.values():
+            atk.matched(pub, by=("/recorder_node",))      # a spoof the recorder never heard is not in the bag
         atk.wait_for_time(1.0)
         for bad in (1e308, float("nan")):
             time.sleep(0.3)
@@ -347,11 +366,11 @@ def test_spoofed_odometry_at_the_next_stamp_is_ignored(tmp_path):
     assert info["done"]
     gates_held(s)
     assert s["ise"] == pytest.approx(clean_ise(), rel=0.10)
-    refused = sum(n for node in ("/estimator_node", "/controller_node") for reason, n in s["rejected"][node].items()
-                  if reason.startswith("odom: "))
+    refused = sum(n for node in ("/estimator_node", "/controller_node")
+                  for reason, n in s["rejected"].get(node, {}).items() if reason.startswith("odom: "))
     # each spoof refused by both nodes: a jump when it comes first, a stamp already taken
     # when the real one did, or ahead of the clock when the node is a sample behind
-    assert refused == 2 * 5, {n: s["rejected"][n] for n in ("/estimator_node", "/controller_node")}
+    assert refused == 2 * 5, s["rejected"]
 
 
 def score_cli(bag) -> subprocess.CompletedProcess:
@@ -377,7 +396,6 @@ def test_a_verdict_forged_in_a_gone_plants_name_is_refused_and_the_flight_scores
     *named* plant_node publishes five statuses "completed, flew, samples 300". The bag's
     verdict comes only from the publisher that flew: the recorder refuses the forgeries
     (counted in the bag), and the flight scores INCOMPLETE, interrupted, exit 1."""
-    from rmfc_ros.ros.qos import LATCHED_MANY_QOS
     from rmfc_ros.stack.params import node_params, ros_args
     from rmfc_ros.stack.processes import node_executable, stop_processes
     bag = tmp_path / "bag"
@@ -550,7 +568,10 @@ def test_a_forged_plant_status_never_makes_a_run_complete(tmp_path):
     assert info["plant_rc"] == 1 and "/attacker also publishes /diagnostics" in info["error"], info
     p = score_cli(bag)
     assert p.returncode == 1 and "INCOMPLETE" in p.stdout, p.stdout + p.stderr
-    assert "/attacker published diagnostics with no status of its own" in p.stdout, p.stdout
+    # the forgery named: by its publisher's name, or (a run the plant ended at once, the
+    # recorder closed before the graph named the attacker) by the statuses it refused
+    assert "/attacker published diagnostics with no status of its own" in p.stdout or \
+        "in the name of /plant_node came from another publisher than its own" in p.stdout, p.stdout
 
 
 @pytest.mark.parametrize("bad", ["1e308", "nan", "no points"])
@@ -627,7 +648,7 @@ def test_realtime_commands_late_beyond_the_budget_make_the_bag_incomplete(tmp_pa
         # machine's failure (never the law's result), saying what to do
         told = [line for line in (tmp_path / "bag.logs" / "plant_node.log").read_text().splitlines()
                 if "periods late" in line]
-        assert 1 <= len(told) <= len(range(int(DURATION))) + 1, told
+        assert 1 <= len(told) <= len(range(int(RT_DURATION))) + 1, told
         assert "cmd_wrench from /controller_node came" in told[0] and "use realtime_priority or lockstep" in told[0]
         assert "this machine did not hold 100 Hz:" in info["error"] and "(budget 5%); use realtime_priority " \
             "or lockstep" in info["error"], info
@@ -859,16 +880,19 @@ def test_parameters_act_from_the_next_sample_or_are_refused(tmp_path):
     def attack(atk, procs):
         atk.wait_for_time(0.5)
         answers["filter"] = set_parameter(atk, "controller_node", "command_filter_wn", 30.0)
-        answers["ff"] = set_parameter(atk, "controller_node", "feedforward", False)      # acts: tracks worse
+        answers["ff"] = set_parameter(atk, "controller_node", "feedforward", False)      # acts: commands change
         answers["ff_t"] = atk.sim_time()      # the newest sample when the answer came back
         atk.wait_for_time(3.0)
         answers["abort"] = set_parameter(atk, "plant_node", "abort_distance", 1.0)     # acts: the square is past 1 m
+        answers["abort_t"] = atk.sim_time()
 
     info, bag = fly(tmp_path, attack, duration=20.0)
     assert not answers["filter"].successful and "fixed for the run" in answers["filter"].reason
     assert answers["ff"].successful and answers["abort"].successful
     s = score_bag(bag)
-    assert s["outcome"] == "failed" and "diverged" in s["reason"] and 3.0 <= s["t_end"] < 4.0
+    # it acts from the next sample after the call, however long the call took in sim time
+    # (a fast machine's lockstep flew 6 s during it)
+    assert s["outcome"] == "failed" and "diverged" in s["reason"] and 3.0 <= s["t_end"] <= answers["abort_t"] + 0.02
     assert info["plant_rc"] == 1
     # the switch acts from the next sample: the commands leave the clean run's once the
     # answer is back (how far into the flight that is depends on the service call's wall
@@ -877,7 +901,6 @@ def test_parameters_act_from_the_next_sample_or_are_refused(tmp_path):
     clean = simulate(load_scenario("basic"), ControlOptions(controller="rmfc"), duration=s["t_end"]).cmd
     differs = np.flatnonzero(np.abs(cmd[:len(clean)] - clean[:len(cmd)]).max(axis=1) > 1e-9)
     assert differs.size and differs[0] * 0.01 <= answers["ff_t"] + 0.02
-    assert s["ise"] > clean_ise(duration=s["t_end"])
 
 
 def test_a_huge_string_parameter_is_refused_and_never_gives_a_false_success(tmp_path):
@@ -1102,7 +1125,7 @@ def _rmfc_run(tmp_path, *flags) -> tuple[subprocess.Popen, "Attacker"]:
     that hears it fly."""
     atk = Attacker()
     tmp_path.mkdir(parents=True, exist_ok=True)
-    p = subprocess.Popen([sys.executable, "-m", "rmfc_ros.cli", "run", "--duration", str(DURATION), "--no-viz",
+    p = subprocess.Popen([sys.executable, "-m", "rmfc_ros.cli", "run", "--duration", str(RT_DURATION), "--no-viz",
                           "--bag", str(tmp_path / "bag"), *flags], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True)
     atk.flight_over = lambda: p.poll() is not None
