@@ -58,6 +58,7 @@ class Peers:
         self.proc = proc
         self.loop = {}                 # loop topic -> the publishers it had at the start
         self.sources = {}              # every watched topic -> the publishers it had at the start
+        self.told = set()              # (topic, node) of the intruders new_intruders() returned
 
     def start(self, topics, watched=()) -> None:
         """Remember who publishes each loop topic, and each of `watched` (the ground truth,
@@ -124,6 +125,19 @@ class Peers:
             if named or time.monotonic() >= end:
                 return named[0] if named else UNNAMED
             time.sleep(0.01)
+
+    def first_intruder(self, wait: float) -> tuple[str, str] | None:
+        """(topic, node) of the first intruder, named after up to `wait` s (name_of), or
+        None: what foreign_publishers stop ends the run for."""
+        found = self.intruders()
+        return (found[0][0], self.name_of(found[0][0], wait)) if found else None
+
+    def new_intruders(self) -> list[tuple[str, str]]:
+        """The intruders not returned before, each (topic, node) once: what foreign_publishers
+        warn logs."""
+        new = [i for i in dict.fromkeys(self.intruders()) if i not in self.told]
+        self.told.update(new)
+        return new
 
     def intruder(self) -> str | None:
         """The intruders as one line, or None: while the loop waits, the message it waits

@@ -151,7 +151,6 @@ class PlantNode(Node):
                            lambda: [f"{ns.rstrip('/')}/{n}" for n, ns in self.get_node_names_and_namespaces()],
                            self.gate.publishers)
         self.stepper = self._stepper(cfg, follows)
-        self._warned = set()           # (topic, node) of foreign publishers warned about
         self._signal = None            # the signal that interrupted the run (interrupted())
         self.create_subscription(DiagnosticArray, "diagnostics", self.gate.on_status, LATCHED_MANY_QOS)
         setters.update({"step_timeout": lambda v: setattr(self.stepper, "step_timeout", v),
@@ -290,17 +289,18 @@ class PlantNode(Node):
         if lost is not None:
             self.stepper.on_incident(f"at t={self.sim.t:.2f} s {lost}")
             return not self.sup.ended
-        for topic, name in self.peers.intruders():
-            if self.cfg.foreign_publishers == "stop":
-                name = self.peers.name_of(topic, NAME_WAIT if self.cfg.mode == "lockstep" else 0.0)
-                self.sup.amend_reason(UNNAMED, name)    # realtime: a node named after its failsafe engaged
-                self.stepper.on_incident(f"at t={self.sim.t:.2f} s {name} also publishes {topic}: one publisher "
-                                         "per loop topic (foreign_publishers)")
-                return not self.sup.ended
-            if (topic, name) not in self._warned:
-                self._warned.add((topic, name))
-                self.health.count(f"second publisher on {topic}")
-                self.get_logger().warn(f"{name} also publishes {topic}")
+        if self.cfg.foreign_publishers == "stop":
+            found = self.peers.first_intruder(NAME_WAIT if self.cfg.mode == "lockstep" else 0.0)
+            if found is None:
+                return True
+            topic, name = found
+            self.sup.amend_reason(UNNAMED, name)    # realtime: a node named after its failsafe engaged
+            self.stepper.on_incident(f"at t={self.sim.t:.2f} s {name} also publishes {topic}: one publisher "
+                                     "per loop topic (foreign_publishers)")
+            return not self.sup.ended
+        for topic, name in self.peers.new_intruders():
+            self.health.count(f"second publisher on {topic}")
+            self.get_logger().warn(f"{name} also publishes {topic}")
         return True
 
     def on_watchdog(self) -> None:

@@ -283,6 +283,21 @@ def test_a_second_publisher_on_a_loop_topic_at_the_start_is_an_intruder_at_once(
     peers.start(["/odom", "/cmd_wrench"], ["/diagnostics"])
     assert peers.intruders() == [("/cmd_wrench", "/controller_node")]
     assert peers.intruder() == "/controller_node also publishes /cmd_wrench"
+    assert peers.first_intruder(0.0) == ("/cmd_wrench", "/controller_node")      # foreign_publishers stop
+
+
+def test_foreign_publishers_warn_tells_of_each_intruder_once():
+    """warn logs a (topic, node) the first watch that finds it, and not at every watch
+    after: a stray `ros2 topic pub` would otherwise log 10 times a second."""
+    graph = {"/odom": ["/plant_node"], "/diagnostics": ["/plant_node"]}
+    peers = Peers("/plant_node", {}, lambda: ["/plant_node"], lambda t: graph.get(t, []))
+    peers.start(["/odom"], ["/diagnostics"])
+    assert peers.new_intruders() == [] and peers.first_intruder(0.0) is None
+    graph["/odom"] = ["/plant_node", "/_ros2cli_1"]
+    assert peers.new_intruders() == [("/odom", "/_ros2cli_1")]
+    assert peers.new_intruders() == []
+    graph["/diagnostics"] = ["/plant_node", "/_ros2cli_1"]
+    assert peers.new_intruders() == [("/diagnostics", "/_ros2cli_1")]
 
 
 def test_a_failsafe_that_meets_the_recorder_window_sends_every_sample_it_flies():
