@@ -1173,7 +1173,9 @@ def test_the_nodes_of_a_killed_rmfc_end_with_it(tmp_path):
     """kill -9 of `rmfc run --processes` (no handler can run): each node has the kernel's
     SIGTERM for its parent's death (PR_SET_PDEATHSIG) and ends, its bag closed."""
     import psutil
-    p, atk = _rmfc_run(tmp_path, "--processes")
+    # 60 s, killed at t = 2 s: the attacker is not waited for, and a 6 s flight was over
+    # (1.5 s of wall time) before its discovery had heard one odom
+    p, atk = _rmfc_run(tmp_path, "--processes", "--duration", "60")
     try:
         atk.wait_for_time(2.0)
         children = [c.pid for c in psutil.Process(p.pid).children(recursive=True)]
