@@ -115,7 +115,8 @@ class Attacker:
         # and each whose status reports the topic must have matched `pub`: the graph's list
         # of readers may not name a node yet, and skipping it let a spoof go to no node
         stack = {f"/{n}" for n in self.stack if n != "viz_node"}
-        stack &= set(by) if by is not None else stack
+        if by is not None:
+            stack &= set(by)
         while True:
             need = self.node.count_publishers(topic)
             behind = sorted(n for n in stack if n not in self.links

@@ -327,7 +327,7 @@ EXECUTOR_HELP = ("rclpy executor of the nodes: events (EventsExecutor, the defau
 DURATION_HELP = f"{H['duration']} (default {D['duration']:g})"
 
 
-def _flight_args(p, controller_default: str | None = "rmfc") -> None:
+def _flight_args(p, controller_default: str | None = D["controller"]) -> None:
     """--controller, --vehicle, --trajectory, each with the registry's names."""
     if controller_default is not None:
         p.add_argument("--controller", default=controller_default, choices=list(controllers()),
